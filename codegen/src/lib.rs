@@ -1,0 +1,6 @@
+//! # codegen
+//!
+//! Lowers a model derived by `model-dsl` to Rust source: straight-line
+//! kinematics and step functions built with `quote` and formatted by
+//! `prettyplease`. The `robot!` macro in `codegen/macros` is a thin wrapper
+//! over this crate.

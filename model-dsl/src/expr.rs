@@ -1,0 +1,545 @@
+//! Symbolic expressions: the one expression type every derivation, printer,
+//! simplifier and evaluator in chassis shares.
+//!
+//! An [`Expr`] is an immutable tree behind an `Rc`, so cloning is cheap and
+//! common subtrees are shared by pointer. Numbers are exact rationals (`0.05`
+//! in a model file is exactly `1/20`), `pi` is a constant of its own, so that
+//! `cos(pi/2)` can be simplified to exactly `0`.
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Signed, ToPrimitive, Zero};
+use std::collections::BTreeSet;
+use std::fmt;
+use std::rc::Rc;
+
+/// A unary function of the expression language.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Func {
+    Sin,
+    Cos,
+    Tan,
+    Sqrt,
+    Exp,
+    Abs,
+}
+
+impl Func {
+    /// All functions, in the order the grammar lists them.
+    pub const ALL: [Func; 6] = [
+        Func::Sin,
+        Func::Cos,
+        Func::Tan,
+        Func::Sqrt,
+        Func::Exp,
+        Func::Abs,
+    ];
+
+    /// The name as written in a model file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Tan => "tan",
+            Func::Sqrt => "sqrt",
+            Func::Exp => "exp",
+            Func::Abs => "abs",
+        }
+    }
+
+    /// The function a model file names `name`, if any.
+    pub fn from_name(name: &str) -> Option<Func> {
+        Func::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// The function applied to a float.
+    pub fn apply(self, x: f64) -> f64 {
+        match self {
+            Func::Sin => x.sin(),
+            Func::Cos => x.cos(),
+            Func::Tan => x.tan(),
+            Func::Sqrt => x.sqrt(),
+            Func::Exp => x.exp(),
+            Func::Abs => x.abs(),
+        }
+    }
+}
+
+/// One node of an expression tree.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ExprKind {
+    /// An exact rational number.
+    Num(BigRational),
+    /// The constant `pi`.
+    Pi,
+    /// A named symbol: a parameter, a coordinate, a velocity.
+    Sym(String),
+    Neg(Expr),
+    Add(Expr, Expr),
+    Sub(Expr, Expr),
+    Mul(Expr, Expr),
+    Div(Expr, Expr),
+    /// An integer power.
+    Pow(Expr, i32),
+    Func(Func, Expr),
+}
+
+/// A symbolic expression (cheap to clone).
+#[derive(Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Expr(Rc<ExprKind>);
+
+/// Why an expression could not be evaluated to a number.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum EvalError {
+    /// A symbol had no value.
+    Unbound(String),
+}
+
+impl fmt::Display for EvalError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EvalError::Unbound(name) => write!(f, "`{name}` has no value"),
+        }
+    }
+}
+
+impl std::error::Error for EvalError {}
+
+impl Expr {
+    pub fn new(kind: ExprKind) -> Expr {
+        Expr(Rc::new(kind))
+    }
+
+    pub fn kind(&self) -> &ExprKind {
+        &self.0
+    }
+
+    /// Whether two handles point at the same node (not just equal trees).
+    pub fn ptr_eq(&self, other: &Expr) -> bool {
+        Rc::ptr_eq(&self.0, &other.0)
+    }
+
+    pub fn sym(name: impl Into<String>) -> Expr {
+        Expr::new(ExprKind::Sym(name.into()))
+    }
+
+    pub fn int(n: i64) -> Expr {
+        Expr::rational(BigRational::from_integer(BigInt::from(n)))
+    }
+
+    /// The exact fraction `p/q`; `q` must not be zero.
+    pub fn frac(p: i64, q: i64) -> Expr {
+        Expr::rational(BigRational::new(BigInt::from(p), BigInt::from(q)))
+    }
+
+    pub fn rational(r: BigRational) -> Expr {
+        Expr::new(ExprKind::Num(r))
+    }
+
+    pub fn zero() -> Expr {
+        Expr::int(0)
+    }
+
+    pub fn one() -> Expr {
+        Expr::int(1)
+    }
+
+    pub fn pi() -> Expr {
+        Expr::new(ExprKind::Pi)
+    }
+
+    pub fn func(f: Func, arg: Expr) -> Expr {
+        Expr::new(ExprKind::Func(f, arg))
+    }
+
+    pub fn sin(&self) -> Expr {
+        Expr::func(Func::Sin, self.clone())
+    }
+
+    pub fn cos(&self) -> Expr {
+        Expr::func(Func::Cos, self.clone())
+    }
+
+    pub fn tan(&self) -> Expr {
+        Expr::func(Func::Tan, self.clone())
+    }
+
+    pub fn sqrt(&self) -> Expr {
+        Expr::func(Func::Sqrt, self.clone())
+    }
+
+    pub fn exp(&self) -> Expr {
+        Expr::func(Func::Exp, self.clone())
+    }
+
+    pub fn abs(&self) -> Expr {
+        Expr::func(Func::Abs, self.clone())
+    }
+
+    pub fn pow(&self, n: i32) -> Expr {
+        Expr::new(ExprKind::Pow(self.clone(), n))
+    }
+
+    /// The rational value, if this node is a number.
+    pub fn as_rational(&self) -> Option<&BigRational> {
+        match self.kind() {
+            ExprKind::Num(r) => Some(r),
+            _ => None,
+        }
+    }
+
+    /// Whether this node is literally the number zero (no simplification).
+    pub fn is_zero_literal(&self) -> bool {
+        self.as_rational().is_some_and(Zero::is_zero)
+    }
+
+    /// Whether this node is literally the number one (no simplification).
+    pub fn is_one_literal(&self) -> bool {
+        self.as_rational().is_some_and(One::is_one)
+    }
+
+    /// Evaluates to a float, looking symbols up in `env`.
+    pub fn eval(&self, env: &dyn Fn(&str) -> Option<f64>) -> Result<f64, EvalError> {
+        Ok(match self.kind() {
+            ExprKind::Num(r) => rational_to_f64(r),
+            ExprKind::Pi => std::f64::consts::PI,
+            ExprKind::Sym(s) => env(s).ok_or_else(|| EvalError::Unbound(s.clone()))?,
+            ExprKind::Neg(a) => -a.eval(env)?,
+            ExprKind::Add(a, b) => a.eval(env)? + b.eval(env)?,
+            ExprKind::Sub(a, b) => a.eval(env)? - b.eval(env)?,
+            ExprKind::Mul(a, b) => a.eval(env)? * b.eval(env)?,
+            ExprKind::Div(a, b) => a.eval(env)? / b.eval(env)?,
+            ExprKind::Pow(a, n) => a.eval(env)?.powi(*n),
+            ExprKind::Func(f, a) => f.apply(a.eval(env)?),
+        })
+    }
+
+    /// Evaluates with the values in a map.
+    pub fn eval_map(
+        &self,
+        values: &std::collections::BTreeMap<String, f64>,
+    ) -> Result<f64, EvalError> {
+        self.eval(&|s| values.get(s).copied())
+    }
+
+    /// The symbols the expression mentions, sorted.
+    pub fn symbols(&self) -> BTreeSet<String> {
+        let mut out = BTreeSet::new();
+        self.collect_symbols(&mut out);
+        out
+    }
+
+    fn collect_symbols(&self, out: &mut BTreeSet<String>) {
+        match self.kind() {
+            ExprKind::Num(_) | ExprKind::Pi => {}
+            ExprKind::Sym(s) => {
+                out.insert(s.clone());
+            }
+            ExprKind::Neg(a) | ExprKind::Pow(a, _) | ExprKind::Func(_, a) => a.collect_symbols(out),
+            ExprKind::Add(a, b)
+            | ExprKind::Sub(a, b)
+            | ExprKind::Mul(a, b)
+            | ExprKind::Div(a, b) => {
+                a.collect_symbols(out);
+                b.collect_symbols(out);
+            }
+        }
+    }
+
+    /// Whether `name` occurs in the expression.
+    pub fn mentions(&self, name: &str) -> bool {
+        match self.kind() {
+            ExprKind::Num(_) | ExprKind::Pi => false,
+            ExprKind::Sym(s) => s == name,
+            ExprKind::Neg(a) | ExprKind::Pow(a, _) | ExprKind::Func(_, a) => a.mentions(name),
+            ExprKind::Add(a, b)
+            | ExprKind::Sub(a, b)
+            | ExprKind::Mul(a, b)
+            | ExprKind::Div(a, b) => a.mentions(name) || b.mentions(name),
+        }
+    }
+
+    /// Replaces every symbol for which `f` returns an expression.
+    pub fn substitute(&self, f: &dyn Fn(&str) -> Option<Expr>) -> Expr {
+        match self.kind() {
+            ExprKind::Num(_) | ExprKind::Pi => self.clone(),
+            ExprKind::Sym(s) => f(s).unwrap_or_else(|| self.clone()),
+            ExprKind::Neg(a) => -a.substitute(f),
+            ExprKind::Add(a, b) => a.substitute(f) + b.substitute(f),
+            ExprKind::Sub(a, b) => a.substitute(f) - b.substitute(f),
+            ExprKind::Mul(a, b) => a.substitute(f) * b.substitute(f),
+            ExprKind::Div(a, b) => a.substitute(f) / b.substitute(f),
+            ExprKind::Pow(a, n) => a.substitute(f).pow(*n),
+            ExprKind::Func(g, a) => Expr::func(*g, a.substitute(f)),
+        }
+    }
+
+    /// The derivative with respect to the symbol `var`, unsimplified.
+    pub fn diff(&self, var: &str) -> Expr {
+        if !self.mentions(var) {
+            return Expr::zero();
+        }
+        match self.kind() {
+            ExprKind::Num(_) | ExprKind::Pi => Expr::zero(),
+            ExprKind::Sym(s) => {
+                if s == var {
+                    Expr::one()
+                } else {
+                    Expr::zero()
+                }
+            }
+            ExprKind::Neg(a) => -a.diff(var),
+            ExprKind::Add(a, b) => a.diff(var) + b.diff(var),
+            ExprKind::Sub(a, b) => a.diff(var) - b.diff(var),
+            ExprKind::Mul(a, b) => a.diff(var) * b.clone() + a.clone() * b.diff(var),
+            ExprKind::Div(a, b) => (a.diff(var) * b.clone() - a.clone() * b.diff(var)) / b.pow(2),
+            ExprKind::Pow(a, n) => Expr::int(i64::from(*n)) * a.pow(n - 1) * a.diff(var),
+            ExprKind::Func(f, a) => {
+                let inner = a.diff(var);
+                let outer = match f {
+                    Func::Sin => a.cos(),
+                    Func::Cos => -a.sin(),
+                    Func::Tan => Expr::one() + a.tan().pow(2),
+                    Func::Sqrt => Expr::one() / (Expr::int(2) * a.sqrt()),
+                    Func::Exp => a.exp(),
+                    Func::Abs => a.clone() / a.abs(),
+                };
+                outer * inner
+            }
+        }
+    }
+
+    /// The number of operations (each `+ - * /`, negation, power and function counts one).
+    pub fn op_count(&self) -> usize {
+        match self.kind() {
+            ExprKind::Num(_) | ExprKind::Pi | ExprKind::Sym(_) => 0,
+            ExprKind::Neg(a) | ExprKind::Pow(a, _) | ExprKind::Func(_, a) => 1 + a.op_count(),
+            ExprKind::Add(a, b)
+            | ExprKind::Sub(a, b)
+            | ExprKind::Mul(a, b)
+            | ExprKind::Div(a, b) => 1 + a.op_count() + b.op_count(),
+        }
+    }
+}
+
+/// The nearest float to an exact rational.
+pub fn rational_to_f64(r: &BigRational) -> f64 {
+    match (r.numer().to_f64(), r.denom().to_f64()) {
+        (Some(n), Some(d)) if n.is_finite() && d.is_finite() => n / d,
+        _ => r.to_f64().unwrap_or(f64::NAN),
+    }
+}
+
+/// The exact rational of a decimal literal such as `0.05`, `5e-4` or `20`.
+pub fn parse_decimal(text: &str) -> Option<BigRational> {
+    let text = text.trim().replace('_', "");
+    let (mantissa, exponent) = match text.find(['e', 'E']) {
+        Some(i) => (&text[..i], text[i + 1..].parse::<i64>().ok()?),
+        None => (&text[..], 0),
+    };
+    let (int_part, frac_part) = match mantissa.find('.') {
+        Some(i) => (&mantissa[..i], &mantissa[i + 1..]),
+        None => (mantissa, ""),
+    };
+    if int_part.is_empty() && frac_part.is_empty() {
+        return None;
+    }
+    if !int_part
+        .chars()
+        .chain(frac_part.chars())
+        .all(|c| c.is_ascii_digit())
+    {
+        return None;
+    }
+    let digits: BigInt = format!("{int_part}{frac_part}0").parse::<BigInt>().ok()? / 10;
+    let scale = exponent - frac_part.len() as i64;
+    let ten = BigInt::from(10);
+    let pow = num_traits::pow(ten, scale.unsigned_abs() as usize);
+    Some(if scale >= 0 {
+        BigRational::from_integer(digits * pow)
+    } else {
+        BigRational::new(digits, pow)
+    })
+}
+
+macro_rules! binary_op {
+    ($trait:ident, $method:ident, $variant:ident) => {
+        impl std::ops::$trait for Expr {
+            type Output = Expr;
+            fn $method(self, rhs: Expr) -> Expr {
+                Expr::new(ExprKind::$variant(self, rhs))
+            }
+        }
+        impl std::ops::$trait<&Expr> for &Expr {
+            type Output = Expr;
+            fn $method(self, rhs: &Expr) -> Expr {
+                Expr::new(ExprKind::$variant(self.clone(), rhs.clone()))
+            }
+        }
+    };
+}
+
+binary_op!(Add, add, Add);
+binary_op!(Sub, sub, Sub);
+binary_op!(Mul, mul, Mul);
+binary_op!(Div, div, Div);
+
+impl std::ops::Neg for Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        Expr::new(ExprKind::Neg(self))
+    }
+}
+
+impl std::ops::Neg for &Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        Expr::new(ExprKind::Neg(self.clone()))
+    }
+}
+
+impl From<i64> for Expr {
+    fn from(n: i64) -> Expr {
+        Expr::int(n)
+    }
+}
+
+/// Binding strength of a node when printed, higher binds tighter.
+fn precedence(e: &Expr) -> u8 {
+    match e.kind() {
+        ExprKind::Add(..) | ExprKind::Sub(..) => 1,
+        ExprKind::Mul(..) | ExprKind::Div(..) => 2,
+        ExprKind::Neg(_) => 3,
+        ExprKind::Num(r) if r.is_negative() => 3,
+        ExprKind::Num(r) if !r.is_integer() => 2,
+        ExprKind::Pow(..) => 4,
+        _ => 5,
+    }
+}
+
+fn write_operand(f: &mut fmt::Formatter<'_>, e: &Expr, min: u8) -> fmt::Result {
+    if precedence(e) < min {
+        write!(f, "({e})")
+    } else {
+        write!(f, "{e}")
+    }
+}
+
+/// Prints in the model language's expression syntax, which the parser reads back.
+impl fmt::Display for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.kind() {
+            ExprKind::Num(r) => {
+                if r.is_integer() {
+                    write!(f, "{}", r.numer())
+                } else {
+                    write!(f, "{}/{}", r.numer(), r.denom())
+                }
+            }
+            ExprKind::Pi => write!(f, "pi"),
+            ExprKind::Sym(s) => write!(f, "{s}"),
+            ExprKind::Neg(a) => {
+                write!(f, "-")?;
+                write_operand(f, a, 3)
+            }
+            ExprKind::Add(a, b) => {
+                write_operand(f, a, 1)?;
+                match b.kind() {
+                    ExprKind::Neg(inner) => {
+                        write!(f, " - ")?;
+                        write_operand(f, inner, 2)
+                    }
+                    ExprKind::Num(r) if r.is_negative() => {
+                        write!(f, " - ")?;
+                        write!(f, "{}", Expr::rational(-r.clone()))
+                    }
+                    _ => {
+                        write!(f, " + ")?;
+                        write_operand(f, b, 1)
+                    }
+                }
+            }
+            ExprKind::Sub(a, b) => {
+                write_operand(f, a, 1)?;
+                write!(f, " - ")?;
+                write_operand(f, b, 2)
+            }
+            ExprKind::Mul(a, b) => {
+                write_operand(f, a, 2)?;
+                write!(f, "*")?;
+                write_operand(f, b, 3)
+            }
+            ExprKind::Div(a, b) => {
+                write_operand(f, a, 2)?;
+                write!(f, "/")?;
+                write_operand(f, b, 4)
+            }
+            ExprKind::Pow(a, n) => {
+                write_operand(f, a, 5)?;
+                if *n < 0 {
+                    write!(f, "^({n})")
+                } else {
+                    write!(f, "^{n}")
+                }
+            }
+            ExprKind::Func(g, a) => write!(f, "{}({a})", g.name()),
+        }
+    }
+}
+
+impl fmt::Debug for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Expr({self})")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimals_are_exact() {
+        assert_eq!(
+            parse_decimal("0.05"),
+            Some(BigRational::new(1.into(), 20.into()))
+        );
+        assert_eq!(
+            parse_decimal("5e-4"),
+            Some(BigRational::new(1.into(), 2000.into()))
+        );
+        assert_eq!(
+            parse_decimal("20"),
+            Some(BigRational::from_integer(20.into()))
+        );
+        assert_eq!(
+            parse_decimal("1.5e3"),
+            Some(BigRational::from_integer(1500.into()))
+        );
+        assert_eq!(parse_decimal("abc"), None);
+    }
+
+    #[test]
+    fn printing_keeps_precedence() {
+        let r = Expr::sym("r");
+        let phi = Expr::sym("phi");
+        let e = r.clone() * phi.cos() / Expr::int(2);
+        assert_eq!(e.to_string(), "r*cos(phi)/2");
+        let e = r.clone() / (Expr::int(2) * Expr::sym("b"));
+        assert_eq!(e.to_string(), "r/(2*b)");
+        let e = -(r.clone() + phi.clone());
+        assert_eq!(e.to_string(), "-(r + phi)");
+        let e = (r.clone() - phi.clone()) - (r.clone() - phi);
+        assert_eq!(e.to_string(), "r - phi - (r - phi)");
+        assert_eq!((r.clone() + Expr::int(1)).pow(2).to_string(), "(r + 1)^2");
+        assert_eq!((Expr::frac(1, 2) * r).to_string(), "1/2*r");
+    }
+
+    #[test]
+    fn derivative_of_product() {
+        let x = Expr::sym("x");
+        let e = x.sin() * x.clone();
+        let d = e.diff("x");
+        let v = d.eval(&|_| Some(0.3)).unwrap();
+        assert!((v - (0.3f64.cos() * 0.3 + 0.3f64.sin())).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,16 @@
+//! # model-dsl
+//!
+//! The chassis model language and everything derived from it: a `syn`-based
+//! parser for model files, a symbolic core simplified with `egg`, the wheel
+//! catalogue of Campion et al., and the derivations of a robot's constraint
+//! matrix, mobility class and kinematic model (paper eq. 5-19).
+
+pub mod error;
+pub mod expr;
+pub mod model;
+pub mod sym;
+
+pub use error::{Diagnostic, Error};
+pub use expr::{Expr, ExprKind, Func};
+pub use model::Model;
+pub use sym::SymMatrix;
