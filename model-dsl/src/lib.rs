@@ -14,3 +14,4 @@ pub use error::{Diagnostic, Error};
 pub use expr::{Expr, ExprKind, Func};
 pub use model::Model;
 pub use sym::SymMatrix;
+pub mod sim;
