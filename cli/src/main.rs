@@ -1,5 +1,21 @@
-//! The `chassis` binary: a thin layer over the libraries.
+//! The `chassis` binary: a thin layer over the libraries. Argument parsing
+//! and each command live in their own module so tests can call them.
 
-fn main() -> std::process::ExitCode {
-    std::process::ExitCode::SUCCESS
+mod args;
+mod at;
+mod derive;
+mod table;
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = <args::Cli as clap::Parser>::parse();
+    let mut stdout = std::io::stdout().lock();
+    match args::run(cli, &mut stdout) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("{message}");
+            ExitCode::FAILURE
+        }
+    }
 }

@@ -1,0 +1,77 @@
+//! `--at NAME=VALUE,...`: the point at which derived matrices are evaluated.
+
+use model_dsl::{Expr, Model};
+use std::collections::BTreeMap;
+
+/// Parses every `--at` argument into one map; values may be expressions of
+/// numbers and `pi` (`phi=pi/4`).
+pub fn parse_assignments(args: &[String], flag: &str) -> Result<BTreeMap<String, f64>, String> {
+    let mut values = BTreeMap::new();
+    for arg in args {
+        for item in arg.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            let (name, value) = item.split_once('=').ok_or_else(|| {
+                format!("error: `{flag} {item}`: expected `NAME=VALUE`")
+            })?;
+            let name = name.trim();
+            if name.is_empty() {
+                return Err(format!("error: `{flag} {item}`: the name is empty"));
+            }
+            let value = parse_number(value.trim())
+                .map_err(|e| format!("error: `{flag} {item}`: {e}"))?;
+            if values.insert(name.to_string(), value).is_some() {
+                return Err(format!("error: `{flag}` names `{name}` twice"));
+            }
+        }
+    }
+    Ok(values)
+}
+
+/// A number or a constant expression (`0.3`, `-pi/2`).
+pub fn parse_number(text: &str) -> Result<f64, String> {
+    let expr: Expr = model_dsl::parse_expr(text).map_err(|e| e.message().to_string())?;
+    let v = expr
+        .eval(&|_| None)
+        .map_err(|e| format!("`{text}` is not a number ({e})"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("`{text}` is not finite"))
+    }
+}
+
+/// Every value a derived matrix needs: the parameters (with overrides), the
+/// pose and the steering angles (0 unless overridden). Unknown names are errors.
+pub fn evaluation_point(
+    model: &Model,
+    overrides: &BTreeMap<String, f64>,
+) -> Result<BTreeMap<String, f64>, String> {
+    let mut known: Vec<String> = model.params.iter().map(|p| p.name.clone()).collect();
+    let states: Vec<String> = ["x", "y", "phi"]
+        .iter()
+        .map(|s| s.to_string())
+        .chain(
+            model
+                .wheels
+                .iter()
+                .filter(|w| w.kind.has_beta_state())
+                .map(|w| w.beta_state()),
+        )
+        .collect();
+    known.extend(states.iter().cloned());
+    for name in overrides.keys() {
+        if !known.contains(name) {
+            return Err(format!(
+                "error: `--at {name}=..`: `{name}` is not a parameter, pose coordinate or steering angle of `{}`; known names: {}",
+                model.name,
+                known.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ")
+            ));
+        }
+    }
+    let mut values = model
+        .values(overrides)
+        .map_err(|e| format!("error: cannot evaluate the parameters: {e}"))?;
+    for s in states {
+        values.entry(s).or_insert(0.0);
+    }
+    Ok(values)
+}

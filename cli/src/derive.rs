@@ -1,0 +1,217 @@
+//! `chassis derive FILE [--at NAME=VALUE,...] [--json]` (cli.md).
+
+use crate::at;
+use model_dsl::derive::{Derivation, Labeled};
+use serde_json::{json, Map, Value};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// The report for stdout, or the message for stderr.
+pub fn run(path: &Path, at_args: &[String], as_json: bool) -> Result<String, String> {
+    let model = crate::args::load_model(path)?;
+    let overrides = at::parse_assignments(at_args, "--at")?;
+    let values = at::evaluation_point(&model, &overrides)?;
+    let derivation = model_dsl::derive(&model)
+        .map_err(|e| model_dsl::Error::from(e).render(&path.display().to_string()))?;
+    for warning in coordination_warnings(&derivation, &values) {
+        eprintln!("warning: {warning}");
+    }
+    let numeric = Numeric::new(&derivation, &values)?;
+    Ok(if as_json {
+        let mut text = serde_json::to_string_pretty(&to_json(&derivation, &values, &numeric))
+            .map_err(|e| format!("error: {e}"))?;
+        text.push('\n');
+        text
+    } else {
+        human(&derivation, &values, &numeric)
+    })
+}
+
+/// Every derived matrix evaluated at the point asked for.
+struct Numeric {
+    constraint_matrix: Vec<Vec<f64>>,
+    kinematic_model: Vec<Vec<f64>>,
+    forward_kinematics: Option<Vec<Vec<f64>>>,
+    inverse_kinematics: Vec<Vec<f64>>,
+}
+
+impl Numeric {
+    fn new(d: &Derivation, values: &BTreeMap<String, f64>) -> Result<Numeric, String> {
+        let eval = |l: &Labeled| -> Result<Vec<Vec<f64>>, String> {
+            let m = l
+                .matrix
+                .eval(&|s| values.get(s).copied())
+                .map_err(|e| format!("error: cannot evaluate the derived matrices: {e}"))?;
+            Ok((0..m.nrows())
+                .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+                .collect())
+        };
+        Ok(Numeric {
+            constraint_matrix: eval(&d.constraint_matrix)?,
+            kinematic_model: eval(&d.kinematic_model)?,
+            forward_kinematics: d.forward_kinematics.as_ref().map(eval).transpose()?,
+            inverse_kinematics: eval(&d.inverse_kinematics)?,
+        })
+    }
+}
+
+/// Warnings for a point that violates a steering coordination condition.
+fn coordination_warnings(d: &Derivation, values: &BTreeMap<String, f64>) -> Vec<String> {
+    d.steering_coordination
+        .iter()
+        .filter_map(|c| {
+            let v = c.eval(&|s| values.get(s).copied()).ok()?;
+            (v.abs() > 1e-9).then(|| {
+                format!(
+                    "the steering angles violate the coordination `{c} = 0` (it is {v:.6} here); the numeric matrices are not admissible motions"
+                )
+            })
+        })
+        .collect()
+}
+
+fn symbolic(l: &Labeled) -> Vec<Vec<String>> {
+    (0..l.matrix.nrows())
+        .map(|i| (0..l.matrix.ncols()).map(|j| l.matrix.get(i, j).to_string()).collect())
+        .collect()
+}
+
+fn to_json(d: &Derivation, values: &BTreeMap<String, f64>, n: &Numeric) -> Value {
+    let mut at = Map::new();
+    for (k, v) in values {
+        at.insert(k.clone(), json!(v));
+    }
+    let mut out = Map::new();
+    out.insert("robot".into(), json!(d.robot));
+    out.insert("coordinates".into(), json!(d.coordinates));
+    out.insert("at".into(), Value::Object(at));
+    out.insert(
+        "mobility".into(),
+        json!({
+            "degree_of_mobility": d.mobility.degree_of_mobility,
+            "degree_of_steerability": d.mobility.degree_of_steerability,
+            "degree_of_maneuverability": d.mobility.degree_of_maneuverability,
+            "class": format!("({},{})", d.mobility.class.0, d.mobility.class.1),
+            "campion": d.mobility.campion,
+            "note": d.mobility.note,
+        }),
+    );
+    out.insert(
+        "constraint_matrix".into(),
+        json!({
+            "rows": d.constraint_matrix.rows,
+            "columns": d.constraint_matrix.cols,
+            "symbolic": symbolic(&d.constraint_matrix),
+            "numeric": n.constraint_matrix,
+        }),
+    );
+    out.insert(
+        "kinematic_model".into(),
+        json!({
+            "inputs": d.kinematic_model.cols,
+            "outputs": d.kinematic_model.rows,
+            "symbolic": symbolic(&d.kinematic_model),
+            "numeric": n.kinematic_model,
+        }),
+    );
+    if let (Some(fk), Some(num)) = (&d.forward_kinematics, &n.forward_kinematics) {
+        out.insert(
+            "forward_kinematics".into(),
+            json!({
+                "inputs": fk.cols,
+                "outputs": fk.rows,
+                "symbolic": symbolic(fk),
+                "numeric": num,
+            }),
+        );
+    }
+    out.insert(
+        "inverse_kinematics".into(),
+        json!({
+            "inputs": d.inverse_kinematics.cols,
+            "outputs": d.inverse_kinematics.rows,
+            "symbolic": symbolic(&d.inverse_kinematics),
+            "numeric": n.inverse_kinematics,
+        }),
+    );
+    if !d.steering_coordination.is_empty() {
+        out.insert(
+            "steering_coordination".into(),
+            json!(d
+                .steering_coordination
+                .iter()
+                .map(|c| c.to_string())
+                .collect::<Vec<_>>()),
+        );
+    }
+    out.insert("notes".into(), json!(d.notes));
+    Value::Object(out)
+}
+
+fn human(d: &Derivation, values: &BTreeMap<String, f64>, n: &Numeric) -> String {
+    let m = &d.mobility;
+    let mut out = format!(
+        "robot {}\n\nmobility class ({},{}): degree of mobility {}, steerability {}, maneuverability {}{}\n",
+        d.robot,
+        m.class.0,
+        m.class.1,
+        m.degree_of_mobility,
+        m.degree_of_steerability,
+        m.degree_of_maneuverability,
+        if m.campion { "" } else { " (outside Campion's five classes)" },
+    );
+    if let Some(note) = &m.note {
+        out.push_str(&format!("note: {note}\n"));
+    }
+    for c in &d.steering_coordination {
+        out.push_str(&format!("steering coordination: {c} = 0\n"));
+    }
+    out.push_str("\nconstraint matrix, A(q) q_dot = 0 (paper eq. 13 form)\n");
+    let cols: Vec<String> = d.constraint_matrix.cols.iter().map(|c| format!("{c}_dot")).collect();
+    out.push_str(&crate::table::render(
+        &cols,
+        &d.constraint_matrix.rows,
+        &symbolic(&d.constraint_matrix),
+    ));
+    out.push_str(&format!(
+        "\nkinematic model, q_dot = S(q) u (paper eq. 19 form), u = [{}]\n",
+        d.kinematic_model.cols.join(", ")
+    ));
+    out.push_str(&crate::table::render(
+        &d.kinematic_model.cols,
+        &d.kinematic_model.rows,
+        &symbolic(&d.kinematic_model),
+    ));
+    if let Some(fk) = &d.forward_kinematics {
+        out.push_str("\nforward kinematics, actuated wheel speeds to global velocity\n");
+        out.push_str(&crate::table::render(&fk.cols, &fk.rows, &symbolic(fk)));
+    }
+    let ik = &d.inverse_kinematics;
+    out.push_str("\ninverse kinematics, global velocity to wheel speeds\n");
+    out.push_str(&crate::table::render(&ik.cols, &ik.rows, &symbolic(ik)));
+    let point: Vec<String> = values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+    out.push_str(&format!("\nat {}:\n", point.join(", ")));
+    let fmt = |rows: &[Vec<f64>]| -> Vec<Vec<String>> {
+        rows.iter()
+            .map(|r| r.iter().map(|v| format!("{v:.6}")).collect())
+            .collect()
+    };
+    out.push_str(&crate::table::render(
+        &cols,
+        &d.constraint_matrix.rows,
+        &fmt(&n.constraint_matrix),
+    ));
+    out.push('\n');
+    out.push_str(&crate::table::render(
+        &d.kinematic_model.cols,
+        &d.kinematic_model.rows,
+        &fmt(&n.kinematic_model),
+    ));
+    for note in &d.notes {
+        out.push_str(&format!("\nnote: {note}"));
+    }
+    if !d.notes.is_empty() {
+        out.push('\n');
+    }
+    out
+}
