@@ -1,0 +1,134 @@
+//! A model file made runnable: its derivation, its dynamics evaluated on a
+//! tape, its friction laws and its controller, all at one set of parameter
+//! values. This is the reference path `chassis simulate` takes for any model
+//! file, with no Rust compiled.
+
+use crate::derive::Derivation;
+use crate::dynamics::{derive_dynamics, Dynamics};
+use crate::model::{Model, WheelKind};
+use crate::sim::evaluated::EvaluatedPlant;
+use crate::sim::{FrictionLaw, PiConfig};
+use crate::Error;
+use std::collections::BTreeMap;
+
+/// Everything a simulation of one model needs.
+#[derive(Debug)]
+pub struct Runtime {
+    pub derivation: Derivation,
+    pub dynamics: Dynamics,
+    /// The parameter values used (the model's, with overrides).
+    pub values: BTreeMap<String, f64>,
+    pub plant: EvaluatedPlant,
+    /// The friction law of each actuated wheel, `None` without a `friction` block.
+    pub friction: Option<Vec<FrictionLaw>>,
+    /// The internal loop, `None` without a `controller` block.
+    pub controller: Option<PiConfig>,
+}
+
+impl Runtime {
+    /// Derives `model` and evaluates its dynamics with the model's parameter
+    /// values, `overrides` replacing some of them.
+    ///
+    /// Dynamics exist for robots with `delta_s = 0` (differential drive,
+    /// omnidirectional, with any passive castor or spherical wheels); a
+    /// steered robot is an error, as is a model without `body`.
+    pub fn new(model: &Model, overrides: &BTreeMap<String, f64>) -> Result<Runtime, Error> {
+        if let Some(w) = model
+            .wheels
+            .iter()
+            .find(|w| matches!(w.kind, WheelKind::Steered))
+        {
+            return Err(syn::Error::new(
+                w.span,
+                format!(
+                    "dynamics for steered robots is not supported yet (wheel `{}` is steered); \
+                     `chassis derive` gives its kinematics",
+                    w.name
+                ),
+            )
+            .into());
+        }
+        if let Some(w) = model
+            .actuated_wheels()
+            .find(|w| matches!(w.kind, WheelKind::Castor { .. }))
+        {
+            return Err(syn::Error::new(
+                w.span,
+                format!(
+                    "dynamics with an actuated castor is not supported yet (wheel `{}`); \
+                     mark it `actuated = false`",
+                    w.name
+                ),
+            )
+            .into());
+        }
+        let derivation = crate::derive(model)?;
+        let actuated: Vec<String> = model.actuated_wheels().map(|w| w.name.clone()).collect();
+        let dynamics = derive_dynamics(
+            model,
+            &derivation.sigma.matrix,
+            &derivation.sigma.cols,
+            &derivation.rolling_rows.matrix,
+            &actuated,
+        )?;
+        let values = model
+            .values(overrides)
+            .map_err(|e| Error::msg(format!("cannot evaluate the parameters: {e}")))?;
+        let radii: Vec<_> = model.actuated_wheels().map(|w| w.radius.clone()).collect();
+        let plant = EvaluatedPlant::new(&dynamics, &values, &radii)?;
+        let eval = |e: &crate::Expr| {
+            e.eval_map(&values)
+                .map_err(|err| Error::msg(format!("cannot evaluate `{e}`: {err}")))
+        };
+        let friction = match &model.friction {
+            None => None,
+            Some(f) => {
+                let (mu_k, mu_s, mu_v, c_s) =
+                    (eval(&f.mu_k)?, eval(&f.mu_s)?, eval(&f.mu_v)?, eval(&f.c_s)?);
+                let laws: Vec<FrictionLaw> = plant
+                    .normal_loads()
+                    .into_iter()
+                    .map(|normal| FrictionLaw {
+                        mu_k,
+                        mu_s,
+                        mu_v,
+                        c_s,
+                        normal,
+                    })
+                    .collect();
+                for law in &laws {
+                    law.validate()
+                        .map_err(|e| Error::from(syn::Error::new(f.span, e.message)))?;
+                }
+                Some(laws)
+            }
+        };
+        let controller = match &model.controller {
+            None => None,
+            Some(c) => Some(PiConfig {
+                loop_kind: c.loop_kind,
+                kp: c.kp.iter().map(eval).collect::<Result<_, _>>()?,
+                ki: c.ki.iter().map(eval).collect::<Result<_, _>>()?,
+                force_limit: eval(&c.force_limit)?,
+            }),
+        };
+        Ok(Runtime {
+            derivation,
+            dynamics,
+            values,
+            plant,
+            friction,
+            controller,
+        })
+    }
+
+    /// The actuated wheels' names, in the order of every per-wheel vector.
+    pub fn wheels(&self) -> &[String] {
+        &self.dynamics.wheels
+    }
+
+    /// The mobility velocities' names (`v`, `v_y`, `omega`), in `eta` order.
+    pub fn eta(&self) -> &[String] {
+        &self.dynamics.eta
+    }
+}
