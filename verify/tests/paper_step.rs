@@ -148,6 +148,31 @@ fn one_driven_wheel_pivots_about_the_stuck_one() {
 }
 
 #[test]
+fn breakaway_under_a_growing_integral_is_located_in_time() {
+    // A small setpoint from rest: while stuck, e_v stays 0.01 and each
+    // wheel's force F/2 = (kp e + ki e t)/2 grows until it reaches F_s at
+    // t_b = (2 F_s - kp e) / (ki e) = 0.781 s.
+    let p = Params::default();
+    let e = 0.01;
+    let t_break = (2.0 * F_K - 10.0 * e) / (50.0 * e);
+    let creep = Input::Setpoint { v: e, omega: 0.0 };
+    let dt = 1e-2;
+    let whole = (t_break / dt).floor() as usize;
+    let mut s = State::default();
+    run(&p, &mut s, &creep, dt, whole);
+    step(&p, &mut s, &creep, t_break - whole as f64 * dt - 1e-7);
+    assert!(s.stuck_right && s.stuck_left);
+    assert_eq!((s.x, s.v), (0.0, 0.0));
+    assert_relative_eq!(s.integral_v, e * (t_break - 1e-7), max_relative = 1e-12);
+    step(&p, &mut s, &creep, 2e-7);
+    assert!(
+        !s.stuck_right && !s.stuck_left,
+        "moving just after t_b: {s:?}"
+    );
+    assert!(s.v > 0.0 && s.omega.abs() < 1e-15);
+}
+
+#[test]
 fn closed_loop_reaches_the_papers_circle_with_traction_balancing_friction() {
     // v_w = 0.5 m/s, omega_w = 0.5 rad/s (paper section 3.2) from rest.
     let p = Params::default();

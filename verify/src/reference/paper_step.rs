@@ -294,8 +294,8 @@ fn traction(p: &Params, y: &Vector, input: &Input) -> ([f64; 2], [f64; 2]) {
             let error = [v - v_now, omega - omega_now];
             let force = p.kp[0] * error[0] + p.ki[0] * y[INTEGRAL];
             let torque = p.kp[1] * error[1] + p.ki[1] * y[INTEGRAL + 1];
-            let half_b = 2.0 * p.robot.b;
-            let raw = [force / 2.0 + torque / half_b, force / 2.0 - torque / half_b];
+            let axle = 2.0 * p.robot.b;
+            let raw = [force / 2.0 + torque / axle, force / 2.0 - torque / axle];
             // How each wheel force moves with each channel: dF_i/dF, dF_i/dtau.
             let gain = [[1.0, 1.0], [1.0, -1.0]];
             let mut rate = error;
