@@ -25,6 +25,17 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Simulate the dynamics with friction and the internal loop; writes a CSV.
+    Simulate(crate::simulate::SimulateArgs),
+    /// Reproduce one of the seed paper's experiments (Fig. 7-10).
+    Experiment {
+        /// `open-loop` (Fig. 7, 8) or `closed-loop` (Fig. 9, 10).
+        #[arg(value_enum)]
+        name: crate::experiment::Experiment,
+        /// The directory for the CSV files and plots (default `out/<name>`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 /// Runs a parsed command line, writing its report to `out`. An `Err` is the
@@ -32,6 +43,18 @@ pub enum Command {
 pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
     let report = match cli.command {
         Command::Derive { file, at, json } => crate::derive::run(&file, &at, json)?,
+        Command::Simulate(args) => crate::simulate::run(&args)?,
+        Command::Experiment { name, out } => {
+            let dir = out.unwrap_or_else(|| PathBuf::from("out").join(name.name()));
+            let report =
+                crate::experiment::run(name, crate::experiment::PAPER_MODEL, &dir)?;
+            let mut text = report.table;
+            text.push_str("\nwrote:\n");
+            for f in &report.files {
+                text.push_str(&format!("  {}\n", f.display()));
+            }
+            text
+        }
     };
     out.write_all(report.as_bytes())
         .map_err(|e| format!("error: cannot write the report: {e}"))

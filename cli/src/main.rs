@@ -4,6 +4,9 @@
 mod args;
 mod at;
 mod derive;
+mod experiment;
+mod plot;
+mod simulate;
 mod table;
 
 use std::process::ExitCode;

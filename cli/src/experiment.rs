@@ -1,0 +1,377 @@
+//! `chassis experiment open-loop|closed-loop [--out DIR]`: the seed paper's
+//! two experiments (section 3, Fig. 7-10) on its robot, with CSV files, SVG
+//! plots and a table of the figures its claims rest on.
+
+use crate::plot::{line_plot, Series};
+use crate::simulate::{to_csv, write_atomically};
+use model_dsl::runtime::Runtime;
+use model_dsl::sim::{
+    simulate, Drive, InitialState, Integrator, Sample, Scenario, SimConfig, Trajectory,
+};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The paper's robot, shipped in `models/`, built into the binary so the
+/// experiments run from any directory.
+pub const PAPER_MODEL: &str = include_str!("../../models/paper_diff_drive.chassis");
+
+/// The paper's experiments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Experiment {
+    /// Fig. 7, 8: a trapezoid force, with and without friction.
+    OpenLoop,
+    /// Fig. 9, 10: the PI loop on the unit circle, kinematic vs dynamic models.
+    ClosedLoop,
+}
+
+impl Experiment {
+    pub fn name(self) -> &'static str {
+        match self {
+            Experiment::OpenLoop => "open-loop",
+            Experiment::ClosedLoop => "closed-loop",
+        }
+    }
+}
+
+/// The trapezoid of section 3.1 on the right wheel (N over s): up from 0 at
+/// `t = 0` to the 0.5 N peak at 0.25 s, held, back to 0 at `t = 1.5 s`. The
+/// paper gives the peak and the end; the 0.25 s ramps are chosen.
+pub const TRAPEZOID: [(f64, f64); 4] = [(0.0, 0.0), (0.25, 0.5), (1.25, 0.5), (1.5, 0.0)];
+
+/// The left wheel gets 10 % less force than the right (section 3.1).
+pub const LEFT_SHARE: f64 = 0.9;
+
+/// Simulated seconds of the open-loop experiment.
+pub const OPEN_LOOP_DURATION: f64 = 5.0;
+
+/// The closed-loop setpoint of section 3.2: `v_w = 0.5 m/s`, `omega_w = 0.5
+/// rad/s`, the unit circle.
+pub const SETPOINT: [f64; 2] = [0.5, 0.5];
+
+/// One lap of the unit circle at the setpoint: `2 pi / omega_w`.
+pub const CLOSED_LOOP_DURATION: f64 = 4.0 * std::f64::consts::PI;
+
+/// What an experiment wrote and printed.
+pub struct Report {
+    pub table: String,
+    pub files: Vec<PathBuf>,
+}
+
+/// Runs `experiment` on the model text `model_src` and writes its files to `dir`.
+pub fn run(experiment: Experiment, model_src: &str, dir: &Path) -> Result<Report, String> {
+    let model = model_dsl::parse_str(model_src).map_err(|e| e.render("paper_diff_drive.chassis"))?;
+    let runtime = Runtime::new(&model, &BTreeMap::new())
+        .map_err(|e| e.render("paper_diff_drive.chassis"))?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| format!("error: cannot create `{}`: {e}", dir.display()))?;
+    match experiment {
+        Experiment::OpenLoop => open_loop(&runtime, dir),
+        Experiment::ClosedLoop => closed_loop(&runtime, dir),
+    }
+}
+
+fn config(duration: f64) -> SimConfig {
+    SimConfig {
+        duration,
+        dt: 1e-3,
+        integrator: Integrator::DormandPrince {
+            rtol: 1e-10,
+            atol: 1e-12,
+        },
+        locate_events: true,
+    }
+}
+
+fn wheel_index(runtime: &Runtime, name: &str) -> Result<usize, String> {
+    runtime
+        .wheels()
+        .iter()
+        .position(|w| w == name)
+        .ok_or_else(|| format!("error: the paper's model has no actuated wheel `{name}`"))
+}
+
+fn run_one(runtime: &Runtime, scenario: &Scenario, duration: f64) -> Result<Trajectory, String> {
+    simulate(&runtime.plant, scenario, &config(duration)).map_err(|e| format!("error: {}", e.message))
+}
+
+fn save_csv(
+    runtime: &Runtime,
+    dir: &Path,
+    name: &str,
+    t: &Trajectory,
+    files: &mut Vec<PathBuf>,
+) -> Result<(), String> {
+    let path = dir.join(name);
+    write_atomically(&path, &to_csv(runtime, t))?;
+    files.push(path);
+    Ok(())
+}
+
+fn path_series(label: &str, t: &Trajectory) -> Series {
+    Series {
+        label: label.to_string(),
+        points: t.samples.iter().map(|s| (s.pose[0], s.pose[1])).collect(),
+    }
+}
+
+fn time_series(label: &str, t: &Trajectory, f: impl Fn(&Sample) -> f64) -> Series {
+    Series {
+        label: label.to_string(),
+        points: t.samples.iter().map(|s| (s.t, f(s))).collect(),
+    }
+}
+
+/// The first time after which every later sample is at rest with every
+/// wheel stuck, if the run ends that way.
+fn stop_time(t: &Trajectory) -> Option<f64> {
+    let last = t.samples.last()?;
+    if !last.stuck.iter().all(|&s| s) {
+        return None;
+    }
+    let moving = t
+        .samples
+        .iter()
+        .rposition(|s| !s.stuck.iter().all(|&x| x))?;
+    t.samples.get(moving + 1).map(|s| s.t)
+}
+
+fn stop_label(t: &Trajectory) -> String {
+    stop_time(t).map_or_else(|| "never".to_string(), |t| format!("{t:.4}"))
+}
+
+fn final_pose(t: &Trajectory) -> [f64; 3] {
+    t.samples.last().map_or([0.0; 3], |s| s.pose)
+}
+
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+fn open_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
+    let right = wheel_index(runtime, "right")?;
+    let left = wheel_index(runtime, "left")?;
+    let mut knots = vec![Vec::new(); runtime.wheels().len()];
+    knots[right] = TRAPEZOID.to_vec();
+    knots[left] = TRAPEZOID.iter().map(|&(t, f)| (t, LEFT_SHARE * f)).collect();
+    let with = Scenario {
+        drive: Drive::OpenLoop(knots.clone()),
+        friction: runtime.friction.clone(),
+        initial: InitialState::default(),
+    };
+    let without = Scenario {
+        friction: None,
+        ..with.clone()
+    };
+    let friction = run_one(runtime, &with, OPEN_LOOP_DURATION)?;
+    let free = run_one(runtime, &without, OPEN_LOOP_DURATION)?;
+    let mut files = Vec::new();
+    save_csv(runtime, dir, "open_loop_friction.csv", &friction, &mut files)?;
+    save_csv(runtime, dir, "open_loop_no_friction.csv", &free, &mut files)?;
+    let path = dir.join("open_loop_trajectory.svg");
+    line_plot(
+        &path,
+        "Open loop (paper Fig. 7): trapezoid force, with and without friction",
+        "x [m]",
+        "y [m]",
+        &[
+            path_series("without friction", &free),
+            path_series("with friction", &friction),
+        ],
+        true,
+    )?;
+    files.push(path);
+    let path = dir.join("open_loop_forces.svg");
+    line_plot(
+        &path,
+        "Open loop (paper Fig. 8): forces on the right wheel, with friction",
+        "t [s]",
+        "force [N]",
+        &[
+            time_series("traction F_R", &friction, |s| s.force[right]),
+            time_series("friction Ffr_R", &friction, |s| s.friction[right]),
+            time_series("net F_R - Ffr_R", &friction, |s| {
+                s.force[right] - s.friction[right]
+            }),
+        ],
+        false,
+    )?;
+    files.push(path);
+
+    let mut table = String::from("open loop (paper Fig. 7, 8)\n");
+    let (pf, pn) = (final_pose(&friction), final_pose(&free));
+    let after = |t: &Trajectory| {
+        let end = t.samples.last().expect("a trajectory has samples");
+        let later = t
+            .samples
+            .iter()
+            .find(|s| s.t >= TRAPEZOID[3].0)
+            .unwrap_or(end);
+        (later.eta.clone(), end.eta.clone())
+    };
+    let (free_at_end_of_force, free_end) = after(&free);
+    let _ = writeln!(table, "  {:<38} {:>12} {:>12}", "", "no friction", "friction");
+    let _ = writeln!(
+        table,
+        "  {:<38} {:>12.4} {:>12.4}",
+        "final x [m]", pn[0], pf[0]
+    );
+    let _ = writeln!(
+        table,
+        "  {:<38} {:>12.4} {:>12.4}",
+        "final y [m]", pn[1], pf[1]
+    );
+    let _ = writeln!(
+        table,
+        "  {:<38} {:>12.4} {:>12.4}",
+        "final phi [rad]", pn[2], pf[2]
+    );
+    let (v_end_f, w_end_f) = end_velocity(&friction);
+    let _ = writeln!(
+        table,
+        "  {:<38} {:>12.4} {:>12.4}",
+        "final v [m/s]", free_end[0], v_end_f
+    );
+    let _ = writeln!(
+        table,
+        "  {:<38} {:>12.4} {:>12.4}",
+        "final omega [rad/s]",
+        free_end.get(1).copied().unwrap_or(0.0),
+        w_end_f
+    );
+    let radius = free_at_end_of_force[0] / free_at_end_of_force.get(1).copied().unwrap_or(0.0);
+    let _ = writeln!(
+        table,
+        "  {:<38} {:>12.4} {:>12}",
+        "circle radius v/omega after 1.5 s [m]", radius, "-"
+    );
+    let _ = writeln!(
+        table,
+        "  {:<38} {:>12} {:>12}",
+        "stop time [s]",
+        stop_label(&free),
+        stop_label(&friction)
+    );
+    let _ = writeln!(
+        table,
+        "  {:<38} {:>12.4}",
+        "distance between final positions [m]",
+        distance(pf, pn)
+    );
+    Ok(Report { table, files })
+}
+
+fn end_velocity(t: &Trajectory) -> (f64, f64) {
+    let end = t.samples.last().expect("a trajectory has samples");
+    (end.eta[0], end.eta.get(1).copied().unwrap_or(0.0))
+}
+
+fn closed_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
+    let right = wheel_index(runtime, "right")?;
+    let controller = runtime
+        .controller
+        .clone()
+        .ok_or("error: the paper's model has no `controller` block")?;
+    let closed = |friction| Scenario {
+        drive: Drive::ClosedLoop {
+            setpoint: SETPOINT.to_vec(),
+            controller: controller.clone(),
+        },
+        friction,
+        initial: InitialState::default(),
+    };
+    let kinematic = Scenario {
+        drive: Drive::Kinematic {
+            setpoint: SETPOINT.to_vec(),
+        },
+        friction: None,
+        initial: InitialState::default(),
+    };
+    let ideal = run_one(runtime, &kinematic, CLOSED_LOOP_DURATION)?;
+    let free = run_one(runtime, &closed(None), CLOSED_LOOP_DURATION)?;
+    let friction = run_one(runtime, &closed(runtime.friction.clone()), CLOSED_LOOP_DURATION)?;
+    let mut files = Vec::new();
+    save_csv(runtime, dir, "closed_loop_kinematic.csv", &ideal, &mut files)?;
+    save_csv(runtime, dir, "closed_loop_no_friction.csv", &free, &mut files)?;
+    save_csv(runtime, dir, "closed_loop_friction.csv", &friction, &mut files)?;
+    let path = dir.join("closed_loop_trajectory.svg");
+    line_plot(
+        &path,
+        "Closed loop (paper Fig. 9): unit circle, kinematic and dynamic models",
+        "x [m]",
+        "y [m]",
+        &[
+            path_series("kinematic (ideal)", &ideal),
+            path_series("dynamics, no friction", &free),
+            path_series("dynamics with friction", &friction),
+        ],
+        true,
+    )?;
+    files.push(path);
+    let path = dir.join("closed_loop_forces.svg");
+    line_plot(
+        &path,
+        "Closed loop (paper Fig. 10): forces on the right wheel, with friction",
+        "t [s]",
+        "force [N]",
+        &[
+            time_series("traction F_R", &friction, |s| s.force[right]),
+            time_series("friction Ffr_R", &friction, |s| s.friction[right]),
+            time_series("net F_R - Ffr_R", &friction, |s| {
+                s.force[right] - s.friction[right]
+            }),
+        ],
+        false,
+    )?;
+    files.push(path);
+
+    let mut table = String::from("closed loop (paper Fig. 9, 10), one lap of the unit circle\n");
+    let _ = writeln!(
+        table,
+        "  {:<26} {:>10} {:>10} {:>10} {:>12} {:>12}",
+        "model", "x [m]", "y [m]", "phi [rad]", "|e_v| [m/s]", "|e_w| [rad/s]"
+    );
+    for (name, t) in [
+        ("kinematic", &ideal),
+        ("dynamics, no friction", &free),
+        ("dynamics with friction", &friction),
+    ] {
+        let p = final_pose(t);
+        let (v, w) = end_velocity(t);
+        let _ = writeln!(
+            table,
+            "  {:<26} {:>10.4} {:>10.4} {:>10.4} {:>12.2e} {:>12.2e}",
+            name,
+            p[0],
+            p[1],
+            p[2],
+            (SETPOINT[0] - v).abs(),
+            (SETPOINT[1] - w).abs()
+        );
+    }
+    let (pi, pn, pf) = (final_pose(&ideal), final_pose(&free), final_pose(&friction));
+    let _ = writeln!(
+        table,
+        "  final distance kinematic - no friction:   {:.4} m",
+        distance(pi, pn)
+    );
+    let _ = writeln!(
+        table,
+        "  final distance kinematic - friction:      {:.4} m",
+        distance(pi, pf)
+    );
+    let _ = writeln!(
+        table,
+        "  final distance no friction - friction:    {:.4} m",
+        distance(pn, pf)
+    );
+    let end = friction.samples.last().expect("a trajectory has samples");
+    for (i, w) in runtime.wheels().iter().enumerate() {
+        let _ = writeln!(
+            table,
+            "  steady state, wheel {w}: traction {:.4} N, friction {:.4} N at {:.4} m/s",
+            end.force[i], end.friction[i], end.rim_speed[i]
+        );
+    }
+    Ok(Report { table, files })
+}
