@@ -5,13 +5,16 @@
 //! catalogue of Campion et al., and the derivations of a robot's constraint
 //! matrix, mobility class and kinematic model (paper eq. 5-19).
 
+pub mod builder;
 pub mod error;
 pub mod expr;
 pub mod model;
+pub mod parse;
 pub mod sym;
 
 pub use error::{Diagnostic, Error};
 pub use expr::{Expr, ExprKind, Func};
 pub use model::Model;
+pub use parse::{parse_expr, parse_str, parse_tokens};
 pub use sym::SymMatrix;
 pub mod sim;

@@ -1,0 +1,552 @@
+//! Checks a syntax tree's meaning and turns it into a [`Model`]: names
+//! resolve, parameters have no cycles and come out in dependency order,
+//! every required key is given, and the physical quantities have sensible
+//! values at the model's own parameter values.
+//!
+//! The parser and the [`crate::builder`] both end here, so a model made in
+//! Rust is held to the same rules as a model file.
+
+use super::ast::{BlockAst, Entries, Kind, Owner, ParamAst, RobotAst, Value, ValueType, WheelAst};
+use super::ctxt::Ctxt;
+use super::expr::ExprAst;
+use super::suggest;
+use crate::model::{Body, Controller, Friction, LoopKind, Model, Param, Wheel, WheelKind};
+use proc_macro2::Span;
+use std::collections::{BTreeMap, BTreeSet, VecDeque};
+
+/// The checked model, or `None` when `cx` holds at least one mistake.
+pub(crate) fn validate(ast: &RobotAst, cx: &Ctxt) -> Option<Model> {
+    let wheel_names: Vec<&str> = ast
+        .wheels
+        .iter()
+        .flat_map(|w| w.wheels.iter().map(|w| w.name.as_str()))
+        .collect();
+    let (params, scope) = check_params(&ast.params, &wheel_names, cx);
+    let wheels = check_wheels(ast, &scope, cx);
+    let n_actuated = wheels
+        .as_ref()
+        .map(|w| w.iter().filter(|w| w.actuated).count());
+    let body = ast.body.as_ref().map(|b| check_body(b, &scope, cx));
+    let friction = ast.friction.as_ref().map(|f| check_friction(f, &scope, cx));
+    let controller = ast
+        .controller
+        .as_ref()
+        .map(|c| check_controller(c, n_actuated, &scope, cx));
+    if cx.has_errors() {
+        return None;
+    }
+    Some(Model {
+        name: ast.name.clone(),
+        name_span: ast.name_span,
+        params,
+        wheels: wheels?,
+        body: present(body)?,
+        friction: present(friction)?,
+        controller: present(controller)?,
+    })
+}
+
+/// An optional block that, when given, checked out: `Some(None)` for a
+/// block left out, `None` for a block with a mistake.
+fn present<T>(block: Option<Option<T>>) -> Option<Option<T>> {
+    block.map_or(Some(None), |b| b.map(Some))
+}
+
+/// The names an expression may use, with their numbers where known.
+struct Scope {
+    /// Every parameter name (even a broken one), for "undefined" checks.
+    names: BTreeSet<String>,
+    /// The values of the parameters that evaluated.
+    values: BTreeMap<String, f64>,
+}
+
+/// What a value must satisfy at the model's parameter values.
+#[derive(Clone, Copy)]
+enum Rule {
+    Finite,
+    NonNegative,
+    Positive,
+}
+
+impl Scope {
+    /// Reports every name of `e` that is no parameter; `true` if all are.
+    fn resolve(&self, e: &ExprAst, cx: &Ctxt) -> bool {
+        let mut ok = true;
+        for (name, span) in &e.refs {
+            if !self.names.contains(name) {
+                ok = false;
+                let candidates = self.names.iter().map(String::as_str).chain(["pi"]);
+                cx.error(
+                    *span,
+                    format!(
+                        "undefined parameter `{name}`{}",
+                        suggest::closest(name, candidates).map_or_else(
+                            || format!("; define it in `params {{ {name} = <expr> }}`"),
+                            |c| format!("; did you mean `{c}`?"),
+                        ),
+                    ),
+                );
+            }
+        }
+        ok
+    }
+
+    /// Resolves `e` and, when every parameter it uses has a value, checks
+    /// `rule`; the number if it passed. `what` names the quantity (``
+    /// `radius` of wheel `left` ``); the message points at `span`.
+    fn check(&self, e: &ExprAst, span: Span, what: &str, rule: Rule, cx: &Ctxt) -> Option<f64> {
+        if !self.resolve(e, cx) {
+            return None;
+        }
+        let v = e.expr.eval_map(&self.values).ok()?;
+        if !v.is_finite() {
+            cx.error(
+                span,
+                format!(
+                    "{what} is not a finite number (it evaluates to {v}); check for a division by zero"
+                ),
+            );
+            return None;
+        }
+        let bound = match rule {
+            Rule::Finite => None,
+            Rule::NonNegative => (v < 0.0).then_some(">= 0"),
+            Rule::Positive => (v <= 0.0).then_some("> 0"),
+        };
+        match bound {
+            Some(bound) => {
+                cx.error(span, format!("{what} must be {bound}, got {v}"));
+                None
+            }
+            None => Some(v),
+        }
+    }
+}
+
+/// The coordinates of `conventions.md` a parameter may not shadow.
+fn coordinate_names(wheel_names: &[&str]) -> BTreeSet<String> {
+    let mut names: BTreeSet<String> = ["x", "y", "phi"].map(String::from).into();
+    for w in wheel_names {
+        names.insert(format!("theta_{w}"));
+        names.insert(format!("beta_{w}"));
+    }
+    names
+}
+
+/// Checks the `params` block and sorts it so that a definition only uses
+/// earlier entries (stable otherwise), as [`Model::values`] needs.
+fn check_params(params: &[ParamAst], wheel_names: &[&str], cx: &Ctxt) -> (Vec<Param>, Scope) {
+    let coordinates = coordinate_names(wheel_names);
+    let mut unique: Vec<&ParamAst> = Vec::new();
+    for p in params {
+        if unique.iter().any(|q| q.name == p.name) {
+            cx.error(
+                p.span,
+                format!(
+                    "duplicate parameter `{}`; remove or rename one of them",
+                    p.name
+                ),
+            );
+            continue;
+        }
+        if p.name == "pi" {
+            cx.error(
+                p.span,
+                "`pi` is a constant; give this parameter another name",
+            );
+        } else if coordinates.contains(&p.name) {
+            cx.error(
+                p.span,
+                format!(
+                    "parameter `{}` has the name of a robot coordinate; give it another name",
+                    p.name
+                ),
+            );
+        }
+        unique.push(p);
+    }
+    let mut scope = Scope {
+        names: unique.iter().map(|p| p.name.clone()).collect(),
+        values: BTreeMap::new(),
+    };
+    let index: BTreeMap<&str, usize> = unique
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (p.name.as_str(), i))
+        .collect();
+    // A parameter is sound if its definition parsed and names only parameters.
+    let mut sound: Vec<bool> = unique
+        .iter()
+        .map(|p| p.value.as_ref().is_some_and(|v| scope.resolve(v, cx)))
+        .collect();
+    let deps: Vec<BTreeSet<usize>> = unique
+        .iter()
+        .map(|p| {
+            p.value
+                .iter()
+                .flat_map(|v| &v.refs)
+                .filter_map(|(name, _)| index.get(name.as_str()).copied())
+                .collect()
+        })
+        .collect();
+    let (order, rest) = dependency_order(&deps);
+    report_cycles(&unique, &deps, &rest, cx);
+    for &i in &rest {
+        sound[i] = false;
+    }
+    let mut ordered = Vec::new();
+    for i in order {
+        let p = unique[i];
+        if !sound[i] || deps[i].iter().any(|&d| !sound[d]) {
+            sound[i] = false;
+            continue;
+        }
+        let Some(value) = &p.value else { continue };
+        let what = format!("parameter `{}`", p.name);
+        match scope.check(value, p.span, &what, Rule::Finite, cx) {
+            Some(v) => {
+                scope.values.insert(p.name.clone(), v);
+                ordered.push(Param {
+                    name: p.name.clone(),
+                    value: value.expr.clone(),
+                    span: p.span,
+                });
+            }
+            None => sound[i] = false,
+        }
+    }
+    (ordered, scope)
+}
+
+/// Kahn's algorithm taking the earliest declared ready parameter first, so
+/// an already ordered list stays as it is. Returns the order and the
+/// parameters left over (on or behind a cycle), in declaration order.
+fn dependency_order(deps: &[BTreeSet<usize>]) -> (Vec<usize>, Vec<usize>) {
+    let mut placed = vec![false; deps.len()];
+    let mut order = Vec::with_capacity(deps.len());
+    while let Some(i) = (0..deps.len()).find(|&i| !placed[i] && deps[i].iter().all(|&d| placed[d]))
+    {
+        placed[i] = true;
+        order.push(i);
+    }
+    let rest = (0..deps.len()).filter(|&i| !placed[i]).collect();
+    (order, rest)
+}
+
+/// Reports each cycle once, at its earliest declared parameter, as
+/// "parameter cycle: `a` -> `b` -> `a`" (`a` uses `b`, which uses `a`).
+fn report_cycles(params: &[&ParamAst], deps: &[BTreeSet<usize>], rest: &[usize], cx: &Ctxt) {
+    let mut reported = BTreeSet::new();
+    for &start in rest {
+        if reported.contains(&start) {
+            continue;
+        }
+        let Some(cycle) = shortest_cycle(start, deps, rest) else {
+            continue;
+        };
+        reported.extend(cycle.iter().copied());
+        let path: Vec<String> = cycle
+            .iter()
+            .chain([&start])
+            .map(|&i| format!("`{}`", params[i].name))
+            .collect();
+        cx.error(
+            params[start].span,
+            format!(
+                "parameter cycle: {}; define one of them without the others",
+                path.join(" -> ")
+            ),
+        );
+    }
+}
+
+/// The shortest path `start -> .. -> start` among `allowed` nodes, without
+/// the final return to `start`, if `start` lies on a cycle.
+fn shortest_cycle(start: usize, deps: &[BTreeSet<usize>], allowed: &[usize]) -> Option<Vec<usize>> {
+    let mut parent: BTreeMap<usize, usize> = BTreeMap::new();
+    let mut queue = VecDeque::from([start]);
+    while let Some(node) = queue.pop_front() {
+        for &next in &deps[node] {
+            if next == start {
+                let mut path = vec![node];
+                let mut at = node;
+                while at != start {
+                    at = parent[&at];
+                    path.push(at);
+                }
+                path.reverse();
+                return Some(path);
+            }
+            if allowed.contains(&next) && !parent.contains_key(&next) {
+                parent.insert(next, node);
+                queue.push_back(next);
+            }
+        }
+    }
+    None
+}
+
+/// Reports every required key of `entries` that is not given, at `span`
+/// (the wheel's name or the block's keyword).
+fn check_required(entries: &Entries, owner: Owner, span: Span, cx: &Ctxt) {
+    for spec in entries.keys.iter().filter(|k| k.required) {
+        if entries.get(spec.name).is_some() {
+            continue;
+        }
+        let key = spec.name;
+        let fix = match spec.ty {
+            ValueType::Expr => format!("`{key} = <expr>`"),
+            ValueType::Gains => format!("`{key} = <expr>` or `{key} = [<expr>, ...]`"),
+            ValueType::Bool => format!("`{key} = true` or `{key} = false`"),
+            ValueType::Loop => format!("`{key} = body` or `{key} = wheels`"),
+        };
+        let owner = match owner {
+            Owner::Wheel { name, .. } => format!("wheel `{name}`"),
+            Owner::Block(block) => format!("`{block}`"),
+        };
+        cx.error(span, format!("{owner} has no `{key}`; add {fix}"));
+    }
+}
+
+/// The expression given for `key`, with the key's span.
+fn expr_entry<'a>(entries: &'a Entries, key: &str) -> Option<(&'a ExprAst, Span)> {
+    entries.get(key).and_then(|e| match &e.value {
+        Value::Expr(x) => Some((x, e.key_span)),
+        _ => None,
+    })
+}
+
+/// Checks the `key` of `entries` against `rule`; its expression if it passed.
+fn checked(
+    entries: &Entries,
+    key: &str,
+    place: &str,
+    rule: Rule,
+    scope: &Scope,
+    cx: &Ctxt,
+) -> Option<(crate::Expr, f64)> {
+    let (e, span) = expr_entry(entries, key)?;
+    let v = scope.check(e, span, &format!("`{key}` {place}"), rule, cx)?;
+    Some((e.expr.clone(), v))
+}
+
+/// The `wheels` block: present, not empty, unique names, each wheel complete.
+fn check_wheels(ast: &RobotAst, scope: &Scope, cx: &Ctxt) -> Option<Vec<Wheel>> {
+    let Some(block) = &ast.wheels else {
+        cx.error(
+            ast.name_span,
+            format!(
+                "robot `{}` has no `wheels` block; add `wheels {{ NAME: KIND {{ .. }} }}`",
+                ast.name
+            ),
+        );
+        return None;
+    };
+    if block.wheels.is_empty() {
+        cx.error(
+            block.span,
+            "the `wheels` block is empty; add a wheel such as \
+             `left: fixed { alpha = pi/2, beta = 0, l = 0.05, radius = 0.02 }`",
+        );
+        return None;
+    }
+    let mut seen: BTreeSet<&str> = BTreeSet::new();
+    let mut wheels = Vec::new();
+    for w in &block.wheels {
+        if !seen.insert(&w.name) {
+            cx.error(
+                w.span,
+                format!(
+                    "duplicate wheel name `{}`; rename one of the wheels",
+                    w.name
+                ),
+            );
+            continue;
+        }
+        if let Some(wheel) = check_wheel(w, scope, cx) {
+            wheels.push(wheel);
+        }
+    }
+    (wheels.len() == block.wheels.len()).then_some(wheels)
+}
+
+/// One wheel: its kind's keys, angles finite, `l >= 0`, `d > 0`, `radius > 0`.
+fn check_wheel(w: &WheelAst, scope: &Scope, cx: &Ctxt) -> Option<Wheel> {
+    let kind = w.kind?;
+    let e = &w.entries;
+    check_required(
+        e,
+        Owner::Wheel {
+            name: &w.name,
+            kind,
+        },
+        w.span,
+        cx,
+    );
+    let place = format!("of wheel `{}`", w.name);
+    let get = |key, rule| checked(e, key, &place, rule, scope, cx).map(|(x, _)| x);
+    let alpha = get("alpha", Rule::Finite);
+    let l = get("l", Rule::NonNegative);
+    let radius = get("radius", Rule::Positive);
+    let kind = match kind {
+        Kind::Fixed => get("beta", Rule::Finite).map(|beta| WheelKind::Fixed { beta }),
+        Kind::Steered => Some(WheelKind::Steered),
+        Kind::Castor => get("d", Rule::Positive).map(|d| WheelKind::Castor { d }),
+        Kind::Swedish => {
+            let beta = get("beta", Rule::Finite);
+            let gamma = get("gamma", Rule::Finite);
+            beta.zip(gamma)
+                .map(|(beta, gamma)| WheelKind::Swedish { beta, gamma })
+        }
+        Kind::Spherical => Some(WheelKind::Spherical),
+    };
+    let actuated = match e.get("actuated").map(|a| &a.value) {
+        Some(Value::Bool(b)) => *b,
+        _ => w.kind.is_some_and(Kind::default_actuated),
+    };
+    Some(Wheel {
+        name: w.name.clone(),
+        kind: kind?,
+        alpha: alpha?,
+        l: l?,
+        radius: radius?,
+        actuated,
+        span: w.span,
+    })
+}
+
+/// `body { mass > 0, inertia > 0 }`: the mass matrix must be invertible.
+fn check_body(b: &BlockAst, scope: &Scope, cx: &Ctxt) -> Option<Body> {
+    let e = &b.entries;
+    check_required(e, Owner::Block("body"), b.span, cx);
+    let get = |key| checked(e, key, "in `body`", Rule::Positive, scope, cx).map(|(x, _)| x);
+    let mass = get("mass");
+    let inertia = get("inertia");
+    Some(Body {
+        mass: mass?,
+        inertia: inertia?,
+        span: b.span,
+    })
+}
+
+/// `friction { .. }` (paper eq. 25-29): coefficients `>= 0`, `mu_s >= mu_k`,
+/// a given `normal` force `> 0`.
+fn check_friction(f: &BlockAst, scope: &Scope, cx: &Ctxt) -> Option<Friction> {
+    let e = &f.entries;
+    check_required(e, Owner::Block("friction"), f.span, cx);
+    let get = |key, rule| checked(e, key, "in `friction`", rule, scope, cx);
+    let mu_k = get("mu_k", Rule::NonNegative);
+    let mu_s = get("mu_s", Rule::NonNegative);
+    let mu_v = get("mu_v", Rule::NonNegative);
+    let c_s = get("c_s", Rule::NonNegative);
+    let normal = e
+        .get("normal")
+        .map(|_| get("normal", Rule::Positive).map(|(x, _)| x));
+    if let (Some((_, k)), Some((_, s))) = (&mu_k, &mu_s) {
+        if s < k {
+            let span = e.get("mu_s").map_or(f.span, |m| m.key_span);
+            cx.error(
+                span,
+                format!(
+                    "`mu_s` ({s}) is less than `mu_k` ({k}); static friction is at least \
+                     kinetic friction, so raise `mu_s` or lower `mu_k`"
+                ),
+            );
+            return None;
+        }
+    }
+    Some(Friction {
+        mu_k: mu_k?.0,
+        mu_s: mu_s?.0,
+        mu_v: mu_v?.0,
+        c_s: c_s?.0,
+        normal: normal.map_or(Some(None), |n| n.map(Some))?,
+        span: f.span,
+    })
+}
+
+/// `controller { .. }` (paper Fig. 1, 4): gains `>= 0` in a valid number
+/// for the loop, `force_limit > 0`. `n_actuated` is `None` when the wheels
+/// did not check out (the gain count is then not checked).
+fn check_controller(
+    c: &BlockAst,
+    n_actuated: Option<usize>,
+    scope: &Scope,
+    cx: &Ctxt,
+) -> Option<Controller> {
+    let e = &c.entries;
+    check_required(e, Owner::Block("controller"), c.span, cx);
+    let loop_kind = match e.get("loop").map(|l| &l.value) {
+        Some(Value::Loop(kind)) => Some(*kind),
+        _ => None,
+    };
+    let kp = check_gains(e, "kp", loop_kind, n_actuated, scope, cx);
+    let ki = check_gains(e, "ki", loop_kind, n_actuated, scope, cx);
+    let force_limit = checked(
+        e,
+        "force_limit",
+        "in `controller`",
+        Rule::Positive,
+        scope,
+        cx,
+    );
+    Some(Controller {
+        loop_kind: loop_kind?,
+        kp: kp?,
+        ki: ki?,
+        force_limit: force_limit?.0,
+        span: c.span,
+    })
+}
+
+/// One gain for every channel, or one per channel: `v` and `omega` for
+/// `loop = body`, each actuated wheel for `loop = wheels`.
+fn check_gains(
+    e: &Entries,
+    key: &str,
+    loop_kind: Option<LoopKind>,
+    n_actuated: Option<usize>,
+    scope: &Scope,
+    cx: &Ctxt,
+) -> Option<Vec<crate::Expr>> {
+    let entry = e.get(key)?;
+    let Value::Gains(gains) = &entry.value else {
+        return None;
+    };
+    let channels = match loop_kind {
+        Some(LoopKind::Body) => Some((
+            2,
+            "`loop = body` takes 1 or 2 (`v`, then `omega`)".to_string(),
+        )),
+        Some(LoopKind::Wheels) => n_actuated.map(|n| {
+            (
+                n,
+                format!("`loop = wheels` takes 1 or {n} (one per actuated wheel)"),
+            )
+        }),
+        None => None,
+    };
+    let mut ok = true;
+    if let Some((n, expected)) = channels {
+        if gains.len() != 1 && gains.len() != n {
+            cx.error(
+                entry.key_span,
+                format!("`{key}` has {} gains but {expected}", gains.len()),
+            );
+            ok = false;
+        }
+    }
+    let mut out = Vec::new();
+    for (i, g) in gains.iter().enumerate() {
+        let what = if gains.len() == 1 {
+            format!("`{key}` in `controller`")
+        } else {
+            format!("gain {} of `{key}` in `controller`", i + 1)
+        };
+        match scope.check(g, g.span, &what, Rule::NonNegative, cx) {
+            Some(_) => out.push(g.expr.clone()),
+            None => ok = false,
+        }
+    }
+    ok.then_some(out)
+}
