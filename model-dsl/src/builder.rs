@@ -107,12 +107,7 @@ impl IntoExprAst for &Expr {
 
 /// An expression from Rust code: its symbols have no place in any source.
 fn from_expr(expr: Expr) -> ExprAst {
-    let refs = expr.symbols().into_iter().map(|s| (s, no_span())).collect();
-    ExprAst {
-        expr,
-        span: no_span(),
-        refs,
-    }
+    ExprAst::unspanned(expr, no_span())
 }
 
 /// The entries of a wheel or block, in the order they were set.

@@ -201,6 +201,8 @@ pub(crate) enum Owner<'a> {
 pub(crate) struct Entries {
     pub keys: &'static [KeySpec],
     pub entries: Vec<Entry>,
+    /// Keys suggested for a misspelt key: not reported again as missing.
+    pub suggested: Vec<&'static str>,
 }
 
 impl Entries {
@@ -208,6 +210,7 @@ impl Entries {
         Entries {
             keys,
             entries: Vec::new(),
+            suggested: Vec::new(),
         }
     }
 
@@ -239,12 +242,16 @@ impl Entries {
         });
     }
 
-    fn report_unknown(&self, cx: &Ctxt, owner: Owner, key: &str, span: Span) {
+    fn report_unknown(&mut self, cx: &Ctxt, owner: Owner, key: &str, span: Span) {
         let place = match owner {
             Owner::Wheel { kind, .. } => format!("for a `{}` wheel", kind.keyword()),
             Owner::Block(block) => format!("in `{block}`"),
         };
         let names = self.keys.iter().map(|k| k.name);
+        if let Some(close) = suggest::closest(key, names.clone()) {
+            self.suggested
+                .extend(self.keys.iter().map(|k| k.name).find(|k| *k == close));
+        }
         cx.error(
             span,
             format!(
@@ -427,16 +434,20 @@ fn parse_blocks(input: ParseStream, cx: &Ctxt, robot: &mut RobotAst) -> syn::Res
     Ok(())
 }
 
-/// Ends one comma-separated item: expects `,` or the end of the block. On a
-/// mistake (in the item or here), records it and skips to the next `,`.
+/// Ends one comma-separated item: expects `,` or the end of the block. A
+/// mistake in the item is recorded and parsing skips to the next `,`; a
+/// missing `,` after a complete item is recorded and parsing goes on as if
+/// it were there, so the next entry is still read (no follow-on errors).
 fn finish_item(input: ParseStream, cx: &Ctxt, after: &str, item: syn::Result<()>) {
+    if item.is_ok() && !input.is_empty() && !input.peek(Token![,]) {
+        cx.push(input.error(format!("expected `,` or `}}` after {after}")));
+        return;
+    }
     let result = item.and_then(|()| {
-        if input.is_empty() {
-            Ok(())
-        } else if input.peek(Token![,]) {
+        if input.peek(Token![,]) {
             input.parse::<Token![,]>().map(drop)
         } else {
-            Err(input.error(format!("expected `,` or `}}` after {after}")))
+            Ok(())
         }
     });
     if let Err(err) = result {

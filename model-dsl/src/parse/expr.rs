@@ -21,11 +21,35 @@ pub struct ExprAst {
     pub span: Span,
     /// Every symbol the expression names, at its token, in source order.
     pub refs: Vec<(String, Span)>,
+    /// The depth of the tree, kept bounded (see [`MAX_HEIGHT`]).
+    height: usize,
 }
 
+/// How deep an expression tree may grow. `Expr` is evaluated, printed and
+/// dropped recursively, so a hostile `x + x + ...` of a million terms would
+/// overflow the stack later; it is an error here instead.
+const MAX_HEIGHT: usize = 1000;
+
 impl ExprAst {
+    /// An expression made in Rust (by the builder), whose symbols have no
+    /// place in any source.
+    pub(crate) fn unspanned(expr: Expr, span: Span) -> ExprAst {
+        let refs = expr.symbols().into_iter().map(|s| (s, span)).collect();
+        ExprAst {
+            expr,
+            span,
+            refs,
+            height: 1,
+        }
+    }
+
     fn leaf(expr: Expr, span: Span, refs: Vec<(String, Span)>) -> ExprAst {
-        ExprAst { expr, span, refs }
+        ExprAst {
+            expr,
+            span,
+            refs,
+            height: 1,
+        }
     }
 
     fn unary(self, f: impl FnOnce(Expr) -> Expr, span: Span) -> ExprAst {
@@ -33,17 +57,34 @@ impl ExprAst {
             expr: f(self.expr),
             span,
             refs: self.refs,
+            height: self.height + 1,
         }
     }
 
-    fn binary(self, rhs: ExprAst, f: impl FnOnce(Expr, Expr) -> Expr) -> ExprAst {
+    /// `f(self, rhs)`, or an error at `op` if the tree grows too deep.
+    fn binary(
+        self,
+        rhs: ExprAst,
+        op: Span,
+        f: impl FnOnce(Expr, Expr) -> Expr,
+    ) -> syn::Result<ExprAst> {
+        let height = self.height.max(rhs.height) + 1;
+        if height > MAX_HEIGHT {
+            return Err(syn::Error::new(
+                op,
+                format!(
+                    "expression more than {MAX_HEIGHT} operations deep; split it into parameters"
+                ),
+            ));
+        }
         let mut refs = self.refs;
         refs.extend(rhs.refs);
-        ExprAst {
+        Ok(ExprAst {
             expr: f(self.expr, rhs.expr),
             span: self.span,
             refs,
-        }
+            height,
+        })
     }
 }
 
@@ -51,18 +92,38 @@ impl ExprAst {
 const EXPECTED: &str =
     "expected an expression: a number, a parameter, `pi`, `(` or a function call";
 
+/// How deeply expressions may nest (parentheses, calls, unary minus), so
+/// that hostile input gets an error instead of overflowing the stack.
+const MAX_DEPTH: usize = 128;
+
 /// `sum := term (('+' | '-') term)*`
 pub(crate) fn parse_expr(input: ParseStream) -> syn::Result<ExprAst> {
-    let mut lhs = parse_term(input)?;
+    parse_sum(input, 0)
+}
+
+/// `depth + 1`, or an error past [`MAX_DEPTH`].
+fn deeper(input: ParseStream, depth: usize) -> syn::Result<usize> {
+    if depth >= MAX_DEPTH {
+        return Err(input.error(format!(
+            "expression nested more than {MAX_DEPTH} levels deep; simplify it"
+        )));
+    }
+    Ok(depth + 1)
+}
+
+fn parse_sum(input: ParseStream, depth: usize) -> syn::Result<ExprAst> {
+    let mut lhs = parse_term(input, depth)?;
     loop {
         if input.peek(Token![+]) {
+            let op = input.span();
             input.parse::<Token![+]>()?;
-            let rhs = parse_term(input)?;
-            lhs = lhs.binary(rhs, |a, b| a + b);
+            let rhs = parse_term(input, depth)?;
+            lhs = lhs.binary(rhs, op, |a, b| a + b)?;
         } else if input.peek(Token![-]) {
+            let op = input.span();
             input.parse::<Token![-]>()?;
-            let rhs = parse_term(input)?;
-            lhs = lhs.binary(rhs, |a, b| a - b);
+            let rhs = parse_term(input, depth)?;
+            lhs = lhs.binary(rhs, op, |a, b| a - b)?;
         } else {
             return Ok(lhs);
         }
@@ -70,17 +131,19 @@ pub(crate) fn parse_expr(input: ParseStream) -> syn::Result<ExprAst> {
 }
 
 /// `term := unary (('*' | '/') unary)*`
-fn parse_term(input: ParseStream) -> syn::Result<ExprAst> {
-    let mut lhs = parse_unary(input)?;
+fn parse_term(input: ParseStream, depth: usize) -> syn::Result<ExprAst> {
+    let mut lhs = parse_unary(input, depth)?;
     loop {
         if input.peek(Token![*]) {
+            let op = input.span();
             input.parse::<Token![*]>()?;
-            let rhs = parse_unary(input)?;
-            lhs = lhs.binary(rhs, |a, b| a * b);
+            let rhs = parse_unary(input, depth)?;
+            lhs = lhs.binary(rhs, op, |a, b| a * b)?;
         } else if input.peek(Token![/]) {
+            let op = input.span();
             input.parse::<Token![/]>()?;
-            let rhs = parse_unary(input)?;
-            lhs = lhs.binary(rhs, |a, b| a / b);
+            let rhs = parse_unary(input, depth)?;
+            lhs = lhs.binary(rhs, op, |a, b| a / b)?;
         } else {
             return Ok(lhs);
         }
@@ -88,24 +151,24 @@ fn parse_term(input: ParseStream) -> syn::Result<ExprAst> {
 }
 
 /// `unary := '-' unary | power`
-fn parse_unary(input: ParseStream) -> syn::Result<ExprAst> {
+fn parse_unary(input: ParseStream, depth: usize) -> syn::Result<ExprAst> {
     if input.peek(Token![-]) {
         let minus: Token![-] = input.parse()?;
-        let operand = parse_unary(input)?;
+        let operand = parse_unary(input, deeper(input, depth)?)?;
         Ok(operand.unary(|e| -e, minus.span))
     } else {
-        parse_power(input)
+        parse_power(input, depth)
     }
 }
 
 /// `power := atom ('^' exponent)?`; the exponent is an integer, so chaining
 /// (`x^2^3 = x^(2^3)`) is folded into one exact integer exponent.
-fn parse_power(input: ParseStream) -> syn::Result<ExprAst> {
-    let base = parse_atom(input)?;
+fn parse_power(input: ParseStream, depth: usize) -> syn::Result<ExprAst> {
+    let base = parse_atom(input, depth)?;
     if input.peek(Token![^]) {
         input.parse::<Token![^]>()?;
         let exponent_span = input.span();
-        let n = parse_exponent(input)?;
+        let n = parse_exponent(input, depth)?;
         let n = i32::try_from(n)
             .map_err(|_| syn::Error::new(exponent_span, "exponent of `^` is too large"))?;
         let span = base.span;
@@ -116,14 +179,15 @@ fn parse_power(input: ParseStream) -> syn::Result<ExprAst> {
 }
 
 /// `exponent := signed ('^' exponent)?`, evaluated exactly.
-fn parse_exponent(input: ParseStream) -> syn::Result<i64> {
+fn parse_exponent(input: ParseStream, depth: usize) -> syn::Result<i64> {
+    let depth = deeper(input, depth)?;
     let span = input.span();
-    let base = parse_signed_integer(input)?;
+    let base = parse_signed_integer(input, depth)?;
     if !input.peek(Token![^]) {
         return Ok(base);
     }
     input.parse::<Token![^]>()?;
-    let power = parse_exponent(input)?;
+    let power = parse_exponent(input, depth)?;
     let power = u32::try_from(power)
         .map_err(|_| syn::Error::new(span, "exponent of `^` must be an integer"))?;
     base.checked_pow(power)
@@ -131,17 +195,17 @@ fn parse_exponent(input: ParseStream) -> syn::Result<i64> {
 }
 
 /// `signed := '-' signed | '(' exponent ')' | INTEGER`
-fn parse_signed_integer(input: ParseStream) -> syn::Result<i64> {
+fn parse_signed_integer(input: ParseStream, depth: usize) -> syn::Result<i64> {
     let span = input.span();
     if input.peek(Token![-]) {
         input.parse::<Token![-]>()?;
-        return Ok(-parse_signed_integer(input)?);
+        return Ok(-parse_signed_integer(input, deeper(input, depth)?)?);
     }
     if input.peek(syn::token::Paren) {
         let content;
         syn::parenthesized!(content in input);
         return within(&content, |content| {
-            let n = parse_exponent(content)?;
+            let n = parse_exponent(content, depth)?;
             if !content.is_empty() {
                 return Err(content.error("exponent of `^` must be an integer"));
             }
@@ -163,12 +227,13 @@ fn parse_signed_integer(input: ParseStream) -> syn::Result<i64> {
 }
 
 /// `atom := NUMBER | 'pi' | NAME | FUNC '(' sum ')' | '(' sum ')'`
-fn parse_atom(input: ParseStream) -> syn::Result<ExprAst> {
+fn parse_atom(input: ParseStream, depth: usize) -> syn::Result<ExprAst> {
     let span = input.span();
     if input.peek(syn::token::Paren) {
+        let depth = deeper(input, depth)?;
         let content;
         syn::parenthesized!(content in input);
-        let inner = within(&content, parse_whole)?;
+        let inner = within(&content, |content| parse_whole(content, depth))?;
         return Ok(ExprAst { span, ..inner });
     }
     if input.peek(Ident::peek_any) {
@@ -185,10 +250,11 @@ fn parse_atom(input: ParseStream) -> syn::Result<ExprAst> {
                     ),
                 )
             })?;
+            let depth = deeper(input, depth)?;
             let content;
             syn::parenthesized!(content in input);
             let arg = within(&content, |content| {
-                let arg = parse_expr(content)?;
+                let arg = parse_sum(content, depth)?;
                 if !content.is_empty() {
                     return Err(content.error(format!("`{name}` takes one argument; expected `)`")));
                 }
@@ -212,8 +278,8 @@ fn parse_atom(input: ParseStream) -> syn::Result<ExprAst> {
 }
 
 /// A whole token stream (a group's content) as one expression.
-fn parse_whole(input: ParseStream) -> syn::Result<ExprAst> {
-    let e = parse_expr(input)?;
+fn parse_whole(input: ParseStream, depth: usize) -> syn::Result<ExprAst> {
+    let e = parse_sum(input, depth)?;
     if !input.is_empty() {
         return Err(input.error("expected an operator or `)`"));
     }

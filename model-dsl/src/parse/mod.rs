@@ -46,6 +46,7 @@ pub fn parse_str(src: &str) -> Result<Model, Error> {
 /// Reads a model from tokens: what the `robot!` macro calls, reporting the
 /// error as a compile error on the offending token.
 pub fn parse_tokens(tokens: TokenStream) -> syn::Result<Model> {
+    check_nesting(&tokens)?;
     let cx = Ctxt::new();
     let parsed = (|input: ParseStream| ast::parse_robot(input, &cx)).parse2(tokens);
     match parsed {
@@ -67,6 +68,7 @@ pub fn parse_expr(src: &str) -> Result<Expr, Error> {
 /// [`parse_expr`], keeping the spans (for the builder's validation).
 pub(crate) fn parse_expr_ast(src: &str) -> Result<ExprAst, Error> {
     let tokens = lex(src)?;
+    check_nesting(&tokens)?;
     let parser = |input: ParseStream| {
         if input.is_empty() {
             return Err(input.error("expected an expression"));
@@ -78,6 +80,34 @@ pub(crate) fn parse_expr_ast(src: &str) -> Result<ExprAst, Error> {
         Ok(e)
     };
     Ok(parser.parse2(tokens)?)
+}
+
+/// How deeply brackets may nest in a model; far beyond any real model.
+const MAX_NESTING: usize = 256;
+
+/// Rejects brackets nested deeper than [`MAX_NESTING`], before `syn` sees
+/// them: its token buffer is built recursively and would overflow the stack
+/// on hostile input. The walk itself keeps its stack on the heap.
+fn check_nesting(tokens: &TokenStream) -> syn::Result<()> {
+    let mut stack = vec![tokens.clone().into_iter()];
+    while let Some(level) = stack.last_mut() {
+        match level.next() {
+            Some(proc_macro2::TokenTree::Group(group)) => {
+                if stack.len() > MAX_NESTING {
+                    return Err(syn::Error::new(
+                        group.span_open(),
+                        format!("brackets nested more than {MAX_NESTING} levels deep; simplify the model"),
+                    ));
+                }
+                stack.push(group.stream().into_iter());
+            }
+            Some(_) => {}
+            None => {
+                stack.pop();
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Tokenizes `src`, turning a lexing failure into a positioned error that

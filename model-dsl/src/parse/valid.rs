@@ -290,7 +290,7 @@ fn shortest_cycle(start: usize, deps: &[BTreeSet<usize>], allowed: &[usize]) -> 
 /// (the wheel's name or the block's keyword).
 fn check_required(entries: &Entries, owner: Owner, span: Span, cx: &Ctxt) {
     for spec in entries.keys.iter().filter(|k| k.required) {
-        if entries.get(spec.name).is_some() {
+        if entries.get(spec.name).is_some() || entries.suggested.contains(&spec.name) {
             continue;
         }
         let key = spec.name;
@@ -480,6 +480,14 @@ fn check_controller(
         Some(Value::Loop(kind)) => Some(*kind),
         _ => None,
     };
+    if let (Some(LoopKind::Wheels), Some(0)) = (loop_kind, n_actuated) {
+        let span = e.get("loop").map_or(c.span, |l| l.key_span);
+        cx.error(
+            span,
+            "`loop = wheels` needs an actuated wheel; set `actuated = true` on one or use \
+             `loop = body`",
+        );
+    }
     let kp = check_gains(e, "kp", loop_kind, n_actuated, scope, cx);
     let ki = check_gains(e, "ki", loop_kind, n_actuated, scope, cx);
     let force_limit = checked(
@@ -518,12 +526,17 @@ fn check_gains(
             2,
             "`loop = body` takes 1 or 2 (`v`, then `omega`)".to_string(),
         )),
-        Some(LoopKind::Wheels) => n_actuated.map(|n| {
-            (
+        Some(LoopKind::Wheels) => match n_actuated {
+            None | Some(0) => None,
+            Some(1) => Some((
+                1,
+                "`loop = wheels` takes 1 (the one actuated wheel)".to_string(),
+            )),
+            Some(n) => Some((
                 n,
                 format!("`loop = wheels` takes 1 or {n} (one per actuated wheel)"),
-            )
-        }),
+            )),
+        },
         None => None,
     };
     let mut ok = true;
