@@ -416,7 +416,11 @@ fn several_mistakes_are_reported_at_once() {
     assert_eq!(
         found,
         [
-            (4, 57, "undefined parameter `q`; did you mean `r`?"),
+            (
+                4,
+                57,
+                "undefined parameter `q`; define it in `params { q = <expr> }`"
+            ),
             (
                 5,
                 12,

@@ -1,13 +1,18 @@
 //! "Did you mean" hints for misspelt keys, blocks, kinds and parameters.
 
 /// The candidate closest to `word`, if it is close enough to be a likely
-/// typo: at most one edit for short words, two for longer ones, counting a
-/// swap of two neighbouring letters as one edit.
+/// typo: one edit for words of two or three letters, two for longer ones,
+/// counting a swap of two neighbouring letters as one edit. A one-letter
+/// word gets no suggestion: every other letter would be "close".
 pub(crate) fn closest<'a>(
     word: &str,
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<&'a str> {
-    let limit = if word.chars().count() <= 3 { 1 } else { 2 };
+    let limit = match word.chars().count() {
+        0 | 1 => return None,
+        2 | 3 => 1,
+        _ => 2,
+    };
     candidates
         .into_iter()
         .filter(|c| *c != word)
@@ -70,6 +75,7 @@ mod tests {
         assert_eq!(closest("radus", keys), Some("radius"));
         assert_eq!(closest("alpah", keys), Some("alpha"));
         assert_eq!(closest("mass", keys), None);
+        assert_eq!(closest("d", keys), None);
         assert_eq!(closest("bb", ["b", "r"]), Some("b"));
     }
 
