@@ -5,7 +5,9 @@
 //! catalogue of Campion et al., and the derivations of a robot's constraint
 //! matrix, mobility class and kinematic model (paper eq. 5-19).
 
+pub mod dynamics;
 pub mod error;
+pub mod eval;
 pub mod expr;
 pub mod model;
 pub mod sym;

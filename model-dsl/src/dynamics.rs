@@ -1,0 +1,276 @@
+//! The symbolic dynamics of a robot with constant admissible motions
+//! (`delta_s = 0`): Newton-Euler of the rigid body projected on the admissible
+//! velocities (Kane's method), paper eq. (20)-(24) generalised.
+//!
+//! With the robot-frame velocity `xi_dot_L = Sigma eta` and the body's
+//! reference point at its centre of mass, Newton-Euler in the robot frame
+//! reads `M xi_ddot_L + c(xi_dot_L) = sum_i d_i F_i`, with
+//! `M = diag(m, m, J)`, the Coriolis term `c = omega x (m v) =
+//! [-m omega v_y, m omega v_x, 0]`, and `d_i` the transposed rolling row of
+//! wheel `i` (its rolling direction and moment arm: the wheel's rim speed is
+//! `v_i = d_i . xi_dot_L`, so by virtual work its force acts along `d_i`).
+//! Multiplying by `Sigma^T` removes the unknown constraint forces, which do no
+//! work on admissible motions:
+//!
+//! `Sigma^T M Sigma eta_dot + Sigma^T c = Sigma^T sum_i d_i F_i'`.
+//!
+//! For the paper's differential drive (`Sigma = [[1,0],[0,0],[0,1]]`,
+//! `eta = [v, omega]`, `d_R = [1, 0, b]`, `d_L = [1, 0, -b]`) this is exactly
+//! `v_dot = (F_R + F_L)/m` (eq. 21) and `omega_dot = b (F_R - F_L)/J` (eq. 24).
+
+use crate::expr::Expr;
+use crate::model::Model;
+use crate::sym::SymMatrix;
+
+/// A robot's dynamics in its mobility coordinates `eta`.
+#[derive(Clone, Debug)]
+pub struct Dynamics {
+    /// The mobility velocity names, e.g. `["v", "omega"]`.
+    pub eta: Vec<String>,
+    /// The actuated wheels, in the order of the force symbols and of the
+    /// columns of `force_map`.
+    pub wheels: Vec<String>,
+    /// `Sigma`, `3 x k`: `[x_dot_L, y_dot_L, phi_dot] = Sigma eta`.
+    pub sigma: SymMatrix,
+    /// `Sigma^T diag(m, m, J) Sigma`, `k x k`.
+    pub mass_matrix: SymMatrix,
+    /// `Sigma^T [d_1 .. d_na]`, `k x na`: the generalised force of a unit
+    /// force on each actuated wheel (virtual work).
+    pub force_map: SymMatrix,
+    /// `Sigma^T [-m omega v_y, m omega v_x, 0]` with `(v_x, v_y, omega) =
+    /// Sigma eta`, in the eta symbols.
+    pub bias: Vec<Expr>,
+    /// `eta_dot = mass_matrix^-1 (force_map F' - bias)`, in the eta symbols
+    /// and the net wheel forces [`net_force_symbol`]: eq. (21), (24) for the
+    /// paper's robot.
+    pub acceleration: Vec<Expr>,
+    /// Each actuated wheel's normal load `F_N` (paper eq. 25): the friction
+    /// block's `normal`, or `m g` shared equally by all the wheels when it has
+    /// none. Empty when the model has no `friction` block (no friction, so no
+    /// load is needed).
+    pub normal_loads: Vec<Expr>,
+}
+
+/// The symbol of the net force `F_i' = F_i - F_fr,i` on actuated wheel
+/// `wheel` along its rolling direction, as [`Dynamics::acceleration`] uses
+/// it: `F_<wheel>`, the paper's `F_R`, `F_L` of eq. (21), (24).
+pub fn net_force_symbol(wheel: &str) -> String {
+    format!("F_{wheel}")
+}
+
+/// Derives the dynamics of `model` over the admissible motions `sigma`
+/// (`3 x k`, constant), whose columns the velocities `eta` (`k` names)
+/// weight. Row `i` of `rolling_rows` (`na x 3`) gives actuated wheel
+/// `actuated[i]`'s rim speed `v_i = row_i . xi_dot_L`.
+///
+/// The mass matrix is inverted by Gaussian elimination without pivoting,
+/// which is exact for a symmetric positive definite matrix (every pivot is
+/// positive); `Sigma^T diag(m, m, J) Sigma` is one whenever the mass and the
+/// inertia are positive and `Sigma` has full column rank.
+pub fn derive_dynamics(
+    model: &Model,
+    sigma: &SymMatrix,
+    eta: &[String],
+    rolling_rows: &SymMatrix,
+    actuated: &[String],
+) -> syn::Result<Dynamics> {
+    let err = |message: String| syn::Error::new(model.name_span, message);
+    let body = model.body.as_ref().ok_or_else(|| {
+        err(format!(
+            "model `{}` has no `body` block; dynamics need `body {{ mass = .., inertia = .. }}`",
+            model.name
+        ))
+    })?;
+    if sigma.nrows() != 3 || sigma.ncols() != eta.len() {
+        return Err(err(format!(
+            "`Sigma` is {}x{}, expected 3x{} (one column per mobility velocity)",
+            sigma.nrows(),
+            sigma.ncols(),
+            eta.len()
+        )));
+    }
+    if rolling_rows.ncols() != 3 || rolling_rows.nrows() != actuated.len() {
+        return Err(err(format!(
+            "the rolling rows are {}x{}, expected {}x3 (one row per actuated wheel)",
+            rolling_rows.nrows(),
+            rolling_rows.ncols(),
+            actuated.len()
+        )));
+    }
+    if let Some(unknown) = actuated.iter().find(|w| model.wheel(w).is_none()) {
+        return Err(err(format!(
+            "model `{}` has no wheel named `{unknown}`",
+            model.name
+        )));
+    }
+
+    let (m, j) = (body.mass.clone(), body.inertia.clone());
+    let inertia = SymMatrix::new(
+        3,
+        3,
+        vec![
+            m.clone(),
+            Expr::zero(),
+            Expr::zero(),
+            Expr::zero(),
+            m.clone(),
+            Expr::zero(),
+            Expr::zero(),
+            Expr::zero(),
+            j,
+        ],
+    );
+    let sigma_t = sigma.transpose();
+    let mass_matrix = sigma_t.mul(&inertia).mul(sigma);
+    let force_map = sigma_t.mul(&rolling_rows.transpose());
+
+    let eta_col = SymMatrix::new(eta.len(), 1, eta.iter().map(Expr::sym).collect());
+    let velocity = sigma.mul(&eta_col);
+    let (vx, vy, omega) = (velocity.get(0, 0), velocity.get(1, 0), velocity.get(2, 0));
+    let m_omega = mul(&m, omega);
+    let coriolis = SymMatrix::new(
+        3,
+        1,
+        vec![neg(&mul(&m_omega, vy)), mul(&m_omega, vx), Expr::zero()],
+    );
+    let bias: Vec<Expr> = sigma_t.mul(&coriolis).entries().to_vec();
+
+    let forces = SymMatrix::new(
+        actuated.len(),
+        1,
+        actuated
+            .iter()
+            .map(|w| Expr::sym(net_force_symbol(w)))
+            .collect(),
+    );
+    let rhs: Vec<Expr> = force_map
+        .mul(&forces)
+        .entries()
+        .iter()
+        .zip(&bias)
+        .map(|(f, c)| sub(f, c))
+        .collect();
+    let acceleration = solve_spd(&mass_matrix, rhs).map_err(err)?;
+
+    let normal_loads = normal_loads(model, &m, actuated.len())?;
+    Ok(Dynamics {
+        eta: eta.to_vec(),
+        wheels: actuated.to_vec(),
+        sigma: sigma.clone(),
+        mass_matrix,
+        force_map,
+        bias,
+        acceleration,
+        normal_loads,
+    })
+}
+
+/// The normal load of each of `count` actuated wheels (paper eq. 25).
+fn normal_loads(model: &Model, mass: &Expr, count: usize) -> syn::Result<Vec<Expr>> {
+    let Some(friction) = &model.friction else {
+        return Ok(Vec::new());
+    };
+    let load = match &friction.normal {
+        Some(normal) => normal.clone(),
+        None => {
+            if model.param("g").is_none() {
+                return Err(syn::Error::new(
+                    friction.span,
+                    format!(
+                        "`friction` has no `normal` and model `{}` has no parameter `g` to share \
+                         `m g` by the wheels; add `g = 9.81` to `params` or `normal = <expr>` \
+                         to `friction`",
+                        model.name
+                    ),
+                ));
+            }
+            let wheels = i64::try_from(model.wheels.len()).unwrap_or(i64::MAX);
+            div(&mul(mass, &Expr::sym("g")), &Expr::int(wheels))
+        }
+    };
+    Ok(vec![load; count])
+}
+
+/// Solves `a x = rhs` for a symmetric positive definite `a` by Gaussian
+/// elimination without pivoting; a literally zero pivot means `Sigma` has a
+/// zero column (or depends linearly on the earlier ones in an obvious way).
+fn solve_spd(a: &SymMatrix, mut rhs: Vec<Expr>) -> Result<Vec<Expr>, String> {
+    let k = rhs.len();
+    let mut u: Vec<Vec<Expr>> = (0..k)
+        .map(|i| (0..k).map(|j| a.get(i, j).clone()).collect())
+        .collect();
+    for p in 0..k {
+        if u[p][p].is_zero_literal() {
+            return Err(format!(
+                "the mass matrix `Sigma^T M Sigma` is singular at pivot {}; the columns of \
+                 `Sigma` must be independent",
+                p + 1
+            ));
+        }
+        for i in p + 1..k {
+            if u[i][p].is_zero_literal() {
+                continue;
+            }
+            let factor = div(&u[i][p], &u[p][p]);
+            let (above, below) = u.split_at_mut(i);
+            let (pivot_row, row) = (&above[p], &mut below[0]);
+            for (entry, pivot_entry) in row[p + 1..].iter_mut().zip(&pivot_row[p + 1..]) {
+                *entry = sub(entry, &mul(&factor, pivot_entry));
+            }
+            row[p] = Expr::zero();
+            rhs[i] = sub(&rhs[i], &mul(&factor, &rhs[p]));
+        }
+    }
+    let mut x = vec![Expr::zero(); k];
+    for i in (0..k).rev() {
+        let mut s = rhs[i].clone();
+        for j in i + 1..k {
+            s = sub(&s, &mul(&u[i][j], &x[j]));
+        }
+        x[i] = div(&s, &u[i][i]);
+    }
+    Ok(x)
+}
+
+/// `a * b`, skipping literal zeros and ones so that the derived trees stay
+/// the size a person would write them.
+fn mul(a: &Expr, b: &Expr) -> Expr {
+    if a.is_zero_literal() || b.is_zero_literal() {
+        Expr::zero()
+    } else if a.is_one_literal() {
+        b.clone()
+    } else if b.is_one_literal() {
+        a.clone()
+    } else {
+        a * b
+    }
+}
+
+/// `a - b`, skipping literal zeros.
+fn sub(a: &Expr, b: &Expr) -> Expr {
+    if b.is_zero_literal() {
+        a.clone()
+    } else if a.is_zero_literal() {
+        neg(b)
+    } else {
+        a - b
+    }
+}
+
+/// `-a`, keeping a literal zero.
+fn neg(a: &Expr) -> Expr {
+    if a.is_zero_literal() {
+        Expr::zero()
+    } else {
+        -a
+    }
+}
+
+/// `a / b`, skipping a literal zero numerator and a literal one denominator.
+fn div(a: &Expr, b: &Expr) -> Expr {
+    if a.is_zero_literal() || b.is_one_literal() {
+        a.clone()
+    } else {
+        a / b
+    }
+}
