@@ -53,10 +53,10 @@ impl EvaluatedPlant {
         let env = |s: &str| values.get(s).copied();
         let mass_matrix = dynamics.mass_matrix.eval(&env).map_err(cannot)?;
         if mass_matrix.clone().cholesky().is_none() {
-            return Err(Error::msg(format!(
-                "the mass matrix {mass_matrix} is not positive definite; the mass and the \
-                 inertia must be positive"
-            )));
+            return Err(Error::msg(
+                "the mass matrix `Sigma^T M Sigma` is not positive definite at these values; \
+                 the mass and the inertia must be positive",
+            ));
         }
         let bias =
             Tape::compile_with_constants(&dynamics.bias, &dynamics.eta, values).map_err(cannot)?;
