@@ -1,1 +1,805 @@
-//! (to be written)
+//! Exact multivariate polynomials and rational functions over atoms: the
+//! arithmetic under the normal form of [`super::normal`].
+//!
+//! An atom is whatever the algebra treats as an independent variable: a
+//! symbol, `pi`, the square root of a square-free integer, or `sin`, `cos`,
+//! `exp`, `abs`, `sqrt` of a canonical argument. Three relations are applied
+//! after every product, so that a value has one reduced representative:
+//! `sqrt(n)^2 = n` (arithmetic in Q(sqrt 2, sqrt 3, ...) is canonical),
+//! `sin(u)^2 = 1 - cos(u)^2` (canonical modulo the Pythagorean identity) and
+//! `sqrt(u)^2 = u` for a polynomial `u`. The relations have pairwise coprime
+//! leading monomials, so the reduced form of zero is the zero polynomial and
+//! the zero test is exact.
+//!
+//! Greatest common divisors are computed in the free polynomial ring, atoms
+//! taken as independent variables: a common divisor found there divides in
+//! the reduced ring too, so every cancellation is a true one.
+
+use crate::expr::Expr;
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_rational::BigRational;
+use num_traits::{One, Signed, Zero};
+use std::cmp::Ordering;
+use std::collections::{BTreeMap, BTreeSet};
+use std::rc::Rc;
+
+/// An independent variable of the polynomial ring (cheap to clone).
+pub type Atom = Rc<AtomKind>;
+
+/// What an atom stands for. The variant order is the order factors print in
+/// (`2*sqrt(2)*pi*r*sin(phi)`), and the lexicographic variable order.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum AtomKind {
+    /// `sqrt(n)` of a square-free integer `n > 1`, normally a prime.
+    Surd(BigInt),
+    /// `pi` outside a trigonometric argument.
+    Pi,
+    /// A named symbol.
+    Sym(String),
+    /// `sin(u)` of a canonical argument (never a multiple of another atom's).
+    Sin(Expr),
+    /// `cos(u)` of a canonical argument.
+    Cos(Expr),
+    /// `exp(u)` of a canonical argument, opaque.
+    Exp(Expr),
+    /// `abs(u)` of a non-constant canonical argument, opaque.
+    Abs(Expr),
+    /// `sqrt(u)` of a non-constant canonical argument; `square` is `u` when
+    /// `u` is a polynomial, which gives the relation `sqrt(u)^2 = u`.
+    Root { arg: Expr, square: Option<Poly> },
+    /// A sub-expression the normal form keeps as it is (a division by an
+    /// exact zero, or a power too large to expand).
+    Opaque(Expr),
+}
+
+impl AtomKind {
+    /// Whether the atom is a number (it does not count towards the degree
+    /// that orders printed terms).
+    fn is_number(&self) -> bool {
+        matches!(self, AtomKind::Surd(_) | AtomKind::Pi)
+    }
+
+    /// What the square of the atom reduces to, if a relation applies.
+    fn square(&self) -> Option<Poly> {
+        match self {
+            AtomKind::Surd(n) => Some(Poly::constant(BigRational::from_integer(n.clone()))),
+            AtomKind::Sin(u) => {
+                let cos = Poly::atom(Rc::new(AtomKind::Cos(u.clone())));
+                Some(Poly::one().sub(&cos.mul_raw(&cos)))
+            }
+            AtomKind::Root { square, .. } => square.clone(),
+            _ => None,
+        }
+    }
+}
+
+/// A monomial: atoms with positive exponents, sorted by atom.
+pub type Mono = Vec<(Atom, u32)>;
+
+/// A polynomial with exact rational coefficients; no zero coefficient is stored.
+#[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Poly {
+    terms: BTreeMap<Mono, BigRational>,
+}
+
+fn mono_mul(a: &[(Atom, u32)], b: &[(Atom, u32)]) -> Mono {
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() && j < b.len() {
+        match a[i].0.cmp(&b[j].0) {
+            Ordering::Less => {
+                out.push(a[i].clone());
+                i += 1;
+            }
+            Ordering::Greater => {
+                out.push(b[j].clone());
+                j += 1;
+            }
+            Ordering::Equal => {
+                out.push((a[i].0.clone(), a[i].1.saturating_add(b[j].1)));
+                i += 1;
+                j += 1;
+            }
+        }
+    }
+    out.extend_from_slice(&a[i..]);
+    out.extend_from_slice(&b[j..]);
+    out
+}
+
+/// `a / b` if `b` divides `a`.
+fn mono_div(a: &[(Atom, u32)], b: &[(Atom, u32)]) -> Option<Mono> {
+    let mut out = Vec::with_capacity(a.len());
+    let mut j = 0;
+    for (atom, e) in a {
+        if j < b.len() && b[j].0 == *atom {
+            match e.cmp(&b[j].1) {
+                Ordering::Less => return None,
+                Ordering::Equal => {}
+                Ordering::Greater => out.push((atom.clone(), e - b[j].1)),
+            }
+            j += 1;
+        } else if j < b.len() && b[j].0 < *atom {
+            return None;
+        } else {
+            out.push((atom.clone(), *e));
+        }
+    }
+    (j == b.len()).then_some(out)
+}
+
+/// The lexicographic monomial order, smaller atoms more significant: the
+/// order polynomial division uses.
+fn lex_cmp(a: &[(Atom, u32)], b: &[(Atom, u32)]) -> Ordering {
+    let (mut i, mut j) = (0, 0);
+    loop {
+        match (a.get(i), b.get(j)) {
+            (None, None) => return Ordering::Equal,
+            (Some(_), None) => return Ordering::Greater,
+            (None, Some(_)) => return Ordering::Less,
+            (Some((x, ex)), Some((y, ey))) => match x.cmp(y) {
+                Ordering::Less => return Ordering::Greater,
+                Ordering::Greater => return Ordering::Less,
+                Ordering::Equal if ex != ey => return ex.cmp(ey),
+                Ordering::Equal => {
+                    i += 1;
+                    j += 1;
+                }
+            },
+        }
+    }
+}
+
+/// The degree in the non-numeric atoms.
+fn symbolic_degree(m: &[(Atom, u32)]) -> u32 {
+    m.iter()
+        .filter(|(a, _)| !a.is_number())
+        .map(|(_, e)| e)
+        .sum()
+}
+
+/// The order terms print in: symbolic degree descending, then total degree
+/// descending, then lexicographically by atom.
+fn display_cmp(a: &[(Atom, u32)], b: &[(Atom, u32)]) -> Ordering {
+    symbolic_degree(b)
+        .cmp(&symbolic_degree(a))
+        .then_with(|| {
+            let total = |m: &[(Atom, u32)]| m.iter().map(|(_, e)| e).sum::<u32>();
+            total(b).cmp(&total(a))
+        })
+        .then_with(|| lex_cmp(b, a))
+}
+
+/// The positive rational `g` such that `values / g` are coprime integers.
+fn rational_content<'a>(values: impl Iterator<Item = &'a BigRational>) -> BigRational {
+    let mut num = BigInt::zero();
+    let mut den = BigInt::one();
+    for v in values {
+        num = num.gcd(v.numer());
+        den = den.lcm(v.denom());
+    }
+    if num.is_zero() {
+        BigRational::one()
+    } else {
+        BigRational::new(num, den)
+    }
+}
+
+impl Poly {
+    pub fn zero() -> Poly {
+        Poly::default()
+    }
+
+    pub fn one() -> Poly {
+        Poly::constant(BigRational::one())
+    }
+
+    pub fn constant(c: BigRational) -> Poly {
+        let mut p = Poly::zero();
+        p.add_term(Vec::new(), c);
+        p
+    }
+
+    pub fn atom(a: Atom) -> Poly {
+        Poly::monomial(vec![(a, 1)], BigRational::one())
+    }
+
+    /// The single term `c * m` (`m` sorted by atom, exponents positive).
+    pub fn monomial(m: Mono, c: BigRational) -> Poly {
+        let mut p = Poly::zero();
+        p.add_term(m, c);
+        p
+    }
+
+    /// The largest exponent of any atom.
+    pub fn max_exponent(&self) -> u32 {
+        self.terms
+            .keys()
+            .flat_map(|m| m.iter().map(|(_, e)| *e))
+            .max()
+            .unwrap_or(0)
+    }
+
+    pub fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// The number of terms.
+    pub fn len(&self) -> usize {
+        self.terms.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// The value, if the polynomial is a number.
+    pub fn as_constant(&self) -> Option<BigRational> {
+        match self.terms.len() {
+            0 => Some(BigRational::zero()),
+            1 => self.terms.get(&Vec::new()).cloned(),
+            _ => None,
+        }
+    }
+
+    /// The terms in print order (see [`Poly::display_terms`] for the order).
+    pub fn display_terms(&self) -> Vec<(&Mono, &BigRational)> {
+        let mut terms: Vec<_> = self.terms.iter().collect();
+        terms.sort_by(|a, b| display_cmp(a.0, b.0));
+        terms
+    }
+
+    /// The coefficient of the first printed term (the one whose sign is
+    /// normalised), zero for the zero polynomial.
+    pub fn leading_coefficient(&self) -> BigRational {
+        self.terms
+            .iter()
+            .min_by(|a, b| display_cmp(a.0, b.0))
+            .map(|(_, c)| c.clone())
+            .unwrap_or_else(BigRational::zero)
+    }
+
+    fn add_term(&mut self, m: Mono, c: BigRational) {
+        if c.is_zero() {
+            return;
+        }
+        match self.terms.entry(m) {
+            std::collections::btree_map::Entry::Vacant(v) => {
+                v.insert(c);
+            }
+            std::collections::btree_map::Entry::Occupied(mut o) => {
+                *o.get_mut() += c;
+                if o.get().is_zero() {
+                    o.remove();
+                }
+            }
+        }
+    }
+
+    pub fn add(&self, other: &Poly) -> Poly {
+        let mut out = self.clone();
+        for (m, c) in &other.terms {
+            out.add_term(m.clone(), c.clone());
+        }
+        out
+    }
+
+    pub fn sub(&self, other: &Poly) -> Poly {
+        let mut out = self.clone();
+        for (m, c) in &other.terms {
+            out.add_term(m.clone(), -c.clone());
+        }
+        out
+    }
+
+    pub fn neg(&self) -> Poly {
+        self.scale(&-BigRational::one())
+    }
+
+    pub fn scale(&self, k: &BigRational) -> Poly {
+        if k.is_zero() {
+            return Poly::zero();
+        }
+        Poly {
+            terms: self.terms.iter().map(|(m, c)| (m.clone(), c * k)).collect(),
+        }
+    }
+
+    /// The product in the free ring (no relation applied).
+    fn mul_raw(&self, other: &Poly) -> Poly {
+        let mut out = Poly::zero();
+        for (ma, ca) in &self.terms {
+            for (mb, cb) in &other.terms {
+                out.add_term(mono_mul(ma, mb), ca * cb);
+            }
+        }
+        out
+    }
+
+    fn mul_mono_raw(&self, m: &[(Atom, u32)], c: &BigRational) -> Poly {
+        Poly {
+            terms: self
+                .terms
+                .iter()
+                .map(|(mm, cc)| (mono_mul(mm, m), cc * c))
+                .collect(),
+        }
+    }
+
+    fn pow_raw(&self, n: u32) -> Poly {
+        let mut out = Poly::one();
+        for _ in 0..n {
+            out = out.mul_raw(self);
+        }
+        out
+    }
+
+    /// The product, reduced by the atom relations.
+    pub fn mul(&self, other: &Poly) -> Poly {
+        self.mul_raw(other).reduced()
+    }
+
+    /// The `n`-th power by repeated squaring, reduced.
+    pub fn pow(&self, n: u32) -> Poly {
+        let mut out = Poly::one();
+        let mut base = self.clone();
+        let mut n = n;
+        while n > 0 {
+            if n & 1 == 1 {
+                out = out.mul(&base);
+            }
+            n >>= 1;
+            if n > 0 {
+                base = base.mul(&base);
+            }
+        }
+        out
+    }
+
+    /// Applies the relations `sqrt(n)^2 = n`, `sin(u)^2 = 1 - cos(u)^2`,
+    /// `sqrt(u)^2 = u` until no monomial has a reducible square.
+    fn reduced(self) -> Poly {
+        let reducible = |m: &Mono| m.iter().any(|(a, e)| *e >= 2 && a.square().is_some());
+        if !self.terms.keys().any(reducible) {
+            return self;
+        }
+        let mut out = Poly::zero();
+        for (m, c) in self.terms {
+            reduce_term(m, c, &mut out);
+        }
+        out
+    }
+
+    /// The atoms any term mentions.
+    pub fn atoms(&self) -> BTreeSet<Atom> {
+        self.terms
+            .keys()
+            .flat_map(|m| m.iter().map(|(a, _)| a.clone()))
+            .collect()
+    }
+
+    /// The positive rational content: `self / content` has coprime integer coefficients.
+    pub fn numeric_content(&self) -> BigRational {
+        rational_content(self.terms.values())
+    }
+
+    /// The monomial dividing every term with the largest exponents.
+    fn monomial_content(&self) -> Mono {
+        let mut iter = self.terms.keys();
+        let Some(first) = iter.next() else {
+            return Vec::new();
+        };
+        let mut g = first.clone();
+        for m in iter {
+            g.retain_mut(|(a, e)| match m.iter().find(|(b, _)| b == a) {
+                Some((_, f)) => {
+                    *e = (*e).min(*f);
+                    true
+                }
+                None => false,
+            });
+            if g.is_empty() {
+                break;
+            }
+        }
+        g
+    }
+
+    fn divide_monomial(&self, m: &[(Atom, u32)]) -> Poly {
+        Poly {
+            terms: self
+                .terms
+                .iter()
+                .filter_map(|(mm, c)| Some((mono_div(mm, m)?, c.clone())))
+                .collect(),
+        }
+    }
+
+    fn degree_in(&self, x: &Atom) -> u32 {
+        self.terms
+            .keys()
+            .filter_map(|m| m.iter().find(|(a, _)| a == x).map(|(_, e)| *e))
+            .max()
+            .unwrap_or(0)
+    }
+
+    /// The coefficients of the powers of `x` (each free of `x`).
+    fn coefficients_in(&self, x: &Atom) -> BTreeMap<u32, Poly> {
+        let mut out: BTreeMap<u32, Poly> = BTreeMap::new();
+        for (m, c) in &self.terms {
+            let mut rest = m.clone();
+            let e = match rest.iter().position(|(a, _)| a == x) {
+                Some(i) => rest.remove(i).1,
+                None => 0,
+            };
+            out.entry(e).or_default().add_term(rest, c.clone());
+        }
+        out
+    }
+
+    /// `self / d` in the free ring, if `d` divides `self` exactly.
+    pub fn div_exact(&self, d: &Poly) -> Option<Poly> {
+        let (lead_m, lead_c) = d.terms.iter().max_by(|a, b| lex_cmp(a.0, b.0))?;
+        let mut rem = self.clone();
+        let mut quot = Poly::zero();
+        while let Some((m, c)) = rem.terms.iter().max_by(|a, b| lex_cmp(a.0, b.0)) {
+            let qm = mono_div(m, lead_m)?;
+            let qc = c / lead_c;
+            rem = rem.sub(&d.mul_mono_raw(&qm, &qc));
+            quot.add_term(qm, qc);
+        }
+        Some(quot)
+    }
+
+    /// The greatest common divisor in the free ring, with coprime integer
+    /// coefficients and its first printed coefficient positive; `gcd(0, 0) = 1`.
+    pub fn gcd(&self, other: &Poly) -> Poly {
+        gcd(self, other).map_or_else(Poly::one, |g| g.normalized())
+    }
+
+    /// `self` divided by its numeric content, first printed coefficient positive.
+    fn normalized(&self) -> Poly {
+        if self.is_zero() {
+            return Poly::one();
+        }
+        let mut k = self.numeric_content().recip();
+        if self.leading_coefficient().is_negative() {
+            k = -k;
+        }
+        self.scale(&k)
+    }
+}
+
+fn reduce_term(m: Mono, c: BigRational, out: &mut Poly) {
+    let found = m
+        .iter()
+        .enumerate()
+        .find_map(|(i, (a, e))| (*e >= 2).then(|| a.square().map(|sq| (i, *e, sq)))?);
+    let Some((i, e, square)) = found else {
+        out.add_term(m, c);
+        return;
+    };
+    let mut rest = m;
+    if e % 2 == 1 {
+        rest[i].1 = 1;
+    } else {
+        rest.remove(i);
+    }
+    for (fm, fc) in square.pow_raw(e / 2).terms {
+        reduce_term(mono_mul(&rest, &fm), &c * fc, out);
+    }
+}
+
+/// The gcd in the free ring, up to a rational factor; `None` only if an exact
+/// division that must succeed did not (then the caller cancels nothing).
+fn gcd(a: &Poly, b: &Poly) -> Option<Poly> {
+    if a.is_zero() {
+        return Some(b.clone());
+    }
+    if b.is_zero() {
+        return Some(a.clone());
+    }
+    if a.as_constant().is_some() || b.as_constant().is_some() {
+        return Some(Poly::one());
+    }
+    let (va, vb) = (a.atoms(), b.atoms());
+    if let Some(x) = va.iter().find(|x| !vb.contains(*x)) {
+        return gcd(&content_in(a, x)?, b);
+    }
+    if let Some(x) = vb.iter().find(|x| !va.contains(*x)) {
+        return gcd(a, &content_in(b, x)?);
+    }
+    let x = va.iter().next()?;
+    let (ca, cb) = (content_in(a, x)?, content_in(b, x)?);
+    let c = gcd(&ca, &cb)?;
+    let g = primitive_prs(a.div_exact(&ca)?, b.div_exact(&cb)?, x)?;
+    Some(c.mul_raw(&g))
+}
+
+/// The gcd of the coefficients of `p` as a polynomial in `x`.
+fn content_in(p: &Poly, x: &Atom) -> Option<Poly> {
+    let mut coeffs = p.coefficients_in(x).into_values();
+    let mut g = coeffs.next()?;
+    for c in coeffs {
+        if g.as_constant().is_some() {
+            break;
+        }
+        g = gcd(&g, &c)?;
+    }
+    Some(g.normalized())
+}
+
+/// The gcd of two polynomials primitive in `x` that both mention `x`, by the
+/// primitive polynomial remainder sequence.
+fn primitive_prs(a: Poly, b: Poly, x: &Atom) -> Option<Poly> {
+    let (mut a, mut b) = if a.degree_in(x) >= b.degree_in(x) {
+        (a, b)
+    } else {
+        (b, a)
+    };
+    loop {
+        let r = pseudo_remainder(&a, &b, x)?;
+        if r.is_zero() {
+            return Some(b.normalized());
+        }
+        if r.degree_in(x) == 0 {
+            return Some(Poly::one());
+        }
+        let pr = r.div_exact(&content_in(&r, x)?)?;
+        a = b;
+        b = pr;
+    }
+}
+
+/// The remainder of `a` by `b` in `x`, each step multiplied through by the
+/// leading coefficient of `b` so that no division is needed.
+fn pseudo_remainder(a: &Poly, b: &Poly, x: &Atom) -> Option<Poly> {
+    let coeffs_b = b.coefficients_in(x);
+    let (&n, lc_b) = coeffs_b.last_key_value()?;
+    let mut r = a.clone();
+    while !r.is_zero() {
+        let coeffs_r = r.coefficients_in(x);
+        let (&d, lc_r) = coeffs_r.last_key_value()?;
+        if d < n {
+            break;
+        }
+        let shift: Mono = if d > n {
+            vec![(x.clone(), d - n)]
+        } else {
+            Vec::new()
+        };
+        let t = lc_r.mul_mono_raw(&shift, &BigRational::one()).mul_raw(b);
+        r = lc_b.mul_raw(&r).sub(&t);
+        let k = r.numeric_content().recip();
+        r = r.scale(&k);
+    }
+    Some(r)
+}
+
+/// A quotient of polynomials in lowest terms: `num / den` with `den` free of
+/// surds, coprime integer coefficients in `den` and its first printed term
+/// positive (`den = 1` for a polynomial).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct RatFunc {
+    num: Poly,
+    den: Poly,
+}
+
+impl RatFunc {
+    pub fn from_poly(p: Poly) -> RatFunc {
+        RatFunc {
+            num: p,
+            den: Poly::one(),
+        }
+    }
+
+    pub fn zero() -> RatFunc {
+        RatFunc::from_poly(Poly::zero())
+    }
+
+    pub fn one() -> RatFunc {
+        RatFunc::from_poly(Poly::one())
+    }
+
+    pub fn constant(c: BigRational) -> RatFunc {
+        RatFunc::from_poly(Poly::constant(c))
+    }
+
+    pub fn atom(a: Atom) -> RatFunc {
+        RatFunc::from_poly(Poly::atom(a))
+    }
+
+    /// `num / den` in lowest terms; `None` when `den` is zero.
+    pub fn new(num: Poly, den: Poly) -> Option<RatFunc> {
+        (!den.is_zero()).then(|| RatFunc::normalize(num, den))
+    }
+
+    pub fn numer(&self) -> &Poly {
+        &self.num
+    }
+
+    pub fn denom(&self) -> &Poly {
+        &self.den
+    }
+
+    pub fn is_zero(&self) -> bool {
+        self.num.is_zero()
+    }
+
+    /// The value, if it is a number.
+    pub fn as_constant(&self) -> Option<BigRational> {
+        self.den.as_constant().and(self.num.as_constant())
+    }
+
+    /// The number of terms of numerator and denominator: how complicated it is.
+    pub fn size(&self) -> usize {
+        self.num.len() + self.den.len()
+    }
+
+    fn normalize(num: Poly, den: Poly) -> RatFunc {
+        if num.is_zero() {
+            return RatFunc::zero();
+        }
+        let (mut num, mut den) = (num, den);
+        // Rationalise: den = a + b*sqrt(n) times its conjugate a - b*sqrt(n)
+        // is free of sqrt(n) (den has degree <= 1 in it after reduction).
+        while let Some(s) = den
+            .atoms()
+            .into_iter()
+            .find(|a| matches!(**a, AtomKind::Surd(_)))
+        {
+            let parts = den.coefficients_in(&s);
+            let (a, b) = (
+                parts.get(&0).cloned().unwrap_or_default(),
+                parts.get(&1).cloned().unwrap_or_default(),
+            );
+            let conj = a.sub(&b.mul_raw(&Poly::atom(s)));
+            num = num.mul(&conj);
+            den = den.mul(&conj);
+        }
+        let den_content = den.monomial_content();
+        let common: Mono = num
+            .monomial_content()
+            .into_iter()
+            .filter_map(|(a, e)| {
+                let f = den_content.iter().find(|(b, _)| *b == a)?.1;
+                Some((a, e.min(f)))
+            })
+            .collect();
+        if !common.is_empty() {
+            num = num.divide_monomial(&common);
+            den = den.divide_monomial(&common);
+        }
+        if den.as_constant().is_none() && num.as_constant().is_none() {
+            let g = den.gcd(&num);
+            if g.as_constant().is_none() {
+                if let (Some(n), Some(d)) = (num.div_exact(&g), den.div_exact(&g)) {
+                    num = n;
+                    den = d;
+                }
+            }
+        }
+        if let Some(c) = den.as_constant() {
+            return RatFunc::from_poly(num.scale(&c.recip()));
+        }
+        let mut k = den.numeric_content().recip();
+        if den.leading_coefficient().is_negative() {
+            k = -k;
+        }
+        RatFunc {
+            num: num.scale(&k),
+            den: den.scale(&k),
+        }
+    }
+
+    pub fn add(&self, other: &RatFunc) -> RatFunc {
+        if self.den == other.den {
+            let num = self.num.add(&other.num);
+            if self.den.as_constant().is_some() {
+                return RatFunc::from_poly(num);
+            }
+            return RatFunc::normalize(num, self.den.clone());
+        }
+        RatFunc::normalize(
+            self.num.mul(&other.den).add(&other.num.mul(&self.den)),
+            self.den.mul(&other.den),
+        )
+    }
+
+    pub fn neg(&self) -> RatFunc {
+        RatFunc {
+            num: self.num.neg(),
+            den: self.den.clone(),
+        }
+    }
+
+    pub fn sub(&self, other: &RatFunc) -> RatFunc {
+        self.add(&other.neg())
+    }
+
+    pub fn mul(&self, other: &RatFunc) -> RatFunc {
+        if self.den.as_constant().is_some() && other.den.as_constant().is_some() {
+            return RatFunc::from_poly(self.num.mul(&other.num));
+        }
+        RatFunc::normalize(self.num.mul(&other.num), self.den.mul(&other.den))
+    }
+
+    /// The reciprocal; `None` for zero.
+    pub fn recip(&self) -> Option<RatFunc> {
+        RatFunc::new(self.den.clone(), self.num.clone())
+    }
+
+    /// `self / other`; `None` when `other` is zero.
+    pub fn div(&self, other: &RatFunc) -> Option<RatFunc> {
+        Some(self.mul(&other.recip()?))
+    }
+
+    /// An integer power; `None` for a negative power of zero.
+    pub fn pow(&self, n: i32) -> Option<RatFunc> {
+        let p = RatFunc {
+            num: self.num.pow(n.unsigned_abs()),
+            den: self.den.pow(n.unsigned_abs()),
+        };
+        if n < 0 {
+            p.recip()
+        } else {
+            Some(p)
+        }
+    }
+
+    /// Multiplies by a number.
+    pub fn scale(&self, k: &BigRational) -> RatFunc {
+        RatFunc {
+            num: self.num.scale(k),
+            den: self.den.clone(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sym(name: &str) -> Poly {
+        Poly::atom(Rc::new(AtomKind::Sym(name.into())))
+    }
+
+    fn int(n: i64) -> Poly {
+        Poly::constant(BigRational::from_integer(n.into()))
+    }
+
+    #[test]
+    fn gcd_of_products_is_the_common_factor() {
+        let (x, y, z) = (sym("x"), sym("y"), sym("z"));
+        let common = x.mul(&y).add(&int(1)); // x*y + 1
+        let a = common.mul(&x.add(&z));
+        let b = common.mul(&y.sub(&z)).mul(&int(3));
+        assert_eq!(a.gcd(&b), common);
+        assert_eq!(x.add(&int(1)).gcd(&x.sub(&int(1))), Poly::one());
+    }
+
+    #[test]
+    fn exact_division_fails_on_non_divisors() {
+        let (x, y) = (sym("x"), sym("y"));
+        let p = x.mul(&x).sub(&y.mul(&y));
+        assert_eq!(p.div_exact(&x.add(&y)), Some(x.sub(&y)));
+        assert_eq!(p.div_exact(&x.add(&int(1))), None);
+    }
+
+    #[test]
+    fn surds_square_to_integers_and_leave_denominators() {
+        let s2 = Poly::atom(Rc::new(AtomKind::Surd(2.into())));
+        assert_eq!(s2.pow(3), s2.scale(&BigRational::from_integer(2.into())));
+        // 1 / (1 + sqrt(2)) = sqrt(2) - 1
+        let r = RatFunc::new(Poly::one(), s2.add(&int(1))).unwrap();
+        assert_eq!(r, RatFunc::from_poly(s2.sub(&int(1))));
+    }
+
+    #[test]
+    fn division_by_zero_is_refused() {
+        assert_eq!(RatFunc::new(int(1), Poly::zero()), None);
+        assert_eq!(RatFunc::zero().recip(), None);
+        assert_eq!(RatFunc::zero().pow(-2), None);
+    }
+}
