@@ -1,8 +1,13 @@
 //! Small symbolic matrices: the linear algebra of the derivations (products,
 //! transpose, generic rank, null spaces, inverses and pseudo-inverses).
 
+use super::normal;
+use super::poly::{rational_content, Poly, RatFunc};
 use crate::expr::{EvalError, Expr};
 use nalgebra::DMatrix;
+use num_rational::BigRational;
+use num_traits::Signed;
+use std::collections::BTreeMap;
 use std::fmt;
 
 /// A dense matrix of symbolic expressions, row-major.
@@ -187,6 +192,342 @@ impl SymMatrix {
     }
 }
 
+/// A basis of a null space (see [`SymMatrix::nullspace`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct NullSpace {
+    /// `cols x k`, one basis vector per column.
+    pub basis: SymMatrix,
+    /// The free (non-pivot) column indices, one per basis vector: basis vector
+    /// `j` has 1 at `free[j]` and 0 at the other free coordinates.
+    pub free: Vec<usize>,
+}
+
+/// Singular values below this fraction of the largest count as zero.
+const RANK_TOLERANCE: f64 = 1e-9;
+/// How many random points the generic rank and the pivot tests use.
+const SAMPLE_POINTS: usize = 3;
+
+/// Deterministic pseudo-random values for every symbol: the first point
+/// positive (square roots of parameters stay real), the others with random
+/// signs, magnitudes uniform in [0.3, 1.7].
+fn sample_points(symbols: &std::collections::BTreeSet<String>) -> Vec<BTreeMap<String, f64>> {
+    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..SAMPLE_POINTS)
+        .map(|k| {
+            symbols
+                .iter()
+                .map(|name| {
+                    let magnitude = 0.3 + 1.4 * next();
+                    let negative = k > 0 && next() < 0.5;
+                    (name.clone(), if negative { -magnitude } else { magnitude })
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The numeric rank by SVD, `None` if an entry is not finite.
+fn numeric_rank(m: &DMatrix<f64>) -> Option<usize> {
+    if m.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    if m.is_empty() {
+        return Some(0);
+    }
+    let sv = m.clone().svd(false, false).singular_values;
+    let max = sv.iter().copied().fold(0.0, f64::max);
+    Some(sv.iter().filter(|&&s| s > RANK_TOLERANCE * max).count())
+}
+
+/// A matrix of normal forms, the domain of exact elimination.
+type Grid = Vec<Vec<RatFunc>>;
+
+/// The outcome of Gauss-Jordan elimination.
+struct Rref {
+    /// The reduced matrix: pivots 1, zeros above and below them.
+    rows: Grid,
+    /// The pivot column of each pivot row, in order.
+    pivots: Vec<usize>,
+    /// The product of the pivots times the sign of the row swaps: the
+    /// determinant when the matrix is square and of full rank.
+    det: RatFunc,
+}
+
+fn grid_mul(a: &Grid, b: &Grid, inner: usize) -> Grid {
+    let cols = b.first().map_or(0, Vec::len);
+    a.iter()
+        .map(|row| {
+            (0..cols)
+                .map(|j| {
+                    (0..inner).fold(RatFunc::zero(), |acc, k| {
+                        if row[k].is_zero() || b[k][j].is_zero() {
+                            acc
+                        } else {
+                            acc.add(&row[k].mul(&b[k][j]))
+                        }
+                    })
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn grid_transpose(a: &Grid, cols: usize) -> Grid {
+    (0..cols)
+        .map(|j| a.iter().map(|row| row[j].clone()).collect())
+        .collect()
+}
+
+impl SymMatrix {
+    /// Every entry in the exact normal form ([`normal::canonical`]).
+    pub fn canonical(&self) -> SymMatrix {
+        self.map(normal::canonical)
+    }
+
+    /// Whether every entry is exactly zero.
+    pub fn is_zero(&self) -> bool {
+        self.data.iter().all(normal::is_zero)
+    }
+
+    /// The rank for generic values of the symbols: the largest numeric rank
+    /// at a few deterministic pseudo-random points. A value that makes the
+    /// matrix singular only at isolated points does not lower it, which is
+    /// how the degrees of mobility and steerability are defined.
+    pub fn generic_rank(&self) -> usize {
+        sample_points(&self.symbols())
+            .iter()
+            .filter_map(|point| numeric_rank(&self.eval(&|s| point.get(s).copied()).ok()?))
+            .max()
+            .unwrap_or(0)
+    }
+
+    /// The numeric rank with the symbols given by `env` (0 if an entry is
+    /// not finite there).
+    pub fn rank_at(&self, env: &dyn Fn(&str) -> Option<f64>) -> Result<usize, EvalError> {
+        Ok(numeric_rank(&self.eval(env)?).unwrap_or(0))
+    }
+
+    fn grid(&self) -> Grid {
+        (0..self.rows)
+            .map(|i| {
+                (0..self.cols)
+                    .map(|j| normal::rational(self.get(i, j)))
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn from_grid(rows: usize, cols: usize, grid: &Grid) -> SymMatrix {
+        let data = grid.iter().flatten().map(normal::to_expr).collect();
+        SymMatrix::new(rows, cols, data)
+    }
+
+    /// Gauss-Jordan elimination over rational functions, pivots taken in the
+    /// first `pivot_cols` columns among generically non-zero entries
+    /// (exactly non-zero and non-zero at some sample point), the simplest
+    /// first, so that the reduced form holds for generic values.
+    fn rref(&self, mut rows: Grid, pivot_cols: usize) -> Rref {
+        let points = sample_points(&self.symbols());
+        let generic = |r: &RatFunc| {
+            if r.is_zero() {
+                return false;
+            }
+            let e = normal::to_expr(r);
+            let values: Vec<f64> = points
+                .iter()
+                .filter_map(|p| e.eval(&|s| p.get(s).copied()).ok())
+                .filter(|v| v.is_finite())
+                .collect();
+            values.is_empty() || values.iter().any(|v| v.abs() > 1e-12)
+        };
+        let mut pivots = Vec::new();
+        let mut det = RatFunc::one();
+        for c in 0..pivot_cols {
+            let r = pivots.len();
+            if r == rows.len() {
+                break;
+            }
+            let Some(best) = (r..rows.len())
+                .filter(|&i| generic(&rows[i][c]))
+                .min_by_key(|&i| rows[i][c].size())
+            else {
+                continue;
+            };
+            if best != r {
+                rows.swap(best, r);
+                det = det.neg();
+            }
+            let pivot = rows[r][c].clone();
+            det = det.mul(&pivot);
+            if let Some(inv) = pivot.recip() {
+                rows[r] = rows[r].iter().map(|x| x.mul(&inv)).collect();
+            }
+            let pivot_row = rows[r].clone();
+            for (i, row) in rows.iter_mut().enumerate() {
+                let f = row[c].clone();
+                if i == r || f.is_zero() {
+                    continue;
+                }
+                for (x, p) in row.iter_mut().zip(&pivot_row) {
+                    if !p.is_zero() {
+                        *x = x.sub(&f.mul(p));
+                    }
+                }
+            }
+            pivots.push(c);
+        }
+        Rref { rows, pivots, det }
+    }
+
+    /// The determinant (square matrices), in the normal form.
+    pub fn determinant(&self) -> Expr {
+        assert_eq!(self.rows, self.cols, "determinant of a non-square matrix");
+        let rref = self.rref(self.grid(), self.cols);
+        if rref.pivots.len() < self.rows {
+            return Expr::zero();
+        }
+        normal::to_expr(&rref.det)
+    }
+
+    fn inverse_grid(&self) -> Option<Grid> {
+        let n = self.rows;
+        if n != self.cols {
+            return None;
+        }
+        let augmented: Grid = self
+            .grid()
+            .into_iter()
+            .enumerate()
+            .map(|(i, mut row)| {
+                row.extend((0..n).map(|j| {
+                    if i == j {
+                        RatFunc::one()
+                    } else {
+                        RatFunc::zero()
+                    }
+                }));
+                row
+            })
+            .collect();
+        let rref = self.rref(augmented, n);
+        (rref.pivots.len() == n)
+            .then(|| rref.rows.into_iter().map(|row| row[n..].to_vec()).collect())
+    }
+
+    /// The exact inverse, entries in the normal form; `None` when the matrix
+    /// is not square or generically singular.
+    pub fn inverse(&self) -> Option<SymMatrix> {
+        let inv = self.inverse_grid()?;
+        Some(SymMatrix::from_grid(self.rows, self.cols, &inv))
+    }
+
+    /// The Moore-Penrose pseudo-inverse of a matrix of full (generic) column
+    /// rank, `(M^T M)^-1 M^T`, or of full row rank, `M^T (M M^T)^-1`; `None`
+    /// otherwise. Entries in the normal form.
+    pub fn pinv(&self) -> Option<SymMatrix> {
+        let rank = self.generic_rank();
+        let m = self.grid();
+        let mt = grid_transpose(&m, self.cols);
+        let result = if rank == self.cols {
+            let gram = grid_mul(&mt, &m, self.rows);
+            let inv = SymMatrix::from_grid(self.cols, self.cols, &gram).inverse_grid()?;
+            grid_mul(&inv, &mt, self.cols)
+        } else if rank == self.rows {
+            let gram = grid_mul(&m, &mt, self.cols);
+            let inv = SymMatrix::from_grid(self.rows, self.rows, &gram).inverse_grid()?;
+            grid_mul(&mt, &inv, self.rows)
+        } else {
+            return None;
+        };
+        Some(SymMatrix::from_grid(self.cols, self.rows, &result))
+    }
+
+    /// The null-space vectors of the reduced row echelon form, over rational
+    /// functions: vector `j` has 1 at free column `free[j]`, 0 at the other
+    /// free columns and minus the reduced entries at the pivot columns.
+    fn nullspace_vectors(&self) -> (Vec<Vec<RatFunc>>, Vec<usize>) {
+        let rref = self.rref(self.grid(), self.cols);
+        let free: Vec<usize> = (0..self.cols)
+            .filter(|c| !rref.pivots.contains(c))
+            .collect();
+        let vectors = free
+            .iter()
+            .map(|&f| {
+                let mut v = vec![RatFunc::zero(); self.cols];
+                v[f] = RatFunc::one();
+                for (row, &p) in rref.rows.iter().zip(&rref.pivots) {
+                    v[p] = row[f].neg();
+                }
+                v
+            })
+            .collect();
+        (vectors, free)
+    }
+
+    /// A basis of the null space from the reduced row echelon form over
+    /// rational functions (generic in the symbols), one vector per free column.
+    pub fn nullspace(&self) -> NullSpace {
+        let (vectors, free) = self.nullspace_vectors();
+        let basis = SymMatrix::from_grid(free.len(), self.cols, &vectors).transpose();
+        NullSpace { basis, free }
+    }
+
+    /// A null-space basis with polynomial entries: each reduced vector times
+    /// the least common multiple of its denominators, divided by the gcd of
+    /// its entries, its free coordinate's leading coefficient positive. It
+    /// stays finite where a rational basis has a pole (a tricycle's
+    /// `[l*sin(beta), 0, -cos(beta)]` direction at `beta = pi/2`).
+    pub fn nullspace_polynomial(&self) -> SymMatrix {
+        let (vectors, free) = self.nullspace_vectors();
+        let scaled: Vec<Vec<RatFunc>> = vectors
+            .into_iter()
+            .zip(&free)
+            .map(|(v, &f)| polynomial_vector(v, f))
+            .collect();
+        SymMatrix::from_grid(free.len(), self.cols, &scaled).transpose()
+    }
+}
+
+/// `v` times the lcm of its denominators, divided by the gcd of its entries
+/// (numeric content included), with `v[f]`'s leading coefficient positive.
+fn polynomial_vector(v: Vec<RatFunc>, f: usize) -> Vec<RatFunc> {
+    let lcm = v.iter().fold(Poly::one(), |l, x| {
+        let g = l.gcd(x.denom());
+        l.div_exact(&g)
+            .map_or_else(|| l.mul(x.denom()), |q| q.mul(x.denom()))
+    });
+    let lcm = RatFunc::from_poly(lcm);
+    let v: Vec<RatFunc> = v.iter().map(|x| x.mul(&lcm)).collect();
+    let nonzero: Vec<&RatFunc> = v.iter().filter(|x| !x.is_zero()).collect();
+    let Some(first) = nonzero.first() else {
+        return v;
+    };
+    let g = nonzero
+        .iter()
+        .fold(first.numer().clone(), |g, x| g.gcd(x.numer()));
+    let g = RatFunc::from_poly(g);
+    let v: Vec<RatFunc> = v
+        .iter()
+        .map(|x| x.div(&g).unwrap_or_else(|| x.clone()))
+        .collect();
+    let contents: Vec<BigRational> = v
+        .iter()
+        .filter(|x| !x.is_zero())
+        .map(|x| x.numer().numeric_content())
+        .collect();
+    let mut k = rational_content(contents.iter());
+    if v[f].numer().leading_coefficient().is_negative() {
+        k = -k;
+    }
+    v.iter().map(|x| x.scale(&k.recip())).collect()
+}
+
 /// Prints one row per line, entries separated by `, `.
 impl fmt::Debug for SymMatrix {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -196,5 +537,171 @@ impl fmt::Debug for SymMatrix {
             writeln!(f, "  [{}]", row.join(", "))?;
         }
         write!(f, "]")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn s(name: &str) -> Expr {
+        Expr::sym(name)
+    }
+
+    fn n(k: i64) -> Expr {
+        Expr::int(k)
+    }
+
+    fn strings(m: &SymMatrix) -> Vec<Vec<String>> {
+        (0..m.nrows())
+            .map(|i| (0..m.ncols()).map(|j| m.get(i, j).to_string()).collect())
+            .collect()
+    }
+
+    /// The sliding row of a standard wheel, `[cos(a+b), sin(a+b), l*sin(b)]`.
+    fn sliding_row(alpha: Expr, beta: Expr, l: Expr) -> Vec<Expr> {
+        let ab = &alpha + &beta;
+        vec![ab.cos(), ab.sin(), l * beta.sin()]
+    }
+
+    #[test]
+    fn paper_robot_sliding_rows_and_null_space() {
+        let pi = Expr::pi();
+        let c1 = SymMatrix::from_rows(
+            vec![
+                sliding_row(-(pi.clone() / n(2)), pi.clone(), s("b")),
+                sliding_row(pi / n(2), n(0), s("b")),
+            ],
+            3,
+        );
+        assert_eq!(strings(&c1.canonical()), [["0", "1", "0"], ["0", "1", "0"]]);
+        assert_eq!(c1.generic_rank(), 1);
+        let ns = c1.canonical().nullspace();
+        assert_eq!(strings(&ns.basis), [["1", "0"], ["0", "0"], ["0", "1"]]);
+        assert_eq!(ns.free, [0, 2]);
+        assert!(c1.mul(&ns.basis).is_zero());
+    }
+
+    #[test]
+    fn tricycle_polynomial_null_space_is_finite_at_every_angle() {
+        let beta = s("beta");
+        let m = SymMatrix::from_rows(
+            vec![
+                vec![n(0), n(1), n(0)],
+                vec![beta.cos(), beta.sin(), s("l") * beta.sin()],
+            ],
+            3,
+        );
+        let basis = m.nullspace_polynomial();
+        assert_eq!(strings(&basis), [["-l*sin(beta)"], ["0"], ["cos(beta)"]]);
+        assert!(m.mul(&basis).is_zero());
+        let rational = m.nullspace();
+        assert_eq!(rational.free, [2]);
+        assert_eq!(
+            rational.basis.get(0, 0).to_string(),
+            "-l*sin(beta)/cos(beta)"
+        );
+    }
+
+    #[test]
+    fn generic_rank_ignores_isolated_singular_values() {
+        let x = s("x");
+        let m = SymMatrix::from_rows(vec![vec![&x - &n(1), n(0)], vec![n(0), x.clone()]], 2);
+        assert_eq!(m.generic_rank(), 2);
+        assert_eq!(m.rank_at(&|_| Some(1.0)), Ok(1));
+        assert_eq!(m.rank_at(&|_| None), Err(EvalError::Unbound("x".into())));
+        let dependent = SymMatrix::from_rows(
+            vec![vec![x.clone(), s("y")], vec![n(2) * x, n(2) * s("y")]],
+            2,
+        );
+        assert_eq!(dependent.generic_rank(), 1);
+        assert_eq!(SymMatrix::zeros(2, 3).generic_rank(), 0);
+    }
+
+    #[test]
+    fn determinants() {
+        let m = SymMatrix::from_rows(vec![vec![s("a"), s("b")], vec![s("c"), s("d")]], 2);
+        assert_eq!(m.determinant().to_string(), "a*d - b*c");
+        let phi = s("phi");
+        let rotation = SymMatrix::from_rows(
+            vec![vec![phi.cos(), -phi.sin()], vec![phi.sin(), phi.cos()]],
+            2,
+        );
+        assert_eq!(rotation.determinant().to_string(), "1");
+        let singular = SymMatrix::from_rows(vec![vec![s("a"), s("b")], vec![s("a"), s("b")]], 2);
+        assert_eq!(singular.determinant().to_string(), "0");
+    }
+
+    #[test]
+    fn three_by_three_inverse_is_exact() {
+        let m = SymMatrix::from_rows(
+            vec![
+                vec![n(1), s("x"), n(0)],
+                vec![n(0), n(1), s("y")],
+                vec![s("z"), n(0), n(1)],
+            ],
+            3,
+        );
+        assert_eq!(m.determinant().to_string(), "x*y*z + 1");
+        let inv = m.inverse().unwrap();
+        assert_eq!(inv.get(0, 0).to_string(), "1/(x*y*z + 1)");
+        assert!(m
+            .mul(&inv)
+            .add(&SymMatrix::identity(3).scale(&n(-1)))
+            .is_zero());
+        assert!(inv
+            .mul(&m)
+            .add(&SymMatrix::identity(3).scale(&n(-1)))
+            .is_zero());
+        let singular = SymMatrix::from_rows(vec![vec![s("a"), s("b")], vec![s("a"), s("b")]], 2);
+        assert_eq!(singular.inverse(), None);
+        assert_eq!(SymMatrix::zeros(2, 3).inverse(), None);
+    }
+
+    #[test]
+    fn rotation_inverse_is_its_transpose() {
+        let phi = s("phi");
+        let rotation = SymMatrix::from_rows(
+            vec![
+                vec![phi.cos(), -phi.sin(), n(0)],
+                vec![phi.sin(), phi.cos(), n(0)],
+                vec![n(0), n(0), n(1)],
+            ],
+            3,
+        );
+        assert_eq!(
+            rotation.inverse().unwrap(),
+            rotation.transpose().canonical()
+        );
+    }
+
+    #[test]
+    fn mecanum_pseudo_inverse_is_a_left_inverse() {
+        let c = (Expr::pi() / n(4)).cos();
+        let l = s("L");
+        let row =
+            |sy: i64, sw: i64| vec![c.clone(), n(sy) * c.clone(), n(sw) * c.clone() * l.clone()];
+        let m = SymMatrix::from_rows(vec![row(1, 1), row(-1, -1), row(-1, 1), row(1, -1)], 3);
+        let p = m.pinv().unwrap();
+        assert_eq!((p.nrows(), p.ncols()), (3, 4));
+        assert_eq!(p.get(0, 0).to_string(), "sqrt(2)/4");
+        assert_eq!(p.get(2, 0).to_string(), "sqrt(2)/(4*L)");
+        assert!(p
+            .mul(&m)
+            .add(&SymMatrix::identity(3).scale(&n(-1)))
+            .is_zero());
+    }
+
+    #[test]
+    fn row_rank_pseudo_inverse_is_a_right_inverse() {
+        let m = SymMatrix::from_rows(vec![vec![n(1), s("x")]], 2);
+        let p = m.pinv().unwrap();
+        assert_eq!(strings(&p), [["1/(x^2 + 1)"], ["x/(x^2 + 1)"]]);
+        assert!(m
+            .mul(&p)
+            .add(&SymMatrix::identity(1).scale(&n(-1)))
+            .is_zero());
+        let deficient = SymMatrix::from_rows(vec![vec![n(1), n(1)], vec![n(1), n(1)]], 2);
+        assert_eq!(deficient.pinv(), None);
     }
 }

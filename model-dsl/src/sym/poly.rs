@@ -172,7 +172,7 @@ fn display_cmp(a: &[(Atom, u32)], b: &[(Atom, u32)]) -> Ordering {
 }
 
 /// The positive rational `g` such that `values / g` are coprime integers.
-fn rational_content<'a>(values: impl Iterator<Item = &'a BigRational>) -> BigRational {
+pub fn rational_content<'a>(values: impl Iterator<Item = &'a BigRational>) -> BigRational {
     let mut num = BigInt::zero();
     let mut den = BigInt::one();
     for v in values {
