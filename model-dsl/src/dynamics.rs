@@ -20,9 +20,12 @@
 
 use crate::expr::Expr;
 use crate::model::Model;
+use crate::sym::normal::{canonical, is_zero};
 use crate::sym::SymMatrix;
 
 /// A robot's dynamics in its mobility coordinates `eta`.
+///
+/// Every entry is in the exact normal form of [`crate::sym::normal::canonical`].
 #[derive(Clone, Debug)]
 pub struct Dynamics {
     /// The mobility velocity names, e.g. `["v", "omega"]`.
@@ -121,8 +124,8 @@ pub fn derive_dynamics(
         ],
     );
     let sigma_t = sigma.transpose();
-    let mass_matrix = sigma_t.mul(&inertia).mul(sigma);
-    let force_map = sigma_t.mul(&rolling_rows.transpose());
+    let mass_matrix = sigma_t.mul(&inertia).mul(sigma).map(canonical);
+    let force_map = sigma_t.mul(&rolling_rows.transpose()).map(canonical);
 
     let eta_col = SymMatrix::new(eta.len(), 1, eta.iter().map(Expr::sym).collect());
     let velocity = sigma.mul(&eta_col);
@@ -133,7 +136,12 @@ pub fn derive_dynamics(
         1,
         vec![neg(&mul(&m_omega, vy)), mul(&m_omega, vx), Expr::zero()],
     );
-    let bias: Vec<Expr> = sigma_t.mul(&coriolis).entries().to_vec();
+    let bias: Vec<Expr> = sigma_t
+        .mul(&coriolis)
+        .entries()
+        .iter()
+        .map(canonical)
+        .collect();
 
     let forces = SymMatrix::new(
         actuated.len(),
@@ -188,19 +196,20 @@ fn normal_loads(model: &Model, mass: &Expr, count: usize) -> syn::Result<Vec<Exp
             div(&mul(mass, &Expr::sym("g")), &Expr::int(wheels))
         }
     };
-    Ok(vec![load; count])
+    Ok(vec![canonical(&load); count])
 }
 
 /// Solves `a x = rhs` for a symmetric positive definite `a` by Gaussian
-/// elimination without pivoting; a literally zero pivot means `Sigma` has a
-/// zero column (or depends linearly on the earlier ones in an obvious way).
+/// elimination without pivoting, every entry brought to the exact normal form
+/// as it is made; a pivot that is exactly zero means the columns of `Sigma`
+/// are dependent.
 fn solve_spd(a: &SymMatrix, mut rhs: Vec<Expr>) -> Result<Vec<Expr>, String> {
     let k = rhs.len();
     let mut u: Vec<Vec<Expr>> = (0..k)
         .map(|i| (0..k).map(|j| a.get(i, j).clone()).collect())
         .collect();
     for p in 0..k {
-        if u[p][p].is_zero_literal() {
+        if is_zero(&u[p][p]) {
             return Err(format!(
                 "the mass matrix `Sigma^T M Sigma` is singular at pivot {}; the columns of \
                  `Sigma` must be independent",
@@ -211,14 +220,14 @@ fn solve_spd(a: &SymMatrix, mut rhs: Vec<Expr>) -> Result<Vec<Expr>, String> {
             if u[i][p].is_zero_literal() {
                 continue;
             }
-            let factor = div(&u[i][p], &u[p][p]);
+            let factor = canonical(&div(&u[i][p], &u[p][p]));
             let (above, below) = u.split_at_mut(i);
             let (pivot_row, row) = (&above[p], &mut below[0]);
             for (entry, pivot_entry) in row[p + 1..].iter_mut().zip(&pivot_row[p + 1..]) {
-                *entry = sub(entry, &mul(&factor, pivot_entry));
+                *entry = canonical(&sub(entry, &mul(&factor, pivot_entry)));
             }
             row[p] = Expr::zero();
-            rhs[i] = sub(&rhs[i], &mul(&factor, &rhs[p]));
+            rhs[i] = canonical(&sub(&rhs[i], &mul(&factor, &rhs[p])));
         }
     }
     let mut x = vec![Expr::zero(); k];
@@ -227,7 +236,7 @@ fn solve_spd(a: &SymMatrix, mut rhs: Vec<Expr>) -> Result<Vec<Expr>, String> {
         for j in i + 1..k {
             s = sub(&s, &mul(&u[i][j], &x[j]));
         }
-        x[i] = div(&s, &u[i][i]);
+        x[i] = canonical(&div(&s, &u[i][i]));
     }
     Ok(x)
 }

@@ -7,6 +7,7 @@ use model_dsl::dynamics::{derive_dynamics, net_force_symbol, Dynamics};
 use model_dsl::expr::parse_decimal;
 use model_dsl::model::{Body, Friction, Param, Wheel, WheelKind};
 use model_dsl::sim::{EvaluatedPlant, Plant};
+use model_dsl::sym::normal::{canonical, equivalent};
 use model_dsl::{Expr, Model, SymMatrix};
 use nalgebra::{DMatrix, DVector};
 use proc_macro2::Span;
@@ -136,10 +137,15 @@ fn paper_acceleration_is_eq_21_and_24() {
         (net_force_symbol("right"), net_force_symbol("left")),
         ("F_right".to_string(), "F_left".to_string())
     );
-    // Symbolically: eq. (21) `v_dot = (F_R + F_L)/m`, eq. (24)
-    // `omega_dot = (b F_R - b F_L)/J`, as derived without simplification.
-    assert_eq!(d.acceleration[0].to_string(), "(F_right + F_left)/m");
-    assert_eq!(d.acceleration[1].to_string(), "(b*F_right + -b*F_left)/J");
+    // Symbolically: eq. (21) `v_dot = (F_R + F_L)/m` and eq. (24)
+    // `omega_dot = b (F_R - F_L)/J`, in the exact normal form.
+    let (fr, fl) = (sym("F_right"), sym("F_left"));
+    let eq21 = (&fr + &fl) / sym("m");
+    let eq24 = sym("b") * (&fr - &fl) / sym("J");
+    assert!(equivalent(&d.acceleration[0], &eq21));
+    assert!(equivalent(&d.acceleration[1], &eq24));
+    assert_eq!(d.acceleration, vec![canonical(&eq21), canonical(&eq24)]);
+    assert_eq!(d.acceleration[0].to_string(), "(F_left + F_right)/m");
     let mut points = Points(0x5eed);
     for _ in 0..200 {
         let env = points.env(&["m", "J", "b", "v", "omega", "F_right", "F_left"]);
@@ -166,7 +172,7 @@ fn paper_matrices_are_diag_m_j_and_the_axle() {
     assert_eq!(f.get(1, 1), &-sym("b"));
     // The differential drive does not slide sideways: no Coriolis term.
     assert!(d.bias.iter().all(Expr::is_zero_literal));
-    assert_eq!(d.normal_loads, vec![sym("m") * sym("g"); 2]);
+    assert_eq!(d.normal_loads, vec![canonical(&(sym("m") * sym("g"))); 2]);
 }
 
 /// Three Swedish-like wheels at 120 degrees and `Sigma = I`: every body
@@ -202,6 +208,9 @@ fn omni() -> (Model, Dynamics) {
 fn omni_bias_is_the_coriolis_term() {
     let (_, d) = omni();
     assert!(d.bias[2].is_zero_literal());
+    let (m, w) = (sym("m"), sym("omega"));
+    assert!(equivalent(&d.bias[0], &-(&m * &w * sym("v_y"))));
+    assert!(equivalent(&d.bias[1], &(&m * &w * sym("v"))));
     let mut points = Points(0x0a11);
     for _ in 0..100 {
         let env = points.env(&["m", "v", "v_y", "omega"]);
@@ -334,6 +343,17 @@ fn mismatched_shapes_and_unknown_wheels_are_errors() {
         err.to_string(),
         "the mass matrix `Sigma^T M Sigma` is singular at pivot 1; the columns of `Sigma` must be independent"
     );
+    // Dependent columns: the second pivot vanishes exactly after elimination.
+    let dependent = SymMatrix::from_rows(
+        vec![
+            vec![Expr::one(), Expr::int(2)],
+            vec![Expr::zero(), Expr::zero()],
+            vec![Expr::one(), Expr::int(2)],
+        ],
+        2,
+    );
+    let err = derive_dynamics(&model, &dependent, &eta, &rolling, &actuated).unwrap_err();
+    assert!(err.to_string().contains("singular at pivot 2"), "{err}");
 }
 
 /// The paper's plant as one would write it by hand from eq. (21), (24).
