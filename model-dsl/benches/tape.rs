@@ -77,6 +77,10 @@ fn bench_acceleration(c: &mut Criterion) {
 
     let tape = Tape::compile_with_constants(&dynamics.acceleration, &inputs, &params)
         .expect("every symbol is bound");
+    for e in &dynamics.acceleration {
+        eprintln!("acceleration: {e}");
+    }
+    eprintln!("tape: {:?}", tape.op_counts());
     let mut scratch = Vec::new();
     let mut out = [0.0; 2];
     c.bench_function("paper acceleration: tape", |bench| {

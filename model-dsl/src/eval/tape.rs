@@ -282,6 +282,8 @@ impl<'a> Builder<'a> {
             Value::Const(c) => Value::Const(-c),
             Value::Reg(r) => match self.instr_at(r) {
                 Some(Instr::Neg(inner)) => Value::Reg(inner),
+                // `-(a - b)` is `b - a`: no negation left to run.
+                Some(Instr::Sub(a, b)) => self.emit(Instr::Sub(b, a)),
                 _ => self.emit(Instr::Neg(r)),
             },
         }
@@ -315,6 +317,16 @@ impl<'a> Builder<'a> {
             (Value::Const(x), Value::Const(y)) => Value::Const(x * y),
             (Value::Const(1.0), other) | (other, Value::Const(1.0)) => other,
             (Value::Const(-1.0), other) | (other, Value::Const(-1.0)) => self.neg(other),
+            // `c * -x` is `(-c) * x`: the sign moves into the constant.
+            (Value::Const(c), Value::Reg(r)) | (Value::Reg(r), Value::Const(c)) => {
+                match self.instr_at(r) {
+                    Some(Instr::Neg(inner)) => self.mul(Value::Const(-c), Value::Reg(inner)),
+                    _ => {
+                        let k = self.reg(Value::Const(c));
+                        self.emit(Instr::Mul(k.min(r), k.max(r)))
+                    }
+                }
+            }
             _ => {
                 let (a, b) = (self.reg(a), self.reg(b));
                 self.emit(Instr::Mul(a.min(b), a.max(b)))
@@ -388,15 +400,59 @@ impl<'a> Builder<'a> {
         Value::Reg(INSTR_TAG | i as Reg)
     }
 
-    /// Renumbers the tagged registers into the final layout.
+    /// Drops the instructions and constants no output needs (a peephole
+    /// rewrite can leave the instruction it looked through unused), then
+    /// renumbers the tagged registers into the final layout.
     fn finish(self, outputs: Vec<Value>) -> Tape {
+        let mut live_instrs = vec![false; self.instrs.len()];
+        let mut live_consts = vec![false; self.constants.len()];
+        let mut mark = |r: Reg, live_instrs: &mut Vec<bool>| {
+            if r & INSTR_TAG != 0 {
+                live_instrs[(r & !INSTR_TAG) as usize] = true;
+            } else if r & CONST_TAG != 0 {
+                live_consts[(r & !CONST_TAG) as usize] = true;
+            }
+        };
+        for v in &outputs {
+            if let Value::Reg(r) = *v {
+                mark(r, &mut live_instrs);
+            }
+        }
+        // Operands are always earlier instructions, so one backward pass
+        // finds everything live.
+        for i in (0..self.instrs.len()).rev() {
+            if live_instrs[i] {
+                let (a, b) = self.instrs[i].operands();
+                mark(a, &mut live_instrs);
+                if let Some(b) = b {
+                    mark(b, &mut live_instrs);
+                }
+            }
+        }
+        let renumber = |live: &[bool]| {
+            let mut next = 0;
+            live.iter()
+                .map(|&l| {
+                    let i = next;
+                    next += usize::from(l);
+                    i as Reg
+                })
+                .collect::<Vec<Reg>>()
+        };
+        let (instr_index, const_index) = (renumber(&live_instrs), renumber(&live_consts));
+        let constants: Vec<f64> = self
+            .constants
+            .iter()
+            .zip(&live_consts)
+            .filter_map(|(&c, &l)| l.then_some(c))
+            .collect();
         let inputs = self.inputs.len() as Reg;
-        let constants = self.constants.len() as Reg;
+        let base = inputs + constants.len() as Reg;
         let place = |r: Reg| {
             if r & INSTR_TAG != 0 {
-                inputs + constants + (r & !INSTR_TAG)
+                base + instr_index[(r & !INSTR_TAG) as usize]
             } else if r & CONST_TAG != 0 {
-                inputs + (r & !CONST_TAG)
+                inputs + const_index[(r & !CONST_TAG) as usize]
             } else {
                 r
             }
@@ -404,14 +460,9 @@ impl<'a> Builder<'a> {
         let instrs = self
             .instrs
             .iter()
-            .map(|instr| match *instr {
-                Instr::Add(a, b) => Instr::Add(place(a), place(b)),
-                Instr::Sub(a, b) => Instr::Sub(place(a), place(b)),
-                Instr::Mul(a, b) => Instr::Mul(place(a), place(b)),
-                Instr::Div(a, b) => Instr::Div(place(a), place(b)),
-                Instr::Neg(a) => Instr::Neg(place(a)),
-                Instr::Func(f, a) => Instr::Func(f, place(a)),
-            })
+            .zip(&live_instrs)
+            .filter(|(_, &l)| l)
+            .map(|(instr, _)| instr.map_operands(place))
             .collect();
         let outputs = outputs
             .into_iter()
@@ -422,9 +473,33 @@ impl<'a> Builder<'a> {
             .collect();
         Tape {
             inputs: self.inputs.len(),
-            constants: self.constants,
+            constants,
             instrs,
             outputs,
+        }
+    }
+}
+
+impl Instr {
+    /// The registers the instruction reads.
+    fn operands(&self) -> (Reg, Option<Reg>) {
+        match *self {
+            Instr::Add(a, b) | Instr::Sub(a, b) | Instr::Mul(a, b) | Instr::Div(a, b) => {
+                (a, Some(b))
+            }
+            Instr::Neg(a) | Instr::Func(_, a) => (a, None),
+        }
+    }
+
+    /// The same instruction reading the registers `f` gives.
+    fn map_operands(&self, f: impl Fn(Reg) -> Reg) -> Instr {
+        match *self {
+            Instr::Add(a, b) => Instr::Add(f(a), f(b)),
+            Instr::Sub(a, b) => Instr::Sub(f(a), f(b)),
+            Instr::Mul(a, b) => Instr::Mul(f(a), f(b)),
+            Instr::Div(a, b) => Instr::Div(f(a), f(b)),
+            Instr::Neg(a) => Instr::Neg(f(a)),
+            Instr::Func(g, a) => Instr::Func(g, f(a)),
         }
     }
 }
@@ -493,6 +568,19 @@ mod tests {
         assert_eq!(counts.mul, 3);
         assert_eq!(counts.div, 1);
         assert_eq!(tape.eval_vec(&[2.0]), vec![4.0, 32.0, 0.25]);
+    }
+
+    #[test]
+    fn signs_move_into_subtractions_and_constants() {
+        let (a, b) = (Expr::sym("a"), Expr::sym("b"));
+        let tape = Tape::compile(
+            &[-(&a - &b), -a.clone() * Expr::int(3)],
+            &names(&["a", "b"]),
+        )
+        .unwrap();
+        let counts = tape.op_counts();
+        assert_eq!((counts.add, counts.mul, counts.neg), (1, 1, 0));
+        assert_eq!(tape.eval_vec(&[2.0, 5.0]), vec![3.0, -6.0]);
     }
 
     #[test]
