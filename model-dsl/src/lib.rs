@@ -6,10 +6,13 @@
 //! matrix, mobility class and kinematic model (paper eq. 5-19).
 
 pub mod builder;
+pub mod dynamics;
 pub mod error;
+pub mod eval;
 pub mod expr;
 pub mod model;
 pub mod parse;
+pub mod sim;
 pub mod sym;
 
 pub use error::{Diagnostic, Error};
@@ -17,4 +20,3 @@ pub use expr::{Expr, ExprKind, Func};
 pub use model::Model;
 pub use parse::{parse_expr, parse_str, parse_tokens};
 pub use sym::SymMatrix;
-pub mod sim;
