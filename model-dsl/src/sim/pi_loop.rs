@@ -1,0 +1,243 @@
+//! The internal PI loop of paper Fig. 1 and 4: velocity errors to traction
+//! forces, saturated at the motor's force limit, with anti-windup.
+//!
+//! Anti-windup is **conditional integration**: a channel's integrator holds
+//! while a wheel it drives is saturated and the channel's error would push
+//! that wheel further into saturation; otherwise it integrates the error.
+//! Unlike back-calculation it needs no extra tracking gain, and it keeps the
+//! loop's right-hand side piecewise smooth: the saturation of each wheel and
+//! the sign of each channel's error are part of the simulator's mode, and
+//! their switches are events located in time (see `hybrid.rs`).
+
+use super::SimError;
+use crate::model::LoopKind;
+use nalgebra::DMatrix;
+
+/// The controller of the model file's `controller` block, numerically.
+///
+/// Gains per channel (one value is shared by every channel): for
+/// `LoopKind::Body` the channels are the mobility velocities `eta` (for the
+/// paper `v` then `omega`; `kp` in N/(m/s) and N m/(rad/s), `ki` in N/m and
+/// N m/rad); for `LoopKind::Wheels` the rim speeds of the actuated wheels
+/// (`kp` in N/(m/s), `ki` in N/m). `force_limit` (N, > 0, may be infinite)
+/// bounds every wheel's traction force.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PiConfig {
+    pub loop_kind: LoopKind,
+    pub kp: Vec<f64>,
+    pub ki: Vec<f64>,
+    pub force_limit: f64,
+}
+
+/// The saturation and anti-windup state of the loop, constant in a mode.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct PiMode {
+    /// Per wheel: `+1`/`-1` saturated at `+-force_limit`, `0` linear.
+    pub sat: Vec<i8>,
+    /// Per channel: the integrator holds (conditional integration).
+    pub hold: Vec<bool>,
+    /// Per channel: the sign of the error when the mode began, `0` if the
+    /// channel cannot wind up (no saturated wheel depends on it).
+    pub err_sign: Vec<f64>,
+}
+
+/// A [`PiConfig`] checked against a plant, with its setpoint.
+#[derive(Clone, Debug)]
+pub(crate) struct PiLoop {
+    pub loop_kind: LoopKind,
+    pub kp: Vec<f64>,
+    pub ki: Vec<f64>,
+    pub limit: f64,
+    pub setpoint: Vec<f64>,
+    /// `wheels x channels`: a channel output's share of each wheel's force.
+    /// `pinv(force_map)` for the body loop (least-squares allocation of the
+    /// generalised force `[F, tau]`), the identity for the wheel loop.
+    pub alloc: DMatrix<f64>,
+}
+
+impl PiLoop {
+    /// Checks the gains and the setpoint against a plant with the given
+    /// `force_map` (`k x wheels`).
+    pub fn new(
+        config: &PiConfig,
+        setpoint: &[f64],
+        force_map: &DMatrix<f64>,
+    ) -> Result<PiLoop, SimError> {
+        let (k, n) = force_map.shape();
+        let (channels, what) = match config.loop_kind {
+            LoopKind::Body => (k, "mobility velocities"),
+            LoopKind::Wheels => (n, "actuated wheels"),
+        };
+        if setpoint.len() != channels {
+            return Err(SimError::new(format!(
+                "the setpoint has {} values; the loop needs one per channel ({channels} {what})",
+                setpoint.len()
+            )));
+        }
+        if let Some(bad) = setpoint.iter().find(|s| !s.is_finite()) {
+            return Err(SimError::new(format!(
+                "setpoint value {bad} is not a finite number"
+            )));
+        }
+        let kp = broadcast("kp", &config.kp, channels)?;
+        let ki = broadcast("ki", &config.ki, channels)?;
+        if config.force_limit.is_nan() || config.force_limit <= 0.0 {
+            return Err(SimError::new(format!(
+                "`force_limit = {}` must be > 0",
+                config.force_limit
+            )));
+        }
+        let alloc = match config.loop_kind {
+            LoopKind::Body => pseudo_inverse(force_map)?,
+            LoopKind::Wheels => DMatrix::identity(n, n),
+        };
+        Ok(PiLoop {
+            loop_kind: config.loop_kind,
+            kp,
+            ki,
+            limit: config.force_limit,
+            setpoint: setpoint.to_vec(),
+            alloc,
+        })
+    }
+
+    pub fn channels(&self) -> usize {
+        self.setpoint.len()
+    }
+
+    /// The velocity errors `e = w - q` (paper Fig. 4).
+    pub fn errors(&self, eta: &[f64], rim_speed: &[f64]) -> Vec<f64> {
+        let measured = match self.loop_kind {
+            LoopKind::Body => eta,
+            LoopKind::Wheels => rim_speed,
+        };
+        self.setpoint
+            .iter()
+            .zip(measured)
+            .map(|(w, q)| w - q)
+            .collect()
+    }
+
+    /// The unsaturated wheel commands `alloc (kp e + ki integral)`.
+    pub fn commands(&self, err: &[f64], integral: &[f64]) -> Vec<f64> {
+        let out: Vec<f64> = (0..self.channels())
+            .map(|c| self.kp[c] * err[c] + self.ki[c] * integral[c])
+            .collect();
+        (0..self.alloc.nrows())
+            .map(|i| (0..out.len()).map(|c| self.alloc[(i, c)] * out[c]).sum())
+            .collect()
+    }
+
+    /// The traction forces the mode's saturation gives the commands.
+    pub fn forces(&self, commands: &[f64], mode: &PiMode) -> Vec<f64> {
+        commands
+            .iter()
+            .zip(&mode.sat)
+            .map(|(&u, &s)| if s == 0 { u } else { f64::from(s) * self.limit })
+            .collect()
+    }
+
+    /// The mode the state is in: a wheel is saturated when its command
+    /// exceeds the limit strictly; a channel holds when some saturated wheel
+    /// it drives would be pushed further by integrating its error.
+    pub fn mode(&self, err: &[f64], commands: &[f64]) -> PiMode {
+        let sat: Vec<i8> = commands
+            .iter()
+            .map(|&u| {
+                if u > self.limit {
+                    1
+                } else if u < -self.limit {
+                    -1
+                } else {
+                    0
+                }
+            })
+            .collect();
+        let mut hold = vec![false; self.channels()];
+        let mut err_sign = vec![0.0; self.channels()];
+        for c in 0..self.channels() {
+            for (i, &s) in sat.iter().enumerate() {
+                let push = f64::from(s) * self.alloc[(i, c)] * self.ki[c];
+                if push != 0.0 {
+                    err_sign[c] = sign(err[c]);
+                    if push * err[c] > 0.0 {
+                        hold[c] = true;
+                    }
+                }
+            }
+        }
+        PiMode {
+            sat,
+            hold,
+            err_sign,
+        }
+    }
+
+    /// The integrators' rates: the error, or 0 while holding.
+    pub fn integral_rates(&self, err: &[f64], mode: &PiMode) -> Vec<f64> {
+        err.iter()
+            .zip(&mode.hold)
+            .map(|(&e, &h)| if h { 0.0 } else { e })
+            .collect()
+    }
+
+    /// Event functions of the mode, each `>= 0` inside it: per wheel the
+    /// distance to the saturation switch (`limit^2 - u^2` while linear,
+    /// `s u - limit` while saturated at `s`), then per channel that can wind
+    /// up its error times the error's sign at the mode's start.
+    pub fn event_values(&self, err: &[f64], commands: &[f64], mode: &PiMode, out: &mut Vec<f64>) {
+        for (&u, &s) in commands.iter().zip(&mode.sat) {
+            out.push(if s == 0 {
+                self.limit * self.limit - u * u
+            } else {
+                f64::from(s) * u - self.limit
+            });
+        }
+        for (&e, &sign) in err.iter().zip(&mode.err_sign) {
+            out.push(sign * e);
+        }
+    }
+}
+
+/// `-1`, `0` or `1` (unlike `f64::signum`, zero maps to zero).
+pub(crate) fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+fn broadcast(name: &str, gains: &[f64], channels: usize) -> Result<Vec<f64>, SimError> {
+    let gains = match gains.len() {
+        1 => vec![gains[0]; channels],
+        n if n == channels => gains.to_vec(),
+        n => {
+            return Err(SimError::new(format!(
+                "`{name}` has {n} gains; give one, or one per channel ({channels})"
+            )))
+        }
+    };
+    if let Some(bad) = gains.iter().find(|g| !g.is_finite() || **g < 0.0) {
+        return Err(SimError::new(format!(
+            "`{name}` gain {bad} must be a finite number >= 0"
+        )));
+    }
+    Ok(gains)
+}
+
+/// Moore-Penrose pseudo-inverse with a tolerance relative to the largest
+/// singular value.
+pub(crate) fn pseudo_inverse(a: &DMatrix<f64>) -> Result<DMatrix<f64>, SimError> {
+    let (r, c) = a.shape();
+    if r == 0 || c == 0 {
+        return Ok(DMatrix::zeros(c, r));
+    }
+    let svd = a.clone().svd(true, true);
+    let largest = svd.singular_values.max();
+    let tol = largest * f64::EPSILON * r.max(c) as f64;
+    svd.pseudo_inverse(tol)
+        .map_err(|e| SimError::new(format!("pseudo-inverse failed: {e}")))
+}

@@ -1,0 +1,396 @@
+//! The stepping loop: RK4 or Dormand-Prince between mode switches, with the
+//! switches located in time by root finding on the step size.
+//!
+//! A step from `t` of size `h` is taken in the current mode; if some event
+//! function (`hybrid.rs`) is negative at its end, the earliest zero of their
+//! minimum `g(tau)`, each value taken after a step of size `tau` from `t`
+//! with the same method, is bracketed by the Illinois method to
+//! `1e-13 h`; the step is redone to the bracket's far end (where the
+//! switching condition holds strictly), the mode is re-resolved there, and
+//! the remainder of the step follows in the new mode. Output samples and
+//! input breakpoints are step boundaries.
+
+use super::dopri::dopri_step;
+use super::hybrid::{Mode, System};
+use super::pi_loop::sign;
+use super::rk4::rk4_step;
+use super::simulate::{Event, EventKind, Integrator, Sample, SimConfig, Trajectory};
+use super::SimError;
+
+/// Switches at one instant beyond this many mean the modes chatter.
+const MAX_SWITCHES_AT_ONCE: usize = 64;
+
+/// Relative width of a located event's bracket, in units of the step.
+const EVENT_TOL: f64 = 1e-13;
+
+pub(crate) fn run(
+    system: &System,
+    initial: super::hybrid::Full,
+    config: &SimConfig,
+    breakpoints: &[f64],
+) -> Result<Trajectory, SimError> {
+    let (sample_times, stops) = schedule(config, breakpoints);
+    let rim: Vec<f64> = (0..system.n)
+        .map(|i| {
+            (0..system.k)
+                .map(|r| system.force_map()[(r, i)] * initial.eta[r])
+                .sum()
+        })
+        .collect();
+    let dir: Vec<f64> = rim.iter().map(|&v| sign(v)).collect();
+    let (mut mode, full) = system.resolve(0.0, &initial, &vec![false; system.n], &dir)?;
+    let mut y = system.reduce(&mode, &full);
+    let mut t = 0.0;
+    let mut samples = vec![sample(system, &mode, t, &y)];
+    let mut events = Vec::new();
+    let mut stepper = Stepper::new(config);
+    let mut next_sample = 1;
+    let mut switches_here = 0;
+    let mut last_switch = f64::NEG_INFINITY;
+    let mut g = Vec::new();
+    for &stop in &stops[1..] {
+        let grid = stepper.grid(t, stop);
+        let mut grid_index = 0;
+        while t < stop {
+            system.event_values(&mode, t, &y, &mut g);
+            if g.iter().any(|&v| v < 0.0) {
+                switch(system, &mut mode, &mut y, t, &mut events)?;
+                count_switch(&mut switches_here, &mut last_switch, t)?;
+                continue;
+            }
+            let target = match &grid {
+                Some(points) => {
+                    while points[grid_index] <= t {
+                        grid_index += 1;
+                    }
+                    points[grid_index]
+                }
+                None => stop,
+            };
+            let (h, y_end) = stepper.step(system, &mode, t, &y, target)?;
+            let end = if h == target - t { target } else { t + h };
+            system.event_values(&mode, end, &y_end, &mut g);
+            let triggered: Vec<usize> = (0..g.len()).filter(|&j| g[j] < 0.0).collect();
+            if triggered.is_empty() {
+                t = end;
+                y = y_end;
+                stepper.accept();
+                continue;
+            }
+            if config.locate_events {
+                let tau = locate(system, &mode, &stepper, t, &y, h, &triggered)?;
+                let (t_event, y_event) = if tau >= h {
+                    (end, y_end)
+                } else {
+                    (
+                        (t + tau).min(end),
+                        stepper.fixed_step(system, &mode, t, &y, tau),
+                    )
+                };
+                t = t_event;
+                y = y_event;
+            } else {
+                t = end;
+                y = y_end;
+            }
+            stepper.accept();
+            check_finite(&y, t)?;
+            switch(system, &mut mode, &mut y, t, &mut events)?;
+            count_switch(&mut switches_here, &mut last_switch, t)?;
+        }
+        t = stop;
+        check_finite(&y, t)?;
+        if next_sample < sample_times.len() && sample_times[next_sample] == stop {
+            samples.push(sample(system, &mode, t, &y));
+            next_sample += 1;
+        }
+    }
+    Ok(Trajectory { samples, events })
+}
+
+/// Output times `0, dt, 2 dt, .. <= duration` plus the duration itself, and
+/// the stops: those with the breakpoints inside `(0, duration)`, sorted.
+fn schedule(config: &SimConfig, breakpoints: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let count = (config.duration / config.dt + 1e-9).floor() as usize;
+    let mut samples: Vec<f64> = (0..=count).map(|i| i as f64 * config.dt).collect();
+    let last = *samples.last().unwrap_or(&0.0);
+    if config.duration - last > 1e-9 * config.dt {
+        samples.push(config.duration);
+    } else if let Some(l) = samples.last_mut() {
+        *l = l.min(config.duration);
+    }
+    let mut stops = samples.clone();
+    let merge = 1e-12 * config.dt.max(config.duration);
+    for &b in breakpoints {
+        if b > 0.0 && b < config.duration && stops.iter().all(|&s| (s - b).abs() > merge) {
+            stops.push(b);
+        }
+    }
+    stops.sort_by(f64::total_cmp);
+    (samples, stops)
+}
+
+/// Re-resolves the mode at `t` and records what changed.
+fn switch(
+    system: &System,
+    mode: &mut Mode,
+    y: &mut Vec<f64>,
+    t: f64,
+    events: &mut Vec<Event>,
+) -> Result<(), SimError> {
+    let full = system.expand(mode, y);
+    let (next, projected) = system.resolve(t, &full, &mode.stuck, &mode.dir)?;
+    let mut push = |kind, index| events.push(Event { t, kind, index });
+    for i in 0..system.n {
+        match (mode.stuck[i], next.stuck[i]) {
+            (false, true) => push(EventKind::Stick, i),
+            (true, false) => push(EventKind::Breakaway, i),
+            (false, false) if mode.dir[i] * next.dir[i] < 0.0 => push(EventKind::Reverse, i),
+            _ => {}
+        }
+    }
+    if let (Some(old), Some(new)) = (&mode.pi, &next.pi) {
+        for (i, (&a, &b)) in old.sat.iter().zip(&new.sat).enumerate() {
+            if a != b {
+                push(
+                    if b == 0 {
+                        EventKind::Desaturate
+                    } else {
+                        EventKind::Saturate
+                    },
+                    i,
+                );
+            }
+        }
+        for (c, (&a, &b)) in old.hold.iter().zip(&new.hold).enumerate() {
+            if a != b {
+                push(
+                    if b {
+                        EventKind::Hold
+                    } else {
+                        EventKind::Release
+                    },
+                    c,
+                );
+            }
+        }
+    }
+    *y = system.reduce(&next, &projected);
+    *mode = next;
+    Ok(())
+}
+
+fn count_switch(count: &mut usize, last: &mut f64, t: f64) -> Result<(), SimError> {
+    if t - *last <= 1e-12 * (1.0 + t.abs()) {
+        *count += 1;
+        if *count > MAX_SWITCHES_AT_ONCE {
+            return Err(SimError::new(format!(
+                "the stick/slip and controller modes do not settle at t = {t} s (more than {MAX_SWITCHES_AT_ONCE} switches at one instant)"
+            )));
+        }
+    } else {
+        *count = 1;
+    }
+    *last = t;
+    Ok(())
+}
+
+fn check_finite(y: &[f64], t: f64) -> Result<(), SimError> {
+    if y.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(SimError::new(format!(
+            "the state is no longer finite at t = {t} s"
+        )))
+    }
+}
+
+fn sample(system: &System, mode: &Mode, t: f64, y: &[f64]) -> Sample {
+    let point = system.evaluate(mode, t, y, None);
+    let full = system.expand(mode, y);
+    Sample {
+        t,
+        pose: full.pose,
+        eta: point.eta,
+        rim_speed: point.rim,
+        force: point.force,
+        friction: point.friction,
+        stuck: mode.stuck.clone(),
+        wheel_angle: full.wheel_angle,
+    }
+}
+
+/// The earliest `tau` in `(0, h]` where one of the `triggered` event
+/// functions is negative, to within `EVENT_TOL h`: the far end of an
+/// Illinois (modified regula falsi) bracket on their minimum.
+fn locate(
+    system: &System,
+    mode: &Mode,
+    stepper: &Stepper,
+    t: f64,
+    y: &[f64],
+    h: f64,
+    triggered: &[usize],
+) -> Result<f64, SimError> {
+    let mut values = Vec::new();
+    let mut g = |tau: f64| {
+        let y_tau = stepper.fixed_step(system, mode, t, y, tau);
+        system.event_values(mode, t + tau, &y_tau, &mut values);
+        triggered
+            .iter()
+            .map(|&j| values[j])
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (mut a, mut fa) = (0.0, g(0.0));
+    let (mut b, mut fb) = (h, g(h));
+    if fa < 0.0 {
+        return Ok(0.0);
+    }
+    if fb >= 0.0 {
+        return Ok(h);
+    }
+    let tol = EVENT_TOL * h;
+    let mut side = 0;
+    for _ in 0..200 {
+        if b - a <= tol {
+            break;
+        }
+        let mut c = if fa - fb > 0.0 {
+            a + fa * (b - a) / (fa - fb)
+        } else {
+            0.5 * (a + b)
+        };
+        c = c.clamp(a + 0.25 * tol, b - 0.25 * tol);
+        let fc = g(c);
+        if !fc.is_finite() {
+            return Err(SimError::new(format!(
+                "an event function is not finite at t = {} s",
+                t + c
+            )));
+        }
+        if fc < 0.0 {
+            b = c;
+            fb = fc;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        } else {
+            a = c;
+            fa = fc;
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    Ok(b)
+}
+
+/// The integrator and its step-size state.
+struct Stepper {
+    integrator: Integrator,
+    /// Dormand-Prince: the step size to try next.
+    h: f64,
+    /// Dormand-Prince: the step size to continue with after `accept`.
+    next_h: f64,
+}
+
+impl Stepper {
+    fn new(config: &SimConfig) -> Stepper {
+        let h = config.dt.min(config.duration.max(config.dt)) * 0.1;
+        Stepper {
+            integrator: config.integrator,
+            h,
+            next_h: h,
+        }
+    }
+
+    /// RK4: the equal sub-steps of `[t, stop]`, each at most `step`
+    /// (the last exactly `stop`). Dormand-Prince: none (adaptive).
+    fn grid(&self, t: f64, stop: f64) -> Option<Vec<f64>> {
+        match self.integrator {
+            Integrator::Rk4 { step } => {
+                let count = ((stop - t) / step - 1e-9).ceil().max(1.0) as usize;
+                let h = (stop - t) / count as f64;
+                let mut points: Vec<f64> = (1..count).map(|j| t + j as f64 * h).collect();
+                points.push(stop);
+                Some(points)
+            }
+            Integrator::DormandPrince { .. } => None,
+        }
+    }
+
+    /// One step from `t` in `mode` that ends at or before `target`: RK4
+    /// exactly to `target`; Dormand-Prince with step-size control (rejected
+    /// steps are retried smaller). Returns the step size and the state.
+    fn step(
+        &mut self,
+        system: &System,
+        mode: &Mode,
+        t: f64,
+        y: &[f64],
+        target: f64,
+    ) -> Result<(f64, Vec<f64>), SimError> {
+        let mut f = |t: f64, y: &[f64], dy: &mut [f64]| {
+            system.evaluate(mode, t, y, Some(dy));
+        };
+        let mut out = vec![0.0; y.len()];
+        match self.integrator {
+            Integrator::Rk4 { .. } => {
+                let h = target - t;
+                rk4_step(&mut f, t, y, h, &mut out);
+                Ok((h, out))
+            }
+            Integrator::DormandPrince { rtol, atol } => loop {
+                let remaining = target - t;
+                let clamped = self.h >= remaining * (1.0 - 1e-9);
+                let h = if clamped { remaining } else { self.h };
+                let err = dopri_step(&mut f, t, y, h, rtol, atol, &mut out);
+                let factor = if err == 0.0 {
+                    5.0
+                } else {
+                    (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+                };
+                if err <= 1.0 {
+                    self.next_h = if clamped {
+                        self.h.max(h * factor)
+                    } else {
+                        h * factor
+                    };
+                    return Ok((h, out));
+                }
+                if !err.is_finite() {
+                    self.h = 0.2 * h;
+                } else {
+                    self.h = h * factor;
+                }
+                if self.h <= 1e-15 * (1.0 + t.abs()) {
+                    return Err(SimError::new(format!(
+                        "the step size underflowed at t = {t} s"
+                    )));
+                }
+            },
+        }
+    }
+
+    /// Commits the step-size proposal of the last accepted step.
+    fn accept(&mut self) {
+        self.h = self.next_h;
+    }
+
+    /// One step of size `tau` without error control (for event location).
+    fn fixed_step(&self, system: &System, mode: &Mode, t: f64, y: &[f64], tau: f64) -> Vec<f64> {
+        let mut f = |t: f64, y: &[f64], dy: &mut [f64]| {
+            system.evaluate(mode, t, y, Some(dy));
+        };
+        let mut out = vec![0.0; y.len()];
+        match self.integrator {
+            Integrator::Rk4 { .. } => rk4_step(&mut f, t, y, tau, &mut out),
+            Integrator::DormandPrince { rtol, atol } => {
+                dopri_step(&mut f, t, y, tau, rtol, atol, &mut out);
+            }
+        }
+        out
+    }
+}

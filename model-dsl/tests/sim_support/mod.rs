@@ -1,0 +1,122 @@
+//! Hand-written plants and the paper's parameters for the simulator tests.
+#![allow(dead_code)]
+
+use model_dsl::sim::{FrictionLaw, Plant};
+use nalgebra::DMatrix;
+
+/// Paper section 3: `m = 0.5 kg`, `J = 5e-4 kg m^2`; the project's `b` and `r`.
+pub const M: f64 = 0.5;
+pub const J: f64 = 5e-4;
+pub const B: f64 = 0.05;
+pub const R: f64 = 0.02;
+pub const G: f64 = 9.81;
+
+/// The paper's differential drive, wheels `[right, left]`: `eta = [v, omega]`,
+/// eq. (21), (24): `m v_dot = F_R + F_L`, `J omega_dot = b (F_R - F_L)`.
+pub struct DiffDrive {
+    pub m: f64,
+    pub j: f64,
+    pub b: f64,
+    pub r: f64,
+}
+
+pub fn paper_robot() -> DiffDrive {
+    DiffDrive {
+        m: M,
+        j: J,
+        b: B,
+        r: R,
+    }
+}
+
+impl Plant for DiffDrive {
+    fn mobility(&self) -> usize {
+        2
+    }
+    fn wheels(&self) -> usize {
+        2
+    }
+    fn mass_matrix(&self) -> DMatrix<f64> {
+        DMatrix::from_row_slice(2, 2, &[self.m, 0.0, 0.0, self.j])
+    }
+    fn force_map(&self) -> DMatrix<f64> {
+        DMatrix::from_row_slice(2, 2, &[1.0, 1.0, self.b, -self.b])
+    }
+    fn bias(&self, _eta: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+    }
+    fn body_velocity(&self, eta: &[f64]) -> [f64; 3] {
+        [eta[0], 0.0, eta[1]]
+    }
+    fn wheel_radius(&self, _i: usize) -> f64 {
+        self.r
+    }
+}
+
+/// An omnidirectional robot with Swedish 90-degree wheels at angles `a_i`
+/// on a circle of radius `l` about its centre of mass, `eta` the robot-frame
+/// velocity `[vx, vy, omega]`. Newton-Euler in the rotating robot frame:
+/// `m (v_dot + omega x v) = F`, so `bias = [-m omega vy, m omega vx, 0]`;
+/// wheel `i` pushes along `(-sin a_i, cos a_i)` with moment arm `l`.
+pub struct Omni {
+    pub m: f64,
+    pub j: f64,
+    pub l: f64,
+    pub r: f64,
+    pub angles: Vec<f64>,
+}
+
+impl Plant for Omni {
+    fn mobility(&self) -> usize {
+        3
+    }
+    fn wheels(&self) -> usize {
+        self.angles.len()
+    }
+    fn mass_matrix(&self) -> DMatrix<f64> {
+        DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![self.m, self.m, self.j]))
+    }
+    fn force_map(&self) -> DMatrix<f64> {
+        DMatrix::from_fn(3, self.angles.len(), |r, c| match r {
+            0 => -self.angles[c].sin(),
+            1 => self.angles[c].cos(),
+            _ => self.l,
+        })
+    }
+    fn bias(&self, eta: &[f64], out: &mut [f64]) {
+        out[0] = -self.m * eta[2] * eta[1];
+        out[1] = self.m * eta[2] * eta[0];
+        out[2] = 0.0;
+    }
+    fn body_velocity(&self, eta: &[f64]) -> [f64; 3] {
+        [eta[0], eta[1], eta[2]]
+    }
+    fn wheel_radius(&self, _i: usize) -> f64 {
+        0.03
+    }
+}
+
+pub fn omni(wheels: usize) -> Omni {
+    let angles = (0..wheels)
+        .map(|i| std::f64::consts::TAU * i as f64 / wheels as f64)
+        .collect();
+    Omni {
+        m: 1.5,
+        j: 0.02,
+        l: 0.1,
+        r: 0.03,
+        angles,
+    }
+}
+
+/// The paper's friction: `mu_k = mu_s = 0.05`, `mu_v = 0.1`, `c_s = 20`,
+/// `F_N = m g` per wheel (eq. 25).
+pub fn paper_friction() -> FrictionLaw {
+    FrictionLaw {
+        mu_k: 0.05,
+        mu_s: 0.05,
+        mu_v: 0.1,
+        c_s: 20.0,
+        normal: M * G,
+    }
+}
