@@ -418,3 +418,107 @@ fn kinematic_drive_follows_the_setpoint() {
         assert_eq!(s.stuck, vec![false, false]);
     }
 }
+
+/// Both wheels rolling backwards at `v0 < 0` and pushed forwards by
+/// `F > F_s`: sliding backwards the friction is `-F_k + mu_v v`, so
+/// `m/2 v_dot = F + F_k - mu_v v`, `v(t) = v_inf + (v0 - v_inf) exp(-2 mu_v t/m)`
+/// with `v_inf = (F + F_k)/mu_v`, reaching 0 at
+/// `t1 = m/(2 mu_v) ln((v_inf - v0)/v_inf)`. There the wheels need `F > F_s`
+/// to be held, so they reverse instead of sticking and accelerate forwards.
+#[test]
+fn a_wheel_pushed_beyond_breakaway_reverses_at_zero_speed() {
+    let law = paper_friction();
+    let (f, v0) = (0.4, -0.2);
+    let v_inf = (f + law.f_k()) / law.mu_v;
+    let t1 = M / (2.0 * law.mu_v) * ((v_inf - v0) / v_inf).ln();
+    let traj = run(
+        constant(f, f),
+        true,
+        InitialVelocity::Eta(vec![v0, 0.0]),
+        &tight(0.5, 0.01),
+    );
+    assert_eq!(traj.events.len(), 2, "{:?}", traj.events);
+    for e in &traj.events {
+        assert_eq!(e.kind, EventKind::Reverse);
+        assert!((e.t - t1).abs() < 1e-9, "{} vs {t1}", e.t);
+    }
+    for s in traj.samples.iter().filter(|s| s.t > t1) {
+        let v_fwd = (f - law.f_k()) / law.mu_v;
+        let v = v_fwd * (1.0 - (-2.0 * law.mu_v * (s.t - t1) / M).exp());
+        assert!((s.eta[0] - v).abs() < 1e-9);
+        assert_eq!(s.stuck, vec![false, false]);
+    }
+}
+
+/// `loop = wheels`: one PI channel per rim speed drives each wheel to its
+/// setpoint; the rim speeds `0.525`, `0.475` m/s are `v +- b omega` of the
+/// unit circle at 0.5 m/s. Each wheel carries `m/2` while `omega` is
+/// still, and its channel is `m/2 s^2 + kp s + ki` (poles at -10 for
+/// `kp = 5`, `ki = 25`, plus the coupling through `J`).
+#[test]
+fn wheel_loop_reaches_the_rim_speed_setpoint() {
+    let drive = Drive::ClosedLoop {
+        setpoint: vec![0.525, 0.475],
+        controller: PiConfig {
+            loop_kind: LoopKind::Wheels,
+            kp: vec![5.0],
+            ki: vec![25.0],
+            force_limit: 1.0,
+        },
+    };
+    let traj = run(drive, true, InitialVelocity::Rest, &tight(6.0, 0.01));
+    let last = traj.samples.last().unwrap();
+    assert!((last.rim_speed[0] - 0.525).abs() < 1e-6);
+    assert!((last.rim_speed[1] - 0.475).abs() < 1e-6);
+    assert!((last.eta[0] - 0.5).abs() < 1e-6 && (last.eta[1] - 0.5).abs() < 1e-6);
+    let law = paper_friction();
+    assert!((last.force[0] - law.sliding(0.525)).abs() < 1e-6);
+    assert!((last.force[1] - law.sliding(0.475)).abs() < 1e-6);
+}
+
+/// With `mu_s > mu_k` the Stribeck curve makes stiction hysteretic: a
+/// force between `F_k` and `F_s` cannot start a robot at rest (it stays
+/// stuck, eq. 27), but keeps a moving one going, at the speed where it
+/// balances eq. (28): `F = F_k + (F_s - F_k) exp(-c_s v) + mu_v v` (reached
+/// with the time constant `(m/2)/mu_v = 2.5 s` of the viscous term).
+#[test]
+fn stribeck_friction_holds_at_rest_but_not_in_motion() {
+    let law = model_dsl::sim::FrictionLaw {
+        mu_s: 0.08,
+        ..paper_friction()
+    };
+    let f = 0.3;
+    assert!(law.f_k() < f && f < law.f_s());
+    let scenario = |velocity| Scenario {
+        drive: constant(f, f),
+        friction: Some(vec![law, law]),
+        initial: InitialState {
+            pose: [0.0; 3],
+            velocity,
+        },
+    };
+    let config = tight(40.0, 0.5);
+    let rest = simulate(&paper_robot(), &scenario(InitialVelocity::Rest), &config).unwrap();
+    assert!(rest
+        .samples
+        .iter()
+        .all(|s| s.pose == [0.0; 3] && s.stuck == [true, true]));
+    let moving = simulate(
+        &paper_robot(),
+        &scenario(InitialVelocity::Eta(vec![0.5, 0.0])),
+        &config,
+    )
+    .unwrap();
+    assert!(moving.events.is_empty());
+    let (mut lo, mut hi) = (0.1, 10.0);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if law.sliding(mid) < f {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let last = moving.samples.last().unwrap();
+    assert!((last.eta[0] - lo).abs() < 1e-6, "{} vs {lo}", last.eta[0]);
+}

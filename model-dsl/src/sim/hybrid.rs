@@ -29,7 +29,7 @@
 //! slipping wheel (its rim speed reaching zero), `F_s^2 - F_fr,i^2` for a
 //! stuck one (its required force reaching `F_s`, eq. 27, 29), and the
 //! controller's saturation and anti-windup switches (`pi_loop.rs`). The
-//! stepper locates their zeros in time and calls [`System::resolve`] there,
+//! stepper locates their zeros in time and calls `System::resolve` there,
 //! which decides the next mode from the state alone: the stuck candidates
 //! are the wheels stuck before plus the slipping wheels whose rim speed has
 //! reached zero; while some candidate needs more than `F_s`, the one that
@@ -465,7 +465,7 @@ impl<'a> System<'a> {
         Ok((mode, full))
     }
 
-    /// The friction part of [`System::resolve`] for a given controller
+    /// The friction part of `System::resolve` for a given controller
     /// mode: the candidates stick unless they need more than `F_s`; the one
     /// exceeding it most breaks away first, and the rest are re-solved.
     fn settle_friction(

@@ -159,7 +159,13 @@ impl PiLoop {
             for (i, &s) in sat.iter().enumerate() {
                 let push = f64::from(s) * self.alloc[(i, c)] * self.ki[c];
                 if push != 0.0 {
-                    err_sign[c] = sign(err[c]);
+                    // A zero error arms the event for the error leaving zero
+                    // in the direction that would hold the integrator.
+                    err_sign[c] = if err[c] == 0.0 {
+                        -sign(push)
+                    } else {
+                        sign(err[c])
+                    };
                     if push * err[c] > 0.0 {
                         hold[c] = true;
                     }
