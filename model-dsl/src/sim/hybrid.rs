@@ -249,7 +249,7 @@ impl<'a> System<'a> {
     }
 
     /// The rim speeds `force_map^T eta`, exactly 0 for the `stuck` wheels.
-    fn rim_speeds(&self, eta: &[f64], stuck: &[bool]) -> Vec<f64> {
+    pub fn rim_speeds(&self, eta: &[f64], stuck: &[bool]) -> Vec<f64> {
         (0..self.n)
             .map(|i| {
                 if stuck[i] {

@@ -1,4 +1,11 @@
 //! Simulation of a robot's dynamics with friction and its internal loop.
+//!
+//! [`simulate`] steps a [`Plant`] (the numeric dynamics, paper eq. 21, 24
+//! generalised) under a [`Drive`]: open-loop forces, the internal PI loop of
+//! Fig. 1 and 4 ([`pi_loop`]), or the ideal kinematic model. Friction
+//! ([`friction`], eq. 25-29) makes the model hybrid: [`hybrid`] explains
+//! the stick/slip modes, and the RK4 ([`rk4`]) and Dormand-Prince
+//! ([`dopri`]) steps locate the switches between them in time.
 
 pub mod dopri;
 pub mod error;

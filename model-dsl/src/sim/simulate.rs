@@ -172,6 +172,7 @@ pub fn simulate(
     let k = plant.mobility();
     let n = plant.wheels();
     let force_map = plant.force_map();
+    let mut breakpoints = Vec::new();
     let forcing = match &scenario.drive {
         Drive::OpenLoop(knots) => {
             if knots.len() != n {
@@ -185,6 +186,7 @@ pub fn simulate(
                 .enumerate()
                 .map(|(i, k)| PiecewiseLinear::new(k.clone(), i))
                 .collect::<Result<Vec<_>, _>>()?;
+            breakpoints.extend(inputs.iter().flat_map(PiecewiseLinear::breakpoints));
             Forcing::Open(inputs)
         }
         Drive::ClosedLoop {
@@ -198,10 +200,6 @@ pub fn simulate(
     };
     let system = System::new(plant, scenario.friction.clone(), forcing)?;
     let initial = initial_state(&system, &scenario.initial)?;
-    let breakpoints: Vec<f64> = match &scenario.drive {
-        Drive::OpenLoop(knots) => knots.iter().flatten().map(|&(t, _)| t).collect(),
-        _ => Vec::new(),
-    };
     stepping::run(&system, initial, config, &breakpoints)
 }
 

@@ -20,6 +20,10 @@ use super::SimError;
 /// Switches at one instant beyond this many mean the modes chatter.
 const MAX_SWITCHES_AT_ONCE: usize = 64;
 
+/// More switches than this in one run mean the modes chatter (Zeno-like
+/// sequences of ever closer events).
+const MAX_SWITCHES: usize = 1_000_000;
+
 /// Relative width of a located event's bracket, in units of the step.
 const EVENT_TOL: f64 = 1e-13;
 
@@ -30,13 +34,7 @@ pub(crate) fn run(
     breakpoints: &[f64],
 ) -> Result<Trajectory, SimError> {
     let (sample_times, stops) = schedule(config, breakpoints);
-    let rim: Vec<f64> = (0..system.n)
-        .map(|i| {
-            (0..system.k)
-                .map(|r| system.force_map()[(r, i)] * initial.eta[r])
-                .sum()
-        })
-        .collect();
+    let rim = system.rim_speeds(&initial.eta, &vec![false; system.n]);
     let dir: Vec<f64> = rim.iter().map(|&v| sign(v)).collect();
     let (mut mode, full) = system.resolve(0.0, &initial, &vec![false; system.n], &dir)?;
     let mut y = system.reduce(&mode, &full);
@@ -45,8 +43,7 @@ pub(crate) fn run(
     let mut events = Vec::new();
     let mut stepper = Stepper::new(config);
     let mut next_sample = 1;
-    let mut switches_here = 0;
-    let mut last_switch = f64::NEG_INFINITY;
+    let mut guard = SwitchGuard::default();
     let mut g = Vec::new();
     for &stop in &stops[1..] {
         let grid = stepper.grid(t, stop);
@@ -55,7 +52,7 @@ pub(crate) fn run(
             system.event_values(&mode, t, &y, &mut g);
             if g.iter().any(|&v| v < 0.0) {
                 switch(system, &mut mode, &mut y, t, &mut events)?;
-                count_switch(&mut switches_here, &mut last_switch, t)?;
+                guard.record(t)?;
                 continue;
             }
             let target = match &grid {
@@ -96,7 +93,7 @@ pub(crate) fn run(
             stepper.accept();
             check_finite(&y, t)?;
             switch(system, &mut mode, &mut y, t, &mut events)?;
-            count_switch(&mut switches_here, &mut last_switch, t)?;
+            guard.record(t)?;
         }
         t = stop;
         check_finite(&y, t)?;
@@ -180,19 +177,34 @@ fn switch(
     Ok(())
 }
 
-fn count_switch(count: &mut usize, last: &mut f64, t: f64) -> Result<(), SimError> {
-    if t - *last <= 1e-12 * (1.0 + t.abs()) {
-        *count += 1;
-        if *count > MAX_SWITCHES_AT_ONCE {
+/// Counts mode switches to turn chattering into an error.
+#[derive(Default)]
+struct SwitchGuard {
+    total: usize,
+    at_once: usize,
+    last: Option<f64>,
+}
+
+impl SwitchGuard {
+    fn record(&mut self, t: f64) -> Result<(), SimError> {
+        self.total += 1;
+        match self.last {
+            Some(last) if t - last <= 1e-12 * (1.0 + t.abs()) => self.at_once += 1,
+            _ => self.at_once = 1,
+        }
+        self.last = Some(t);
+        if self.at_once > MAX_SWITCHES_AT_ONCE {
             return Err(SimError::new(format!(
                 "the stick/slip and controller modes do not settle at t = {t} s (more than {MAX_SWITCHES_AT_ONCE} switches at one instant)"
             )));
         }
-    } else {
-        *count = 1;
+        if self.total > MAX_SWITCHES {
+            return Err(SimError::new(format!(
+                "more than {MAX_SWITCHES} mode switches by t = {t} s; the modes chatter"
+            )));
+        }
+        Ok(())
     }
-    *last = t;
-    Ok(())
 }
 
 fn check_finite(y: &[f64], t: f64) -> Result<(), SimError> {
@@ -298,7 +310,7 @@ struct Stepper {
 
 impl Stepper {
     fn new(config: &SimConfig) -> Stepper {
-        let h = config.dt.min(config.duration.max(config.dt)) * 0.1;
+        let h = 0.1 * config.dt;
         Stepper {
             integrator: config.integrator,
             h,
