@@ -52,6 +52,14 @@ fn negative_duration_dt_and_step_are_errors() {
         ..SimConfig::default()
     };
     assert!(error(&coast(), &bad).starts_with("tolerances rtol = 0, atol = 0"));
+    let bad = SimConfig {
+        dt: 1e-12,
+        ..SimConfig::default()
+    };
+    assert_eq!(
+        error(&coast(), &bad),
+        "duration 5 s sampled every 0.000000000001 s gives more than 1e7 samples; increase dt"
+    );
 }
 
 #[test]

@@ -203,6 +203,12 @@ pub fn simulate(
     stepping::run(&system, initial, config, &breakpoints)
 }
 
+/// Output samples one run may produce (each holds a few vectors).
+const MAX_SAMPLES: f64 = 1e7;
+
+/// Fixed steps one run may take.
+const MAX_STEPS: f64 = 1e9;
+
 fn check_config(config: &SimConfig) -> Result<(), SimError> {
     if !config.duration.is_finite() || config.duration < 0.0 {
         return Err(SimError::new(format!(
@@ -216,9 +222,21 @@ fn check_config(config: &SimConfig) -> Result<(), SimError> {
             config.dt
         )));
     }
+    if config.duration / config.dt > MAX_SAMPLES {
+        return Err(SimError::new(format!(
+            "duration {} s sampled every {} s gives more than {MAX_SAMPLES:e} samples; increase dt",
+            config.duration, config.dt
+        )));
+    }
     match config.integrator {
         Integrator::Rk4 { step } if !step.is_finite() || step <= 0.0 => {
             Err(SimError::new(format!("RK4 step {step} must be > 0")))
+        }
+        Integrator::Rk4 { step } if config.duration / step > MAX_STEPS => {
+            Err(SimError::new(format!(
+                "duration {} s in RK4 steps of {step} s is more than {MAX_STEPS:e} steps; increase the step",
+                config.duration
+            )))
         }
         Integrator::DormandPrince { rtol, atol }
             if !(rtol.is_finite() && atol.is_finite() && rtol >= 0.0 && atol >= 0.0)
