@@ -136,6 +136,20 @@ fn rk4_keeps_fourth_order_through_located_stick_slip_events() {
     assert!(unlocated[3] > 1e-3, "{unlocated:?}");
 }
 
+/// With `mu_s = 0.08 > mu_k` the Stribeck term of eq. (28) is active (and
+/// friction drops from `F_s` as a wheel breaks away); it is smooth inside a
+/// mode, so the order holds as well.
+#[test]
+fn rk4_keeps_fourth_order_with_the_stribeck_effect() {
+    let mut scenario = open_loop(true);
+    let law = model_dsl::sim::FrictionLaw {
+        mu_s: 0.08,
+        ..paper_friction()
+    };
+    scenario.friction = Some(vec![law, law]);
+    assert_fourth_order(&errors(&scenario, &STEPS, true, 3.0));
+}
+
 /// The closed loop with friction switches saturation and anti-windup modes
 /// as well as stick/slip ones; located, RK4 stays fourth order.
 #[test]

@@ -384,7 +384,25 @@ fn closed_loop_reaches_the_setpoint_and_balances_friction() {
         let last = traj.samples.last().unwrap();
         assert!((last.eta[0] - 0.5).abs() < 1e-6, "{:?}", last.eta);
         assert!((last.eta[1] - 0.5).abs() < 1e-6, "{:?}", last.eta);
-        assert!(traj.events.iter().any(|e| e.kind == EventKind::Desaturate));
+        // Conditional integration: from rest both wheels saturate at 1 N and
+        // both integrators hold (each channel would push a saturated wheel
+        // further); they resume when the last wheel leaves saturation.
+        assert_eq!(traj.samples[0].force, vec![1.0, 1.0]);
+        let desaturated = traj
+            .events
+            .iter()
+            .filter(|e| e.kind == EventKind::Desaturate)
+            .map(|e| e.t)
+            .fold(f64::NAN, f64::max);
+        assert!(desaturated > 0.05 && desaturated < 0.2, "{:?}", traj.events);
+        for channel in 0..2 {
+            let release = traj
+                .events
+                .iter()
+                .find(|e| e.kind == EventKind::Release && e.index == channel)
+                .expect("the integrator resumes");
+            assert_eq!(release.t, desaturated);
+        }
         let law = paper_friction();
         for (i, v) in [(0, 0.5 + B * 0.5), (1, 0.5 - B * 0.5)] {
             assert!((last.rim_speed[i] - v).abs() < 1e-6);
