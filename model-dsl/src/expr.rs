@@ -119,6 +119,12 @@ impl Expr {
         Rc::ptr_eq(&self.0, &other.0)
     }
 
+    /// The address of this node, an identity for memo tables that must not
+    /// hash whole (possibly heavily shared) trees.
+    pub fn as_ptr(&self) -> *const ExprKind {
+        Rc::as_ptr(&self.0)
+    }
+
     pub fn sym(name: impl Into<String>) -> Expr {
         Expr::new(ExprKind::Sym(name.into()))
     }
