@@ -410,28 +410,101 @@ impl From<i64> for Expr {
     }
 }
 
-/// Binding strength of a node when printed, higher binds tighter.
-fn precedence(e: &Expr) -> u8 {
+/// Where an operand is printed, for deciding its parentheses.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Slot {
+    /// The left of `+` or `-`.
+    Sum,
+    /// The right of `+`.
+    Addend,
+    /// The right of `-`.
+    Subtrahend,
+    /// The left of `*` or `/`.
+    Factor,
+    /// The right of `*`.
+    Multiplier,
+    /// The right of `/`.
+    Divisor,
+    /// The operand of unary minus.
+    Negated,
+    /// The base of `^`.
+    Base,
+}
+
+/// How a node prints at the top: what its text starts or is joined with.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Shape {
+    /// `a + b`, `a - b`.
+    Sum,
+    /// `a*b`, `a/b`, and a positive literal fraction `p/q`.
+    Product,
+    /// `-a`, and a negative literal.
+    Negation,
+    /// `a^n`.
+    Power,
+    /// A symbol, `pi`, a non-negative integer, `f(a)`.
+    Atom,
+}
+
+fn shape(e: &Expr) -> Shape {
     match e.kind() {
-        ExprKind::Add(..) | ExprKind::Sub(..) => 1,
-        ExprKind::Mul(..) | ExprKind::Div(..) => 2,
-        ExprKind::Neg(_) => 3,
-        ExprKind::Num(r) if r.is_negative() => 3,
-        ExprKind::Num(r) if !r.is_integer() => 2,
-        ExprKind::Pow(..) => 4,
-        _ => 5,
+        ExprKind::Add(..) | ExprKind::Sub(..) => Shape::Sum,
+        ExprKind::Mul(..) | ExprKind::Div(..) => Shape::Product,
+        ExprKind::Neg(_) => Shape::Negation,
+        ExprKind::Num(r) if r.is_negative() => Shape::Negation,
+        ExprKind::Num(r) if !r.is_integer() => Shape::Product,
+        ExprKind::Pow(..) => Shape::Power,
+        _ => Shape::Atom,
     }
 }
 
-fn write_operand(f: &mut fmt::Formatter<'_>, e: &Expr, min: u8) -> fmt::Result {
-    if precedence(e) < min {
+/// Whether `e` needs parentheses in `slot`. The grammar binds `^` tightest,
+/// then unary minus, then `* /`, then `+ -`, all binary operators to the
+/// left; an operand is parenthesized when reading the text back would
+/// change its value, and a leading minus after an operator always is, for
+/// legibility and so that the text reads back to a tree that prints the
+/// same (`a*(-b)`, `a - (-b)`, `a + (-b*c)`). Associativity is used freely:
+/// `a + (b + c)` prints as `a + b + c`, `a*(b/c)` as `a*b/c`.
+fn needs_parens(e: &Expr, slot: Slot) -> bool {
+    let s = shape(e);
+    match slot {
+        Slot::Sum => false,
+        Slot::Addend => starts_with_minus(e),
+        Slot::Factor => s == Shape::Sum,
+        Slot::Subtrahend | Slot::Multiplier | Slot::Negated => {
+            s == Shape::Sum || starts_with_minus(e)
+        }
+        Slot::Divisor => matches!(s, Shape::Sum | Shape::Product | Shape::Negation),
+        Slot::Base => s != Shape::Atom,
+    }
+}
+
+/// Whether the printed text of `e` begins with a unary minus (`-a`, `-2`,
+/// `-a*b`, `-1/2`).
+fn starts_with_minus(e: &Expr) -> bool {
+    match e.kind() {
+        ExprKind::Neg(_) => true,
+        ExprKind::Num(r) => r.is_negative(),
+        ExprKind::Add(a, _) | ExprKind::Sub(a, _) | ExprKind::Mul(a, _) | ExprKind::Div(a, _) => {
+            !needs_parens(a, Slot::Sum) && starts_with_minus(a)
+        }
+        _ => false,
+    }
+}
+
+fn write_operand(f: &mut fmt::Formatter<'_>, e: &Expr, slot: Slot) -> fmt::Result {
+    if needs_parens(e, slot) {
         write!(f, "({e})")
     } else {
         write!(f, "{e}")
     }
 }
 
-/// Prints in the model language's expression syntax, which the parser reads back.
+/// Prints in the model language's expression syntax, which the parser reads
+/// back to an expression of the same value (and printing that again gives
+/// the same text): `+ - * /`, unary minus, `^` with an integer exponent
+/// (`x^(-1)` for a negative one), `pi`, functions as `sin(..)`, rationals as
+/// `p/q`.
 impl fmt::Display for Expr {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.kind() {
@@ -446,42 +519,41 @@ impl fmt::Display for Expr {
             ExprKind::Sym(s) => write!(f, "{s}"),
             ExprKind::Neg(a) => {
                 write!(f, "-")?;
-                write_operand(f, a, 3)
+                write_operand(f, a, Slot::Negated)
             }
             ExprKind::Add(a, b) => {
-                write_operand(f, a, 1)?;
+                write_operand(f, a, Slot::Sum)?;
                 match b.kind() {
                     ExprKind::Neg(inner) => {
                         write!(f, " - ")?;
-                        write_operand(f, inner, 2)
+                        write_operand(f, inner, Slot::Subtrahend)
                     }
                     ExprKind::Num(r) if r.is_negative() => {
-                        write!(f, " - ")?;
-                        write!(f, "{}", Expr::rational(-r.clone()))
+                        write!(f, " - {}", Expr::rational(-r.clone()))
                     }
                     _ => {
                         write!(f, " + ")?;
-                        write_operand(f, b, 1)
+                        write_operand(f, b, Slot::Addend)
                     }
                 }
             }
             ExprKind::Sub(a, b) => {
-                write_operand(f, a, 1)?;
+                write_operand(f, a, Slot::Sum)?;
                 write!(f, " - ")?;
-                write_operand(f, b, 2)
+                write_operand(f, b, Slot::Subtrahend)
             }
             ExprKind::Mul(a, b) => {
-                write_operand(f, a, 2)?;
+                write_operand(f, a, Slot::Factor)?;
                 write!(f, "*")?;
-                write_operand(f, b, 3)
+                write_operand(f, b, Slot::Multiplier)
             }
             ExprKind::Div(a, b) => {
-                write_operand(f, a, 2)?;
+                write_operand(f, a, Slot::Factor)?;
                 write!(f, "/")?;
-                write_operand(f, b, 4)
+                write_operand(f, b, Slot::Divisor)
             }
             ExprKind::Pow(a, n) => {
-                write_operand(f, a, 5)?;
+                write_operand(f, a, Slot::Base)?;
                 if *n < 0 {
                     write!(f, "^({n})")
                 } else {
@@ -538,6 +610,81 @@ mod tests {
         assert_eq!(e.to_string(), "r - phi - (r - phi)");
         assert_eq!((r.clone() + Expr::int(1)).pow(2).to_string(), "(r + 1)^2");
         assert_eq!((Expr::frac(1, 2) * r).to_string(), "1/2*r");
+    }
+
+    /// Printing the text read from `text` gives `text` back.
+    fn reprints(text: &str) {
+        let e = crate::sym::egraph::reader::expr(text);
+        assert_eq!(e.to_string(), text);
+    }
+
+    #[test]
+    fn printing_round_trips_precedence() {
+        reprints("-x^2");
+        reprints("(-x)^2");
+        reprints("(a + b)^2");
+        reprints("a/(b*c)");
+        reprints("a - (b - c)");
+        reprints("a - b + c");
+        reprints("a*b/c");
+        reprints("a/b/c");
+        reprints("a/(b/c)");
+        reprints("-a*b");
+        reprints("a*(-b)");
+        reprints("a - (-b)");
+        reprints("-(-a)");
+        reprints("(x^2)^3");
+        reprints("x^(-1)");
+        reprints("sin(phi + pi/2)*r");
+        reprints("-(a + b)*c");
+    }
+
+    #[test]
+    fn negative_and_fractional_literals_print_readably() {
+        let x = Expr::sym("x");
+        assert_eq!((&x * &Expr::frac(-1, 2)).to_string(), "x*(-1/2)");
+        assert_eq!(Expr::frac(-1, 2).pow(2).to_string(), "(-1/2)^2");
+        assert_eq!((&x - &Expr::int(-3)).to_string(), "x - (-3)");
+        assert_eq!((&x + &Expr::int(-3)).to_string(), "x - 3");
+        assert_eq!((&x / &Expr::frac(1, 2)).to_string(), "x/(1/2)");
+        assert_eq!((-Expr::int(-1)).to_string(), "-(-1)");
+    }
+
+    /// Random expressions over a few symbols, the operators and functions.
+    fn arb_expr() -> impl proptest::strategy::Strategy<Value = Expr> {
+        use proptest::prelude::*;
+        let leaf = prop_oneof![
+            (-3i64..4).prop_map(Expr::int),
+            (-3i64..4, 2i64..4).prop_map(|(p, q)| Expr::frac(p, q)),
+            Just(Expr::pi()),
+            prop::sample::select(vec!["a", "b", "phi"]).prop_map(Expr::sym),
+        ];
+        leaf.prop_recursive(4, 24, 2, |inner| {
+            prop_oneof![
+                inner.clone().prop_map(|a| -a),
+                (inner.clone(), inner.clone()).prop_map(|(a, b)| a + b),
+                (inner.clone(), inner.clone()).prop_map(|(a, b)| a - b),
+                (inner.clone(), inner.clone()).prop_map(|(a, b)| a * b),
+                (inner.clone(), inner.clone()).prop_map(|(a, b)| a / b),
+                (inner.clone(), -2i32..4).prop_map(|(a, n)| a.pow(n)),
+                (inner, prop::sample::select(Func::ALL.to_vec()))
+                    .prop_map(|(a, f)| Expr::func(f, a)),
+            ]
+        })
+    }
+
+    proptest::proptest! {
+        /// The printed text reads back to the same value, and prints the same again.
+        #[test]
+        fn printed_text_reads_back(e in arb_expr()) {
+            let text = e.to_string();
+            let back = crate::sym::egraph::reader::expr(&text);
+            proptest::prop_assert_eq!(back.to_string(), text.clone());
+            let env = |s: &str| Some(match s { "a" => 0.7, "b" => -1.3, _ => 0.4 });
+            let (x, y) = (e.eval(&env).unwrap(), back.eval(&env).unwrap());
+            let same = (x.is_nan() && y.is_nan()) || x == y || (x - y).abs() <= 1e-9 * x.abs().max(1.0);
+            proptest::prop_assert!(same, "{} = {} but {} = {}", text, x, back, y);
+        }
     }
 
     #[test]
