@@ -13,4 +13,4 @@ pub mod normal;
 pub mod poly;
 pub mod rules;
 
-pub use matrix::SymMatrix;
+pub use matrix::{NullSpace, SymMatrix};

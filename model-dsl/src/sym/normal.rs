@@ -243,14 +243,14 @@ fn add_angles(a: &Trig, b: &Trig) -> Trig {
 }
 
 /// `(cos, sin)` of `n * base`, expanded in the atoms `cos(base)`, `sin(base)`
-/// (`n` at most [`MAX_MULTIPLE`] in size, callers ensure it).
+/// (`n` non-zero and at most [`MAX_MULTIPLE`] in size, callers ensure it).
 fn multiple(n: i64, base: &Expr) -> Trig {
     let unit = (
         Poly::atom(Rc::new(AtomKind::Cos(base.clone()))),
         Poly::atom(Rc::new(AtomKind::Sin(base.clone()))),
     );
-    let mut out = (Poly::one(), Poly::zero());
-    for _ in 0..n.unsigned_abs() {
+    let mut out = unit.clone();
+    for _ in 1..n.unsigned_abs() {
         out = add_angles(&out, &unit);
     }
     if n < 0 {
@@ -316,11 +316,17 @@ fn trig(arg: &RatFunc) -> Trig {
         return multiple(sign, &to_expr(&u));
     }
     let mut k = BigRational::zero();
-    let mut out = (Poly::one(), Poly::zero());
+    let mut out: Option<Trig> = None;
+    let mut add = |part: Trig| {
+        out = Some(match out.take() {
+            None => part,
+            Some(acc) => add_angles(&acc, &part),
+        });
+    };
     for (m, c) in arg.numer().display_terms() {
         let sign = if c.is_negative() { -1 } else { 1 };
         if m.is_empty() {
-            out = add_angles(&out, &multiple(sign, &Expr::rational(c.abs())));
+            add(multiple(sign, &Expr::rational(c.abs())));
             continue;
         }
         if m.len() == 1 && *m[0].0 == AtomKind::Pi && m[0].1 == 1 {
@@ -335,9 +341,13 @@ fn trig(arg: &RatFunc) -> Trig {
             }
             _ => multiple(sign, &term(c.abs())),
         };
-        out = add_angles(&out, &part);
+        add(part);
     }
-    add_angles(&pi_multiple(&k), &out)
+    match out {
+        None => pi_multiple(&k),
+        Some(sum) if k.is_zero() => sum,
+        Some(sum) => add_angles(&pi_multiple(&k), &sum),
+    }
 }
 
 /// The expression of an atom.
@@ -574,7 +584,8 @@ mod tests {
             ..Config::default()
         })]
 
-        /// 512 random expressions: the normal form has the value of the input.
+        /// 512 random expressions: the normal form has the value of the input,
+        /// and is its own normal form.
         #[test]
         fn canonical_keeps_the_value(
             e in expression(),
@@ -590,11 +601,13 @@ mod tests {
             };
             let before = e.eval(&env).unwrap();
             prop_assume!(before.is_finite() && before.abs() < 1e6);
-            let after = canonical(&e).eval(&env).unwrap();
+            let normal = canonical(&e);
+            let after = normal.eval(&env).unwrap();
             prop_assert!(
                 (after - before).abs() <= 1e-6 * (1.0 + before.abs()),
-                "{e} = {before}, canonical {} = {after}", canonical(&e)
+                "{e} = {before}, canonical {normal} = {after}"
             );
+            prop_assert_eq!(canonical(&normal), normal, "not idempotent for {}", e);
         }
     }
 }

@@ -60,6 +60,19 @@ impl AtomKind {
         matches!(self, AtomKind::Surd(_) | AtomKind::Pi)
     }
 
+    /// Whether a relation reduces the square of the atom.
+    fn has_relation(&self) -> bool {
+        matches!(
+            self,
+            AtomKind::Surd(_)
+                | AtomKind::Sin(_)
+                | AtomKind::Root {
+                    square: Some(_),
+                    ..
+                }
+        )
+    }
+
     /// What the square of the atom reduces to, if a relation applies.
     fn square(&self) -> Option<Poly> {
         match self {
@@ -243,7 +256,8 @@ impl Poly {
         }
     }
 
-    /// The terms in print order (see [`Poly::display_terms`] for the order).
+    /// The terms in print order: degree in the non-numeric atoms descending,
+    /// then total degree descending, then lexicographically by atom.
     pub fn display_terms(&self) -> Vec<(&Mono, &BigRational)> {
         let mut terms: Vec<_> = self.terms.iter().collect();
         terms.sort_by(|a, b| display_cmp(a.0, b.0));
@@ -360,7 +374,7 @@ impl Poly {
     /// Applies the relations `sqrt(n)^2 = n`, `sin(u)^2 = 1 - cos(u)^2`,
     /// `sqrt(u)^2 = u` until no monomial has a reducible square.
     fn reduced(self) -> Poly {
-        let reducible = |m: &Mono| m.iter().any(|(a, e)| *e >= 2 && a.square().is_some());
+        let reducible = |m: &Mono| m.iter().any(|(a, e)| *e >= 2 && a.has_relation());
         if !self.terms.keys().any(reducible) {
             return self;
         }
@@ -671,7 +685,8 @@ impl RatFunc {
             num = num.divide_monomial(&common);
             den = den.divide_monomial(&common);
         }
-        if den.as_constant().is_none() && num.as_constant().is_none() {
+        // A monomial's divisors are monomials, already cancelled above.
+        if num.len() > 1 && den.len() > 1 {
             let g = den.gcd(&num);
             if g.as_constant().is_none() {
                 if let (Some(n), Some(d)) = (num.div_exact(&g), den.div_exact(&g)) {
