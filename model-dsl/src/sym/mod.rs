@@ -13,7 +13,7 @@ pub mod normal;
 pub mod poly;
 pub mod rules;
 
-pub use matrix::SymMatrix;
+pub use matrix::{NullSpace, SymMatrix};
 
 use crate::expr::Expr;
 
