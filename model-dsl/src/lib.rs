@@ -15,3 +15,4 @@ pub use expr::{Expr, ExprKind, Func};
 pub use model::Model;
 pub use sym::SymMatrix;
 pub mod sim;
+pub mod wheel;
