@@ -14,5 +14,7 @@ pub use error::{Diagnostic, Error};
 pub use expr::{Expr, ExprKind, Func};
 pub use model::Model;
 pub use sym::SymMatrix;
+pub mod derive;
 pub mod sim;
 pub mod wheel;
+pub use derive::{derive, Derivation};

@@ -288,3 +288,86 @@ pub fn movable() -> Vec<(Model, (usize, usize))> {
         (skid_steer(), (1, 0)),
     ]
 }
+
+use model_dsl::derive::{Derivation, Labeled};
+use nalgebra::DMatrix;
+use std::collections::BTreeMap;
+
+/// A root of `f` in `[-pi/2, pi/2)` by a sign-change scan and bisection.
+pub fn root(f: impl Fn(f64) -> f64) -> Option<f64> {
+    let n = 720;
+    let h = std::f64::consts::PI / n as f64;
+    let mut a = -std::f64::consts::FRAC_PI_2;
+    for _ in 0..n {
+        let b = a + h;
+        let (fa, fb) = (f(a), f(b));
+        if fa == 0.0 {
+            return Some(a);
+        }
+        if fa * fb < 0.0 {
+            let (mut lo, mut hi) = (a, b);
+            for _ in 0..100 {
+                let mid = 0.5 * (lo + hi);
+                if f(lo) * f(mid) <= 0.0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            return Some(0.5 * (lo + hi));
+        }
+        a = b;
+    }
+    None
+}
+
+/// A state of `model`: its parameters' numbers, the pose and steering
+/// angles from `seed`, and every coordinated angle solved from its
+/// condition (`None` when a condition has no root).
+pub fn point(model: &Model, d: &Derivation, seed: u64) -> Option<BTreeMap<String, f64>> {
+    let mut env = model.values(&BTreeMap::new()).unwrap();
+    let mut state = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    for c in &d.coordinates {
+        let scale = if c.starts_with("beta_") { 1.2 } else { 3.0 };
+        env.insert(c.clone(), scale * next());
+    }
+    for cond in &d.steering_coordination {
+        let unknown = model
+            .wheels
+            .iter()
+            .map(|w| w.beta_state())
+            .find(|b| cond.mentions(b) && !d.independent_steering.contains(b))?;
+        let solved = root(|v| {
+            let mut e = env.clone();
+            e.insert(unknown.clone(), v);
+            cond.eval_map(&e).unwrap()
+        })?;
+        env.insert(unknown, solved);
+    }
+    Some(env)
+}
+
+/// The matrix evaluated at `env`.
+pub fn numeric(l: &Labeled, env: &BTreeMap<String, f64>) -> DMatrix<f64> {
+    l.matrix.eval(&|s| env.get(s).copied()).unwrap()
+}
+
+/// `A(q) S(q) = 0` at `env`, to rounding.
+pub fn assert_a_s_zero(d: &Derivation, env: &BTreeMap<String, f64>) {
+    let a = numeric(&d.constraint_matrix, env);
+    let s = numeric(&d.kinematic_model, env);
+    let p = &a * &s;
+    assert!(
+        p.amax() < 1e-9 * (1.0 + a.amax() * s.amax()),
+        "{}: A S = {p} at {env:?}",
+        d.robot
+    );
+}
