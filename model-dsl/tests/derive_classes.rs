@@ -228,3 +228,31 @@ fn bad_wheels_are_reported_together() {
         ]
     );
 }
+
+/// Gives each wheel the span of its name in `source`, as the parser would.
+fn with_spans(mut m: model_dsl::Model, source: &str) -> model_dsl::Model {
+    let tokens: proc_macro2::TokenStream = source.parse().unwrap();
+    for t in tokens {
+        if let proc_macro2::TokenTree::Ident(id) = t {
+            if let Some(w) = m.wheels.iter_mut().find(|w| id == w.name) {
+                w.span = id.span();
+            }
+        }
+    }
+    m
+}
+
+#[test]
+fn errors_point_at_the_wheels_at_fault() {
+    let m = with_spans(locked(), "wheels\n  a fixed\n  b fixed\n  c fixed\n");
+    let err: model_dsl::Error = derive(&m).unwrap_err().into();
+    assert_eq!((err.first().line, err.first().column), (2, 3));
+    let mut m = with_spans(diff_drive(), "wheels\n  right fixed\n    left fixed\n");
+    m.wheels[1].radius = model_dsl::Expr::zero();
+    let err: model_dsl::Error = derive(&m).unwrap_err().into();
+    assert_eq!((err.first().line, err.first().column), (3, 5));
+    assert_eq!(
+        err.message(),
+        "wheel `left` has radius 0; give it a positive `radius`"
+    );
+}
