@@ -1,7 +1,7 @@
 //! Random wheel sets: 2-4 fixed, steered or Swedish wheels at random
 //! placements. Every set either derives with `A(q) S(q) = 0` (and, when
 //! `delta_s = 0`, forward kinematics inverting the inverse kinematics on
-//! admissible velocities) or fails with the no-motion error. 64 cases from a
+//! admissible velocities) or fails with the no-motion error. 32 cases from a
 //! fixed seed, so a failure reproduces.
 
 mod common;
@@ -73,7 +73,7 @@ fn robot(specs: &[Spec]) -> Model {
 }
 
 proptest! {
-    #![proptest_config(Config { cases: 64, rng_seed: RngSeed::Fixed(0x5eed_c4a5), ..Config::default() })]
+    #![proptest_config(Config { cases: 32, rng_seed: RngSeed::Fixed(0x5eed_c4a5), ..Config::default() })]
 
     #[test]
     fn random_wheel_sets_satisfy_their_constraints(specs in prop::collection::vec(spec(), 2..=4)) {

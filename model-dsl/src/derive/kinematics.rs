@@ -99,8 +99,13 @@ impl<'a> Kinematics<'a> {
                 )
             }
             None => {
+                let etas = if k == 1 {
+                    "eta_1".to_string()
+                } else {
+                    format!("eta_1..eta_{k}")
+                };
                 notes.push(format!(
-                    "the kinematic model is in the mobility coordinates eta_1..eta_{k}: the \
+                    "the kinematic model is in the mobility coordinates {etas}: the \
                      actuated {} do not determine the {k} mobility input{} one to one",
                     if names.is_empty() {
                         "wheels (none)".to_string()
