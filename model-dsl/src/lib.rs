@@ -6,15 +6,19 @@
 //! matrix, mobility class and kinematic model (paper eq. 5-19).
 
 pub mod builder;
+pub mod derive;
 pub mod dynamics;
 pub mod error;
 pub mod eval;
 pub mod expr;
 pub mod model;
 pub mod parse;
+pub mod runtime;
 pub mod sim;
 pub mod sym;
+pub mod wheel;
 
+pub use derive::{derive, Derivation};
 pub use error::{Diagnostic, Error};
 pub use expr::{Expr, ExprKind, Func};
 pub use model::Model;
