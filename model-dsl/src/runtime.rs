@@ -5,7 +5,7 @@
 
 use crate::derive::Derivation;
 use crate::dynamics::{derive_dynamics, Dynamics};
-use crate::model::{Model, WheelKind};
+use crate::model::{LoopKind, Model, WheelKind};
 use crate::sim::evaluated::EvaluatedPlant;
 use crate::sim::{FrictionLaw, PiConfig};
 use crate::Error;
@@ -109,11 +109,31 @@ impl Runtime {
         };
         let controller = match &model.controller {
             None => None,
-            Some(c) => Some(PiConfig {
-                loop_kind: c.loop_kind,
-                kp: c.kp.iter().map(eval).collect::<Result<_, _>>()?,
-                ki: c.ki.iter().map(eval).collect::<Result<_, _>>()?,
-                force_limit: eval(&c.force_limit)?,
+            Some(c) => Some({
+                let channels = match c.loop_kind {
+                    LoopKind::Body => dynamics.eta.clone(),
+                    LoopKind::Wheels => dynamics.wheels.clone(),
+                };
+                for (key, gains) in [("kp", &c.kp), ("ki", &c.ki)] {
+                    if gains.len() != 1 && gains.len() != channels.len() {
+                        return Err(syn::Error::new(
+                            c.span,
+                            format!(
+                                "`{key}` has {} gains but this robot's loop has {} channels ({}); give one gain, or one per channel",
+                                gains.len(),
+                                channels.len(),
+                                channels.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+                            ),
+                        )
+                        .into());
+                    }
+                }
+                PiConfig {
+                    loop_kind: c.loop_kind,
+                    kp: c.kp.iter().map(eval).collect::<Result<_, _>>()?,
+                    ki: c.ki.iter().map(eval).collect::<Result<_, _>>()?,
+                    force_limit: eval(&c.force_limit)?,
+                }
             }),
         };
         Ok(Runtime {

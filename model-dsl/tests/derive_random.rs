@@ -3,6 +3,10 @@
 //! `delta_s = 0`, forward kinematics inverting the inverse kinematics on
 //! admissible velocities) or fails with the no-motion error. 32 cases from a
 //! fixed seed, so a failure reproduces.
+//!
+//! Angles are multiples of `pi/12` (every mounting angle a drawing gives
+//! exactly; their sines and cosines are exact surds), lengths hundredths of
+//! a metre.
 
 mod common;
 
@@ -26,9 +30,9 @@ struct Spec {
 fn spec() -> impl Strategy<Value = Spec> {
     (
         0u8..3,
-        -314i64..314,
-        -314i64..314,
-        -100i64..100,
+        -12i64..12,
+        -12i64..12,
+        -2i64..=2,
         5i64..50,
         any::<bool>(),
     )
@@ -42,27 +46,28 @@ fn spec() -> impl Strategy<Value = Spec> {
         })
 }
 
-/// Angles and lengths in hundredths, exact rationals.
+/// Angles in twelfths of `pi` (rollers in eighths), lengths in hundredths.
 fn robot(specs: &[Spec]) -> Model {
     let hundredths = |n: i64| Expr::frac(n, 100);
+    let angle = |n: i64, parts: i64| Expr::frac(n, parts) * Expr::pi();
     let wheels = specs
         .iter()
         .enumerate()
         .map(|(i, s)| {
             let kind = match s.kind {
                 0 => WheelKind::Fixed {
-                    beta: hundredths(s.beta),
+                    beta: angle(s.beta, 12),
                 },
                 1 => WheelKind::Steered,
                 _ => WheelKind::Swedish {
-                    beta: hundredths(s.beta),
-                    gamma: hundredths(s.gamma),
+                    beta: angle(s.beta, 12),
+                    gamma: angle(s.gamma, 8),
                 },
             };
             wheel(
                 &format!("w{i}"),
                 kind,
-                hundredths(s.alpha),
+                angle(s.alpha, 12),
                 hundredths(s.l),
                 "r",
                 s.actuated,

@@ -287,11 +287,11 @@ fn exponent_must_be_an_integer() {
 fn gain_list_must_fit_the_loop() {
     assert_single(
         &format!(
-            "robot T {{\n    wheels {{ {WHEEL} }}\n    controller {{ loop = body, kp = [1, 2, 3], ki = 1, force_limit = 1 }}\n}}"
+            "robot T {{\n    wheels {{ {WHEEL} }}\n    controller {{ loop = body, kp = [1, 2, 3, 4], ki = 1, force_limit = 1 }}\n}}"
         ),
         3,
         31,
-        "`kp` has 3 gains but `loop = body` takes 1 or 2 (`v`, then `omega`)",
+        "`kp` has 4 gains but `loop = body` takes 1, or one per mobility velocity (at most 3: `v`, `v_y`, `omega`)",
     );
     assert_single(
         "robot T {\n    wheels { a: fixed { alpha = 0, beta = 0, l = 1, radius = 1 }, \

@@ -507,8 +507,10 @@ fn check_controller(
     })
 }
 
-/// One gain for every channel, or one per channel: `v` and `omega` for
-/// `loop = body`, each actuated wheel for `loop = wheels`.
+/// One gain for every channel, or one per channel: each mobility velocity
+/// for `loop = body` (`v`, `v_y` where the robot moves sideways, `omega`: at
+/// most three; the derivation knows how many and `Runtime` checks it), each
+/// actuated wheel for `loop = wheels`.
 fn check_gains(
     e: &Entries,
     key: &str,
@@ -522,10 +524,12 @@ fn check_gains(
         return None;
     };
     let channels = match loop_kind {
-        Some(LoopKind::Body) => Some((
-            2,
-            "`loop = body` takes 1 or 2 (`v`, then `omega`)".to_string(),
+        Some(LoopKind::Body) if gains.len() > 3 => Some((
+            3,
+            "`loop = body` takes 1, or one per mobility velocity (at most 3: `v`, `v_y`, `omega`)"
+                .to_string(),
         )),
+        Some(LoopKind::Body) => None,
         Some(LoopKind::Wheels) => match n_actuated {
             None | Some(0) => None,
             Some(1) => Some((
