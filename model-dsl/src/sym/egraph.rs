@@ -441,14 +441,18 @@ pub struct Limits {
 }
 
 impl Default for Limits {
-    /// Small enough that the paper robot's whole derivation (about 40 small
-    /// entries) simplifies in well under 2 ms, large enough for the
-    /// identities of the rule tables to fire on entries of that size.
+    /// Five rounds are what the rule tables need on the paper robot's
+    /// entries (an identity buried in a four-term sum takes that many
+    /// rounds of associativity); the node and time bounds are safety nets
+    /// that small entries never reach. About 40 such entries simplify in
+    /// one [`simplify_all`] call in about 1 ms (release build); one
+    /// [`simplify`] call per entry costs a few times more, since every
+    /// call searches every rule in every round.
     fn default() -> Limits {
         Limits {
-            iterations: 8,
-            nodes: 2_000,
-            time: Duration::from_millis(20),
+            iterations: 5,
+            nodes: 10_000,
+            time: Duration::from_millis(50),
         }
     }
 }
@@ -615,6 +619,12 @@ pub fn simplify_all(es: &[Expr]) -> Vec<Expr> {
 /// counted once, and is one shared `Rc` node (`Expr::ptr_eq`) in the
 /// results, so code generation can compute it once.
 pub fn simplify_all_with(es: &[Expr], limits: &Limits) -> Vec<Expr> {
+    // Numbers, `pi` and symbols are as simple as they get; a matrix after
+    // the normal form is mostly zeros and ones, so they skip the e-graph.
+    let is_leaf = |e: &Expr| matches!(e.kind(), ExprKind::Num(_) | ExprKind::Pi | ExprKind::Sym(_));
+    if es.iter().all(is_leaf) {
+        return es.to_vec();
+    }
     let mut egraph = MathEGraph::new(ConstantFold);
     let roots: Vec<Id> = es
         .iter()
@@ -628,7 +638,11 @@ pub fn simplify_all_with(es: &[Expr], limits: &Limits) -> Vec<Expr> {
         .run(all_rules());
     let roots: Vec<Id> = roots.iter().map(|&r| runner.egraph.find(r)).collect();
     match extract_dag(&runner.egraph, &roots) {
-        Some(out) => out,
+        Some(out) => es
+            .iter()
+            .zip(out)
+            .map(|(e, s)| if is_leaf(e) { e.clone() } else { s })
+            .collect(),
         None => es.to_vec(),
     }
 }
@@ -640,6 +654,8 @@ const OP: u64 = 100;
 const DIV_PENALTY: u64 = 2;
 /// Prefer `x^2` over `x*x`, and a product over a quotient of equal size.
 const MUL_PENALTY: u64 = 1;
+/// Prefer `-x` over `0 - x`.
+const SUB_PENALTY: u64 = 1;
 /// Prefer the division outermost: `r*cos(phi)/2` over `r*(cos(phi)/2)`.
 const QUOTIENT_OPERAND_PENALTY: u64 = 2;
 
@@ -682,12 +698,8 @@ fn node_cost(egraph: &MathEGraph, node: &Math) -> Option<u64> {
         Math::Sin(a) => OP + exact_angle_penalty(egraph, Func::Sin, *a),
         Math::Cos(a) => OP + exact_angle_penalty(egraph, Func::Cos, *a),
         Math::Tan(a) => OP + exact_angle_penalty(egraph, Func::Tan, *a),
-        Math::Add(_)
-        | Math::Sub(_)
-        | Math::Neg(_)
-        | Math::Sqrt(_)
-        | Math::Exp(_)
-        | Math::Abs(_) => OP,
+        Math::Sub(_) => OP + SUB_PENALTY,
+        Math::Add(_) | Math::Neg(_) | Math::Sqrt(_) | Math::Exp(_) | Math::Abs(_) => OP,
     })
 }
 
@@ -1139,6 +1151,43 @@ mod tests {
     simplify_case!(common_denominator, "x/a + y/a" => "(x + y)/a");
     simplify_case!(sine_parity, "sin(-a) + sin(a)" => "0");
     simplify_case!(tangent, "sin(t)/cos(t)" => "tan(t)");
+
+    #[test]
+    fn paper_robot_entries_simplify_together() {
+        // Raw entries of J1 R(phi) and of eq. (19) for two fixed wheels at
+        // alpha = +-pi/2, beta = 0, before any cleaning.
+        let raw = [
+            "cos(phi)*(-sin(pi/2 + 0)) + sin(phi)*cos(pi/2 + 0)",
+            "-sin(phi)*(-sin(-pi/2 + 0)) + cos(phi)*cos(-pi/2 + 0)",
+            "b*cos(0)",
+            "r*cos(phi)*(1/2) + 0*r",
+            "1*(sin(phi)*r)/2",
+            "r/2/b",
+            "0 - r/(2*b)",
+            "cos(phi)*cos(phi) + sin(phi)*sin(phi)",
+            "0",
+        ];
+        let out: Vec<String> = simplify_all(&raw.map(expr))
+            .iter()
+            .map(Expr::to_string)
+            .collect();
+        assert_eq!(
+            out,
+            [
+                "-cos(phi)",
+                "-sin(phi)",
+                "b",
+                // Factors of equal cost keep the order of the e-class ids,
+                // here that of `cos(phi)` met first in the batch.
+                "cos(phi)*r/2",
+                "sin(phi)*r/2",
+                "r/(2*b)",
+                "-r/(2*b)",
+                "1",
+                "0"
+            ]
+        );
+    }
 
     #[test]
     fn division_by_zero_is_left_alone() {
