@@ -444,10 +444,11 @@ impl Default for Limits {
     /// Five rounds are what the rule tables need on the paper robot's
     /// entries (an identity buried in a four-term sum takes that many
     /// rounds of associativity); the node and time bounds are safety nets
-    /// that small entries never reach. About 40 such entries simplify in
-    /// one [`simplify_all`] call in about 1 ms (release build); one
-    /// [`simplify`] call per entry costs a few times more, since every
-    /// call searches every rule in every round.
+    /// that small entries never reach. A release build simplifies 36 entries
+    /// shaped like the paper robot's in one [`simplify_all`] call in 2.7 ms
+    /// on a loaded two-core machine (load average 5); one [`simplify`] call
+    /// per entry costs about twice that, since every call searches every
+    /// rule in every round.
     fn default() -> Limits {
         Limits {
             iterations: 5,
