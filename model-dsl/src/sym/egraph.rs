@@ -536,9 +536,6 @@ impl ToRecExpr {
 /// used twice in the term is one shared `Rc` node in the result.
 pub fn from_rec_expr(r: &RecExpr<Math>) -> Result<Expr, NotAnExpr> {
     let nodes = r.as_ref();
-    if nodes.is_empty() {
-        return Err(NotAnExpr("the term is empty".into()));
-    }
     let mut built: Vec<Expr> = Vec::with_capacity(nodes.len());
     for node in nodes {
         let child = |i: Id| built[usize::from(i)].clone();
@@ -557,7 +554,9 @@ pub fn from_rec_expr(r: &RecExpr<Math>) -> Result<Expr, NotAnExpr> {
         let e = make_expr(node, child, exponent)?;
         built.push(e);
     }
-    Ok(built.pop().unwrap_or_else(Expr::zero))
+    built
+        .pop()
+        .ok_or_else(|| NotAnExpr("the term is empty".into()))
 }
 
 /// The [`Expr`] node of an e-graph node whose children are already built.
@@ -945,7 +944,7 @@ fn build(
     let e = make_expr(
         &node,
         |i| children[&egraph.find(i)].clone(),
-        |n| integer_exponent(egraph, n).ok_or_else(|| NotAnExpr(String::new())),
+        |n| integer_exponent(egraph, n).ok_or_else(|| NotAnExpr("non-integer exponent".into())),
     )
     .ok()?;
     built.insert(class, e.clone());
@@ -1221,6 +1220,7 @@ mod tests {
         let e = expr("-x^2 + r/(2*b) - sin(pi/3)^(-1)");
         let rec = to_rec_expr(&e);
         assert_eq!(from_rec_expr(&rec).unwrap(), e);
+        assert!(from_rec_expr(&RecExpr::default()).is_err());
         let bad: RecExpr<Math> = "(pow x y)".parse().unwrap();
         assert_eq!(
             from_rec_expr(&bad).unwrap_err().to_string(),

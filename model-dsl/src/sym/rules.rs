@@ -329,3 +329,27 @@ fn union_into(egraph: &mut MathEGraph, eclass: Id, value: Id) -> Vec<Id> {
         vec![]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeSet;
+
+    #[test]
+    fn rule_names_are_unique_and_kebab_case() {
+        let all: Vec<MathRewrite> = [arith_rules(), trig_rules(), exact_angle_rules()]
+            .into_iter()
+            .flatten()
+            .collect();
+        let names: BTreeSet<String> = all.iter().map(|r| r.name.to_string()).collect();
+        assert_eq!(names.len(), all.len(), "duplicate rule names");
+        for name in &names {
+            assert!(
+                name.bytes()
+                    .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-'),
+                "`{name}` is not kebab-case"
+            );
+        }
+        assert!(names.contains("pythagoras") && names.contains("sin-sum-rev"));
+    }
+}
