@@ -1,8 +1,10 @@
 //! The rewrite rules of the e-graph simplifier, one table per theme:
 //! [`arith_rules`], [`trig_rules`] and [`exact_angle_rules`].
 //!
-//! Rules hold for every real value of their variables, except where a
-//! named guard restricts them (`x/x = 1` needs `x` not known to be zero).
+//! Rules hold for the real values of their variables wherever both sides
+//! are defined; a named guard keeps a rule off the values where it would
+//! make an undefined term defined (`x/x = 1` needs `x` not known to be
+//! zero, `sqrt(a)^2 = a` a constant `a >= 0`).
 //! Commutativity and associativity are plain rules: the saturation that
 //! runs them is bounded by [`super::egraph::Limits`], and egg's backoff
 //! scheduler throttles the rules whose matches explode.
@@ -15,6 +17,7 @@ use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 
+/// A pattern variable of the static tables (`?x`).
 fn var(name: &str) -> Var {
     name.parse()
         .unwrap_or_else(|e| panic!("`{name}` is not a pattern variable: {e}"))
