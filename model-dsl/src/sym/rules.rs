@@ -1,8 +1,10 @@
 //! The rewrite rules of the e-graph simplifier, one table per theme:
 //! [`arith_rules`], [`trig_rules`] and [`exact_angle_rules`].
 //!
-//! Rules hold for every real value of their variables, except where a
-//! named guard restricts them (`x/x = 1` needs `x` not known to be zero).
+//! Rules hold for the real values of their variables wherever both sides
+//! are defined; a named guard keeps a rule off the values where it would
+//! make an undefined term defined (`x/x = 1` needs `x` not known to be
+//! zero, `sqrt(a)^2 = a` a constant `a >= 0`).
 //! Commutativity and associativity are plain rules: the saturation that
 //! runs them is bounded by [`super::egraph::Limits`], and egg's backoff
 //! scheduler throttles the rules whose matches explode.
@@ -15,6 +17,7 @@ use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 
+/// A pattern variable of the static tables (`?x`).
 fn var(name: &str) -> Var {
     name.parse()
         .unwrap_or_else(|e| panic!("`{name}` is not a pattern variable: {e}"))
@@ -327,5 +330,29 @@ fn union_into(egraph: &mut MathEGraph, eclass: Id, value: Id) -> Vec<Id> {
         vec![eclass]
     } else {
         vec![]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeSet;
+
+    #[test]
+    fn rule_names_are_unique_and_kebab_case() {
+        let all: Vec<MathRewrite> = [arith_rules(), trig_rules(), exact_angle_rules()]
+            .into_iter()
+            .flatten()
+            .collect();
+        let names: BTreeSet<String> = all.iter().map(|r| r.name.to_string()).collect();
+        assert_eq!(names.len(), all.len(), "duplicate rule names");
+        for name in &names {
+            assert!(
+                name.bytes()
+                    .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-'),
+                "`{name}` is not kebab-case"
+            );
+        }
+        assert!(names.contains("pythagoras") && names.contains("sin-sum-rev"));
     }
 }
