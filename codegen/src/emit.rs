@@ -18,7 +18,7 @@ use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::fmt;
 
 /// The operations one function performs per call, each shared subexpression
@@ -129,6 +129,8 @@ pub struct Lowered {
     pub outputs: Vec<TokenStream>,
     /// What one evaluation costs.
     pub counts: OpCounts,
+    /// The symbols the code reads (so a caller can tell an unused argument).
+    pub used: BTreeSet<String>,
 }
 
 impl Lowered {
@@ -491,12 +493,16 @@ impl Graph {
             }
         }
         let mut counts = OpCounts::default();
+        let mut used = BTreeSet::new();
         for (id, node) in self.nodes.iter().enumerate() {
             if !reached[id] {
                 continue;
             }
             match node {
-                Node::Exact(_) | Node::Float(_) | Node::Sym(_) => {}
+                Node::Exact(_) | Node::Float(_) => {}
+                Node::Sym(s) => {
+                    used.insert(s.clone());
+                }
                 Node::Neg(_) => counts.neg += 1,
                 Node::Add(..) | Node::Sub(..) => counts.add += 1,
                 Node::Mul(..) => counts.mul += 1,
@@ -522,6 +528,7 @@ impl Graph {
             statements: emitter.statements,
             outputs,
             counts,
+            used,
         }
     }
 }
