@@ -410,6 +410,10 @@ impl Graph {
         if self.is_value(a, 0.0) && self.constant(b).is_none() {
             return a;
         }
+        if let Node::Neg(x) = self.nodes[a] {
+            let d = self.div(x, b);
+            return self.neg(d);
+        }
         self.intern(Node::Div(a, b))
     }
 

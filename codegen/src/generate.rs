@@ -171,7 +171,9 @@ pub fn generate(
     let doc = module_doc(model, derivation, options, &counts);
     let math_note = match target.math {
         Math::Std => quote!(),
-        Math::Libm => quote!(#![doc = " Float functions come from `libm`: the module needs no `std` (`#![no_std]`-ready)."]),
+        Math::Libm => {
+            quote!(#![doc = " Float functions come from `libm`: the module needs no `std` (`#![no_std]`-ready)."])
+        }
     };
     Ok(Generated {
         items: quote! {
@@ -200,13 +202,7 @@ fn internal_names(array: &str, len: usize) -> Vec<String> {
     (0..len).map(|i| format!("{array}[{i}]")).collect()
 }
 
-fn check_shape(
-    m: &Labeled,
-    rows: usize,
-    cols: usize,
-    what: &str,
-    span: Span,
-) -> syn::Result<()> {
+fn check_shape(m: &Labeled, rows: usize, cols: usize, what: &str, span: Span) -> syn::Result<()> {
     let shape = (m.matrix.nrows(), m.matrix.ncols());
     if shape != (rows, cols) || m.rows.len() != rows || m.cols.len() != cols {
         return Err(syn::Error::new(
@@ -396,7 +392,8 @@ pub fn module_name(robot: &str) -> String {
     let chars: Vec<char> = robot.chars().collect();
     for (i, &c) in chars.iter().enumerate() {
         if c.is_uppercase() {
-            let prev_lower = i > 0 && (chars[i - 1].is_lowercase() || chars[i - 1].is_ascii_digit());
+            let prev_lower =
+                i > 0 && (chars[i - 1].is_lowercase() || chars[i - 1].is_ascii_digit());
             let next_lower = chars.get(i + 1).is_some_and(|n| n.is_lowercase());
             let prev_upper = i > 0 && chars[i - 1].is_uppercase();
             if i > 0 && (prev_lower || (prev_upper && next_lower)) && !out.ends_with('_') {

@@ -37,8 +37,30 @@ pub fn render(model: &Model, derivation: &Derivation, options: &Options) -> syn:
         out.push_str(&format!("//   {name}: {counts}\n"));
     }
     out.push('\n');
-    out.push_str(&prettyplease::unparse(&file));
+    out.push_str(&separate_items(&prettyplease::unparse(&file)));
     Ok(out)
+}
+
+/// `prettyplease` puts no blank line between top-level items; one before
+/// each item (or its doc comment) makes the golden files readable.
+fn separate_items(code: &str) -> String {
+    let mut out = String::with_capacity(code.len() + code.len() / 16);
+    let mut previous = "";
+    for line in code.lines() {
+        let starts_item = !line.starts_with(' ')
+            && !line.starts_with('}')
+            && !line.starts_with(')')
+            && !line.starts_with(']')
+            && !line.starts_with("//!");
+        let continues_item = previous.starts_with("///") || previous.starts_with("#[");
+        if starts_item && !previous.is_empty() && !continues_item {
+            out.push('\n');
+        }
+        out.push_str(line);
+        out.push('\n');
+        previous = line;
+    }
+    out
 }
 
 /// Writes `contents` to `path` unless the file already holds exactly that;
