@@ -17,4 +17,7 @@ pub use expr::{Expr, ExprKind, Func};
 pub use model::Model;
 pub use parse::{parse_expr, parse_str, parse_tokens};
 pub use sym::SymMatrix;
+pub mod derive;
 pub mod sim;
+pub mod wheel;
+pub use derive::{derive, Derivation};
