@@ -78,9 +78,9 @@ pub fn generate(
     items.extend(params.tokens(model, target)?);
 
     if let Some(fk) = &derivation.forward_kinematics {
+        check_shape(fk, 3, actuated.len(), "forward kinematics", span)?;
         let speeds = internal_names("wheel_speeds", fk.cols.len());
         let outputs = times_vector(&fk.matrix, &speeds);
-        check_shape(fk, 3, actuated.len(), "forward kinematics", span)?;
         push(
             Function {
                 name: "forward_kinematics",

@@ -82,8 +82,9 @@ fn lib_rs(modules: &[String]) -> String {
          //! and kept fresh by a test that regenerates it (`{REGENERATE}` refreshes it).\n\
          \n"
     );
+    // prettyplease, not rustfmt, formats these files: `cargo fmt` leaves them be.
     for m in modules {
-        out.push_str(&format!("pub mod {m};\n"));
+        out.push_str(&format!("#[rustfmt::skip]\npub mod {m};\n"));
     }
     out
 }
