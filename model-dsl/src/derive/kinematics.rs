@@ -6,7 +6,7 @@ use super::{wheel_list, Labeled, Mobility, BODY_RATES, GLOBAL_RATES};
 use crate::expr::{Expr, ExprKind};
 use crate::model::{Model, WheelKind};
 use crate::sym::normal::{canonical, is_zero};
-use crate::sym::SymMatrix;
+use crate::sym::{NullSpace, SymMatrix};
 use crate::wheel::Constraints;
 
 /// The names of the mobility inputs a free coordinate of the null space
@@ -326,7 +326,10 @@ fn sigma(model: &Model, rows: &[ChassisRow], basis: &[usize]) -> Labeled {
             .collect();
         let symbols = c.symbols();
         let ns = if states.iter().any(|s| symbols.contains(s)) {
-            c.nullspace_polynomial()
+            NullSpace {
+                basis: c.nullspace_polynomial(),
+                free: c.nullspace().free,
+            }
         } else {
             c.nullspace()
         };
