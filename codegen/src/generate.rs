@@ -168,7 +168,16 @@ pub fn generate(
         &mut items,
     )?;
 
-    let doc = module_doc(model, derivation, options, &counts);
+    let step = crate::step::generate(model, derivation, &params.symbols(), target)?;
+    let step_allow = step.as_ref().map(|step| {
+        items.extend(step.items.clone());
+        counts.extend(step.counts.iter().cloned());
+        // The fixed algorithm indexes several fixed-size arrays by one loop
+        // variable, which reads best as it is.
+        quote!(#![allow(clippy::needless_range_loop)])
+    });
+    let notes = step.map(|s| s.notes).unwrap_or_default();
+    let doc = module_doc(model, derivation, options, &counts, &notes);
     let math_note = match target.math {
         Math::Std => quote!(),
         Math::Libm => {
@@ -179,6 +188,7 @@ pub fn generate(
         items: quote! {
             #(#![doc = #doc])*
             #math_note
+            #step_allow
             #items
         },
         counts,
@@ -356,8 +366,14 @@ fn module_doc(
     derivation: &Derivation,
     options: &Options,
     counts: &[(String, OpCounts)],
+    step_notes: &[String],
 ) -> Vec<String> {
-    let mut doc = vec![format!(" Kinematics of the robot `{}`", model.name)];
+    let what = if crate::step::missing_dynamics(model).is_none() {
+        "Kinematics and dynamics"
+    } else {
+        "Kinematics"
+    };
+    let mut doc = vec![format!(" {what} of the robot `{}`", model.name)];
     let m = &derivation.mobility;
     doc.push(format!(
         " (mobility class ({},{}), coordinates `{}`).",
@@ -374,6 +390,24 @@ fn module_doc(
     doc.push(String::new());
     for (name, c) in counts {
         doc.push(format!(" - `{name}`: {c}"));
+    }
+    doc.push(String::new());
+    match crate::step::missing_dynamics(model) {
+        None => doc.extend(
+            [
+                " `step` advances a `State` by one classical RK4 step of the dynamics with",
+                " friction (stick/slip events located inside the step) and the internal PI",
+                " loop: the algorithm of `chassis simulate`'s RK4 (`model_dsl::sim`), on",
+                " fixed-size arrays, with no allocation. `initial_state` makes the first",
+                " `State`; `Input` carries the wheel forces (open loop) or the setpoint.",
+            ]
+            .map(String::from),
+        ),
+        Some(why) => doc.push(format!(" No `step`: {why}.")),
+    }
+    for note in step_notes {
+        doc.push(String::new());
+        doc.push(format!(" {note}"));
     }
     if derivation.forward_kinematics.is_none() {
         doc.push(String::new());

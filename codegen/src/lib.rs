@@ -18,6 +18,7 @@ pub mod function;
 pub mod generate;
 pub mod golden;
 pub mod render;
+pub mod step;
 pub mod target;
 
 pub use emit::{lower, Lowered, OpCounts};

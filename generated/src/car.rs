@@ -17,6 +17,8 @@
 //! - `constraint_residual`: 34 add, 70 mul, 0 div, 0 neg, 3 sin, 3 cos
 //! - `kinematic_model`: 24 add, 65 mul, 5 div, 0 neg, 3 sin, 3 cos
 //!
+//! No `step`: wheel `front_right` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
+//!
 //! No `forward_kinematics`: the robot is steered or its actuated wheels do not determine its motion.
 
 /// The number of coordinates `q`.

@@ -18,6 +18,8 @@
 //! - `inverse_kinematics`: 3 add, 3 mul, 3 div, 0 neg, 1 sin, 1 cos
 //! - `constraint_residual`: 10 add, 9 mul, 0 div, 0 neg, 1 sin, 1 cos
 //! - `kinematic_model`: 0 add, 3 mul, 1 div, 0 neg, 1 sin, 1 cos
+//!
+//! No `step`: the model has no `body` block, so this module has kinematics only.
 
 /// The number of coordinates `q`.
 pub const NQ: usize = 7;

@@ -17,6 +17,8 @@
 //! - `constraint_residual`: 14 add, 20 mul, 0 div, 0 neg, 2 sin, 2 cos
 //! - `kinematic_model`: 2 add, 10 mul, 3 div, 4 neg, 2 sin, 2 cos
 //!
+//! No `step`: wheel `front` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
+//!
 //! No `forward_kinematics`: the robot is steered or its actuated wheels do not determine its motion.
 
 /// The number of coordinates `q`.

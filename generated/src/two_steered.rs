@@ -17,6 +17,8 @@
 //! - `constraint_residual`: 16 add, 26 mul, 0 div, 1 neg, 3 sin, 3 cos
 //! - `kinematic_model`: 16 add, 49 mul, 4 div, 0 neg, 3 sin, 3 cos
 //!
+//! No `step`: wheel `front` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
+//!
 //! No `forward_kinematics`: the robot is steered or its actuated wheels do not determine its motion.
 
 /// The number of coordinates `q`.

@@ -17,6 +17,8 @@
 //! - `constraint_residual`: 3 add, 5 mul, 0 div, 0 neg, 1 sin, 1 cos
 //! - `kinematic_model`: 0 add, 3 mul, 1 div, 0 neg, 1 sin, 1 cos
 //!
+//! No `step`: the model has no `body` block, so this module has kinematics only.
+//!
 //! No `forward_kinematics`: the robot is steered or its actuated wheels do not determine its motion.
 
 /// The number of coordinates `q`.

@@ -18,9 +18,9 @@ pub mod sim;
 pub mod sym;
 pub mod wheel;
 
+pub use derive::{derive, Derivation};
 pub use error::{Diagnostic, Error};
 pub use expr::{Expr, ExprKind, Func};
-pub use derive::{derive, Derivation};
 pub use model::Model;
 pub use parse::{parse_expr, parse_str, parse_tokens};
 pub use sym::SymMatrix;
