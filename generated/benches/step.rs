@@ -1,0 +1,128 @@
+//! One step of the paper's closed-loop model with friction, three ways: the
+//! generated `step`, the hand-written reference
+//! (`verify::reference::paper_step`), and the evaluator (`model_dsl::sim`
+//! through its public API); and the generated inverse kinematics of the
+//! mecanum robot. Run with `cargo bench -p generated --bench step`.
+//!
+//! Every step starts from the same state on the unit circle, 2 s into the
+//! closed-loop experiment (setpoint `v = 0.5 m/s`, `omega = 0.5 rad/s`,
+//! `dt = 1 ms`). The simulator has no single-step entry point, so its
+//! benchmark runs `simulate` over `EVALUATOR_STEPS` RK4 steps and reports
+//! the time per step (its set-up is spread over them).
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use generated::{mecanum4, paper_diff_drive as robot};
+use model_dsl::runtime::Runtime;
+use model_dsl::sim::{
+    simulate, Drive, InitialState, InitialVelocity, Integrator, Scenario, SimConfig,
+};
+use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
+use verify::reference::paper_step;
+
+const DT: f64 = 1e-3;
+const SETPOINT: [f64; 2] = [0.5, 0.5];
+const EVALUATOR_STEPS: u32 = 100;
+
+/// The generated state 2 s into the closed-loop experiment.
+fn cruising() -> robot::State {
+    let p = robot::Params::default();
+    let input = robot::Input::Setpoint(SETPOINT);
+    let mut s = robot::initial_state(&p, [0.0; 3], [0.0; 2], &input);
+    for _ in 0..2000 {
+        robot::step(&p, &mut s, &input, DT);
+    }
+    s
+}
+
+fn paper_closed_loop(c: &mut Criterion) {
+    let start = cruising();
+    let mut group = c.benchmark_group("step/paper_closed_loop");
+
+    let p = robot::Params::default();
+    let input = robot::Input::Setpoint(SETPOINT);
+    group.bench_function("generated", |b| {
+        b.iter(|| {
+            let mut s = black_box(start);
+            robot::step(black_box(&p), &mut s, black_box(&input), black_box(DT));
+            s
+        })
+    });
+
+    let hp = paper_step::Params::default();
+    let hs = paper_step::State {
+        x: start.pose[0],
+        y: start.pose[1],
+        phi: start.pose[2],
+        v: start.eta[0],
+        omega: start.eta[1],
+        theta_right: start.wheel_angle[0],
+        theta_left: start.wheel_angle[1],
+        stuck_right: start.stuck[0],
+        stuck_left: start.stuck[1],
+        integral_v: start.integral[0],
+        integral_omega: start.integral[1],
+    };
+    let hinput = paper_step::Input::Setpoint {
+        v: SETPOINT[0],
+        omega: SETPOINT[1],
+    };
+    group.bench_function("hand_written", |b| {
+        b.iter(|| {
+            let mut s = black_box(hs.clone());
+            paper_step::step(black_box(&hp), &mut s, black_box(&hinput), black_box(DT));
+            s
+        })
+    });
+
+    let model = model_dsl::parse_str(include_str!("../../models/paper_diff_drive.chassis"))
+        .expect("the paper's model parses");
+    let rt = Runtime::new(&model, &BTreeMap::new()).expect("the paper's model has dynamics");
+    let scenario = Scenario {
+        drive: Drive::ClosedLoop {
+            setpoint: SETPOINT.to_vec(),
+            controller: rt
+                .controller
+                .clone()
+                .expect("the paper's model has a controller"),
+        },
+        friction: rt.friction.clone(),
+        initial: InitialState {
+            pose: start.pose,
+            velocity: InitialVelocity::Eta(start.eta.to_vec()),
+        },
+    };
+    let config = SimConfig {
+        duration: f64::from(EVALUATOR_STEPS) * DT,
+        dt: DT,
+        integrator: Integrator::Rk4 { step: DT },
+        locate_events: true,
+    };
+    group.bench_function("evaluator", |b| {
+        b.iter_custom(|iters| {
+            let runs = iters.div_ceil(u64::from(EVALUATOR_STEPS));
+            let mut total = Duration::ZERO;
+            for _ in 0..runs {
+                let begin = Instant::now();
+                let run = simulate(&rt.plant, black_box(&scenario), &config);
+                total += begin.elapsed();
+                black_box(run.expect("the closed-loop run succeeds"));
+            }
+            let per_step = total.as_secs_f64() / (runs * u64::from(EVALUATOR_STEPS)) as f64;
+            Duration::from_secs_f64(per_step * iters as f64)
+        })
+    });
+    group.finish();
+}
+
+fn mecanum_kinematics(c: &mut Criterion) {
+    let p = mecanum4::Params::default();
+    let q = [0.1; mecanum4::NQ];
+    let xi_dot = [0.3, -0.2, 0.5];
+    c.bench_function("kinematics/mecanum4/generated", |b| {
+        b.iter(|| mecanum4::inverse_kinematics(black_box(&p), black_box(&q), black_box(&xi_dot)))
+    });
+}
+
+criterion_group!(benches, paper_closed_loop, mecanum_kinematics);
+criterion_main!(benches);
