@@ -1,0 +1,144 @@
+//! The emitted step checked as text: its surface for a robot with dynamics,
+//! the model-specific functions' closed forms, its absence (and why) for
+//! robots without dynamics, and the float type and maths library of every
+//! target. That it computes the simulator's trajectories is
+//! `generated/tests/step.rs`.
+
+use codegen::{generate_source, Float, Math, Options, Target};
+
+const PAPER: &str = include_str!("../../models/paper_diff_drive.chassis");
+const CAR: &str = include_str!("../../models/car.chassis");
+const MECANUM: &str = include_str!("../../models/mecanum4.chassis");
+const OMNI: &str = include_str!("../../models/omni3.chassis");
+
+fn emit(src: &str, float: Float, math: Math) -> String {
+    let options = Options {
+        target: Target { float, math },
+        command: String::new(),
+    };
+    generate_source(src, &options).unwrap()
+}
+
+fn std_f64(src: &str) -> String {
+    emit(src, Float::F64, Math::Std)
+}
+
+/// The body of `pub fn name`, up to the closing brace at column 0.
+fn function<'a>(code: &'a str, name: &str) -> &'a str {
+    let start = code
+        .find(&format!("pub fn {name}("))
+        .unwrap_or_else(|| panic!("no `{name}` in\n{code}"));
+    let end = start + code[start..].find("\n}\n").unwrap();
+    &code[start..end]
+}
+
+#[test]
+fn the_paper_robot_has_the_step_surface() {
+    let code = std_f64(PAPER);
+    for item in [
+        "pub fn step(p: &Params, s: &mut State, input: &Input, dt: f64)",
+        "pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -> State",
+        "pub struct State {",
+        "pub enum Input {",
+        "Setpoint([f64; NC]),",
+        "pub const K: usize = 2;",
+        "pub const NC: usize = 2;",
+        "pub const ETA_NAMES: [&str; K] = [\"v\", \"omega\"];",
+        "//! Kinematics and dynamics of the robot `PaperDiffDrive`",
+    ] {
+        assert!(code.contains(item), "missing `{item}` in\n{code}");
+    }
+    // No heap, no dynamic dispatch, no panicking macros.
+    for banned in [
+        "Vec",
+        "Box",
+        "dyn ",
+        "panic!",
+        "unwrap",
+        "expect(",
+        "unreachable!",
+    ] {
+        assert!(!code.contains(banned), "`{banned}` in\n{code}");
+    }
+}
+
+#[test]
+fn the_paper_robots_dynamics_are_eq_21_and_24() {
+    let code = std_f64(PAPER);
+    // v_dot = (F_R + F_L) / m, omega_dot = b (F_R - F_L) / J.
+    assert!(function(&code, "mass_matrix").contains("[[p.m, 0.0], [0.0, p.J]]"));
+    assert!(function(&code, "mass_matrix_inverse").contains("[[1.0 / p.m, 0.0], [0.0, 1.0 / p.J]]"));
+    assert!(function(&code, "force_map").contains("[[1.0, 1.0], [p.b, -p.b]]"));
+    // A differential drive has no Coriolis term along `v` and `omega`.
+    assert!(function(&code, "bias").contains("[0.0, 0.0]"));
+    assert!(function(&code, "body_velocity").contains("[eta[0], 0.0, eta[1]]"));
+    // F_R = F/2 + tau/(2b), F_L = F/2 - tau/(2b) (conventions.md).
+    let alloc = function(&code, "allocation");
+    assert!(alloc.contains("let t0 = 2.0 * p.b;"), "{alloc}");
+    assert!(
+        alloc.contains("[[0.5, 1.0 / t0], [0.5, -1.0 / t0]]"),
+        "{alloc}"
+    );
+    // eq. (25): F_N = m g on each wheel.
+    assert!(function(&code, "normal_loads").contains("[t0, t0]"));
+    assert!(function(&code, "friction_coefficients").contains("[0.05, 0.05, 0.1, 20.0]"));
+    assert!(function(&code, "pi_gains").contains("[[10.0, 0.01], [50.0, 0.05]]"));
+}
+
+#[test]
+fn a_wheel_loop_allocates_by_the_identity() {
+    let code = std_f64(OMNI);
+    assert!(code.contains("pub const NC: usize = 3;"));
+    assert!(function(&code, "allocation")
+        .contains("[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]"));
+    // An omnidirectional body has the Coriolis terms `-m omega v_y`, `m omega v_x`.
+    let bias = function(&code, "bias");
+    assert!(bias.contains("eta[2]") && bias.contains("p.m"), "{bias}");
+}
+
+#[test]
+fn a_steered_robot_has_kinematics_only_and_says_why() {
+    let code = std_f64(CAR);
+    assert!(!code.contains("pub fn step("));
+    assert!(!code.contains("pub struct State"));
+    assert!(code.contains(
+        "//! No `step`: wheel `front_right` is steered: dynamics exist only for robots without \
+         steered wheels, so this module has kinematics only."
+    ));
+}
+
+#[test]
+fn gains_that_fit_no_channel_count_leave_open_loop_only() {
+    // mecanum4.chassis gives two gains for its three body channels, which
+    // the simulator's `PiLoop::new` refuses too.
+    let code = std_f64(MECANUM);
+    assert!(code.contains("pub fn step("));
+    assert!(!code.contains("Setpoint("));
+    assert!(code.contains(
+        "//! No closed loop: the controller's `kp` has neither one gain nor one per channel (3); \
+         `Input` has open-loop forces only."
+    ));
+}
+
+#[test]
+fn f32_emits_f32_throughout() {
+    let code = emit(PAPER, Float::F32, Math::Std);
+    assert!(code.contains("pub fn step(p: &Params, s: &mut State, input: &Input, dt: f32)"));
+    assert!(!code.contains("f64"), "f64 in\n{code}");
+}
+
+#[test]
+fn no_std_calls_libm_for_every_float_function() {
+    for (float, suffix) in [(Float::F64, ""), (Float::F32, "f")] {
+        let code = emit(PAPER, float, Math::Libm);
+        for f in ["exp", "sqrt", "sin", "cos", "fabs"] {
+            assert!(
+                code.contains(&format!("libm::{f}{suffix}(x)")),
+                "no libm::{f}{suffix} in\n{code}"
+            );
+        }
+        for method in [".exp()", ".sqrt()", ".sin_cos()", ".abs()"] {
+            assert!(!code.contains(method), "`{method}` in\n{code}");
+        }
+    }
+}
