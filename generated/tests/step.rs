@@ -149,3 +149,95 @@ fn non_finite_inputs_do_not_panic() {
         }
     }
 }
+
+/// Runs `module::step` between the samples of `reference` and returns the
+/// largest deviation of pose, velocities and wheel angles, checking the stuck
+/// flags at every sample: the same comparison for any generated robot.
+macro_rules! deviation {
+    ($robot:ident, $reference:expr, $input_at:expr) => {{
+        use generated::$robot as r;
+        let reference: &Trajectory = $reference;
+        let input_at = $input_at;
+        let p = r::Params::default();
+        let samples = &reference.samples;
+        let mut s = r::initial_state(&p, [0.0; 3], [0.0; r::K], &input_at(0.0, samples[1].t));
+        let mut worst: f64 = 0.0;
+        for pair in samples.windows(2) {
+            let (a, b) = (&pair[0], &pair[1]);
+            r::step(&p, &mut s, &input_at(a.t, b.t), b.t - a.t);
+            assert_eq!(s.stuck.to_vec(), b.stuck, "stuck flags at t = {}", b.t);
+            let pairs = s
+                .pose
+                .iter()
+                .zip(&b.pose)
+                .chain(s.eta.iter().zip(&b.eta))
+                .chain(s.wheel_angle.iter().zip(&b.wheel_angle));
+            for (g, e) in pairs {
+                worst = worst.max((g - e).abs());
+            }
+        }
+        worst
+    }};
+}
+
+fn runtime_of(src: &str) -> Runtime {
+    let model = model_dsl::parse_str(src).unwrap();
+    Runtime::new(&model, &BTreeMap::new()).unwrap()
+}
+
+/// A three-wheel omnidirectional robot under its wheel loop: three mobility
+/// velocities, a Coriolis bias, one PI channel per wheel.
+#[test]
+fn omni3_closed_loop_matches_the_evaluator() {
+    let rt = runtime_of(include_str!("../../models/omni3.chassis"));
+    let setpoint = vec![0.3, -0.1, 0.2];
+    let drive = Drive::ClosedLoop {
+        setpoint: setpoint.clone(),
+        controller: rt.controller.clone().unwrap(),
+    };
+    let reference = evaluator(&rt, drive, 2.0);
+    let w = [setpoint[0], setpoint[1], setpoint[2]];
+    let deviation = deviation!(omni3, &reference, |_, _| generated::omni3::Input::Setpoint(
+        w
+    ));
+    assert!(deviation < 1e-9, "max deviation {deviation:e}");
+}
+
+/// Four mecanum wheels: a fully stuck robot has four stuck rows of rank
+/// three, so the holding forces take the pseudo-inverse path.
+#[test]
+fn mecanum4_open_loop_with_sticking_matches_the_evaluator() {
+    let rt = runtime_of(include_str!("../../models/mecanum4.chassis"));
+    let pulse = |share: f64| {
+        vec![
+            (0.0, 0.0),
+            (0.2, 6.0 * share),
+            (0.6, 6.0 * share),
+            (0.8, 0.0),
+        ]
+    };
+    let shares = [1.0, 0.5, -0.25, 0.8];
+    let knots: Vec<Vec<(f64, f64)>> = shares.iter().map(|&s| pulse(s)).collect();
+    let reference = evaluator(&rt, Drive::OpenLoop(knots.clone()), 2.0);
+    let kinds: Vec<EventKind> = reference.events.iter().map(|e| e.kind).collect();
+    assert!(kinds.contains(&EventKind::Breakaway), "{kinds:?}");
+    assert!(kinds.contains(&EventKind::Stick), "{kinds:?}");
+    let at = |t: f64| -> [f64; 4] {
+        std::array::from_fn(|i| {
+            let k = &knots[i];
+            let j = k.iter().position(|&(tk, _)| tk >= t).unwrap_or(k.len() - 1);
+            if j == 0 || t >= k[k.len() - 1].0 {
+                return k[j].1;
+            }
+            let ((t0, f0), (t1, f1)) = (k[j - 1], k[j]);
+            f0 + (f1 - f0) * (t - t0) / (t1 - t0)
+        })
+    };
+    let deviation = deviation!(mecanum4, &reference, |t0, t1| {
+        generated::mecanum4::Input::Forces {
+            start: at(t0),
+            end: at(t1),
+        }
+    });
+    assert!(deviation < 1e-9, "max deviation {deviation:e}");
+}
