@@ -10,7 +10,9 @@
 //! products); [`generate::generate`] assembles a model's constants, `Params`
 //! and functions; [`render::render`] formats them under an `@generated`
 //! header with each function's operation counts; [`golden`] keeps the
-//! checked-in copies in `generated/` fresh. The `robot!` macro in
+//! checked-in copies in `generated/` fresh. For robots with dynamics,
+//! [`step`] adds the hybrid stick/slip RK4 `step` with its PI loop, the
+//! algorithm of `model_dsl::sim` on fixed-size arrays. The `robot!` macro in
 //! `codegen/macros` is [`expand`] and nothing more.
 
 pub mod emit;

@@ -355,10 +355,11 @@ pub enum Input {
     Setpoint([f64; NC]),
 }
 
-/// The state at rest-or-moving `eta` and `pose` with the wheels'
-/// angles and the integrators at 0, in the mode the simulator starts
-/// in under `input` (`model_dsl::sim::simulate` at `t = 0`): a wheel
-/// at rest sticks unless holding it needs more than static friction.
+/// The state at `pose` moving with the mobility velocities `eta`, the
+/// wheels' angles and the integrators at 0, in the mode the simulator
+/// starts in under `input` (`model_dsl::sim::simulate` at `t = 0`): a
+/// wheel at rest sticks unless holding it needs more than static
+/// friction.
 #[must_use]
 pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -> State {
     let run = Run {
