@@ -837,6 +837,12 @@ impl Run<'_> {
     /// The mode at sub-step time `t` and reduced state `y`
     /// (`hybrid.rs`, `System::evaluate`).
     fn evaluate(&self, mode: &Mode, t: f64, y: &[f64; NY]) -> Point {
+        self.evaluate_with(mode, t, y, true)
+    }
+    /// `evaluate`; without `forces` the friction and the generalised
+    /// force are left at 0 (the event functions of a mode without
+    /// stuck wheels read neither).
+    fn evaluate_with(&self, mode: &Mode, t: f64, y: &[f64; NY], forces: bool) -> Point {
         let eta = eta_of(mode, y);
         let rim = self.rim_speeds(&eta, &mode.stuck);
         let mut force = [0.0; NA];
@@ -852,6 +858,18 @@ impl Run<'_> {
             }
         }
         let mut friction = [0.0; NA];
+        let mut general = [0.0; K];
+        if !forces {
+            return Point {
+                eta,
+                rim,
+                force,
+                friction,
+                err,
+                commands,
+                general,
+            };
+        }
         for i in 0..NA {
             if !mode.stuck[i] {
                 let c = &self.c;
@@ -863,7 +881,6 @@ impl Run<'_> {
             }
         }
         let b = bias(self.p, &eta);
-        let mut general = [0.0; K];
         for r in 0..K {
             general[r] = -b[r];
         }
@@ -910,7 +927,8 @@ impl Run<'_> {
         rate[0] = cos * vx - sin * vy;
         rate[1] = sin * vx + cos * vy;
         rate[2] = w;
-        for j in 0..mode.m {
+        let m = if mode.ns == 0 { K } else { mode.m };
+        for j in 0..m {
             let mut s = 0.0;
             for r in 0..K {
                 s += mode.reduced[j][r] * point.general[r];
@@ -947,7 +965,7 @@ impl Run<'_> {
     /// The mode's event functions, each `>= 0` inside it; the
     /// controller's are `+inf` in open loop.
     fn event_values(&self, mode: &Mode, t: f64, y: &[f64; NY]) -> [f64; NE] {
-        let point = self.evaluate(mode, t, y);
+        let point = self.evaluate_with(mode, t, y, mode.ns > 0);
         let mut out = [f64::INFINITY; NE];
         for i in 0..NA {
             out[i] = if mode.stuck[i] {

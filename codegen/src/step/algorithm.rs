@@ -931,6 +931,13 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             /// The mode at sub-step time `t` and reduced state `y`
             /// (`hybrid.rs`, `System::evaluate`).
             fn evaluate(&self, mode: &Mode, t: #f, y: &[#f; NY]) -> Point {
+                self.evaluate_with(mode, t, y, true)
+            }
+
+            /// `evaluate`; without `forces` the friction and the generalised
+            /// force are left at 0 (the event functions of a mode without
+            /// stuck wheels read neither).
+            fn evaluate_with(&self, mode: &Mode, t: #f, y: &[#f; NY], forces: bool) -> Point {
                 let eta = eta_of(mode, y);
                 let rim = self.rim_speeds(&eta, &mode.stuck);
                 let mut force = [0.0; NA];
@@ -947,9 +954,12 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
                     #setpoint_arm
                 }
                 let mut friction = [0.0; NA];
+                let mut general = [0.0; K];
+                if !forces {
+                    return Point { eta, rim, force, friction, err, commands, general };
+                }
                 #sliding_friction
                 let b = bias(self.p, &eta);
-                let mut general = [0.0; K];
                 for r in 0..K {
                     general[r] = -b[r];
                 }
@@ -989,7 +999,9 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
                 rate[0] = cos * vx - sin * vy;
                 rate[1] = sin * vx + cos * vy;
                 rate[2] = w;
-                for j in 0..mode.m {
+                // Without stuck wheels `m = K`: a constant bound the compiler unrolls.
+                let m = if mode.ns == 0 { K } else { mode.m };
+                for j in 0..m {
                     let mut s = 0.0;
                     for r in 0..K {
                         s += mode.reduced[j][r] * point.general[r];
@@ -1029,7 +1041,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             /// The mode's event functions, each `>= 0` inside it; the
             /// controller's are `+inf` in open loop.
             fn event_values(&self, mode: &Mode, t: #f, y: &[#f; NY]) -> [#f; NE] {
-                let point = self.evaluate(mode, t, y);
+                let point = self.evaluate_with(mode, t, y, mode.ns > 0);
                 let mut out = [#f::INFINITY; NE];
                 #friction_event_values
                 #pi_event_values
