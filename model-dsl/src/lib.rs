@@ -6,6 +6,7 @@
 //! matrix, mobility class and kinematic model (paper eq. 5-19).
 
 pub mod builder;
+pub mod derive;
 pub mod dynamics;
 pub mod error;
 pub mod eval;
@@ -14,7 +15,9 @@ pub mod model;
 pub mod parse;
 pub mod sim;
 pub mod sym;
+pub mod wheel;
 
+pub use derive::{derive, Derivation};
 pub use error::{Diagnostic, Error};
 pub use expr::{Expr, ExprKind, Func};
 pub use model::Model;
