@@ -13,6 +13,7 @@ pub mod eval;
 pub mod expr;
 pub mod model;
 pub mod parse;
+pub mod runtime;
 pub mod sim;
 pub mod sym;
 pub mod wheel;

@@ -325,12 +325,13 @@ fn sigma(model: &Model, rows: &[ChassisRow], basis: &[usize]) -> Labeled {
             .map(|w| w.beta_state())
             .collect();
         let symbols = c.symbols();
-        let ns = if states.iter().any(|s| symbols.contains(s)) {
+        let ns = c.nullspace();
+        let basis = if states.iter().any(|s| symbols.contains(s)) {
             c.nullspace_polynomial()
         } else {
-            c.nullspace()
+            ns.basis
         };
-        (ns.basis.canonical(), ns.free)
+        (basis.canonical(), ns.free)
     };
     Labeled {
         rows: BODY_RATES.map(String::from).to_vec(),
