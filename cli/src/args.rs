@@ -46,8 +46,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
         Command::Simulate(args) => crate::simulate::run(&args)?,
         Command::Experiment { name, out } => {
             let dir = out.unwrap_or_else(|| PathBuf::from("out").join(name.name()));
-            let report =
-                crate::experiment::run(name, crate::experiment::PAPER_MODEL, &dir)?;
+            let report = crate::experiment::run(name, crate::experiment::PAPER_MODEL, &dir)?;
             let mut text = report.table;
             text.push_str("\nwrote:\n");
             for f in &report.files {

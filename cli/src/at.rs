@@ -9,15 +9,15 @@ pub fn parse_assignments(args: &[String], flag: &str) -> Result<BTreeMap<String,
     let mut values = BTreeMap::new();
     for arg in args {
         for item in arg.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-            let (name, value) = item.split_once('=').ok_or_else(|| {
-                format!("error: `{flag} {item}`: expected `NAME=VALUE`")
-            })?;
+            let (name, value) = item
+                .split_once('=')
+                .ok_or_else(|| format!("error: `{flag} {item}`: expected `NAME=VALUE`"))?;
             let name = name.trim();
             if name.is_empty() {
                 return Err(format!("error: `{flag} {item}`: the name is empty"));
             }
-            let value = parse_number(value.trim())
-                .map_err(|e| format!("error: `{flag} {item}`: {e}"))?;
+            let value =
+                parse_number(value.trim()).map_err(|e| format!("error: `{flag} {item}`: {e}"))?;
             if values.insert(name.to_string(), value).is_some() {
                 return Err(format!("error: `{flag}` names `{name}` twice"));
             }

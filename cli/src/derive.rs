@@ -72,7 +72,11 @@ fn coordination_warnings(d: &Derivation, values: &BTreeMap<String, f64>) -> Vec<
 
 fn symbolic(l: &Labeled) -> Vec<Vec<String>> {
     (0..l.matrix.nrows())
-        .map(|i| (0..l.matrix.ncols()).map(|j| l.matrix.get(i, j).to_string()).collect())
+        .map(|i| {
+            (0..l.matrix.ncols())
+                .map(|j| l.matrix.get(i, j).to_string())
+                .collect()
+        })
         .collect()
 }
 
@@ -167,7 +171,12 @@ fn human(d: &Derivation, values: &BTreeMap<String, f64>, n: &Numeric) -> String 
         out.push_str(&format!("steering coordination: {c} = 0\n"));
     }
     out.push_str("\nconstraint matrix, A(q) q_dot = 0 (paper eq. 13 form)\n");
-    let cols: Vec<String> = d.constraint_matrix.cols.iter().map(|c| format!("{c}_dot")).collect();
+    let cols: Vec<String> = d
+        .constraint_matrix
+        .cols
+        .iter()
+        .map(|c| format!("{c}_dot"))
+        .collect();
     out.push_str(&crate::table::render(
         &cols,
         &d.constraint_matrix.rows,

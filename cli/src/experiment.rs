@@ -60,9 +60,10 @@ pub struct Report {
 
 /// Runs `experiment` on the model text `model_src` and writes its files to `dir`.
 pub fn run(experiment: Experiment, model_src: &str, dir: &Path) -> Result<Report, String> {
-    let model = model_dsl::parse_str(model_src).map_err(|e| e.render("paper_diff_drive.chassis"))?;
-    let runtime = Runtime::new(&model, &BTreeMap::new())
-        .map_err(|e| e.render("paper_diff_drive.chassis"))?;
+    let model =
+        model_dsl::parse_str(model_src).map_err(|e| e.render("paper_diff_drive.chassis"))?;
+    let runtime =
+        Runtime::new(&model, &BTreeMap::new()).map_err(|e| e.render("paper_diff_drive.chassis"))?;
     std::fs::create_dir_all(dir)
         .map_err(|e| format!("error: cannot create `{}`: {e}", dir.display()))?;
     match experiment {
@@ -92,7 +93,8 @@ fn wheel_index(runtime: &Runtime, name: &str) -> Result<usize, String> {
 }
 
 fn run_one(runtime: &Runtime, scenario: &Scenario, duration: f64) -> Result<Trajectory, String> {
-    simulate(&runtime.plant, scenario, &config(duration)).map_err(|e| format!("error: {}", e.message))
+    simulate(&runtime.plant, scenario, &config(duration))
+        .map_err(|e| format!("error: {}", e.message))
 }
 
 fn save_csv(
@@ -153,7 +155,10 @@ fn open_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
     let left = wheel_index(runtime, "left")?;
     let mut knots = vec![Vec::new(); runtime.wheels().len()];
     knots[right] = TRAPEZOID.to_vec();
-    knots[left] = TRAPEZOID.iter().map(|&(t, f)| (t, LEFT_SHARE * f)).collect();
+    knots[left] = TRAPEZOID
+        .iter()
+        .map(|&(t, f)| (t, LEFT_SHARE * f))
+        .collect();
     let with = Scenario {
         drive: Drive::OpenLoop(knots.clone()),
         friction: runtime.friction.clone(),
@@ -166,7 +171,13 @@ fn open_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
     let friction = run_one(runtime, &with, OPEN_LOOP_DURATION)?;
     let free = run_one(runtime, &without, OPEN_LOOP_DURATION)?;
     let mut files = Vec::new();
-    save_csv(runtime, dir, "open_loop_friction.csv", &friction, &mut files)?;
+    save_csv(
+        runtime,
+        dir,
+        "open_loop_friction.csv",
+        &friction,
+        &mut files,
+    )?;
     save_csv(runtime, dir, "open_loop_no_friction.csv", &free, &mut files)?;
     let path = dir.join("open_loop_trajectory.svg");
     line_plot(
@@ -210,7 +221,11 @@ fn open_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
         (later.eta.clone(), end.eta.clone())
     };
     let (free_at_end_of_force, free_end) = after(&free);
-    let _ = writeln!(table, "  {:<38} {:>12} {:>12}", "", "no friction", "friction");
+    let _ = writeln!(
+        table,
+        "  {:<38} {:>12} {:>12}",
+        "", "no friction", "friction"
+    );
     let _ = writeln!(
         table,
         "  {:<38} {:>12.4} {:>12.4}",
@@ -289,11 +304,33 @@ fn closed_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
     };
     let ideal = run_one(runtime, &kinematic, CLOSED_LOOP_DURATION)?;
     let free = run_one(runtime, &closed(None), CLOSED_LOOP_DURATION)?;
-    let friction = run_one(runtime, &closed(runtime.friction.clone()), CLOSED_LOOP_DURATION)?;
+    let friction = run_one(
+        runtime,
+        &closed(runtime.friction.clone()),
+        CLOSED_LOOP_DURATION,
+    )?;
     let mut files = Vec::new();
-    save_csv(runtime, dir, "closed_loop_kinematic.csv", &ideal, &mut files)?;
-    save_csv(runtime, dir, "closed_loop_no_friction.csv", &free, &mut files)?;
-    save_csv(runtime, dir, "closed_loop_friction.csv", &friction, &mut files)?;
+    save_csv(
+        runtime,
+        dir,
+        "closed_loop_kinematic.csv",
+        &ideal,
+        &mut files,
+    )?;
+    save_csv(
+        runtime,
+        dir,
+        "closed_loop_no_friction.csv",
+        &free,
+        &mut files,
+    )?;
+    save_csv(
+        runtime,
+        dir,
+        "closed_loop_friction.csv",
+        &friction,
+        &mut files,
+    )?;
     let path = dir.join("closed_loop_trajectory.svg");
     line_plot(
         &path,

@@ -69,8 +69,8 @@ pub struct SimulateArgs {
 pub fn run(args: &SimulateArgs) -> Result<String, String> {
     let model = crate::args::load_model(&args.file)?;
     let overrides = parse_assignments(&args.at, "--at")?;
-    let runtime = Runtime::new(&model, &overrides)
-        .map_err(|e| e.render(&args.file.display().to_string()))?;
+    let runtime =
+        Runtime::new(&model, &overrides).map_err(|e| e.render(&args.file.display().to_string()))?;
     let (scenario, config) = plan(args, &runtime)?;
     let trajectory = simulate(&runtime.plant, &scenario, &config)
         .map_err(|e| format!("error: {}", e.message))?;
@@ -106,14 +106,11 @@ pub fn plan(args: &SimulateArgs, runtime: &Runtime) -> Result<(Scenario, SimConf
     }
     if !args.force.is_empty() && !args.setpoint.is_empty() {
         return Err(
-            "error: `--force` and `--setpoint` exclude each other: open loop or closed loop"
-                .into(),
+            "error: `--force` and `--setpoint` exclude each other: open loop or closed loop".into(),
         );
     }
     if args.kinematic && !args.force.is_empty() {
-        return Err(
-            "error: `--kinematic` is driven by `--setpoint`, not by `--force`".into(),
-        );
+        return Err("error: `--kinematic` is driven by `--setpoint`, not by `--force`".into());
     }
     let wheels = runtime.wheels();
     let drive = if args.kinematic {
@@ -132,7 +129,9 @@ pub fn plan(args: &SimulateArgs, runtime: &Runtime) -> Result<(Scenario, SimConf
         })?;
         let setpoint = match controller.loop_kind {
             LoopKind::Body => body_setpoint(&args.setpoint, runtime)?,
-            LoopKind::Wheels => named_values(&args.setpoint, wheels, "--setpoint", "actuated wheel")?,
+            LoopKind::Wheels => {
+                named_values(&args.setpoint, wheels, "--setpoint", "actuated wheel")?
+            }
         };
         if !args.no_friction {
             check_reachable(runtime, &controller, &setpoint)?;
@@ -306,7 +305,12 @@ fn initial_state(args: &[String], runtime: &Runtime) -> Result<InitialState, Str
     let mut known: Vec<String> = ["x", "y", "phi"].iter().map(|s| s.to_string()).collect();
     known.extend(runtime.eta().iter().cloned());
     known.extend(rim_names.iter().cloned());
-    unknown_names(&given, &known, "--initial", "pose coordinate, velocity or rim speed")?;
+    unknown_names(
+        &given,
+        &known,
+        "--initial",
+        "pose coordinate, velocity or rim speed",
+    )?;
     let pose = [
         given.get("x").copied().unwrap_or(0.0),
         given.get("y").copied().unwrap_or(0.0),

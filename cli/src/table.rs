@@ -3,7 +3,11 @@
 /// Renders `cells` (rows of strings) with a header row and a label column,
 /// every column padded to its widest entry.
 pub fn render(col_labels: &[String], row_labels: &[String], cells: &[Vec<String>]) -> String {
-    let label_width = row_labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+    let label_width = row_labels
+        .iter()
+        .map(|l| l.chars().count())
+        .max()
+        .unwrap_or(0);
     let widths: Vec<usize> = (0..col_labels.len())
         .map(|j| {
             cells
@@ -29,7 +33,10 @@ pub fn render(col_labels: &[String], row_labels: &[String], cells: &[Vec<String>
             .zip(&widths)
             .map(|(c, w)| format!("{c:<w$}"))
             .collect();
-        out.push_str(&format!("{label:>label_width$}  [ {} ]\n", entries.join("  ")));
+        out.push_str(&format!(
+            "{label:>label_width$}  [ {} ]\n",
+            entries.join("  ")
+        ));
     }
     out
 }

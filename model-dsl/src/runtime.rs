@@ -83,8 +83,12 @@ impl Runtime {
         let friction = match &model.friction {
             None => None,
             Some(f) => {
-                let (mu_k, mu_s, mu_v, c_s) =
-                    (eval(&f.mu_k)?, eval(&f.mu_s)?, eval(&f.mu_v)?, eval(&f.c_s)?);
+                let (mu_k, mu_s, mu_v, c_s) = (
+                    eval(&f.mu_k)?,
+                    eval(&f.mu_s)?,
+                    eval(&f.mu_v)?,
+                    eval(&f.c_s)?,
+                );
                 let laws: Vec<FrictionLaw> = plant
                     .normal_loads()
                     .into_iter()

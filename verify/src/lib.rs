@@ -33,4 +33,11 @@
 //! assert_eq!((state.x, state.y, state.phi), (0.0, 0.0, 0.0));
 //! ```
 
+pub mod catalogue;
+pub mod checks;
+pub mod points;
 pub mod reference;
+pub mod run;
+
+pub use checks::CheckResult;
+pub use run::{check_source, model_files, run_all};

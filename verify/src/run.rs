@@ -1,0 +1,293 @@
+//! Every check on a model file: what `chassis verify` runs.
+//!
+//! A model gets the consistency checks, the determinism check, the
+//! comparisons with its hand-written reference where one exists (matched
+//! by robot name, [`crate::catalogue`]), and, where it has dynamics, the
+//! checks along the paper's experiments (section 3) and a friction coast.
+
+use crate::catalogue::{reference_for, Reference};
+use crate::checks::{
+    constraint_consistency, deterministic_derivation, dynamics_matches, forward_inverse_roundtrip,
+    forward_kinematics_matches, friction_dissipates, inverse_kinematics_matches,
+    kinematic_model_matches, matches_reference_constraints, residual_along_trajectory, CheckResult,
+    KINEMATIC_TOLERANCE,
+};
+use crate::points::{configurations, Rng, Values};
+use model_dsl::model::LoopKind;
+use model_dsl::runtime::Runtime;
+use model_dsl::sim::{simulate, Drive, InitialState, InitialVelocity, Plant, Scenario, SimConfig};
+use model_dsl::{Derivation, Model};
+use nalgebra::DVector;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The seed of every random point, so that runs are reproducible.
+pub const SEED: u64 = 0x00c4_a551_5eed;
+/// Random configurations per kinematic check.
+pub const POINTS: usize = 200;
+
+/// The open-loop force of the paper's Fig. 7 on the first actuated wheel,
+/// knots `(t [s], F [N])`: up to 0.5 N in 0.25 s, held for 1 s, released.
+pub const TRAPEZOID: [(f64, f64); 4] = [(0.0, 0.0), (0.25, 0.5), (1.25, 0.5), (1.5, 0.0)];
+/// Each further wheel gets this fraction of the previous one's force (the
+/// paper's left wheel gets 0.9 of the right one's), so the robot turns.
+pub const SHARE: f64 = 0.9;
+/// Simulated time of the open-loop experiment [s].
+pub const OPEN_LOOP_DURATION: f64 = 5.0;
+/// The closed-loop setpoint of the paper's section 3.2, `0.5` in every
+/// mobility velocity (`v = 0.5 m/s`, `omega = 0.5 rad/s`).
+pub const SETPOINT: f64 = 0.5;
+/// One lap of the paper's unit circle at the setpoint, `2 pi / 0.5` [s].
+pub const CLOSED_LOOP_DURATION: f64 = 4.0 * std::f64::consts::PI;
+/// Simulated time of the friction coast [s].
+pub const COAST_DURATION: f64 = 3.0;
+
+/// The model files in `dir` (`*.chassis`), sorted by name.
+pub fn model_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let entries =
+        std::fs::read_dir(dir).map_err(|e| format!("cannot read `{}`: {e}", dir.display()))?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "chassis"))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+/// Every check on every file in `paths`, in order. A file that cannot be
+/// read, parsed or derived gives one failed result naming the file.
+pub fn run_all(paths: &[PathBuf]) -> Vec<CheckResult> {
+    paths
+        .iter()
+        .flat_map(|path| match std::fs::read_to_string(path) {
+            Ok(source) => check_source(&path.display().to_string(), &source),
+            Err(e) => vec![CheckResult::failed(
+                "read",
+                &path.display().to_string(),
+                0.0,
+                format!("cannot read `{}`: {e}", path.display()),
+            )],
+        })
+        .collect()
+}
+
+/// Every check on one model's text; `origin` names it in errors.
+pub fn check_source(origin: &str, source: &str) -> Vec<CheckResult> {
+    let model = match model_dsl::parse_str(source) {
+        Ok(m) => m,
+        Err(e) => return vec![CheckResult::failed("parse", origin, 0.0, e.render(origin))],
+    };
+    let derivation = match model_dsl::derive(&model) {
+        Ok(d) => d,
+        Err(e) => {
+            let rendered = model_dsl::Error::from(e).render(origin);
+            return vec![CheckResult::failed("derive", &model.name, 0.0, rendered)];
+        }
+    };
+    let mut results = check_model(&model, &derivation);
+    results.push(deterministic_derivation(source));
+    results
+}
+
+/// Every check on a parsed model and its derivation (the determinism check
+/// needs the text, see [`check_source`]).
+pub fn check_model(model: &Model, derivation: &Derivation) -> Vec<CheckResult> {
+    let name = &derivation.robot;
+    let values = match model.values(&BTreeMap::new()) {
+        Ok(v) => v,
+        Err(e) => {
+            let detail = format!("the parameters do not evaluate: {e}");
+            return vec![CheckResult::failed("parameters", name, 0.0, detail)];
+        }
+    };
+    let mut rng = Rng::new(SEED);
+    let points = configurations(derivation, &values, POINTS, &mut rng);
+    let mut results = vec![constraint_consistency(derivation, &values, &points)];
+    results.extend(forward_inverse_roundtrip(
+        derivation, &values, &points, &mut rng,
+    ));
+    let reference = match reference_for(name, &values) {
+        None => None,
+        Some(Ok(r)) => Some(r),
+        Some(Err(e)) => {
+            results.push(CheckResult::failed(
+                "reference",
+                name,
+                KINEMATIC_TOLERANCE,
+                e,
+            ));
+            None
+        }
+    };
+    if let Some(reference) = &reference {
+        results.extend(against_reference(
+            derivation, &values, &points, &mut rng, reference,
+        ));
+    }
+    if model.body.is_some() {
+        match Runtime::new(model, &BTreeMap::new()) {
+            Ok(runtime) => {
+                results.extend(dynamic_checks(&runtime, reference.as_ref(), &mut rng));
+            }
+            Err(e) => results.push(CheckResult::failed(
+                "dynamics",
+                name,
+                0.0,
+                format!("the model has a body but no runtime: {}", e.message()),
+            )),
+        }
+    }
+    results
+}
+
+/// The comparisons with a hand-written reference.
+pub fn against_reference(
+    derivation: &Derivation,
+    values: &Values,
+    points: &[Vec<f64>],
+    rng: &mut Rng,
+    reference: &Reference,
+) -> Vec<CheckResult> {
+    let name = &derivation.robot;
+    if derivation.coordinates != reference.coordinates {
+        return vec![CheckResult::failed(
+            "reference-coordinates",
+            name,
+            0.0,
+            format!(
+                "derived coordinates {:?}, reference coordinates {:?}",
+                derivation.coordinates, reference.coordinates
+            ),
+        )];
+    }
+    let mut results = vec![
+        matches_reference_constraints(derivation, values, points, &reference.constraint_matrix),
+        kinematic_model_matches(
+            derivation,
+            values,
+            points,
+            &reference.kinematic_model,
+            &reference.kinematic_inputs,
+        ),
+    ];
+    results.extend(forward_kinematics_matches(
+        derivation,
+        values,
+        points,
+        rng,
+        &reference.forward_kinematics,
+        &reference.wheel_speeds,
+    ));
+    results.push(inverse_kinematics_matches(
+        derivation,
+        values,
+        points,
+        rng,
+        &reference.inverse_kinematics,
+        &reference.wheel_speeds,
+    ));
+    results
+}
+
+/// The output sampling of the experiments: 10 ms, the default integrator.
+fn experiment_config(duration: f64) -> SimConfig {
+    SimConfig {
+        duration,
+        dt: 1e-2,
+        ..SimConfig::default()
+    }
+}
+
+/// Reference dynamics, the constraint residual along the paper's open- and
+/// closed-loop experiments, and the friction coast.
+fn dynamic_checks(
+    runtime: &Runtime,
+    reference: Option<&Reference>,
+    rng: &mut Rng,
+) -> Vec<CheckResult> {
+    let name = &runtime.derivation.robot;
+    let mut results = Vec::new();
+    if let Some((eta, dynamics)) = reference.and_then(|r| r.dynamics.as_ref()) {
+        if runtime.eta() == eta.as_slice() {
+            results.push(dynamics_matches(
+                name,
+                &runtime.plant,
+                dynamics,
+                POINTS,
+                rng,
+            ));
+        } else {
+            results.push(CheckResult::failed(
+                "reference-dynamics",
+                name,
+                KINEMATIC_TOLERANCE,
+                format!("derived eta {:?}, reference eta {eta:?}", runtime.eta()),
+            ));
+        }
+    }
+    for (label, scenario, duration) in experiments(runtime) {
+        let result = match simulate(&runtime.plant, &scenario, &experiment_config(duration)) {
+            Ok(trajectory) => residual_along_trajectory(runtime, &trajectory, label),
+            Err(e) => CheckResult::failed(
+                &format!("trajectory-residual/{label}"),
+                name,
+                0.0,
+                format!("the simulation failed: {}", e.message),
+            ),
+        };
+        results.push(result);
+    }
+    if runtime.friction.is_some() {
+        let eta = vec![SETPOINT; runtime.plant.mobility()];
+        results.push(friction_dissipates(runtime, &eta, COAST_DURATION));
+    }
+    results
+}
+
+/// The paper's experiments generalised to any robot with dynamics: the
+/// open-loop trapezoid of Fig. 7 (with the model's friction, if any), and
+/// the closed loop of Fig. 9 where the model has a controller.
+fn experiments(runtime: &Runtime) -> Vec<(&'static str, Scenario, f64)> {
+    let wheels = runtime.wheels().len();
+    let knots = (0..wheels)
+        .map(|i| {
+            let share = SHARE.powi(i as i32);
+            TRAPEZOID.iter().map(|&(t, f)| (t, share * f)).collect()
+        })
+        .collect();
+    let mut list = vec![(
+        "open-loop",
+        Scenario {
+            drive: Drive::OpenLoop(knots),
+            friction: runtime.friction.clone(),
+            initial: InitialState::default(),
+        },
+        OPEN_LOOP_DURATION,
+    )];
+    if let Some(controller) = &runtime.controller {
+        let eta = DVector::from_element(runtime.plant.mobility(), SETPOINT);
+        let setpoint: Vec<f64> = match controller.loop_kind {
+            LoopKind::Body => eta.iter().copied().collect(),
+            LoopKind::Wheels => (runtime.plant.force_map().transpose() * eta)
+                .iter()
+                .copied()
+                .collect(),
+        };
+        list.push((
+            "closed-loop",
+            Scenario {
+                drive: Drive::ClosedLoop {
+                    setpoint,
+                    controller: controller.clone(),
+                },
+                friction: runtime.friction.clone(),
+                initial: InitialState {
+                    pose: [0.0; 3],
+                    velocity: InitialVelocity::Rest,
+                },
+            },
+            CLOSED_LOOP_DURATION,
+        ));
+    }
+    list
+}
