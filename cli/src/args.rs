@@ -36,10 +36,19 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Check derived models against the hand-written references; non-zero exit on any failure.
+    Verify {
+        /// Model files (default: every `models/*.chassis`).
+        files: Vec<PathBuf>,
+        /// Print one JSON object instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 /// Runs a parsed command line, writing its report to `out`. An `Err` is the
-/// message for stderr; nothing has been written to `out` then.
+/// message for stderr; nothing has been written to `out` then, except by
+/// `verify`, which prints its table before reporting failed checks.
 pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
     let report = match cli.command {
         Command::Derive { file, at, json } => crate::derive::run(&file, &at, json)?,
@@ -54,6 +63,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
             }
             text
         }
+        Command::Verify { files, json } => return crate::verify::run(&files, json, out),
     };
     out.write_all(report.as_bytes())
         .map_err(|e| format!("error: cannot write the report: {e}"))

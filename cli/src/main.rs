@@ -8,6 +8,7 @@ mod experiment;
 mod plot;
 mod simulate;
 mod table;
+mod verify;
 
 use std::process::ExitCode;
 
