@@ -6,7 +6,7 @@ use super::{wheel_list, Labeled, Mobility, BODY_RATES, GLOBAL_RATES};
 use crate::expr::{Expr, ExprKind};
 use crate::model::{Model, WheelKind};
 use crate::sym::normal::{canonical, is_zero};
-use crate::sym::{NullSpace, SymMatrix};
+use crate::sym::SymMatrix;
 use crate::wheel::Constraints;
 
 /// The names of the mobility inputs a free coordinate of the null space
@@ -330,15 +330,13 @@ fn sigma(model: &Model, rows: &[ChassisRow], basis: &[usize]) -> Labeled {
             .map(|w| w.beta_state())
             .collect();
         let symbols = c.symbols();
-        let ns = if states.iter().any(|s| symbols.contains(s)) {
-            NullSpace {
-                basis: c.nullspace_polynomial(),
-                free: c.nullspace().free,
-            }
+        let ns = c.nullspace();
+        let basis = if states.iter().any(|s| symbols.contains(s)) {
+            c.nullspace_polynomial()
         } else {
-            c.nullspace()
+            ns.basis
         };
-        (ns.basis.canonical(), ns.free)
+        (basis.canonical(), ns.free)
     };
     Labeled {
         rows: BODY_RATES.map(String::from).to_vec(),
