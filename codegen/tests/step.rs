@@ -108,10 +108,18 @@ fn a_steered_robot_has_kinematics_only_and_says_why() {
 }
 
 #[test]
-fn gains_that_fit_no_channel_count_leave_open_loop_only() {
-    // mecanum4.chassis gives two gains for its three body channels, which
-    // the simulator's `PiLoop::new` refuses too.
+fn mecanum_body_loop_has_one_channel_per_mobility_velocity() {
     let code = std_f64(MECANUM);
+    assert!(code.contains("pub fn step("));
+    assert!(code.contains("Setpoint([f64; NC])"));
+    assert!(code.contains("pub const NC: usize = 3;"));
+}
+
+#[test]
+fn gains_that_fit_no_channel_count_leave_open_loop_only() {
+    // Two gains for the three body channels of a mecanum base.
+    let src = MECANUM.replace("kp = [200, 200, 8]", "kp = [200, 8]");
+    let code = std_f64(&src);
     assert!(code.contains("pub fn step("));
     assert!(!code.contains("Setpoint("));
     assert!(code.contains(

@@ -14,6 +14,9 @@
 //   wheel_radii: 0 add, 0 mul, 0 div, 0 neg
 //   normal_loads: 0 add, 2 mul, 0 div, 0 neg
 //   friction_coefficients: 0 add, 0 mul, 0 div, 0 neg
+//   pi_gains: 0 add, 0 mul, 0 div, 0 neg
+//   force_limit: 0 add, 0 mul, 0 div, 0 neg
+//   allocation: 0 add, 1 mul, 2 div, 0 neg
 
 //! Kinematics and dynamics of the robot `Mecanum4`
 //! (mobility class (3,0), coordinates `x, y, phi, theta_front_left, theta_front_right, theta_rear_left, theta_rear_right`).
@@ -34,14 +37,15 @@
 //! - `wheel_radii`: 0 add, 0 mul, 0 div, 0 neg
 //! - `normal_loads`: 0 add, 2 mul, 0 div, 0 neg
 //! - `friction_coefficients`: 0 add, 0 mul, 0 div, 0 neg
+//! - `pi_gains`: 0 add, 0 mul, 0 div, 0 neg
+//! - `force_limit`: 0 add, 0 mul, 0 div, 0 neg
+//! - `allocation`: 0 add, 1 mul, 2 div, 0 neg
 //!
 //! `step` advances a `State` by one classical RK4 step of the dynamics with
 //! friction (stick/slip events located inside the step) and the internal PI
 //! loop: the algorithm of `chassis simulate`'s RK4 (`model_dsl::sim`), on
 //! fixed-size arrays, with no allocation. `initial_state` makes the first
 //! `State`; `Input` carries the wheel forces (open loop) or the setpoint.
-//!
-//! No closed loop: the controller's `kp` has neither one gain nor one per channel (3); `Input` has open-loop forces only.
 
 #![allow(clippy::needless_range_loop)]
 
@@ -264,6 +268,31 @@ pub fn friction_coefficients(_p: &Params) -> [f64; 4] {
     [0.05, 0.06, 0.1, 20.0]
 }
 
+/// The number of controller channels: `K` for `loop = body`,
+/// `NA` for `loop = wheels`.
+pub const NC: usize = 3;
+
+/// `[kp, ki]` per channel of the internal PI loop (Fig. 1, 4).
+#[must_use]
+pub fn pi_gains(_p: &Params) -> [[f64; NC]; 2] {
+    [[200.0, 200.0, 8.0], [1000.0, 1000.0, 40.0]]
+}
+
+/// The saturation of every wheel's traction force, N.
+#[must_use]
+pub fn force_limit(_p: &Params) -> f64 {
+    20.0
+}
+
+/// A channel output's share of each wheel's force: `pinv(force_map)` for `loop = body` (least-squares allocation of the generalised force), the identity for `loop = wheels`.
+#[must_use]
+pub fn allocation(p: &Params) -> [[f64; NC]; NA] {
+    let t0 = 8.0 * p.a;
+    let t1 = -1.0 / t0;
+    let t2 = 1.0 / t0;
+    [[0.25, -0.25, t1], [0.25, 0.25, t2], [0.25, 0.25, t1], [0.25, -0.25, t2]]
+}
+
 /// Mode switches one `step` resolves at most; should the modes still
 /// switch after that many (they chatter), the rest of the step is
 /// integrated in the last mode. The simulator reports an error there
@@ -294,6 +323,18 @@ pub struct State {
     /// began, if negative (a wheel that just broke away sits at a
     /// rim speed of rounding size): its stick event counts from there.
     pub rim_offset: [f64; NA],
+    /// The integrals of the controller channels' errors (`ETA_NAMES`
+    /// order for `loop = body`, wheel order for `loop = wheels`).
+    pub integral: [f64; NC],
+    /// Per wheel: `+1`/`-1` while its command exceeds `+-force_limit`,
+    /// `0` while linear (closed loop only).
+    pub saturated: [i8; NA],
+    /// Per channel: its integrator holds (conditional-integration
+    /// anti-windup).
+    pub hold: [bool; NC],
+    /// Per channel: the sign of its error when the mode began, `0`
+    /// when no saturated wheel depends on it.
+    pub error_sign: [f64; NC],
 }
 
 /// What drives the robot during one step.
@@ -309,6 +350,10 @@ pub enum Input {
         /// Forces at the end of the step.
         end: [f64; NA],
     },
+    /// Closed loop: the PI loop tracks this constant setpoint (the
+    /// mobility velocities `eta` for `loop = body`, the rim speeds in
+    /// m/s for `loop = wheels`).
+    Setpoint([f64; NC]),
 }
 
 /// The state at `pose` moving with the mobility velocities `eta`, the
@@ -354,13 +399,22 @@ pub fn step(p: &Params, s: &mut State, input: &Input, dt: f64) {
         input,
         dt,
     };
-    let mut mode = run.build_mode(s.stuck, s.slip_direction, Pi);
+    let mut mode = run
+        .build_mode(
+            s.stuck,
+            s.slip_direction,
+            Pi {
+                sat: s.saturated,
+                hold: s.hold,
+                err_sign: s.error_sign,
+            },
+        );
     mode.rim_offset = s.rim_offset;
     let full = Full {
         pose: s.pose,
         eta: s.eta,
         theta: s.wheel_angle,
-        integral: [],
+        integral: s.integral,
     };
     let mut y = reduce(&mode, &full);
     let mut t = 0.0;
@@ -430,13 +484,13 @@ const THETA: usize = 3 + K;
 const INTEGRAL: usize = 3 + K + NA;
 
 /// The integrators the state carries.
-const NI: usize = 0;
+const NI: usize = NC;
 
 /// Event functions: one per wheel with friction, then with a
 /// controller one per wheel (saturation) and one per channel (hold).
 const FRICTION_EVENTS: usize = NA;
 
-const NE: usize = FRICTION_EVENTS;
+const NE: usize = FRICTION_EVENTS + NA + NC;
 
 /// The parameters' numbers one step uses.
 struct Consts {
@@ -448,6 +502,10 @@ struct Consts {
     f_s: [f64; NA],
     mu_v: f64,
     c_s: f64,
+    kp: [f64; NC],
+    ki: [f64; NC],
+    limit: f64,
+    alloc: [[f64; NC]; NA],
 }
 
 impl Consts {
@@ -460,6 +518,9 @@ impl Consts {
             f_k[i] = mu_k * normal[i];
             f_s[i] = mu_s * normal[i];
         }
+        let [kp, ki] = pi_gains(p);
+        let limit = force_limit(p);
+        let alloc = allocation(p);
         Consts {
             mass: mass_matrix(p),
             mass_inv: mass_matrix_inverse(p),
@@ -469,15 +530,27 @@ impl Consts {
             f_s,
             mu_v,
             c_s,
+            kp,
+            ki,
+            limit,
+            alloc,
         }
     }
 }
 
 #[derive(Clone, Copy, PartialEq)]
-struct Pi;
+struct Pi {
+    sat: [i8; NA],
+    hold: [bool; NC],
+    err_sign: [f64; NC],
+}
 
 impl Pi {
-    const LINEAR: Pi = Pi;
+    const LINEAR: Pi = Pi {
+        sat: [0; NA],
+        hold: [false; NC],
+        err_sign: [0.0; NC],
+    };
 }
 
 /// One mode and the matrices of its reduced dynamics (`hybrid.rs`).
@@ -486,7 +559,6 @@ struct Mode {
     stuck: [bool; NA],
     dir: [f64; NA],
     rim_offset: [f64; NA],
-    #[allow(dead_code)]
     pi: Pi,
     /// The stuck wheels, `ns` of them.
     stuck_idx: [usize; NA],
@@ -532,6 +604,10 @@ fn store(mode: &Mode, full: &Full) -> State {
         stuck: mode.stuck,
         slip_direction: mode.dir,
         rim_offset: mode.rim_offset,
+        integral: full.integral,
+        saturated: mode.pi.sat,
+        hold: mode.pi.hold,
+        error_sign: mode.pi.err_sign,
     }
 }
 
@@ -856,6 +932,28 @@ impl Run<'_> {
                     force[i] = start[i] + (end[i] - start[i]) * t / self.dt;
                 }
             }
+            Input::Setpoint(w) => {
+                let c = &self.c;
+                for ch in 0..NC {
+                    err[ch] = w[ch] - eta[ch];
+                }
+                let mut out = [0.0; NC];
+                for ch in 0..NC {
+                    out[ch] = c.kp[ch] * err[ch] + c.ki[ch] * y[INTEGRAL + ch];
+                }
+                for i in 0..NA {
+                    let mut u = 0.0;
+                    for ch in 0..NC {
+                        u += c.alloc[i][ch] * out[ch];
+                    }
+                    commands[i] = u;
+                    force[i] = if mode.pi.sat[i] == 0 {
+                        u
+                    } else {
+                        f64::from(mode.pi.sat[i]) * c.limit
+                    };
+                }
+            }
         }
         let mut friction = [0.0; NA];
         let mut general = [0.0; K];
@@ -938,6 +1036,11 @@ impl Run<'_> {
         for i in 0..NA {
             rate[THETA + i] = point.rim[i] / self.c.radius[i];
         }
+        if let Input::Setpoint(_) = self.input {
+            for ch in 0..NC {
+                rate[INTEGRAL + ch] = if mode.pi.hold[ch] { 0.0 } else { point.err[ch] };
+            }
+        }
         rate
     }
     /// One classical RK4 step of size `h` from `(t, y)` (`rk4.rs`).
@@ -974,6 +1077,21 @@ impl Run<'_> {
             } else {
                 mode.dir[i] * point.rim[i] - mode.rim_offset[i]
             };
+        }
+        if let Input::Setpoint(_) = self.input {
+            let limit = self.c.limit;
+            for i in 0..NA {
+                let u = point.commands[i];
+                let s = mode.pi.sat[i];
+                out[FRICTION_EVENTS + i] = if s == 0 {
+                    limit * limit - u * u
+                } else {
+                    f64::from(s) * u - limit
+                };
+            }
+            for ch in 0..NC {
+                out[FRICTION_EVENTS + NA + ch] = mode.pi.err_sign[ch] * point.err[ch];
+            }
         }
         let _ = (&point, &mode.rim_offset);
         out
@@ -1058,8 +1176,37 @@ impl Run<'_> {
         stuck: &[bool; NA],
         dir: &[f64; NA],
     ) -> (Mode, Full) {
-        let pi = Pi::LINEAR;
-        let settled = self.settle(t, full, stuck, dir, pi);
+        let mut pi = Pi::LINEAR;
+        if let Input::Setpoint(w) = self.input {
+            let eta = full.eta;
+            let mut err = [0.0; NC];
+            for ch in 0..NC {
+                err[ch] = w[ch] - eta[ch];
+            }
+            let mut commands = [0.0; NA];
+            for i in 0..NA {
+                let mut u = 0.0;
+                for ch in 0..NC {
+                    u
+                        += self.c.alloc[i][ch]
+                            * (self.c.kp[ch] * err[ch]
+                                + self.c.ki[ch] * full.integral[ch]);
+                }
+                commands[i] = u;
+            }
+            pi = self.pi_mode(&err, &commands);
+        }
+        let mut settled = self.settle(t, full, stuck, dir, pi);
+        if let Input::Setpoint(_) = self.input {
+            for _pass in 0..2 {
+                let next = self.pi_mode(&settled.2.err, &settled.2.commands);
+                if next == pi {
+                    break;
+                }
+                pi = next;
+                settled = self.settle(t, full, stuck, dir, pi);
+            }
+        }
         (settled.0, settled.1)
     }
     /// The friction part of `resolve` for the controller mode `pi`:
@@ -1111,5 +1258,31 @@ impl Run<'_> {
         }
         let projected = expand(&mode, &y);
         (mode, projected, point)
+    }
+    /// The loop's saturation and hold state at `err`, `commands`
+    /// (`pi_loop.rs`, `PiLoop::mode`).
+    fn pi_mode(&self, err: &[f64; NC], commands: &[f64; NA]) -> Pi {
+        let c = &self.c;
+        let mut pi = Pi::LINEAR;
+        for i in 0..NA {
+            let u = commands[i];
+            pi.sat[i] = if u > c.limit { 1 } else if u < -c.limit { -1 } else { 0 };
+        }
+        for ch in 0..NC {
+            for i in 0..NA {
+                let push = f64::from(pi.sat[i]) * c.alloc[i][ch] * c.ki[ch];
+                if push != 0.0 {
+                    pi.err_sign[ch] = if err[ch] == 0.0 {
+                        -sign(push)
+                    } else {
+                        sign(err[ch])
+                    };
+                    if push * err[ch] > 0.0 {
+                        pi.hold[ch] = true;
+                    }
+                }
+            }
+        }
+        pi
     }
 }
