@@ -2,9 +2,9 @@
 // Regenerate the checked-in copies with `cargo regen`.
 //
 // Operations per call (f64; shared subexpressions counted once):
-//   inverse_kinematics: 19 add, 34 mul, 9 div, 0 neg, 3 sin, 3 cos
-//   constraint_residual: 34 add, 70 mul, 0 div, 0 neg, 3 sin, 3 cos
-//   kinematic_model: 24 add, 65 mul, 5 div, 0 neg, 3 sin, 3 cos
+//   inverse_kinematics: 16 add, 23 mul, 9 div, 0 neg, 5 sin, 4 cos
+//   constraint_residual: 28 add, 47 mul, 0 div, 0 neg, 5 sin, 5 cos
+//   kinematic_model: 22 add, 58 mul, 5 div, 0 neg, 3 sin, 3 cos
 
 //! Kinematics of the robot `Car`
 //! (mobility class (1,1), coordinates `x, y, phi, theta_rear_right, theta_rear_left, theta_front_right, theta_front_left, beta_front_right, beta_front_left`).
@@ -13,9 +13,9 @@
 //!
 //! Operations per call, each shared subexpression counted once:
 //!
-//! - `inverse_kinematics`: 19 add, 34 mul, 9 div, 0 neg, 3 sin, 3 cos
-//! - `constraint_residual`: 34 add, 70 mul, 0 div, 0 neg, 3 sin, 3 cos
-//! - `kinematic_model`: 24 add, 65 mul, 5 div, 0 neg, 3 sin, 3 cos
+//! - `inverse_kinematics`: 16 add, 23 mul, 9 div, 0 neg, 5 sin, 4 cos
+//! - `constraint_residual`: 28 add, 47 mul, 0 div, 0 neg, 5 sin, 5 cos
+//! - `kinematic_model`: 22 add, 58 mul, 5 div, 0 neg, 3 sin, 3 cos
 //!
 //! No `step`: wheel `front_right` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
 //!
@@ -101,23 +101,22 @@ pub fn inverse_kinematics(p: &Params, q: &[f64; NQ], xi_dot: &[f64; 3]) -> [f64;
     let t2 = t0 / p.r * xi_dot[0] + t1 / p.r * xi_dot[1];
     let t3 = p.w / p.r * xi_dot[2];
     let t4 = q[7].sin();
-    let t5 = 1.7320508075688772 * t4;
-    let t6 = 1.7320508075688772 * t1;
-    let t7 = q[7].cos();
-    let t8 = 2.0 * p.r;
-    let t9 = -2.0 * p.w;
-    let t10 = q[8].sin();
-    let t11 = 1.7320508075688772 * t10;
-    let t12 = q[8].cos();
+    let t5 = q[7].cos();
+    let t6 = t4 * t1 - t0 * t5;
+    let t7 = 2.0 * p.r;
+    let t8 = -2.0 * p.w;
+    let t9 = q[2] + q[8];
+    let t10 = t9.sin();
+    let t11 = q[8].cos();
     [
         t2 + t3,
         t2 - t3,
-        (t5 * t0 + t6 * t7 + t4 * t1 - t7 * t0) / t8 * xi_dot[0]
-            + (t5 * t1 - 1.7320508075688772 * t7 * t0 - t4 * t0 - t1 * t7) / t8
-                * xi_dot[1] + t9 * t7 / p.r * xi_dot[2],
-        (t11 * t0 + t6 * t12 - t10 * t1 + t12 * t0) / t8 * xi_dot[0]
-            + (t11 * t1 - 1.7320508075688772 * t12 * t0 + t10 * t0 + t1 * t12) / t8
-                * xi_dot[1] + t9 * t12 / p.r * xi_dot[2],
+        (1.7320508075688772 * (q[7] + q[2]).sin() + t6) / t7 * xi_dot[0]
+            + (1.7320508075688772 * t6 - t4 * t0 - t1 * t5) / t7 * xi_dot[1]
+            + t8 * t5 / p.r * xi_dot[2],
+        (1.7320508075688772 * t10 + t9.cos()) / t7 * xi_dot[0]
+            + (1.7320508075688772 * (t1 * q[8].sin() - t0 * t11) + t10) / t7 * xi_dot[1]
+            + t8 * t11 / p.r * xi_dot[2],
     ]
 }
 
@@ -129,74 +128,65 @@ pub fn constraint_residual(p: &Params, q: &[f64; NQ], q_dot: &[f64; NQ]) -> [f64
     let t2 = t0 * q_dot[0] + t1 * q_dot[1];
     let t3 = p.w * q_dot[2];
     let t4 = t0 * q_dot[1] - t1 * q_dot[0];
-    let t5 = q[7].sin();
-    let t6 = 1.7320508075688772 * t5;
-    let t7 = 1.7320508075688772 * t1;
+    let t5 = q[7] + q[2];
+    let t6 = t5.sin();
+    let t7 = q[7].sin();
     let t8 = q[7].cos();
-    let t9 = t6 * t0 * 0.5 + t7 * t8 * 0.5 + t5 * t1 * 0.5 - t8 * t0 * 0.5;
-    let t10 = 1.7320508075688772 * t8 * t0 * 0.5;
-    let t11 = t5 * t0 * 0.5;
-    let t12 = t1 * t8 * 0.5;
-    let t13 = -2.0 * p.w;
-    let t14 = 2.0 * p.w;
-    let t15 = q[8].sin();
-    let t16 = 1.7320508075688772 * t15;
-    let t17 = q[8].cos();
-    let t18 = t16 * t0 * 0.5 + t7 * t17 * 0.5 - t15 * t1 * 0.5 + t17 * t0 * 0.5;
-    let t19 = 1.7320508075688772 * t17 * t0 * 0.5;
-    let t20 = t15 * t0 * 0.5;
-    let t21 = t1 * t17 * 0.5;
+    let t9 = t7 * t1 - t0 * t8;
+    let t10 = (1.7320508075688772 * t6 + t9) * 0.5;
+    let t11 = -2.0 * p.w;
+    let t12 = 2.0 * p.w;
+    let t13 = q[2] + q[8];
+    let t14 = t13.cos();
+    let t15 = t13.sin();
+    let t16 = (t14 + 1.7320508075688772 * t15) * 0.5;
+    let t17 = q[8].sin();
+    let t18 = q[8].cos();
     [
         t2 + t3 - p.r * q_dot[3],
         t4,
         t2 - t3 - p.r * q_dot[4],
         t4,
-        t9 * q_dot[0] + (t6 * t1 * 0.5 - t10 - t11 - t12) * q_dot[1]
-            + t13 * t8 * q_dot[2] - p.r * q_dot[5],
-        (-1.7320508075688772 * t5 * t1 * 0.5 + t10 + t11 + t12) * q_dot[0]
-            + t9 * q_dot[1] + t14 * t5 * q_dot[2],
-        t18 * q_dot[0] + (t16 * t1 * 0.5 - t19 + t20 + t21) * q_dot[1]
-            + t13 * t17 * q_dot[2] - p.r * q_dot[6],
-        (-1.7320508075688772 * t15 * t1 * 0.5 + t19 - t20 - t21) * q_dot[0]
-            + t18 * q_dot[1] + t14 * t15 * q_dot[2],
+        t10 * q_dot[0] + (1.7320508075688772 * t9 - t7 * t0 - t1 * t8) * 0.5 * q_dot[1]
+            + t11 * t8 * q_dot[2] - p.r * q_dot[5],
+        (1.7320508075688772 * t5.cos() + t6) * 0.5 * q_dot[0] + t10 * q_dot[1]
+            + t12 * t7 * q_dot[2],
+        t16 * q_dot[0]
+            + (1.7320508075688772 * (t1 * t17 - t0 * t18) + t15) * 0.5 * q_dot[1]
+            + t11 * t18 * q_dot[2] - p.r * q_dot[6],
+        (1.7320508075688772 * t14 - t0 * t17 - t1 * t18) * 0.5 * q_dot[0]
+            + t16 * q_dot[1] + t12 * t17 * q_dot[2],
     ]
 }
 
 /// `q_dot = S(q) u` for the inputs `u = [eta_1, beta_front_right_dot]` (the paper's eq. 19 generalised); every result satisfies `constraint_residual(p, q, &q_dot) = 0`.
 #[must_use]
 pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
-    let t0 = q[7].sin();
-    let t1 = -6.928203230275509 * p.w * t0;
-    let t2 = q[7].cos();
-    let t3 = q[2].cos();
-    let t4 = 4.0 * p.w;
-    let t5 = t2 * t2;
-    let t6 = q[2].sin();
-    let t7 = t4 * t6;
-    let t8 = 3.0 * p.w;
-    let t9 = 6.928203230275509 * p.w * t0 * t2;
-    let t10 = 5.0 * p.w;
-    let t11 = 1.7320508075688772 * p.w;
-    let t12 = t11 * t0;
-    let t13 = q[8].sin();
-    let t14 = t11 * t13;
-    let t15 = q[8].cos();
-    let t16 = t15 * t15;
-    let t17 = 3.0 * t5;
+    let t0 = q[7].cos();
+    let t1 = q[7].sin();
+    let t2 = t0 * t0;
+    let t3 = 4.0 * p.w - 4.0 * (1.7320508075688772 * (t0 * (p.w * t1)) + p.w * t2);
+    let t4 = t0 * (t1 * 6.928203230275509);
+    let t5 = q[8].sin();
+    let t6 = q[8].cos();
+    let t7 = 1.7320508075688772 * t5;
+    let t8 = t6 * t6;
     [
-        (t1 * t2 * t3 - t4 * t5 * t3 + t4 * t3) * u[0],
-        (t1 * t6 * t2 - t7 * t5 + t7) * u[0],
-        (4.0 * t5 - 1.0) * u[0],
-        (t8 - t9) / p.r * u[0],
-        (t10 - (t9 + 8.0 * p.w * t5)) / p.r * u[0],
-        2.0 * (t12 - t8 * t2) / p.r * u[0],
+        q[2].cos() * t3 * u[0],
+        q[2].sin() * t3 * u[0],
+        (4.0 * t2 - 1.0) * u[0],
+        p.w * (3.0 - t4) / p.r * u[0],
+        (5.0 * p.w - p.w * (t4 + 8.0 * t2)) / p.r * u[0],
+        2.0 * (p.w * (1.7320508075688772 * t1 - 3.0 * t0)) / p.r * u[0],
         -2.0
-            * (t14 * t5 + t12 * t15 * t2 + t8 * t13 * t0 * t2 + t10 * t15 * t5 - t14
-                - 2.0 * p.w * t15) / p.r * u[0],
+            * (t0 * (t1 * (p.w * (3.0 * t5 + 1.7320508075688772 * t6)))
+                + t2 * (p.w * (5.0 * t6 + t7)) - p.w * (t7 + 2.0 * t6)) / p.r * u[0],
         u[1],
-        (10.0 * t13 * t0 * t15 * t2 + 6.0 * t16 * t5 - 3.4641016151377544 * t13 * t15
-            - 3.4641016151377544 * t0 * t2 - 3.0 * t16 - t17 + 3.0)
-            / (6.0 * t13 * t0 * t15 * t2 + 10.0 * t16 * t5 - 7.0 * t16 - t17 + 3.0)
+        (3.0
+            + (t0 * (t6 * (t1 * (10.0 * t5))) + t2 * (6.0 * t8)
+                + (-3.0 * (t2 + t8) + -3.4641016151377544 * (t5 * t6 + t1 * t0))))
+            / (3.0
+                + (t2 * (-3.0 + 10.0 * t8) + (t0 * (t6 * (t1 * (6.0 * t5))) - 7.0 * t8)))
             * u[1],
     ]
 }

@@ -2,7 +2,7 @@
 // Regenerate the checked-in copies with `cargo regen`.
 //
 // Operations per call (f64; shared subexpressions counted once):
-//   forward_kinematics: 12 add, 17 mul, 1 div, 0 neg, 1 sin, 1 cos
+//   forward_kinematics: 12 add, 19 mul, 1 div, 0 neg, 1 sin, 1 cos
 //   inverse_kinematics: 9 add, 8 mul, 5 div, 0 neg, 1 sin, 1 cos
 //   constraint_residual: 13 add, 20 mul, 0 div, 0 neg, 1 sin, 1 cos
 //   kinematic_model: 8 add, 11 mul, 4 div, 0 neg, 1 sin, 1 cos
@@ -25,7 +25,7 @@
 //!
 //! Operations per call, each shared subexpression counted once:
 //!
-//! - `forward_kinematics`: 12 add, 17 mul, 1 div, 0 neg, 1 sin, 1 cos
+//! - `forward_kinematics`: 12 add, 19 mul, 1 div, 0 neg, 1 sin, 1 cos
 //! - `inverse_kinematics`: 9 add, 8 mul, 5 div, 0 neg, 1 sin, 1 cos
 //! - `constraint_residual`: 13 add, 20 mul, 0 div, 0 neg, 1 sin, 1 cos
 //! - `kinematic_model`: 8 add, 11 mul, 4 div, 0 neg, 1 sin, 1 cos
@@ -138,11 +138,11 @@ pub fn forward_kinematics(
     q: &[f64; NQ],
     wheel_speeds: &[f64; NA],
 ) -> [f64; 3] {
-    let t0 = p.r * q[2].sin() * 0.25;
-    let t1 = p.r * q[2].cos() * 0.25;
-    let t2 = t0 + t1;
-    let t3 = t1 - t0;
-    let t4 = t0 - t1;
+    let t0 = q[2].sin();
+    let t1 = q[2].cos();
+    let t2 = p.r * (t0 + t1) * 0.25;
+    let t3 = p.r * (t1 - t0) * 0.25;
+    let t4 = p.r * (t0 - t1) * 0.25;
     let t5 = p.r / (8.0 * p.a);
     [
         t2 * wheel_speeds[0] + t3 * wheel_speeds[1] + t3 * wheel_speeds[2]
@@ -171,19 +171,18 @@ pub fn inverse_kinematics(p: &Params, q: &[f64; NQ], xi_dot: &[f64; 3]) -> [f64;
 #[must_use]
 pub fn constraint_residual(p: &Params, q: &[f64; NQ], q_dot: &[f64; NQ]) -> [f64; NR] {
     let t0 = q[2].sin();
-    let t1 = core::f64::consts::SQRT_2 * t0 * 0.5;
-    let t2 = core::f64::consts::SQRT_2 * q[2].cos() * 0.5;
-    let t3 = t1 + t2;
-    let t4 = t3 * q_dot[0] + (t1 - t2) * q_dot[1];
-    let t5 = -core::f64::consts::SQRT_2 * p.a * q_dot[2];
-    let t6 = -core::f64::consts::SQRT_2 * p.r * 0.5;
-    let t7 = (-core::f64::consts::SQRT_2 * t0 * 0.5 + t2) * q_dot[0] + t3 * q_dot[1];
-    let t8 = core::f64::consts::SQRT_2 * p.a * q_dot[2];
+    let t1 = q[2].cos();
+    let t2 = core::f64::consts::SQRT_2 * (t0 + t1) * 0.5;
+    let t3 = t2 * q_dot[0] + core::f64::consts::SQRT_2 * (t0 - t1) * 0.5 * q_dot[1];
+    let t4 = -core::f64::consts::SQRT_2 * p.a * q_dot[2];
+    let t5 = -core::f64::consts::SQRT_2 * p.r * 0.5;
+    let t6 = core::f64::consts::SQRT_2 * (t1 - t0) * 0.5 * q_dot[0] + t2 * q_dot[1];
+    let t7 = core::f64::consts::SQRT_2 * p.a * q_dot[2];
     [
-        t4 + t5 + t6 * q_dot[3],
-        t7 + t8 + t6 * q_dot[4],
-        t7 + t5 + t6 * q_dot[5],
-        t4 + t8 + t6 * q_dot[6],
+        t3 + t4 + t5 * q_dot[3],
+        t6 + t7 + t5 * q_dot[4],
+        t6 + t4 + t5 * q_dot[5],
+        t3 + t7 + t5 * q_dot[6],
     ]
 }
 

@@ -2,10 +2,10 @@
 // Regenerate the checked-in copies with `cargo regen`.
 //
 // Operations per call (f64; shared subexpressions counted once):
-//   forward_kinematics: 10 add, 30 mul, 1 div, 1 neg, 1 sin, 1 cos
+//   forward_kinematics: 10 add, 26 mul, 1 div, 1 neg, 1 sin, 1 cos
 //   inverse_kinematics: 10 add, 10 mul, 7 div, 0 neg, 1 sin, 1 cos
-//   constraint_residual: 13 add, 20 mul, 0 div, 0 neg, 1 sin, 1 cos
-//   kinematic_model: 10 add, 30 mul, 1 div, 1 neg, 1 sin, 1 cos
+//   constraint_residual: 13 add, 16 mul, 0 div, 1 neg, 1 sin, 1 cos
+//   kinematic_model: 10 add, 26 mul, 1 div, 1 neg, 1 sin, 1 cos
 //   mass_matrix: 0 add, 0 mul, 0 div, 0 neg
 //   mass_matrix_inverse: 0 add, 0 mul, 2 div, 0 neg
 //   force_map: 0 add, 0 mul, 0 div, 1 neg
@@ -25,10 +25,10 @@
 //!
 //! Operations per call, each shared subexpression counted once:
 //!
-//! - `forward_kinematics`: 10 add, 30 mul, 1 div, 1 neg, 1 sin, 1 cos
+//! - `forward_kinematics`: 10 add, 26 mul, 1 div, 1 neg, 1 sin, 1 cos
 //! - `inverse_kinematics`: 10 add, 10 mul, 7 div, 0 neg, 1 sin, 1 cos
-//! - `constraint_residual`: 13 add, 20 mul, 0 div, 0 neg, 1 sin, 1 cos
-//! - `kinematic_model`: 10 add, 30 mul, 1 div, 1 neg, 1 sin, 1 cos
+//! - `constraint_residual`: 13 add, 16 mul, 0 div, 1 neg, 1 sin, 1 cos
+//! - `kinematic_model`: 10 add, 26 mul, 1 div, 1 neg, 1 sin, 1 cos
 //! - `mass_matrix`: 0 add, 0 mul, 0 div, 0 neg
 //! - `mass_matrix_inverse`: 0 add, 0 mul, 2 div, 0 neg
 //! - `force_map`: 0 add, 0 mul, 0 div, 1 neg
@@ -127,20 +127,18 @@ pub fn forward_kinematics(
     wheel_speeds: &[f64; NA],
 ) -> [f64; 3] {
     let t0 = q[2].sin();
-    let t1 = 1.7320508075688772 * p.r;
-    let t2 = q[2].cos();
-    let t3 = p.r * t0 * 0.3333333333333333;
-    let t4 = -1.7320508075688772 * p.r;
-    let t5 = p.r * t2 * 0.3333333333333333;
-    let t6 = p.r / (3.0 * p.L);
+    let t1 = q[2].cos();
+    let t2 = 1.7320508075688772 * t1;
+    let t3 = 1.7320508075688772 * t0;
+    let t4 = p.r / (3.0 * p.L);
     [
         2.0 * p.r * t0 * 0.3333333333333333 * wheel_speeds[0]
-            + (t1 * t2 * 0.3333333333333333 - t3) * wheel_speeds[1]
-            + (t4 * t2 * 0.3333333333333333 - t3) * wheel_speeds[2],
-        -2.0 * p.r * t2 * 0.3333333333333333 * wheel_speeds[0]
-            + (t1 * t0 * 0.3333333333333333 + t5) * wheel_speeds[1]
-            + (t4 * t0 * 0.3333333333333333 + t5) * wheel_speeds[2],
-        -(t6 * wheel_speeds[0]) - t6 * wheel_speeds[1] - t6 * wheel_speeds[2],
+            + p.r * (t2 - t0) * 0.3333333333333333 * wheel_speeds[1]
+            - p.r * (t2 + t0) * 0.3333333333333333 * wheel_speeds[2],
+        -2.0 * p.r * t1 * 0.3333333333333333 * wheel_speeds[0]
+            + p.r * (t1 + t3) * 0.3333333333333333 * wheel_speeds[1]
+            + p.r * (t1 - t3) * 0.3333333333333333 * wheel_speeds[2],
+        -(t4 * wheel_speeds[0]) - t4 * wheel_speeds[1] - t4 * wheel_speeds[2],
     ]
 }
 
@@ -166,14 +164,12 @@ pub fn constraint_residual(p: &Params, q: &[f64; NQ], q_dot: &[f64; NQ]) -> [f64
     let t0 = q[2].sin();
     let t1 = q[2].cos();
     let t2 = p.L * q_dot[2];
-    let t3 = t0 * 0.5;
-    let t4 = t1 * 0.5;
+    let t3 = 1.7320508075688772 * t1;
+    let t4 = 1.7320508075688772 * t0;
     [
         t0 * q_dot[0] - t1 * q_dot[1] - t2 - p.r * q_dot[3],
-        (1.7320508075688772 * t1 * 0.5 - t3) * q_dot[0]
-            + (1.7320508075688772 * t0 * 0.5 + t4) * q_dot[1] - t2 - p.r * q_dot[4],
-        (-1.7320508075688772 * t1 * 0.5 - t3) * q_dot[0]
-            + (-1.7320508075688772 * t0 * 0.5 + t4) * q_dot[1] - t2 - p.r * q_dot[5],
+        (t3 - t0) * 0.5 * q_dot[0] + (t1 + t4) * 0.5 * q_dot[1] - t2 - p.r * q_dot[4],
+        (-t0 - t3) * 0.5 * q_dot[0] + (t1 - t4) * 0.5 * q_dot[1] - t2 - p.r * q_dot[5],
     ]
 }
 
@@ -181,20 +177,18 @@ pub fn constraint_residual(p: &Params, q: &[f64; NQ], q_dot: &[f64; NQ]) -> [f64
 #[must_use]
 pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
     let t0 = q[2].sin();
-    let t1 = 1.7320508075688772 * p.r;
-    let t2 = q[2].cos();
-    let t3 = p.r * t0 * 0.3333333333333333;
-    let t4 = -1.7320508075688772 * p.r;
-    let t5 = p.r * t2 * 0.3333333333333333;
-    let t6 = p.r / (3.0 * p.L);
+    let t1 = q[2].cos();
+    let t2 = 1.7320508075688772 * t1;
+    let t3 = 1.7320508075688772 * t0;
+    let t4 = p.r / (3.0 * p.L);
     [
         2.0 * p.r * t0 * 0.3333333333333333 * u[0]
-            + (t1 * t2 * 0.3333333333333333 - t3) * u[1]
-            + (t4 * t2 * 0.3333333333333333 - t3) * u[2],
-        -2.0 * p.r * t2 * 0.3333333333333333 * u[0]
-            + (t1 * t0 * 0.3333333333333333 + t5) * u[1]
-            + (t4 * t0 * 0.3333333333333333 + t5) * u[2],
-        -(t6 * u[0]) - t6 * u[1] - t6 * u[2],
+            + p.r * (t2 - t0) * 0.3333333333333333 * u[1]
+            - p.r * (t2 + t0) * 0.3333333333333333 * u[2],
+        -2.0 * p.r * t1 * 0.3333333333333333 * u[0]
+            + p.r * (t1 + t3) * 0.3333333333333333 * u[1]
+            + p.r * (t1 - t3) * 0.3333333333333333 * u[2],
+        -(t4 * u[0]) - t4 * u[1] - t4 * u[2],
         u[0],
         u[1],
         u[2],

@@ -3,8 +3,8 @@
 //
 // Operations per call (f64; shared subexpressions counted once):
 //   forward_kinematics: 3 add, 11 mul, 1 div, 0 neg, 1 sin, 1 cos
-//   inverse_kinematics: 11 add, 20 mul, 3 div, 0 neg, 2 sin, 2 cos
-//   constraint_residual: 16 add, 21 mul, 0 div, 1 neg, 2 sin, 2 cos
+//   inverse_kinematics: 10 add, 17 mul, 3 div, 0 neg, 3 sin, 2 cos
+//   constraint_residual: 16 add, 21 mul, 0 div, 1 neg, 2 sin, 3 cos
 //   kinematic_model: 11 add, 26 mul, 5 div, 0 neg, 2 sin, 2 cos
 //   mass_matrix: 0 add, 0 mul, 0 div, 0 neg
 //   mass_matrix_inverse: 0 add, 0 mul, 2 div, 0 neg
@@ -26,8 +26,8 @@
 //! Operations per call, each shared subexpression counted once:
 //!
 //! - `forward_kinematics`: 3 add, 11 mul, 1 div, 0 neg, 1 sin, 1 cos
-//! - `inverse_kinematics`: 11 add, 20 mul, 3 div, 0 neg, 2 sin, 2 cos
-//! - `constraint_residual`: 16 add, 21 mul, 0 div, 1 neg, 2 sin, 2 cos
+//! - `inverse_kinematics`: 10 add, 17 mul, 3 div, 0 neg, 3 sin, 2 cos
+//! - `constraint_residual`: 16 add, 21 mul, 0 div, 1 neg, 2 sin, 3 cos
 //! - `kinematic_model`: 11 add, 26 mul, 5 div, 0 neg, 2 sin, 2 cos
 //! - `mass_matrix`: 0 add, 0 mul, 0 div, 0 neg
 //! - `mass_matrix_inverse`: 0 add, 0 mul, 2 div, 0 neg
@@ -152,17 +152,15 @@ pub fn inverse_kinematics(p: &Params, q: &[f64; NQ], xi_dot: &[f64; 3]) -> [f64;
     let t1 = q[2].sin();
     let t2 = t0 / p.r * xi_dot[0] + t1 / p.r * xi_dot[1];
     let t3 = p.b / p.r * xi_dot[2];
-    let t4 = q[6].sin();
-    let t5 = -100.0 * t4;
+    let t4 = (q[2] + q[6]).sin();
+    let t5 = q[6].sin();
     let t6 = q[6].cos();
-    let t7 = 100.0 * t1 * t6;
-    let t8 = t5 * t1 + 100.0 * t6 * t0;
+    let t7 = -100.0 * t5 * t1 + 100.0 * t6 * t0;
     [
         t2 + t3,
         t2 - t3,
-        (t5 * t0 - t7) * xi_dot[0] + t8 * xi_dot[1] + -4.0 * t6 * xi_dot[2],
-        t8 * xi_dot[0] + (100.0 * t4 * t0 + t7) * xi_dot[1]
-            + (-4.0 * t4 - 1.0) * xi_dot[2],
+        -100.0 * t4 * xi_dot[0] + t7 * xi_dot[1] + -4.0 * t6 * xi_dot[2],
+        t7 * xi_dot[0] + 100.0 * t4 * xi_dot[1] + (-4.0 * t5 - 1.0) * xi_dot[2],
     ]
 }
 
@@ -177,15 +175,14 @@ pub fn constraint_residual(p: &Params, q: &[f64; NQ], q_dot: &[f64; NQ]) -> [f64
     let t5 = q[6].sin();
     let t6 = q[6].cos();
     let t7 = -(t5 * t0) - t1 * t6;
-    let t8 = t6 * t0;
-    let t9 = t5 * t1;
     [
         t2 + t3 - p.r * q_dot[3],
         t4,
         t2 - t3 - p.r * q_dot[4],
         t4,
-        t7 * q_dot[0] + (t8 - t9) * q_dot[1] - t6 * 0.04 * q_dot[2] + -0.01 * q_dot[5],
-        (t9 - t8) * q_dot[0] + t7 * q_dot[1] + (t5 * 0.04 + 0.01) * q_dot[2]
+        t7 * q_dot[0] + (q[6] + q[2]).cos() * q_dot[1] - t6 * 0.04 * q_dot[2]
+            + -0.01 * q_dot[5],
+        (t5 * t1 - t6 * t0) * q_dot[0] + t7 * q_dot[1] + (t5 * 0.04 + 0.01) * q_dot[2]
             + 0.01 * q_dot[6],
     ]
 }
@@ -197,20 +194,19 @@ pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
     let t1 = p.r * q[2].sin() * 0.5;
     let t2 = 2.0 * p.b;
     let t3 = p.r / t2;
-    let t4 = q[6].sin();
-    let t5 = 25.0 * p.b * p.r * t4;
-    let t6 = q[6].cos();
-    let t7 = p.r * t6;
-    let t8 = 100.0 * p.b * p.r * t6;
-    let t9 = 4.0 * p.r * t4;
+    let t4 = q[6].cos();
+    let t5 = q[6].sin();
+    let t6 = 25.0 * p.b * t5;
+    let t7 = t4 * (100.0 * p.b);
+    let t8 = 4.0 * t5;
     [
         t0 * u[0] + t0 * u[1],
         t1 * u[0] + t1 * u[1],
         t3 * u[0] - t3 * u[1],
         u[0],
         u[1],
-        -2.0 * (t5 + t7) / p.b * u[0] + -2.0 * (t5 - t7) / p.b * u[1],
-        (t8 - t9 - p.r) / t2 * u[0] + (t8 + t9 + p.r) / t2 * u[1],
+        -2.0 * (p.r * (t4 + t6)) / p.b * u[0] + -2.0 * (p.r * (t6 - t4)) / p.b * u[1],
+        (p.r * (t7 - t8) - p.r) / t2 * u[0] + (p.r + p.r * (t7 + t8)) / t2 * u[1],
     ]
 }
 

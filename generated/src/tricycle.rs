@@ -2,8 +2,8 @@
 // Regenerate the checked-in copies with `cargo regen`.
 //
 // Operations per call (f64; shared subexpressions counted once):
-//   inverse_kinematics: 7 add, 11 mul, 6 div, 0 neg, 2 sin, 2 cos
-//   constraint_residual: 14 add, 20 mul, 0 div, 0 neg, 2 sin, 2 cos
+//   inverse_kinematics: 7 add, 9 mul, 6 div, 0 neg, 3 sin, 2 cos
+//   constraint_residual: 13 add, 18 mul, 0 div, 0 neg, 3 sin, 3 cos
 //   kinematic_model: 2 add, 10 mul, 3 div, 4 neg, 2 sin, 2 cos
 
 //! Kinematics of the robot `Tricycle`
@@ -13,8 +13,8 @@
 //!
 //! Operations per call, each shared subexpression counted once:
 //!
-//! - `inverse_kinematics`: 7 add, 11 mul, 6 div, 0 neg, 2 sin, 2 cos
-//! - `constraint_residual`: 14 add, 20 mul, 0 div, 0 neg, 2 sin, 2 cos
+//! - `inverse_kinematics`: 7 add, 9 mul, 6 div, 0 neg, 3 sin, 2 cos
+//! - `constraint_residual`: 13 add, 18 mul, 0 div, 0 neg, 3 sin, 3 cos
 //! - `kinematic_model`: 2 add, 10 mul, 3 div, 4 neg, 2 sin, 2 cos
 //!
 //! No `step`: wheel `front` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
@@ -96,40 +96,39 @@ impl Default for Params {
 /// Every wheel's rate `[theta_front_dot, theta_right_dot, theta_left_dot]` for the global velocity `xi_dot = [x_dot, y_dot, phi_dot]`: `theta_dot_i = J1_i R(phi)^-1 xi_dot / (r_i cos gamma_i)` and a castor's `beta_dot` from its sliding row (conventions.md). Defined for every `xi_dot`, meaningful for admissible ones.
 #[must_use]
 pub fn inverse_kinematics(p: &Params, q: &[f64; NQ], xi_dot: &[f64; 3]) -> [f64; NW] {
-    let t0 = q[6].sin();
-    let t1 = q[2].cos();
-    let t2 = q[2].sin();
-    let t3 = q[6].cos();
-    let t4 = t1 / p.r * xi_dot[0] + t2 / p.r * xi_dot[1];
-    let t5 = p.b / p.r * xi_dot[2];
+    let t0 = q[2].sin();
+    let t1 = q[6].cos();
+    let t2 = q[2].cos();
+    let t3 = t2 / p.r * xi_dot[0] + t0 / p.r * xi_dot[1];
+    let t4 = p.b / p.r * xi_dot[2];
     [
-        (t0 * t1 + t2 * t3) / p.r * xi_dot[0] + (t0 * t2 - t3 * t1) / p.r * xi_dot[1]
-            - p.L * t3 / p.r * xi_dot[2],
-        t4 + t5,
-        t4 - t5,
+        (q[6] + q[2]).sin() / p.r * xi_dot[0]
+            + (q[6].sin() * t0 - t1 * t2) / p.r * xi_dot[1] - p.L * t1 / p.r * xi_dot[2],
+        t3 + t4,
+        t3 - t4,
     ]
 }
 
 /// `A(q) q_dot`, one entry per constraint row `[front.rolling, front.sliding, right.rolling, right.sliding, left.rolling, left.sliding]` (the paper's eq. 13 generalised): zero for every admissible motion, so its size measures how far `q_dot` is from one.
 #[must_use]
 pub fn constraint_residual(p: &Params, q: &[f64; NQ], q_dot: &[f64; NQ]) -> [f64; NR] {
-    let t0 = q[6].sin();
-    let t1 = q[2].cos();
-    let t2 = q[2].sin();
-    let t3 = q[6].cos();
-    let t4 = t0 * t1 + t2 * t3;
-    let t5 = t0 * t2;
-    let t6 = t3 * t1;
-    let t7 = t1 * q_dot[0] + t2 * q_dot[1];
-    let t8 = p.b * q_dot[2];
-    let t9 = t1 * q_dot[1] - t2 * q_dot[0];
+    let t0 = q[6] + q[2];
+    let t1 = t0.sin();
+    let t2 = q[6].sin();
+    let t3 = q[2].sin();
+    let t4 = q[6].cos();
+    let t5 = q[2].cos();
+    let t6 = t5 * q_dot[0] + t3 * q_dot[1];
+    let t7 = p.b * q_dot[2];
+    let t8 = t5 * q_dot[1] - t3 * q_dot[0];
     [
-        t4 * q_dot[0] + (t5 - t6) * q_dot[1] - p.L * t3 * q_dot[2] - p.r * q_dot[3],
-        (t6 - t5) * q_dot[0] + t4 * q_dot[1] + p.L * t0 * q_dot[2],
-        t7 + t8 - p.r * q_dot[4],
-        t9,
-        t7 - t8 - p.r * q_dot[5],
-        t9,
+        t1 * q_dot[0] + (t2 * t3 - t4 * t5) * q_dot[1] - p.L * t4 * q_dot[2]
+            - p.r * q_dot[3],
+        t0.cos() * q_dot[0] + t1 * q_dot[1] + p.L * t2 * q_dot[2],
+        t6 + t7 - p.r * q_dot[4],
+        t8,
+        t6 - t7 - p.r * q_dot[5],
+        t8,
     ]
 }
 

@@ -2,9 +2,9 @@
 // Regenerate the checked-in copies with `cargo regen`.
 //
 // Operations per call (f64; shared subexpressions counted once):
-//   inverse_kinematics: 8 add, 16 mul, 6 div, 0 neg, 3 sin, 3 cos
-//   constraint_residual: 16 add, 26 mul, 0 div, 1 neg, 3 sin, 3 cos
-//   kinematic_model: 16 add, 49 mul, 4 div, 0 neg, 3 sin, 3 cos
+//   inverse_kinematics: 7 add, 10 mul, 6 div, 0 neg, 4 sin, 4 cos
+//   constraint_residual: 15 add, 24 mul, 0 div, 1 neg, 4 sin, 5 cos
+//   kinematic_model: 14 add, 32 mul, 4 div, 0 neg, 4 sin, 3 cos
 
 //! Kinematics of the robot `TwoSteered`
 //! (mobility class (1,2), coordinates `x, y, phi, theta_front, theta_rear, beta_front, beta_rear`).
@@ -13,9 +13,9 @@
 //!
 //! Operations per call, each shared subexpression counted once:
 //!
-//! - `inverse_kinematics`: 8 add, 16 mul, 6 div, 0 neg, 3 sin, 3 cos
-//! - `constraint_residual`: 16 add, 26 mul, 0 div, 1 neg, 3 sin, 3 cos
-//! - `kinematic_model`: 16 add, 49 mul, 4 div, 0 neg, 3 sin, 3 cos
+//! - `inverse_kinematics`: 7 add, 10 mul, 6 div, 0 neg, 4 sin, 4 cos
+//! - `constraint_residual`: 15 add, 24 mul, 0 div, 1 neg, 4 sin, 5 cos
+//! - `kinematic_model`: 14 add, 32 mul, 4 div, 0 neg, 4 sin, 3 cos
 //!
 //! No `step`: wheel `front` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
 //!
@@ -85,74 +85,63 @@ impl Default for Params {
 /// Every wheel's rate `[theta_front_dot, theta_rear_dot]` for the global velocity `xi_dot = [x_dot, y_dot, phi_dot]`: `theta_dot_i = J1_i R(phi)^-1 xi_dot / (r_i cos gamma_i)` and a castor's `beta_dot` from its sliding row (conventions.md). Defined for every `xi_dot`, meaningful for admissible ones.
 #[must_use]
 pub fn inverse_kinematics(p: &Params, q: &[f64; NQ], xi_dot: &[f64; 3]) -> [f64; NW] {
-    let t0 = q[5].sin();
-    let t1 = q[2].cos();
-    let t2 = q[2].sin();
-    let t3 = q[5].cos();
-    let t4 = q[6].cos();
-    let t5 = q[6].sin();
+    let t0 = q[5].cos();
+    let t1 = q[2] + q[6];
     [
-        (t0 * t1 + t2 * t3) / p.r * xi_dot[0] + (t0 * t2 - t3 * t1) / p.r * xi_dot[1]
-            - p.a * t3 / p.r * xi_dot[2],
-        (t4 * t1 - t5 * t2) / p.r * xi_dot[1] - (t5 * t1 + t2 * t4) / p.r * xi_dot[0]
-            - p.a * t4 / p.r * xi_dot[2],
+        (q[5] + q[2]).sin() / p.r * xi_dot[0]
+            + (q[5].sin() * q[2].sin() - t0 * q[2].cos()) / p.r * xi_dot[1]
+            - p.a * t0 / p.r * xi_dot[2],
+        t1.cos() / p.r * xi_dot[1] - t1.sin() / p.r * xi_dot[0]
+            - p.a * q[6].cos() / p.r * xi_dot[2],
     ]
 }
 
 /// `A(q) q_dot`, one entry per constraint row `[front.rolling, front.sliding, rear.rolling, rear.sliding]` (the paper's eq. 13 generalised): zero for every admissible motion, so its size measures how far `q_dot` is from one.
 #[must_use]
 pub fn constraint_residual(p: &Params, q: &[f64; NQ], q_dot: &[f64; NQ]) -> [f64; NR] {
-    let t0 = q[5].sin();
-    let t1 = q[2].cos();
-    let t2 = q[2].sin();
-    let t3 = q[5].cos();
-    let t4 = t0 * t1 + t2 * t3;
-    let t5 = t0 * t2;
-    let t6 = t3 * t1;
-    let t7 = q[6].sin();
-    let t8 = q[6].cos();
-    let t9 = -(t7 * t1) - t2 * t8;
-    let t10 = t8 * t1;
-    let t11 = t7 * t2;
+    let t0 = q[5] + q[2];
+    let t1 = t0.sin();
+    let t2 = q[5].sin();
+    let t3 = q[2].sin();
+    let t4 = q[5].cos();
+    let t5 = q[2].cos();
+    let t6 = q[6].sin();
+    let t7 = q[6].cos();
+    let t8 = -(t6 * t5) - t3 * t7;
     [
-        t4 * q_dot[0] + (t5 - t6) * q_dot[1] - p.a * t3 * q_dot[2] - p.r * q_dot[3],
-        (t6 - t5) * q_dot[0] + t4 * q_dot[1] + p.a * t0 * q_dot[2],
-        t9 * q_dot[0] + (t10 - t11) * q_dot[1] - p.a * t8 * q_dot[2] - p.r * q_dot[4],
-        (t11 - t10) * q_dot[0] + t9 * q_dot[1] + p.a * t7 * q_dot[2],
+        t1 * q_dot[0] + (t2 * t3 - t4 * t5) * q_dot[1] - p.a * t4 * q_dot[2]
+            - p.r * q_dot[3],
+        t0.cos() * q_dot[0] + t1 * q_dot[1] + p.a * t2 * q_dot[2],
+        t8 * q_dot[0] + (q[2] + q[6]).cos() * q_dot[1] - p.a * t7 * q_dot[2]
+            - p.r * q_dot[4],
+        (t6 * t3 - t7 * t5) * q_dot[0] + t8 * q_dot[1] + p.a * t6 * q_dot[2],
     ]
 }
 
 /// `q_dot = S(q) u` for the inputs `u = [eta_1, beta_front_dot, beta_rear_dot]` (the paper's eq. 19 generalised); every result satisfies `constraint_residual(p, q, &q_dot) = 0`.
 #[must_use]
 pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
-    let t0 = 2.0 * p.a;
-    let t1 = q[5].sin();
-    let t2 = t0 * t1;
-    let t3 = q[5].cos();
-    let t4 = t2 * t3;
-    let t5 = q[6].cos();
-    let t6 = t5 * t5;
-    let t7 = q[2].cos();
-    let t8 = q[6].sin();
-    let t9 = t0 * t8;
-    let t10 = t3 * t3;
+    let t0 = q[2].cos();
+    let t1 = 2.0 * p.a;
+    let t2 = q[6].sin();
+    let t3 = q[6].cos();
+    let t4 = q[5].cos();
+    let t5 = t4 * t4;
+    let t6 = t1 * t2 * (t3 - t5 * t3);
+    let t7 = q[5].sin();
+    let t8 = t1 * t7 * t4;
+    let t9 = t3 * t3;
+    let t10 = t8 * t9;
     let t11 = q[2].sin();
-    let t12 = p.a * t11;
-    let t13 = t1 * t5 - t8 * t3;
-    let t14 = t2 * t11 * t3;
-    let t15 = t9 * t11;
-    let t16 = p.a * t10;
-    let t17 = p.a * t1 * t8;
-    let t18 = p.a * t3;
-    let t19 = p.r * t1 * t5 - p.r * t8 * t3;
+    let t12 = (q[5] - q[6]).sin();
+    let t13 = t7 * t2;
+    let t14 = p.r * t12;
     [
-        (t4 * t6 * t7 - t9 * t10 * t5 * t7 - t4 * t7 + t9 * t5 * t7 - t12 * t10
-            + t12 * t6) / t13 * u[0],
-        (t14 * t6 - t15 * t10 * t5 - t14 + t15 * t5 + t16 * t7 - p.a * t6 * t7) / t13
-            * u[0],
-        t13 * u[0],
-        2.0 * (t17 * t5 + t18 * t6 - t18) / t19 * u[0],
-        2.0 * (t17 * t3 + t16 * t5 - p.a * t5) / t19 * u[0],
+        (t0 * (t6 + t10 - t8) + p.a * t11 * (t9 - t5)) / t12 * u[0],
+        (t10 * t11 - t8 * t11 + t11 * t6 + t0 * (p.a * (t5 - t9))) / t12 * u[0],
+        t12 * u[0],
+        2.0 * (p.a * (t3 * t13 + (t4 * t9 - t4))) / t14 * u[0],
+        2.0 * (p.a * (t4 * t13 + (t3 * t5 - t3))) / t14 * u[0],
         u[1],
         u[2],
     ]

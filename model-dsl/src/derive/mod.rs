@@ -31,6 +31,15 @@ pub struct Labeled {
 }
 
 impl Labeled {
+    /// The same matrix with every entry through the e-graph pass
+    /// ([`crate::sym::polish_all`]): the printed, simplified form.
+    pub fn polished(self) -> Labeled {
+        Labeled {
+            matrix: self.matrix.polished(),
+            ..self
+        }
+    }
+
     /// The entry at the named row and column.
     pub fn entry(&self, row: &str, col: &str) -> Option<&Expr> {
         let i = self.rows.iter().position(|r| r == row)?;
@@ -160,18 +169,20 @@ pub fn derive(model: &Model) -> syn::Result<Derivation> {
         robot: model.name.clone(),
         coordinates,
         mobility,
-        constraint_matrix,
+        constraint_matrix: constraint_matrix.polished(),
         c1_star,
         sigma: kin.sigma.clone(),
-        kinematic_model,
-        forward_kinematics: kin.forward.clone(),
-        inverse_kinematics: kin.inverse_kinematics(),
+        kinematic_model: kinematic_model.polished(),
+        forward_kinematics: kin.forward.clone().map(Labeled::polished),
+        inverse_kinematics: kin.inverse_kinematics().polished(),
         rolling_rows: kin.rolling_rows(),
-        steering_coordination: selection
-            .coordinated
-            .iter()
-            .map(|c| c.condition.clone())
-            .collect(),
+        steering_coordination: crate::sym::polish_all(
+            &selection
+                .coordinated
+                .iter()
+                .map(|c| c.condition.clone())
+                .collect::<Vec<_>>(),
+        ),
         independent_steering: kin
             .steering
             .iter()

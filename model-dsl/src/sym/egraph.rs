@@ -453,7 +453,9 @@ impl Default for Limits {
         Limits {
             iterations: 5,
             nodes: 10_000,
-            time: Duration::from_millis(50),
+            // Only a safety net: the round and node bounds bind first, so the
+            // result never depends on how busy the machine is.
+            time: Duration::from_secs(2),
         }
     }
 }
@@ -1276,6 +1278,18 @@ mod tests {
             |s: &str| Some(s.len() as f64 * 0.37 + s.bytes().map(f64::from).sum::<f64>() * 0.01);
         let (a, b) = (e.eval(&env).unwrap(), out.eval(&env).unwrap());
         assert!((a - b).abs() < 1e-9 * a.abs().max(1.0), "{a} != {b}");
+    }
+
+    #[test]
+    fn default_limits_are_deterministic_on_a_large_input() {
+        let terms: Vec<String> = (0..30)
+            .map(|i| format!("a{i}*(b{i} + c{}*a{i})", i % 7))
+            .collect();
+        let e = expr(&terms.join(" + "));
+        let first = simplify(&e).to_string();
+        for _ in 0..3 {
+            assert_eq!(simplify(&e).to_string(), first);
+        }
     }
 
     #[test]

@@ -30,7 +30,89 @@ pub fn simplify_all(es: &[Expr]) -> Vec<Expr> {
     egraph::simplify_all(&canonical)
 }
 
+/// The e-graph pass over entries already in normal form. A product in
+/// normal form (`r*cos(phi)/2`) is already the cheapest form of its value, so
+/// only entries with a sum in them go through the e-graph, all in one; its
+/// extraction replaces an entry only when it needs fewer operations (the
+/// normal form's term order reads better at equal cost).
+pub fn polish_all(es: &[Expr]) -> Vec<Expr> {
+    let sums: Vec<usize> = (0..es.len()).filter(|&i| has_sum(&es[i])).collect();
+    let mut out = es.to_vec();
+    if sums.is_empty() {
+        return out;
+    }
+    let polished = egraph::simplify_all(&sums.iter().map(|&i| es[i].clone()).collect::<Vec<_>>());
+    for (i, e) in sums.into_iter().zip(polished) {
+        let e = tidy(&e);
+        if e.op_count() < out[i].op_count() {
+            out[i] = e;
+        }
+    }
+    out
+}
+
+/// Signs and numeric factors where a reader looks for them: `4*w`, not
+/// `w*4`; `-2*x`, not `2*(-x)`; `a - 4*x`, not `a + (-4*x)`. Same value,
+/// never more operations.
+fn tidy(e: &Expr) -> Expr {
+    use crate::expr::ExprKind::*;
+    use num_traits::Signed;
+    let negative_num = |x: &Expr| x.as_rational().filter(|r| r.is_negative()).cloned();
+    match e.kind() {
+        Num(_) | Pi | Sym(_) => e.clone(),
+        Neg(a) => -tidy(a),
+        Pow(a, n) => tidy(a).pow(*n),
+        Func(f, a) => Expr::func(*f, tidy(a)),
+        Div(a, b) => tidy(a) / tidy(b),
+        Mul(a, b) => {
+            let (a, b) = (tidy(a), tidy(b));
+            let (a, b) = if b.as_rational().is_some() && a.as_rational().is_none() {
+                (b, a)
+            } else {
+                (a, b)
+            };
+            match (a.as_rational(), b.kind()) {
+                (Some(c), Neg(inner)) => Expr::rational(-c.clone()) * inner.clone(),
+                (_, Neg(inner)) => -(a * inner.clone()),
+                (Some(c), _) if c == &-num_rational::BigRational::from_integer(1.into()) => -b,
+                _ => a * b,
+            }
+        }
+        Add(a, b) => {
+            let (a, b) = (tidy(a), tidy(b));
+            if let Mul(c, x) = b.kind() {
+                if let Some(c) = negative_num(c) {
+                    let magnitude = -c;
+                    let term = if magnitude == num_rational::BigRational::from_integer(1.into()) {
+                        x.clone()
+                    } else {
+                        Expr::rational(magnitude) * x.clone()
+                    };
+                    return a - term;
+                }
+            }
+            a + b
+        }
+        Sub(a, b) => tidy(a) - tidy(b),
+    }
+}
+
+fn has_sum(e: &Expr) -> bool {
+    use crate::expr::ExprKind::*;
+    match e.kind() {
+        Num(_) | Pi | Sym(_) => false,
+        Add(..) | Sub(..) => true,
+        Neg(a) | Pow(a, _) | Func(_, a) => has_sum(a),
+        Mul(a, b) | Div(a, b) => has_sum(a) || has_sum(b),
+    }
+}
+
 impl SymMatrix {
+    /// Every entry through [`polish_all`] (entries already in normal form).
+    pub fn polished(&self) -> SymMatrix {
+        SymMatrix::new(self.nrows(), self.ncols(), polish_all(self.entries()))
+    }
+
     /// Every entry through [`simplify_all`], in one e-graph.
     pub fn simplified(&self) -> SymMatrix {
         SymMatrix::new(self.nrows(), self.ncols(), simplify_all(self.entries()))
@@ -44,6 +126,20 @@ mod tests {
 
     fn simplified(src: &str) -> String {
         simplify(&parse_expr(src).unwrap()).to_string()
+    }
+
+    #[test]
+    fn polishing_keeps_products_and_values() {
+        let es: Vec<Expr> = ["r*cos(phi)/2", "cos(phi)/r - sin(phi)/r", "x*y + x*z"]
+            .iter()
+            .map(|s| normal::canonical(&parse_expr(s).unwrap()))
+            .collect();
+        let out = polish_all(&es);
+        assert_eq!(out[0].to_string(), "r*cos(phi)/2");
+        for (a, b) in es.iter().zip(&out) {
+            assert!(normal::equivalent(a, b), "{a} vs {b}");
+            assert!(b.op_count() <= a.op_count(), "{a} vs {b}");
+        }
     }
 
     #[test]
