@@ -27,6 +27,20 @@ pub enum Command {
     },
     /// Simulate the dynamics with friction and the internal loop; writes a CSV.
     Simulate(crate::simulate::SimulateArgs),
+    /// Emit the model's self-contained Rust code (kinematics, dynamics, step).
+    Codegen {
+        /// The model file (`*.chassis`).
+        file: PathBuf,
+        /// The Rust file to write (default: stdout).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Emit `#![no_std]`-ready code that calls `libm` for float functions.
+        #[arg(long)]
+        no_std: bool,
+        /// The floating-point type of the emitted code.
+        #[arg(long, value_enum, default_value = "f64")]
+        float: crate::codegen::FloatName,
+    },
     /// Reproduce one of the seed paper's experiments (Fig. 7-10).
     Experiment {
         /// `open-loop` (Fig. 7, 8) or `closed-loop` (Fig. 9, 10).
@@ -53,6 +67,12 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
     let report = match cli.command {
         Command::Derive { file, at, json } => crate::derive::run(&file, &at, json)?,
         Command::Simulate(args) => crate::simulate::run(&args)?,
+        Command::Codegen {
+            file,
+            out,
+            no_std,
+            float,
+        } => crate::codegen::run(&file, out.as_ref(), no_std, float)?,
         Command::Experiment { name, out } => {
             let dir = out.unwrap_or_else(|| PathBuf::from("out").join(name.name()));
             let report = crate::experiment::run(name, crate::experiment::PAPER_MODEL, &dir)?;

@@ -3,6 +3,7 @@
 
 mod args;
 mod at;
+mod codegen;
 mod derive;
 mod experiment;
 mod plot;
