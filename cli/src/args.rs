@@ -41,6 +41,12 @@ pub enum Command {
         #[arg(long, value_enum, default_value = "f64")]
         float: crate::codegen::FloatName,
     },
+    /// The seed paper end to end: derivation, experiments, code, verification.
+    Paper {
+        /// The directory for everything it writes.
+        #[arg(long, default_value = "out/paper")]
+        out: PathBuf,
+    },
     /// Reproduce one of the seed paper's experiments (Fig. 7-10).
     Experiment {
         /// `open-loop` (Fig. 7, 8) or `closed-loop` (Fig. 9, 10).
@@ -67,6 +73,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
     let report = match cli.command {
         Command::Derive { file, at, json } => crate::derive::run(&file, &at, json)?,
         Command::Simulate(args) => crate::simulate::run(&args)?,
+        Command::Paper { out } => crate::paper::run(&out)?,
         Command::Codegen {
             file,
             out,

@@ -8,11 +8,23 @@ use std::path::Path;
 
 /// The report for stdout, or the message for stderr.
 pub fn run(path: &Path, at_args: &[String], as_json: bool) -> Result<String, String> {
-    let model = crate::args::load_model(path)?;
+    let src = std::fs::read_to_string(path)
+        .map_err(|e| format!("error: cannot read `{}`: {e}", path.display()))?;
+    report(&src, &path.display().to_string(), at_args, as_json)
+}
+
+/// The report for the model text `src`; `origin` names it in error messages.
+pub fn report(
+    src: &str,
+    origin: &str,
+    at_args: &[String],
+    as_json: bool,
+) -> Result<String, String> {
+    let model = model_dsl::parse_str(src).map_err(|e| e.render(origin))?;
     let overrides = at::parse_assignments(at_args, "--at")?;
     let values = at::evaluation_point(&model, &overrides)?;
-    let derivation = model_dsl::derive(&model)
-        .map_err(|e| model_dsl::Error::from(e).render(&path.display().to_string()))?;
+    let derivation =
+        model_dsl::derive(&model).map_err(|e| model_dsl::Error::from(e).render(origin))?;
     for warning in coordination_warnings(&derivation, &values) {
         eprintln!("warning: {warning}");
     }
