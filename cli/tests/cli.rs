@@ -1,0 +1,367 @@
+//! The `chassis` binary against its contract (`../shared/spec/cli.md`):
+//! names, fields, columns, exit codes, and nothing on stdout on an error.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn chassis(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_chassis"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("the chassis binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A scratch directory of this test's own.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("chassis-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Fails with non-zero exit, an empty stdout, and `expected` in stderr.
+fn assert_error(o: &Output, expected: &str) {
+    assert!(!o.status.success(), "exit status {:?}", o.status);
+    assert_eq!(
+        stdout(o),
+        "",
+        "nothing may be printed to stdout on an error"
+    );
+    assert!(
+        stderr(o).contains(expected),
+        "stderr {:?} lacks {expected:?}",
+        stderr(o)
+    );
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "{}", stderr(o));
+    serde_json::from_slice(&o.stdout).expect("stdout is one JSON object")
+}
+
+#[test]
+fn derive_json_has_the_contract_fields_for_the_castor_robot() {
+    let v = json(&chassis(&[
+        "derive",
+        "models/paper_diff_drive_castor.chassis",
+        "--json",
+        "--at",
+        "phi=0.3",
+    ]));
+    assert_eq!(v["robot"], "DiffDriveWithCastor");
+    assert_eq!(
+        v["coordinates"],
+        serde_json::json!([
+            "x",
+            "y",
+            "phi",
+            "theta_right",
+            "theta_left",
+            "theta_rear",
+            "beta_rear"
+        ])
+    );
+    assert_eq!(v["at"]["phi"], 0.3);
+    assert_eq!(v["at"]["r"], 0.02);
+    assert_eq!(v["at"]["beta_rear"], 0.0);
+    assert_eq!(v["mobility"]["degree_of_mobility"], 2);
+    assert_eq!(v["mobility"]["degree_of_steerability"], 0);
+    assert_eq!(v["mobility"]["degree_of_maneuverability"], 2);
+    assert_eq!(v["mobility"]["class"], "(2,0)");
+    assert_eq!(v["constraint_matrix"]["rows"][0], "right.rolling");
+    assert_eq!(v["constraint_matrix"]["rows"][1], "right.sliding");
+    // The right wheel's sliding row, eq. (6): -sin(phi) x_dot + cos(phi) y_dot.
+    assert_eq!(v["constraint_matrix"]["symbolic"][1][0], "-sin(phi)");
+    let n = v["constraint_matrix"]["numeric"][1][0].as_f64().unwrap();
+    assert!((n + 0.3f64.sin()).abs() < 1e-15);
+    assert_eq!(
+        v["kinematic_model"]["inputs"],
+        serde_json::json!(["theta_right_dot", "theta_left_dot"])
+    );
+    assert_eq!(v["kinematic_model"]["symbolic"][0][0], "r*cos(phi)/2");
+    let k = v["kinematic_model"]["numeric"][0][0].as_f64().unwrap();
+    assert!((k - 0.02 * 0.3f64.cos() / 2.0).abs() < 1e-15);
+    assert_eq!(
+        v["forward_kinematics"]["outputs"],
+        serde_json::json!(["x_dot", "y_dot", "phi_dot"])
+    );
+    assert_eq!(
+        v["inverse_kinematics"]["outputs"],
+        serde_json::json!([
+            "theta_right_dot",
+            "theta_left_dot",
+            "theta_rear_dot",
+            "beta_rear_dot"
+        ])
+    );
+    assert!(v.get("steering_coordination").is_none());
+}
+
+#[test]
+fn symbolic_entries_read_back_to_their_numeric_values() {
+    for model in [
+        "models/omni3.chassis",
+        "models/mecanum4.chassis",
+        "models/tricycle.chassis",
+    ] {
+        let v = json(&chassis(&["derive", model, "--json", "--at", "phi=0.7"]));
+        let at = v["at"].as_object().unwrap().clone();
+        for key in ["constraint_matrix", "kinematic_model", "inverse_kinematics"] {
+            let sym = v[key]["symbolic"].as_array().unwrap();
+            let num = v[key]["numeric"].as_array().unwrap();
+            for (srow, nrow) in sym.iter().zip(num) {
+                for (s, n) in srow
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .zip(nrow.as_array().unwrap())
+                {
+                    let e = model_dsl::parse_expr(s.as_str().unwrap()).unwrap();
+                    let value = e
+                        .eval(&|name| at.get(name).and_then(|x| x.as_f64()))
+                        .unwrap();
+                    let n = n.as_f64().unwrap();
+                    assert!(
+                        (value - n).abs() < 1e-12 * (1.0 + n.abs()),
+                        "{model} {key}: {s}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_car_derives_its_ackermann_coordination_and_warns_off_it() {
+    let o = chassis(&[
+        "derive",
+        "models/car.chassis",
+        "--json",
+        "--at",
+        "beta_front_left=0.3",
+    ]);
+    let v = json(&o);
+    assert_eq!(v["mobility"]["class"], "(1,1)");
+    assert_eq!(v["steering_coordination"].as_array().unwrap().len(), 1);
+    assert!(v.get("forward_kinematics").is_none());
+    // One front wheel turned, the other not: no common centre of rotation.
+    assert!(stderr(&o).contains("warning: the steering angles violate the coordination"));
+}
+
+#[test]
+fn a_skid_steer_base_derives_outside_campions_classes() {
+    let v = json(&chassis(&[
+        "derive",
+        "models/skid_steer4.chassis",
+        "--json",
+    ]));
+    assert_eq!(v["mobility"]["class"], "(1,0)");
+    assert_eq!(v["mobility"]["campion"], false);
+    assert!(v["mobility"]["note"]
+        .as_str()
+        .unwrap()
+        .contains("front_left"));
+}
+
+#[test]
+fn derive_errors_have_positions_and_print_nothing() {
+    let dir = scratch("derive");
+    let bad = dir.join("bad.chassis");
+    std::fs::write(
+        &bad,
+        "robot Bad {\n    wheels {\n        a: fixed { alpha = 0, beta = 0, l = 1, radus = 1 },\n    }\n}\n",
+    )
+    .unwrap();
+    let o = chassis(&["derive", bad.to_str().unwrap()]);
+    assert_error(&o, "bad.chassis:3:48: error: unknown key `radus`");
+    let locked = dir.join("locked.chassis");
+    std::fs::write(
+        &locked,
+        "robot Locked {\n    wheels {\n        a: fixed { alpha = 0, beta = 0, l = 1, radius = 1 },\n        \
+         b: fixed { alpha = pi/2, beta = 0, l = 1, radius = 1 },\n        \
+         c: fixed { alpha = pi, beta = pi/4, l = 1, radius = 1 },\n    }\n}\n",
+    )
+    .unwrap();
+    let o = chassis(&["derive", locked.to_str().unwrap()]);
+    assert_error(
+        &o,
+        "locked.chassis:3:9: error: robot `Locked` has no admissible motion",
+    );
+    assert_error(
+        &chassis(&["derive", "models/paper_diff_drive.chassis", "--at", "rr=1"]),
+        "`rr` is not a parameter",
+    );
+    assert_error(
+        &chassis(&["derive", "models/nowhere.chassis"]),
+        "cannot read",
+    );
+}
+
+fn csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn simulate_writes_the_contract_columns_and_exact_zeros_under_stiction() {
+    let dir = scratch("simulate");
+    let out = dir.join("held.csv");
+    // 0.2 N per wheel is below breakaway, F_s = mu_s m g = 0.05 * 0.5 * 9.81 = 0.245 N.
+    let o = chassis(&[
+        "simulate",
+        "models/paper_diff_drive.chassis",
+        "--duration",
+        "0.5",
+        "--force",
+        "right=0:0.2",
+        "--force",
+        "left=0:0.2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv(&out);
+    for column in [
+        "t",
+        "x",
+        "y",
+        "phi",
+        "v",
+        "omega",
+        "v_right",
+        "F_right",
+        "Ffr_right",
+        "stuck_right",
+        "v_left",
+        "F_left",
+        "Ffr_left",
+        "stuck_left",
+    ] {
+        assert!(header.iter().any(|h| h == column), "no column {column}");
+    }
+    assert_eq!(rows.len(), 501);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    for r in &rows {
+        assert_eq!((r[col("x")], r[col("y")], r[col("phi")]), (0.0, 0.0, 0.0));
+        assert_eq!(r[col("stuck_right")], 1.0);
+        assert_eq!(r[col("F_right")] - r[col("Ffr_right")], 0.0);
+    }
+}
+
+#[test]
+fn simulate_rejects_bad_input_with_a_message_and_no_file() {
+    let dir = scratch("simulate-errors");
+    let out = dir.join("never.csv");
+    let o = out.to_str().unwrap();
+    let paper = "models/paper_diff_drive.chassis";
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--force", "middle=0:1"], "no actuated wheel `middle`"),
+        (vec!["--duration", "-1"], "the duration must be"),
+        (vec!["--dt", "-0.1"], "the sample interval must be"),
+        (
+            vec!["--force", "right=0:1", "--setpoint", "v=0.5,omega=0.5"],
+            "`--force` and `--setpoint` exclude each other",
+        ),
+        (
+            vec!["--setpoint", "speed=1"],
+            "`speed` is not a mobility velocity",
+        ),
+        (
+            vec!["--setpoint", "v=20,omega=0"],
+            "the setpoint cannot be held",
+        ),
+        (vec!["--force", "right=1:0,0:1"], "knot times must increase"),
+    ];
+    for (extra, expected) in cases {
+        let mut args = vec!["simulate", paper, "--out", o];
+        args.extend(extra);
+        assert_error(&chassis(&args), expected);
+        assert!(!out.exists(), "nothing half-written");
+    }
+    assert_error(
+        &chassis(&["simulate", "models/tricycle.chassis", "--out", o]),
+        "dynamics for steered robots is not supported yet",
+    );
+    assert_error(
+        &chassis(&["simulate", "models/unicycle.chassis", "--out", o]),
+        "has no `body` block",
+    );
+}
+
+#[test]
+fn kinematic_simulation_follows_the_unit_circle() {
+    let dir = scratch("kinematic");
+    let out = dir.join("circle.csv");
+    let o = chassis(&[
+        "simulate",
+        "models/paper_diff_drive.chassis",
+        "--kinematic",
+        "--setpoint",
+        "v=0.5,omega=0.5",
+        "--duration",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv(&out);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    // From the origin heading along X, radius v/omega = 1: phi = omega t,
+    // x = sin(phi), y = 1 - cos(phi).
+    for r in &rows {
+        let phi = 0.5 * r[col("t")];
+        assert!((r[col("phi")] - phi).abs() < 1e-9);
+        assert!((r[col("x")] - phi.sin()).abs() < 1e-7);
+        assert!((r[col("y")] - (1.0 - phi.cos())).abs() < 1e-7);
+        assert_eq!(r[col("F_right")], 0.0);
+        assert_eq!(r[col("stuck_right")], 0.0);
+    }
+}
+
+#[test]
+fn codegen_reproduces_the_checked_in_file() {
+    let o = chassis(&["codegen", "models/paper_diff_drive.chassis"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let checked_in =
+        std::fs::read_to_string(root().join("generated/src/paper_diff_drive.rs")).unwrap();
+    // Only the command named in the header differs: this run has no `--out`.
+    let body = |s: &str| {
+        s.lines()
+            .filter(|l| !l.contains("chassis codegen"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(body(&stdout(&o)), body(&checked_in));
+    let dir = scratch("codegen");
+    let out = dir.join("f32.rs");
+    let o = chassis(&[
+        "codegen",
+        "models/paper_diff_drive.chassis",
+        "--float",
+        "f32",
+        "--no-std",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let code = std::fs::read_to_string(out).unwrap();
+    assert!(code.contains("libm::"));
+    assert!(!code.contains("f64"));
+}
