@@ -4,7 +4,7 @@
 // Operations per call (f64; shared subexpressions counted once):
 //   inverse_kinematics: 16 add, 23 mul, 9 div, 0 neg, 5 sin, 4 cos
 //   constraint_residual: 28 add, 47 mul, 0 div, 0 neg, 5 sin, 5 cos
-//   kinematic_model: 22 add, 58 mul, 5 div, 0 neg, 3 sin, 3 cos
+//   kinematic_model: 15 add, 42 mul, 5 div, 1 neg, 3 sin, 4 cos
 
 //! Kinematics of the robot `Car`
 //! (mobility class (1,1), coordinates `x, y, phi, theta_rear_right, theta_rear_left, theta_front_right, theta_front_left, beta_front_right, beta_front_left`).
@@ -15,7 +15,7 @@
 //!
 //! - `inverse_kinematics`: 16 add, 23 mul, 9 div, 0 neg, 5 sin, 4 cos
 //! - `constraint_residual`: 28 add, 47 mul, 0 div, 0 neg, 5 sin, 5 cos
-//! - `kinematic_model`: 22 add, 58 mul, 5 div, 0 neg, 3 sin, 3 cos
+//! - `kinematic_model`: 15 add, 42 mul, 5 div, 1 neg, 3 sin, 4 cos
 //!
 //! No `step`: wheel `front_right` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
 //!
@@ -162,31 +162,29 @@ pub fn constraint_residual(p: &Params, q: &[f64; NQ], q_dot: &[f64; NQ]) -> [f64
 /// `q_dot = S(q) u` for the inputs `u = [eta_1, beta_front_right_dot]` (the paper's eq. 19 generalised); every result satisfies `constraint_residual(p, q, &q_dot) = 0`.
 #[must_use]
 pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
-    let t0 = q[7].cos();
-    let t1 = q[7].sin();
-    let t2 = t0 * t0;
-    let t3 = 4.0 * p.w - 4.0 * (1.7320508075688772 * (t0 * (p.w * t1)) + p.w * t2);
-    let t4 = t0 * (t1 * 6.928203230275509);
+    let t0 = q[7].sin();
+    let t1 = -4.0 * p.w * t0;
+    let t2 = q[7].cos();
+    let t3 = 1.7320508075688772 * t2;
+    let t4 = q[8].cos();
     let t5 = q[8].sin();
-    let t6 = q[8].cos();
-    let t7 = 1.7320508075688772 * t5;
-    let t8 = t6 * t6;
+    let t6 = t4 * t4;
+    let t7 = t2 * t2;
+    let t8 = t5 * t4;
     [
-        q[2].cos() * t3 * u[0],
-        q[2].sin() * t3 * u[0],
-        (4.0 * t2 - 1.0) * u[0],
-        p.w * (3.0 - t4) / p.r * u[0],
-        (5.0 * p.w - p.w * (t4 + 8.0 * t2)) / p.r * u[0],
-        2.0 * (p.w * (1.7320508075688772 * t1 - 3.0 * t0)) / p.r * u[0],
-        -2.0
-            * (t0 * (t1 * (p.w * (3.0 * t5 + 1.7320508075688772 * t6)))
-                + t2 * (p.w * (5.0 * t6 + t7)) - p.w * (t7 + 2.0 * t6)) / p.r * u[0],
+        t1 * q[2].cos() * u[0],
+        t1 * q[2].sin() * u[0],
+        (t3 + t0) * u[0],
+        p.w * (t3 - 3.0 * t0) / p.r * u[0],
+        -(p.w * (t3 + 5.0 * t0) / p.r * u[0]),
+        -3.4641016151377544 * p.w / p.r * u[0],
+        -2.0 * (1.7320508075688772 * p.w * (q[7] - q[8]).cos() + t4 * (t0 * (2.0 * p.w)))
+            / p.r * u[0],
         u[1],
         (3.0
-            + (t0 * (t6 * (t1 * (10.0 * t5))) + t2 * (6.0 * t8)
-                + (-3.0 * (t2 + t8) + -3.4641016151377544 * (t5 * t6 + t1 * t0))))
-            / (3.0
-                + (t2 * (-3.0 + 10.0 * t8) + (t0 * (t6 * (t1 * (6.0 * t5))) - 7.0 * t8)))
+            + (t2 * (t4 * (t0 * (10.0 * t5))) + 6.0 * t6 * t7
+                + (-3.0 * (t6 + t7) + -3.4641016151377544 * (t8 + t2 * t0))))
+            / (3.0 + (t7 * (-3.0 + 10.0 * t6) + (6.0 * (t2 * (t0 * t8)) - 7.0 * t6)))
             * u[1],
     ]
 }

@@ -4,7 +4,7 @@
 // Operations per call (f64; shared subexpressions counted once):
 //   inverse_kinematics: 7 add, 10 mul, 6 div, 0 neg, 4 sin, 4 cos
 //   constraint_residual: 15 add, 24 mul, 0 div, 1 neg, 4 sin, 5 cos
-//   kinematic_model: 14 add, 32 mul, 4 div, 0 neg, 4 sin, 3 cos
+//   kinematic_model: 4 add, 19 mul, 2 div, 0 neg, 3 sin, 3 cos
 
 //! Kinematics of the robot `TwoSteered`
 //! (mobility class (1,2), coordinates `x, y, phi, theta_front, theta_rear, beta_front, beta_rear`).
@@ -15,7 +15,7 @@
 //!
 //! - `inverse_kinematics`: 7 add, 10 mul, 6 div, 0 neg, 4 sin, 4 cos
 //! - `constraint_residual`: 15 add, 24 mul, 0 div, 1 neg, 4 sin, 5 cos
-//! - `kinematic_model`: 14 add, 32 mul, 4 div, 0 neg, 4 sin, 3 cos
+//! - `kinematic_model`: 4 add, 19 mul, 2 div, 0 neg, 3 sin, 3 cos
 //!
 //! No `step`: wheel `front` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
 //!
@@ -121,27 +121,21 @@ pub fn constraint_residual(p: &Params, q: &[f64; NQ], q_dot: &[f64; NQ]) -> [f64
 /// `q_dot = S(q) u` for the inputs `u = [eta_1, beta_front_dot, beta_rear_dot]` (the paper's eq. 19 generalised); every result satisfies `constraint_residual(p, q, &q_dot) = 0`.
 #[must_use]
 pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
-    let t0 = q[2].cos();
-    let t1 = 2.0 * p.a;
+    let t0 = 2.0 * p.a;
+    let t1 = q[5].sin();
     let t2 = q[6].sin();
-    let t3 = q[6].cos();
-    let t4 = q[5].cos();
-    let t5 = t4 * t4;
-    let t6 = t1 * t2 * (t3 - t5 * t3);
-    let t7 = q[5].sin();
-    let t8 = t1 * t7 * t4;
-    let t9 = t3 * t3;
-    let t10 = t8 * t9;
-    let t11 = q[2].sin();
-    let t12 = (q[5] - q[6]).sin();
-    let t13 = t7 * t2;
-    let t14 = p.r * t12;
+    let t3 = t0 * t1 * t2;
+    let t4 = q[2].cos();
+    let t5 = q[2].sin();
+    let t6 = t1 * q[6].cos();
+    let t7 = t2 * q[5].cos();
+    let t8 = t6 + t7;
     [
-        (t0 * (t6 + t10 - t8) + p.a * t11 * (t9 - t5)) / t12 * u[0],
-        (t10 * t11 - t8 * t11 + t11 * t6 + t0 * (p.a * (t5 - t9))) / t12 * u[0],
-        t12 * u[0],
-        2.0 * (p.a * (t3 * t13 + (t4 * t9 - t4))) / t14 * u[0],
-        2.0 * (p.a * (t4 * t13 + (t3 * t5 - t3))) / t14 * u[0],
+        (t3 * t4 + p.a * t5 * t8) * u[0],
+        (t3 * t5 - p.a * t4 * t8) * u[0],
+        (t6 - t7) * u[0],
+        t0 * t2 / p.r * u[0],
+        -2.0 * p.a * t1 / p.r * u[0],
         u[1],
         u[2],
     ]

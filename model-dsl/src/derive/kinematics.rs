@@ -81,7 +81,7 @@ impl<'a> Kinematics<'a> {
                 .map(|&i| rolling(wheels, i).rate.clone())
                 .collect(),
         );
-        let j1a_sigma = j1a.mul(&sigma.matrix).canonical();
+        let j1a_sigma = j1a.mul_canonical(&sigma.matrix);
         let full_rank =
             !actuated.is_empty() && actuated.len() >= k && j1a_sigma.generic_rank() == k;
 
@@ -91,7 +91,7 @@ impl<'a> Kinematics<'a> {
             Some(inv) => {
                 notes.extend(singular_factors(&j1a_sigma.determinant()));
                 (
-                    sigma.matrix.mul(&inv.mul(&j2a)).canonical(),
+                    sigma.matrix.mul_canonical(&inv.mul_canonical(&j2a)),
                     actuated
                         .iter()
                         .map(|&i| format!("{}_dot", model.wheels[i].theta()))
@@ -131,8 +131,8 @@ impl<'a> Kinematics<'a> {
             None
         } else {
             let map = match &inverse {
-                Some(inv) => Some(inv.mul(&j2a)),
-                None => j1a_sigma.pinv().map(|p| p.mul(&j2a)),
+                Some(inv) => Some(inv.mul_canonical(&j2a)),
+                None => j1a_sigma.pinv().map(|p| p.mul_canonical(&j2a)),
             };
             map.map(|m| Labeled {
                 rows: GLOBAL_RATES.map(String::from).to_vec(),
@@ -140,7 +140,7 @@ impl<'a> Kinematics<'a> {
                     .iter()
                     .map(|&i| format!("{}_dot", model.wheels[i].theta()))
                     .collect(),
-                matrix: rotation().mul(&sigma.matrix).mul(&m).canonical(),
+                matrix: rotation().mul_canonical(&sigma.matrix.mul_canonical(&m)),
             })
         };
 
@@ -177,7 +177,7 @@ impl<'a> Kinematics<'a> {
         let m = self.drive.ncols();
         let s = self.steering.len();
         let mut rows: Vec<Vec<Expr>> = Vec::new();
-        let global = rotation().mul(&self.drive);
+        let global = rotation().mul_canonical(&self.drive);
         for i in 0..3 {
             rows.push(padded(
                 (0..m).map(|j| global.get(i, j).clone()).collect(),
@@ -330,13 +330,12 @@ fn sigma(model: &Model, rows: &[ChassisRow], basis: &[usize]) -> Labeled {
             .map(|w| w.beta_state())
             .collect();
         let symbols = c.symbols();
-        let ns = c.nullspace();
-        let basis = if states.iter().any(|s| symbols.contains(s)) {
-            c.nullspace_polynomial()
+        let ns = if states.iter().any(|s| symbols.contains(s)) {
+            c.nullspace_fraction_free()
         } else {
-            ns.basis
+            c.nullspace()
         };
-        (basis.canonical(), ns.free)
+        (ns.basis.canonical(), ns.free)
     };
     Labeled {
         rows: BODY_RATES.map(String::from).to_vec(),
@@ -364,7 +363,7 @@ fn diagonal(entries: Vec<Expr>) -> SymMatrix {
 
 /// `row * m` for a 3-entry row and a `3 x n` matrix.
 fn row_times(row: &[Expr; 3], m: &SymMatrix) -> Vec<Expr> {
-    let p = SymMatrix::from_rows(vec![row.to_vec()], 3).mul(m);
+    let p = SymMatrix::from_rows(vec![row.to_vec()], 3).mul_canonical(m);
     (0..p.ncols()).map(|j| p.get(0, j).clone()).collect()
 }
 

@@ -248,6 +248,38 @@ fn numeric_rank(m: &DMatrix<f64>) -> Option<usize> {
 /// A matrix of normal forms, the domain of exact elimination.
 type Grid = Vec<Vec<RatFunc>>;
 
+/// Up to this many rows determinants, inverses and null spaces are built
+/// from minors (cofactor expansion) instead of elimination: the derivations'
+/// matrices have at most three columns, and their minors are polynomials
+/// when the entries are.
+const COFACTOR_MAX: usize = 4;
+
+/// The determinant of the submatrix of `grid` on `rows` and `cols` (equal
+/// lengths), by cofactor expansion along the first row.
+fn minor(grid: &Grid, rows: &[usize], cols: &[usize]) -> RatFunc {
+    match rows {
+        [] => RatFunc::one(),
+        [r] => grid[*r][cols[0]].clone(),
+        [first, rest @ ..] => {
+            let mut acc = RatFunc::zero();
+            for (k, &c) in cols.iter().enumerate() {
+                let entry = &grid[*first][c];
+                if entry.is_zero() {
+                    continue;
+                }
+                let others: Vec<usize> = cols.iter().copied().filter(|&j| j != c).collect();
+                let term = entry.mul(&minor(grid, rest, &others));
+                acc = if k % 2 == 0 {
+                    acc.add(&term)
+                } else {
+                    acc.sub(&term)
+                };
+            }
+            acc
+        }
+    }
+}
+
 /// The outcome of Gauss-Jordan elimination.
 struct Rref {
     /// The reduced matrix: pivots 1, zeros above and below them.
@@ -288,6 +320,18 @@ impl SymMatrix {
     /// Every entry in the exact normal form ([`normal::canonical`]).
     pub fn canonical(&self) -> SymMatrix {
         self.map(normal::canonical)
+    }
+
+    /// The product computed in the normal form, entries in the normal form:
+    /// what `self.mul(other).canonical()` gives, without building and then
+    /// re-normalising the expression trees of the sums of products.
+    pub fn mul_canonical(&self, other: &SymMatrix) -> SymMatrix {
+        assert_eq!(
+            self.cols, other.rows,
+            "matrix product of incompatible shapes"
+        );
+        let product = grid_mul(&self.grid(), &other.grid(), self.cols);
+        SymMatrix::from_grid(self.rows, other.cols, &product)
     }
 
     /// Whether every entry is exactly zero.
@@ -385,20 +429,67 @@ impl SymMatrix {
         Rref { rows, pivots, det }
     }
 
-    /// The determinant (square matrices), in the normal form.
+    /// The determinant (square matrices), in the normal form: by cofactor
+    /// expansion up to [`COFACTOR_MAX`] rows, which stays in the polynomial
+    /// ring when the entries are polynomials (no quotient, no gcd), and from
+    /// the pivots of the elimination above that.
     pub fn determinant(&self) -> Expr {
         assert_eq!(self.rows, self.cols, "determinant of a non-square matrix");
-        let rref = self.rref(self.grid(), self.cols);
-        if rref.pivots.len() < self.rows {
-            return Expr::zero();
-        }
-        normal::to_expr(&rref.det)
+        normal::to_expr(&self.determinant_rational())
     }
 
+    fn determinant_rational(&self) -> RatFunc {
+        let grid = self.grid();
+        if self.rows <= COFACTOR_MAX {
+            let all: Vec<usize> = (0..self.rows).collect();
+            return minor(&grid, &all, &all);
+        }
+        let rref = self.rref(grid, self.cols);
+        if rref.pivots.len() < self.rows {
+            RatFunc::zero()
+        } else {
+            rref.det
+        }
+    }
+
+    /// The inverse by the adjugate, `adj(M) / det(M)`, for at most
+    /// [`COFACTOR_MAX`] rows: each entry one quotient of a cofactor by the
+    /// determinant, so no rational function is built on the way.
+    fn adjugate_inverse(&self, grid: &Grid) -> Option<Grid> {
+        let n = self.rows;
+        let all: Vec<usize> = (0..n).collect();
+        let det = minor(grid, &all, &all);
+        if det.is_zero() {
+            return None;
+        }
+        let without =
+            |k: usize| -> Vec<usize> { all.iter().copied().filter(|&i| i != k).collect() };
+        (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        let cofactor = minor(grid, &without(j), &without(i));
+                        let signed = if (i + j) % 2 == 0 {
+                            cofactor
+                        } else {
+                            cofactor.neg()
+                        };
+                        signed.div(&det)
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The inverse over rational functions: by the adjugate for small
+    /// matrices, by elimination of `[M | I]` otherwise.
     fn inverse_grid(&self) -> Option<Grid> {
         let n = self.rows;
         if n != self.cols {
             return None;
+        }
+        if n <= COFACTOR_MAX {
+            return self.adjugate_inverse(&self.grid());
         }
         let augmented: Grid = self
             .grid()
@@ -478,19 +569,73 @@ impl SymMatrix {
         NullSpace { basis, free }
     }
 
-    /// A null-space basis with polynomial entries: each reduced vector times
-    /// the least common multiple of its denominators, divided by the gcd of
-    /// its entries, its free coordinate's leading coefficient positive. It
-    /// stays finite where a rational basis has a pole (a tricycle's
-    /// `[l*sin(beta), 0, -cos(beta)]` direction at `beta = pi/2`).
+    /// A null-space basis with polynomial entries (see
+    /// [`SymMatrix::nullspace_fraction_free`]). It stays finite where a
+    /// rational basis has a pole (a tricycle's `[l*sin(beta), 0, -cos(beta)]`
+    /// direction at `beta = pi/2`).
     pub fn nullspace_polynomial(&self) -> SymMatrix {
-        let (vectors, free) = self.nullspace_vectors();
-        let scaled: Vec<Vec<RatFunc>> = vectors
-            .into_iter()
-            .zip(&free)
-            .map(|(v, &f)| polynomial_vector(v, f))
+        self.nullspace_fraction_free().basis
+    }
+
+    /// A null-space basis built from minors, without elimination: with `R`
+    /// a generically independent set of rows and `P` the pivot columns the
+    /// reduced row echelon form would choose (each raising the generic rank
+    /// of the columns before it), the vector of free column `f` has
+    /// `det(M[R, P])` at `f` and, by Cramer's rule, minus the determinant
+    /// with pivot column `P_i` replaced by column `f` at `P_i`. Its entries
+    /// are polynomials when the matrix's are; each vector is then divided by
+    /// the gcd of its entries (numeric content included) and signed so its
+    /// free coordinate's first printed coefficient is positive, which is the
+    /// primitive multiple of the reduced echelon vector.
+    pub fn nullspace_fraction_free(&self) -> NullSpace {
+        let mut rows: Vec<usize> = Vec::new();
+        for i in 0..self.rows {
+            let mut trial = rows.clone();
+            trial.push(i);
+            if self.select_rows(&trial).generic_rank() == trial.len() {
+                rows = trial;
+            }
+        }
+        if rows.len() > COFACTOR_MAX {
+            let (vectors, free) = self.nullspace_vectors();
+            let scaled: Vec<Vec<RatFunc>> = vectors
+                .into_iter()
+                .zip(&free)
+                .map(|(v, &f)| polynomial_vector(v, f))
+                .collect();
+            let basis = SymMatrix::from_grid(free.len(), self.cols, &scaled).transpose();
+            return NullSpace { basis, free };
+        }
+        let independent = self.select_rows(&rows);
+        let mut pivots: Vec<usize> = Vec::new();
+        for c in 0..self.cols {
+            if pivots.len() == rows.len() {
+                break;
+            }
+            let mut trial = pivots.clone();
+            trial.push(c);
+            if independent.select_columns(&trial).generic_rank() == trial.len() {
+                pivots = trial;
+            }
+        }
+        let free: Vec<usize> = (0..self.cols).filter(|c| !pivots.contains(c)).collect();
+        let grid = self.grid();
+        let det = minor(&grid, &rows, &pivots);
+        let vectors: Vec<Vec<RatFunc>> = free
+            .iter()
+            .map(|&f| {
+                let mut v = vec![RatFunc::zero(); self.cols];
+                v[f] = det.clone();
+                for (i, &p) in pivots.iter().enumerate() {
+                    let mut cols = pivots.clone();
+                    cols[i] = f;
+                    v[p] = minor(&grid, &rows, &cols).neg();
+                }
+                polynomial_vector(v, f)
+            })
             .collect();
-        SymMatrix::from_grid(free.len(), self.cols, &scaled).transpose()
+        let basis = SymMatrix::from_grid(free.len(), self.cols, &vectors).transpose();
+        NullSpace { basis, free }
     }
 }
 

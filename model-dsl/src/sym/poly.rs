@@ -354,6 +354,14 @@ impl Poly {
         self.mul_raw(other).reduced()
     }
 
+    /// The product, reduced, and whether a relation rewrote it (then factors
+    /// coprime to both operands may have appeared).
+    fn mul_tracked(&self, other: &Poly) -> (Poly, bool) {
+        let raw = self.mul_raw(other);
+        let rewritten = raw.is_reducible();
+        (raw.reduced(), rewritten)
+    }
+
     /// The `n`-th power by repeated squaring, reduced.
     pub fn pow(&self, n: u32) -> Poly {
         let mut out = Poly::one();
@@ -374,8 +382,7 @@ impl Poly {
     /// Applies the relations `sqrt(n)^2 = n`, `sin(u)^2 = 1 - cos(u)^2`,
     /// `sqrt(u)^2 = u` until no monomial has a reducible square.
     fn reduced(self) -> Poly {
-        let reducible = |m: &Mono| m.iter().any(|(a, e)| *e >= 2 && a.has_relation());
-        if !self.terms.keys().any(reducible) {
+        if !self.is_reducible() {
             return self;
         }
         let mut out = Poly::zero();
@@ -383,6 +390,13 @@ impl Poly {
             reduce_term(m, c, &mut out);
         }
         out
+    }
+
+    /// Whether a monomial has a square a relation reduces.
+    fn is_reducible(&self) -> bool {
+        self.terms
+            .keys()
+            .any(|m| m.iter().any(|(a, e)| *e >= 2 && a.has_relation()))
     }
 
     /// The atoms any term mentions.
@@ -460,7 +474,9 @@ impl Poly {
         while let Some((m, c)) = rem.terms.iter().max_by(|a, b| lex_cmp(a.0, b.0)) {
             let qm = mono_div(m, lead_m)?;
             let qc = c / lead_c;
-            rem = rem.sub(&d.mul_mono_raw(&qm, &qc));
+            for (dm, dc) in &d.terms {
+                rem.add_term(mono_mul(dm, &qm), -(dc * &qc));
+            }
             quot.add_term(qm, qc);
         }
         Some(quot)
@@ -505,8 +521,15 @@ fn reduce_term(m: Mono, c: BigRational, out: &mut Poly) {
     }
 }
 
-/// The gcd in the free ring, up to a rational factor; `None` only if an exact
-/// division that must succeed did not (then the caller cancels nothing).
+/// The gcd in the free ring, up to a rational factor; `None` when it is not
+/// found within the size bounds (then the caller cancels nothing, which
+/// leaves a fraction exact but not in lowest terms).
+///
+/// The cheap answers come first: a constant, a coprimality proof by modular
+/// images ([`coprime_by_images`], the usual case in the derivations), one
+/// polynomial dividing the other. Only then the recursive primitive remainder
+/// sequence, whose intermediate results are bounded by [`MAX_GCD_TERMS`] and
+/// [`MAX_GCD_BITS`].
 fn gcd(a: &Poly, b: &Poly) -> Option<Poly> {
     if a.is_zero() {
         return Some(b.clone());
@@ -514,8 +537,12 @@ fn gcd(a: &Poly, b: &Poly) -> Option<Poly> {
     if b.is_zero() {
         return Some(a.clone());
     }
-    if a.as_constant().is_some() || b.as_constant().is_some() {
+    if a.as_constant().is_some() || b.as_constant().is_some() || coprime_by_images(a, b) {
         return Some(Poly::one());
+    }
+    let (small, large) = if a.len() <= b.len() { (a, b) } else { (b, a) };
+    if large.div_exact(small).is_some() {
+        return Some(small.clone());
     }
     let (va, vb) = (a.atoms(), b.atoms());
     if let Some(x) = va.iter().find(|x| !vb.contains(*x)) {
@@ -529,6 +556,159 @@ fn gcd(a: &Poly, b: &Poly) -> Option<Poly> {
     let c = gcd(&ca, &cb)?;
     let g = primitive_prs(a.div_exact(&ca)?, b.div_exact(&cb)?, x)?;
     Some(c.mul_raw(&g))
+}
+
+/// Above this many terms an intermediate result of the remainder sequence
+/// ends the gcd search (the fraction is then left uncancelled, still exact).
+const MAX_GCD_TERMS: usize = 400;
+/// Above this many bits in a coefficient's numerator or denominator an
+/// intermediate result ends the gcd search likewise.
+const MAX_GCD_BITS: u64 = 2048;
+
+/// Whether an intermediate polynomial of the gcd search is too large.
+fn too_large_for_gcd(p: &Poly) -> bool {
+    p.len() > MAX_GCD_TERMS
+        || p.terms
+            .values()
+            .any(|c| c.numer().bits() > MAX_GCD_BITS || c.denom().bits() > MAX_GCD_BITS)
+}
+
+/// The prime of the modular images, `2^61 - 1`.
+const PRIME: u64 = (1 << 61) - 1;
+
+fn mul_mod(a: u64, b: u64) -> u64 {
+    // The remainder is below PRIME < 2^64, so the narrowing is exact.
+    (u128::from(a) * u128::from(b) % u128::from(PRIME)) as u64
+}
+
+fn pow_mod(mut a: u64, mut n: u64) -> u64 {
+    let mut out = 1;
+    while n > 0 {
+        if n & 1 == 1 {
+            out = mul_mod(out, a);
+        }
+        a = mul_mod(a, a);
+        n >>= 1;
+    }
+    out
+}
+
+/// The inverse of a non-zero residue (Fermat).
+fn inv_mod(a: u64) -> u64 {
+    pow_mod(a, PRIME - 2)
+}
+
+fn sub_mod(a: u64, b: u64) -> u64 {
+    if a >= b {
+        a - b
+    } else {
+        a + PRIME - b
+    }
+}
+
+/// `c mod PRIME`, `None` when the denominator is divisible by it.
+fn residue(c: &BigRational) -> Option<u64> {
+    let p = BigInt::from(PRIME);
+    let reduce = |n: &BigInt| -> u64 {
+        let r = n.mod_floor(&p);
+        r.iter_u64_digits().next().unwrap_or(0)
+    };
+    let d = reduce(c.denom());
+    (d != 0).then(|| mul_mod(reduce(c.numer()), inv_mod(d)))
+}
+
+/// The image of `p` in `Z_PRIME[x]`, every other atom replaced by its value
+/// in `values`: coefficients from the constant term up.
+fn univariate_image(p: &Poly, x: &Atom, values: &BTreeMap<Atom, u64>) -> Option<Vec<u64>> {
+    let mut out = vec![0; p.degree_in(x) as usize + 1];
+    for (m, c) in &p.terms {
+        let mut v = residue(c)?;
+        let mut e = 0;
+        for (a, k) in m {
+            if a == x {
+                e = *k as usize;
+            } else {
+                v = mul_mod(v, pow_mod(*values.get(a)?, u64::from(*k)));
+            }
+        }
+        out[e] = (out[e] + v) % PRIME;
+    }
+    Some(out)
+}
+
+/// The degree of the gcd of two univariate polynomials over `Z_PRIME`
+/// (Euclid's algorithm; both non-zero).
+fn univariate_gcd_degree(mut a: Vec<u64>, mut b: Vec<u64>) -> usize {
+    let trim = |v: &mut Vec<u64>| {
+        while v.last() == Some(&0) {
+            v.pop();
+        }
+    };
+    trim(&mut a);
+    trim(&mut b);
+    while !b.is_empty() {
+        while a.len() >= b.len() {
+            let lead = b.last().copied().unwrap_or(1);
+            let f = mul_mod(a.last().copied().unwrap_or(0), inv_mod(lead));
+            let shift = a.len() - b.len();
+            for (i, &bi) in b.iter().enumerate() {
+                a[shift + i] = sub_mod(a[shift + i], mul_mod(f, bi));
+            }
+            trim(&mut a);
+            if a.is_empty() {
+                break;
+            }
+        }
+        std::mem::swap(&mut a, &mut b);
+    }
+    a.len().saturating_sub(1)
+}
+
+/// Whether `a` and `b` are certainly coprime in the free ring: for every atom
+/// `x` they share, the images with the other atoms replaced by fixed
+/// pseudo-random residues have a gcd of degree 0 in `x`, and the leading
+/// coefficient of `a` in `x` does not vanish there. A common factor `g`
+/// (primitive over the integers, Gauss) maps to a common factor of the images
+/// whose degree in `x` is that of `g` (its leading coefficient divides `a`'s),
+/// so `g` has degree 0 in every atom. `false` means "not proven", never
+/// "not coprime".
+fn coprime_by_images(a: &Poly, b: &Poly) -> bool {
+    let shared: Vec<Atom> = a.atoms().intersection(&b.atoms()).cloned().collect();
+    if shared.is_empty() {
+        return false;
+    }
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let values: BTreeMap<Atom, u64> = a
+        .atoms()
+        .union(&b.atoms())
+        .map(|atom| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (atom.clone(), 2 + state % (PRIME - 2))
+        })
+        .collect();
+    shared.iter().all(|x| {
+        let (Some(ia), Some(ib)) = (
+            univariate_image(a, x, &values),
+            univariate_image(b, x, &values),
+        ) else {
+            return false;
+        };
+        ia.last().is_some_and(|&lead| lead != 0) && univariate_gcd_degree(ia, ib) == 0
+    })
+}
+
+/// The largest monomial dividing both `a` and `b`.
+fn common_monomial(a: &Poly, b: &Poly) -> Mono {
+    let b_content = b.monomial_content();
+    a.monomial_content()
+        .into_iter()
+        .filter_map(|(x, e)| {
+            let f = b_content.iter().find(|(y, _)| *y == x)?.1;
+            Some((x, e.min(f)))
+        })
+        .collect()
 }
 
 /// The gcd of the coefficients of `p` as a polynomial in `x`.
@@ -560,6 +740,9 @@ fn primitive_prs(a: Poly, b: Poly, x: &Atom) -> Option<Poly> {
         if r.degree_in(x) == 0 {
             return Some(Poly::one());
         }
+        if too_large_for_gcd(&r) {
+            return None;
+        }
         let pr = r.div_exact(&content_in(&r, x)?)?;
         a = b;
         b = pr;
@@ -587,6 +770,9 @@ fn pseudo_remainder(a: &Poly, b: &Poly, x: &Atom) -> Option<Poly> {
         r = lc_b.mul_raw(&r).sub(&t);
         let k = r.numeric_content().recip();
         r = r.scale(&k);
+        if too_large_for_gcd(&r) {
+            return None;
+        }
     }
     Some(r)
 }
@@ -672,15 +858,7 @@ impl RatFunc {
             num = num.mul(&conj);
             den = den.mul(&conj);
         }
-        let den_content = den.monomial_content();
-        let common: Mono = num
-            .monomial_content()
-            .into_iter()
-            .filter_map(|(a, e)| {
-                let f = den_content.iter().find(|(b, _)| *b == a)?.1;
-                Some((a, e.min(f)))
-            })
-            .collect();
+        let common = common_monomial(&num, &den);
         if !common.is_empty() {
             num = num.divide_monomial(&common);
             den = den.divide_monomial(&common);
@@ -695,6 +873,15 @@ impl RatFunc {
                 }
             }
         }
+        RatFunc::coprime(num, den)
+    }
+
+    /// `num / den` for coprime `num` and a surd-free `den`: only the numeric
+    /// content and the sign of `den` are normalised.
+    fn coprime(num: Poly, den: Poly) -> RatFunc {
+        if num.is_zero() {
+            return RatFunc::zero();
+        }
         if let Some(c) = den.as_constant() {
             return RatFunc::from_poly(num.scale(&c.recip()));
         }
@@ -708,6 +895,30 @@ impl RatFunc {
         }
     }
 
+    /// `a / g` and `b / g` with `g = gcd(a, b)`: their common monomial
+    /// factor first, then the gcd of what is left (monomials have only
+    /// monomial divisors). `None` when nothing cancels or the gcd is not
+    /// found.
+    fn cancel(a: &Poly, b: &Poly) -> Option<(Poly, Poly)> {
+        let common = common_monomial(a, b);
+        let (a, b) = if common.is_empty() {
+            (a.clone(), b.clone())
+        } else {
+            (a.divide_monomial(&common), b.divide_monomial(&common))
+        };
+        if a.len() > 1 && b.len() > 1 {
+            if let Some(g) = gcd(&a, &b).filter(|g| g.as_constant().is_none()) {
+                if let (Some(a), Some(b)) = (a.div_exact(&g), b.div_exact(&g)) {
+                    return Some((a, b));
+                }
+            }
+        }
+        (!common.is_empty()).then_some((a, b))
+    }
+
+    /// The sum. With `g = gcd(b, d)` (Henrici): `a/b + c/d = (a*(d/g) +
+    /// c*(b/g)) / (b*d/g)`, and the only common factor left divides `g`;
+    /// when a relation rewrote a product the general normalisation runs.
     pub fn add(&self, other: &RatFunc) -> RatFunc {
         if self.den == other.den {
             let num = self.num.add(&other.num);
@@ -716,10 +927,34 @@ impl RatFunc {
             }
             return RatFunc::normalize(num, self.den.clone());
         }
-        RatFunc::normalize(
-            self.num.mul(&other.den).add(&other.num.mul(&self.den)),
-            self.den.mul(&other.den),
-        )
+        if self.den.as_constant().is_some() || other.den.as_constant().is_some() {
+            let (a, b, c, d) = if self.den.as_constant().is_some() {
+                (&other.num, &other.den, &self.num, &self.den)
+            } else {
+                (&self.num, &self.den, &other.num, &other.den)
+            };
+            // a/b + c/k with a number k: (a*k + c*b) / (b*k); b is coprime
+            // to a, hence to the numerator, unless a relation applied.
+            let k = d.as_constant().unwrap_or_else(BigRational::one);
+            let (cb, rewritten) = c.mul_tracked(b);
+            let num = a.scale(&k).add(&cb);
+            let den = b.scale(&k);
+            return if rewritten {
+                RatFunc::normalize(num, den)
+            } else {
+                RatFunc::coprime(num, den)
+            };
+        }
+        let (b1, d1) =
+            RatFunc::cancel(&self.den, &other.den).unwrap_or((self.den.clone(), other.den.clone()));
+        let (ad, r1) = self.num.mul_tracked(&d1);
+        let (cb, r2) = other.num.mul_tracked(&b1);
+        let num = ad.add(&cb);
+        let den = self.den.mul(&d1);
+        if r1 || r2 || d1 != other.den {
+            return RatFunc::normalize(num, den);
+        }
+        RatFunc::coprime(num, den)
     }
 
     pub fn neg(&self) -> RatFunc {
@@ -733,11 +968,28 @@ impl RatFunc {
         self.add(&other.neg())
     }
 
+    /// The product, cross-cancelled: `(a/b) (c/d) = (a/g1)(c/g2) /
+    /// ((b/g2)(d/g1))` with `g1 = gcd(a, d)`, `g2 = gcd(c, b)`, which is in
+    /// lowest terms unless a relation rewrote the numerators' product (then
+    /// the general normalisation runs).
     pub fn mul(&self, other: &RatFunc) -> RatFunc {
         if self.den.as_constant().is_some() && other.den.as_constant().is_some() {
             return RatFunc::from_poly(self.num.mul(&other.num));
         }
-        RatFunc::normalize(self.num.mul(&other.num), self.den.mul(&other.den))
+        if self.is_zero() || other.is_zero() {
+            return RatFunc::zero();
+        }
+        let (a, d) =
+            RatFunc::cancel(&self.num, &other.den).unwrap_or((self.num.clone(), other.den.clone()));
+        let (c, b) =
+            RatFunc::cancel(&other.num, &self.den).unwrap_or((other.num.clone(), self.den.clone()));
+        let (num, rewritten) = a.mul_tracked(&c);
+        let den = b.mul(&d);
+        if rewritten {
+            RatFunc::normalize(num, den)
+        } else {
+            RatFunc::coprime(num, den)
+        }
     }
 
     /// The reciprocal; `None` for zero.
