@@ -364,33 +364,15 @@ pub fn step(p: &Params, s: &mut State, input: &Input, dt: f64) {
     let mut switches = 0;
     while t < dt {
         let can_switch = switches < MAX_SWITCHES;
-        if can_switch && run.event_values(&mode, t, &y).iter().any(|&g| g < 0.0) {
+        let switch = if mode.ns == 0 {
+            run.advance::<true>(&mode, &mut t, &mut y, can_switch)
+        } else {
+            run.advance::<false>(&mode, &mut t, &mut y, can_switch)
+        };
+        if switch {
             run.switch(&mut mode, &mut y, t);
             switches += 1;
-            continue;
         }
-        let h = dt - t;
-        let y_end = run.rk4(&mode, t, &y, h);
-        let g = run.event_values(&mode, dt, &y_end);
-        let mut triggered = [false; NE];
-        for j in 0..NE {
-            triggered[j] = g[j] < 0.0;
-        }
-        if !can_switch || !triggered.iter().any(|&x| x) {
-            t = dt;
-            y = y_end;
-            continue;
-        }
-        let tau = run.locate(&mode, t, &y, h, &triggered);
-        if tau >= h {
-            y = y_end;
-            t = dt;
-        } else {
-            y = run.rk4(&mode, t, &y, tau);
-            t = (t + tau).min(dt);
-        }
-        run.switch(&mut mode, &mut y, t);
-        switches += 1;
     }
     *s = store(&mode, &expand(&mode, &y));
 }
@@ -416,15 +398,21 @@ fn sign(x: f64) -> f64 {
     if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }
 }
 
-/// Entries of the integrated vector `[pose, z, wheel angles, integrals]`.
-const NY: usize = 3 + K + NA + NI;
+/// Entries of the integrated vector `[z, pose, wheel angles,
+/// integrals]` (`z` has `K` slots, the last `K - m` unused). `z`
+/// comes first so that the RK4 updates, stored in pairs from entry
+/// 0, hand `eta` on whole: a load straddling two stores would stall
+/// (no store-to-load forwarding), and it is the hottest load.
+const NY: usize = K + 3 + NA + NI;
 
-const Z: usize = 3;
+const Z: usize = 0;
 
-const THETA: usize = 3 + K;
+const POSE: usize = K;
+
+const THETA: usize = K + 3;
 
 #[allow(dead_code)]
-const INTEGRAL: usize = 3 + K + NA;
+const INTEGRAL: usize = K + 3 + NA;
 
 /// The integrators the state carries.
 const NI: usize = NC;
@@ -557,7 +545,7 @@ fn store(mode: &Mode, full: &Full) -> State {
 /// The reduced state of `full` in `mode` (`z = N^T eta`).
 fn reduce(mode: &Mode, full: &Full) -> [f64; NY] {
     let mut y = [0.0; NY];
-    y[..3].copy_from_slice(&full.pose);
+    y[POSE..POSE + 3].copy_from_slice(&full.pose);
     if mode.ns == 0 {
         y[Z..Z + K].copy_from_slice(&full.eta);
     } else {
@@ -577,8 +565,8 @@ fn reduce(mode: &Mode, full: &Full) -> [f64; NY] {
 /// The full state of the reduced `y` in `mode`.
 fn expand(mode: &Mode, y: &[f64; NY]) -> Full {
     let mut full = Full {
-        pose: [y[0], y[1], y[2]],
-        eta: eta_of(mode, y),
+        pose: [y[POSE], y[POSE + 1], y[POSE + 2]],
+        eta: eta_of::<false>(mode, y),
         theta: [0.0; NA],
         integral: [0.0; NI],
     };
@@ -588,9 +576,11 @@ fn expand(mode: &Mode, y: &[f64; NY]) -> Full {
 }
 
 /// `eta = N_S z`; `+ 0.0` turns the `-0.0` of an empty sum into 0.
-fn eta_of(mode: &Mode, y: &[f64; NY]) -> [f64; K] {
+/// `FREE` promises a mode without stuck wheels (`N_S = I`).
+#[inline(always)]
+fn eta_of<const FREE: bool>(mode: &Mode, y: &[f64; NY]) -> [f64; K] {
     let mut eta = [0.0; K];
-    if mode.ns == 0 {
+    if FREE || mode.ns == 0 {
         eta.copy_from_slice(&y[Z..Z + K]);
     } else {
         for r in 0..K {
@@ -854,16 +844,26 @@ impl Run<'_> {
         mode
     }
     /// The mode at sub-step time `t` and reduced state `y`
-    /// (`hybrid.rs`, `System::evaluate`).
-    fn evaluate(&self, mode: &Mode, t: f64, y: &[f64; NY]) -> Point {
-        self.evaluate_with(mode, t, y, true)
+    /// (`hybrid.rs`, `System::evaluate`). `FREE` promises a mode
+    /// without stuck wheels, and the code for it drops their branches.
+    #[inline(always)]
+    fn evaluate<const FREE: bool>(&self, mode: &Mode, t: f64, y: &[f64; NY]) -> Point {
+        self.evaluate_with::<FREE>(mode, t, y, true)
     }
     /// `evaluate`; without `forces` the friction and the generalised
     /// force are left at 0 (the event functions of a mode without
     /// stuck wheels read neither).
-    fn evaluate_with(&self, mode: &Mode, t: f64, y: &[f64; NY], forces: bool) -> Point {
-        let eta = eta_of(mode, y);
-        let rim = self.rim_speeds(&eta, &mode.stuck);
+    #[inline(always)]
+    fn evaluate_with<const FREE: bool>(
+        &self,
+        mode: &Mode,
+        t: f64,
+        y: &[f64; NY],
+        forces: bool,
+    ) -> Point {
+        let stuck = if FREE { [false; NA] } else { mode.stuck };
+        let eta = eta_of::<FREE>(mode, y);
+        let rim = self.rim_speeds(&eta, &stuck);
         let mut force = [0.0; NA];
         #[allow(unused_mut)]
         let mut err = [0.0; NI];
@@ -912,7 +912,7 @@ impl Run<'_> {
             };
         }
         for i in 0..NA {
-            if !mode.stuck[i] {
+            if !stuck[i] {
                 let c = &self.c;
                 let v = rim[i];
                 let dir = mode.dir[i];
@@ -926,13 +926,13 @@ impl Run<'_> {
             general[r] = -b[r];
         }
         for i in 0..NA {
-            if !mode.stuck[i] {
+            if !stuck[i] {
                 for r in 0..K {
                     general[r] += self.c.map[r][i] * (force[i] - friction[i]);
                 }
             }
         }
-        if mode.ns > 0 {
+        if !FREE && mode.ns > 0 {
             let mut with_stuck = general;
             for s in 0..mode.ns {
                 let i = mode.stuck_idx[s];
@@ -960,15 +960,21 @@ impl Run<'_> {
     }
     /// `y'` in `mode`: the pose rate from `Sigma eta`, the reduced
     /// dynamics, the rolling rates and the integrators.
-    fn derivative(&self, mode: &Mode, t: f64, y: &[f64; NY]) -> [f64; NY] {
-        let point = self.evaluate(mode, t, y);
+    #[inline(always)]
+    fn derivative<const FREE: bool>(
+        &self,
+        mode: &Mode,
+        t: f64,
+        y: &[f64; NY],
+    ) -> [f64; NY] {
+        let point = self.evaluate::<FREE>(mode, t, y);
         let mut rate = [0.0; NY];
         let [vx, vy, w] = body_velocity(self.p, &point.eta);
-        let (sin, cos) = sin_cos(y[2]);
-        rate[0] = cos * vx - sin * vy;
-        rate[1] = sin * vx + cos * vy;
-        rate[2] = w;
-        let m = if mode.ns == 0 { K } else { mode.m };
+        let (sin, cos) = sin_cos(y[POSE + 2]);
+        rate[POSE] = cos * vx - sin * vy;
+        rate[POSE + 1] = sin * vx + cos * vy;
+        rate[POSE + 2] = w;
+        let m = if FREE || mode.ns == 0 { K } else { mode.m };
         for j in 0..m {
             let mut s = 0.0;
             for r in 0..K {
@@ -987,21 +993,27 @@ impl Run<'_> {
         rate
     }
     /// One classical RK4 step of size `h` from `(t, y)` (`rk4.rs`).
-    fn rk4(&self, mode: &Mode, t: f64, y: &[f64; NY], h: f64) -> [f64; NY] {
-        let k1 = self.derivative(mode, t, y);
+    fn rk4<const FREE: bool>(
+        &self,
+        mode: &Mode,
+        t: f64,
+        y: &[f64; NY],
+        h: f64,
+    ) -> [f64; NY] {
+        let k1 = self.derivative::<FREE>(mode, t, y);
         let mut tmp = [0.0; NY];
         for i in 0..NY {
             tmp[i] = y[i] + 0.5 * h * k1[i];
         }
-        let k2 = self.derivative(mode, t + 0.5 * h, &tmp);
+        let k2 = self.derivative::<FREE>(mode, t + 0.5 * h, &tmp);
         for i in 0..NY {
             tmp[i] = y[i] + 0.5 * h * k2[i];
         }
-        let k3 = self.derivative(mode, t + 0.5 * h, &tmp);
+        let k3 = self.derivative::<FREE>(mode, t + 0.5 * h, &tmp);
         for i in 0..NY {
             tmp[i] = y[i] + h * k3[i];
         }
-        let k4 = self.derivative(mode, t + h, &tmp);
+        let k4 = self.derivative::<FREE>(mode, t + h, &tmp);
         let mut out = [0.0; NY];
         for i in 0..NY {
             out[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
@@ -1010,11 +1022,17 @@ impl Run<'_> {
     }
     /// The mode's event functions, each `>= 0` inside it; the
     /// controller's are `+inf` in open loop.
-    fn event_values(&self, mode: &Mode, t: f64, y: &[f64; NY]) -> [f64; NE] {
-        let point = self.evaluate_with(mode, t, y, mode.ns > 0);
+    #[inline(always)]
+    fn event_values<const FREE: bool>(
+        &self,
+        mode: &Mode,
+        t: f64,
+        y: &[f64; NY],
+    ) -> [f64; NE] {
+        let point = self.evaluate_with::<FREE>(mode, t, y, !FREE && mode.ns > 0);
         let mut out = [f64::INFINITY; NE];
         for i in 0..NA {
-            out[i] = if mode.stuck[i] {
+            out[i] = if !FREE && mode.stuck[i] {
                 let f_s = self.c.f_s[i];
                 f_s * f_s - point.friction[i] * point.friction[i]
             } else {
@@ -1042,7 +1060,7 @@ impl Run<'_> {
     /// The earliest `tau` in `(0, h]` where a `triggered` event
     /// function is negative, to within `1e-13 h`: the far end of an
     /// Illinois bracket on their minimum (`stepping.rs`, `locate`).
-    fn locate(
+    fn locate<const FREE: bool>(
         &self,
         mode: &Mode,
         t: f64,
@@ -1051,7 +1069,8 @@ impl Run<'_> {
         triggered: &[bool; NE],
     ) -> f64 {
         let g = |tau: f64| {
-            let values = self.event_values(mode, t + tau, &self.rk4(mode, t, y, tau));
+            let values = self
+                .event_values::<FREE>(mode, t + tau, &self.rk4::<FREE>(mode, t, y, tau));
             let mut least = f64::INFINITY;
             for j in 0..NE {
                 if triggered[j] {
@@ -1101,6 +1120,46 @@ impl Run<'_> {
             }
         }
         b
+    }
+    /// Steps from `(t, y)` in `mode` towards the step's end: `true`
+    /// when the mode must switch at the new `t` first (an event
+    /// function is negative there, or one was located inside the
+    /// step, which then ends at the event); `false` once `t` reached
+    /// the end. With `!can_switch` the events are ignored. One
+    /// iteration of the simulator's stepping loop (`stepping.rs`,
+    /// `run`).
+    fn advance<const FREE: bool>(
+        &self,
+        mode: &Mode,
+        t: &mut f64,
+        y: &mut [f64; NY],
+        can_switch: bool,
+    ) -> bool {
+        if can_switch && self.event_values::<FREE>(mode, *t, y).iter().any(|&g| g < 0.0)
+        {
+            return true;
+        }
+        let h = self.dt - *t;
+        let y_end = self.rk4::<FREE>(mode, *t, y, h);
+        let g = self.event_values::<FREE>(mode, self.dt, &y_end);
+        let mut triggered = [false; NE];
+        for j in 0..NE {
+            triggered[j] = g[j] < 0.0;
+        }
+        if !can_switch || !triggered.iter().any(|&x| x) {
+            *t = self.dt;
+            *y = y_end;
+            return false;
+        }
+        let tau = self.locate::<FREE>(mode, *t, y, h, &triggered);
+        if tau >= h {
+            *y = y_end;
+            *t = self.dt;
+        } else {
+            *y = self.rk4::<FREE>(mode, *t, y, tau);
+            *t = (*t + tau).min(self.dt);
+        }
+        true
     }
     /// Re-resolves the mode at `t` and projects `y` on it.
     fn switch(&self, mode: &mut Mode, y: &mut [f64; NY], t: f64) {
@@ -1174,7 +1233,7 @@ impl Run<'_> {
         }
         let mut mode = self.build_mode(set, dirs, pi);
         let mut y = reduce(&mode, full);
-        let mut point = self.evaluate(&mode, t, &y);
+        let mut point = self.evaluate::<false>(&mode, t, &y);
         for _pass in 0..NA {
             let mut worst: Option<(usize, f64)> = None;
             for i in 0..NA {
@@ -1192,7 +1251,7 @@ impl Run<'_> {
             dirs[i] = if point.friction[i].is_sign_negative() { -1.0 } else { 1.0 };
             mode = self.build_mode(set, dirs, pi);
             y = reduce(&mode, full);
-            point = self.evaluate(&mode, t, &y);
+            point = self.evaluate::<false>(&mode, t, &y);
         }
         for i in 0..NA {
             if !set[i] {
