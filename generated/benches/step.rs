@@ -6,23 +6,20 @@
 //!
 //! Every step starts from the same state on the unit circle, 2 s into the
 //! closed-loop experiment (setpoint `v = 0.5 m/s`, `omega = 0.5 rad/s`,
-//! `dt = 1 ms`). The simulator has no single-step entry point, so its
-//! benchmark runs `simulate` over `EVALUATOR_STEPS` RK4 steps and reports
-//! the time per step (its set-up is spread over them).
+//! `dt = 1 ms`). The evaluator steps through `model_dsl::sim::Stepper`, the
+//! single-step form of `simulate`, cloned from the same start each time.
 
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
 use generated::{mecanum4, paper_diff_drive as robot};
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{
-    simulate, Drive, InitialState, InitialVelocity, Integrator, Scenario, SimConfig,
+    Drive, InitialState, InitialVelocity, Integrator, Scenario, SimConfig, Stepper,
 };
 use std::collections::BTreeMap;
-use std::time::{Duration, Instant};
 use verify::reference::paper_step;
 
 const DT: f64 = 1e-3;
 const SETPOINT: [f64; 2] = [0.5, 0.5];
-const EVALUATOR_STEPS: u32 = 100;
 
 /// The generated state 2 s into the closed-loop experiment.
 fn cruising() -> robot::State {
@@ -93,24 +90,21 @@ fn paper_closed_loop(c: &mut Criterion) {
         },
     };
     let config = SimConfig {
-        duration: f64::from(EVALUATOR_STEPS) * DT,
+        duration: DT,
         dt: DT,
         integrator: Integrator::Rk4 { step: DT },
         locate_events: true,
     };
+    let stepper = Stepper::new(&rt.plant, &scenario, &config).expect("the closed-loop run starts");
     group.bench_function("evaluator", |b| {
-        b.iter_custom(|iters| {
-            let runs = iters.div_ceil(u64::from(EVALUATOR_STEPS));
-            let mut total = Duration::ZERO;
-            for _ in 0..runs {
-                let begin = Instant::now();
-                let run = simulate(&rt.plant, black_box(&scenario), &config);
-                total += begin.elapsed();
-                black_box(run.expect("the closed-loop run succeeds"));
-            }
-            let per_step = total.as_secs_f64() / (runs * u64::from(EVALUATOR_STEPS)) as f64;
-            Duration::from_secs_f64(per_step * iters as f64)
-        })
+        b.iter_batched_ref(
+            || stepper.clone(),
+            |s| {
+                s.step(black_box(DT))
+                    .expect("the closed-loop step succeeds")
+            },
+            BatchSize::SmallInput,
+        )
     });
     group.finish();
 }

@@ -57,6 +57,7 @@ use super::{Plant, SimError};
 use nalgebra::{DMatrix, DVector};
 
 /// What drives the robot.
+#[derive(Clone)]
 pub(crate) enum Forcing {
     /// Traction forces given in time, per wheel.
     Open(Vec<PiecewiseLinear>),
@@ -67,6 +68,7 @@ pub(crate) enum Forcing {
 }
 
 /// The robot with its forcing and friction, ready to be stepped.
+#[derive(Clone)]
 pub(crate) struct System<'a> {
     plant: &'a dyn Plant,
     pub k: usize,

@@ -5,7 +5,9 @@
 //! Fig. 1 and 4 ([`pi_loop`]), or the ideal kinematic model. Friction
 //! ([`friction`], eq. 25-29) makes the model hybrid: [`hybrid`] explains
 //! the stick/slip modes, and the RK4 ([`rk4`]) and Dormand-Prince
-//! ([`dopri`]) steps locate the switches between them in time.
+//! ([`dopri`]) steps locate the switches between them in time. A
+//! [`Stepper`] is one run held between steps, for callers that take the
+//! steps themselves (`simulate` drives one).
 
 pub mod dopri;
 pub mod error;
@@ -29,3 +31,4 @@ pub use simulate::{
     simulate, Drive, Event, EventKind, InitialState, InitialVelocity, Integrator, Sample, Scenario,
     SimConfig, Trajectory,
 };
+pub use stepping::Stepper;

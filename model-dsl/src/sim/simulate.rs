@@ -4,7 +4,7 @@ use super::friction::FrictionLaw;
 use super::hybrid::{Forcing, Full, System};
 use super::input::PiecewiseLinear;
 use super::pi_loop::{pseudo_inverse, PiConfig, PiLoop};
-use super::stepping;
+use super::stepping::{self, Stepper};
 use super::{Plant, SimError};
 use nalgebra::DVector;
 
@@ -169,6 +169,20 @@ pub fn simulate(
     config: &SimConfig,
 ) -> Result<Trajectory, SimError> {
     check_config(config)?;
+    let (system, initial, breakpoints) = prepare(plant, scenario)?;
+    stepping::run(
+        Stepper::start(system, initial, config)?,
+        config,
+        &breakpoints,
+    )
+}
+
+/// The system `scenario` makes of `plant`, its initial state, and the
+/// open-loop inputs' breakpoints.
+pub(crate) fn prepare<'a>(
+    plant: &'a dyn Plant,
+    scenario: &Scenario,
+) -> Result<(System<'a>, Full, Vec<f64>), SimError> {
     let k = plant.mobility();
     let n = plant.wheels();
     let force_map = plant.force_map();
@@ -200,7 +214,7 @@ pub fn simulate(
     };
     let system = System::new(plant, scenario.friction.clone(), forcing)?;
     let initial = initial_state(&system, &scenario.initial)?;
-    stepping::run(&system, initial, config, &breakpoints)
+    Ok((system, initial, breakpoints))
 }
 
 /// Output samples one run may produce (each holds a few vectors).
@@ -209,7 +223,7 @@ const MAX_SAMPLES: f64 = 1e7;
 /// Fixed steps one run may take.
 const MAX_STEPS: f64 = 1e9;
 
-fn check_config(config: &SimConfig) -> Result<(), SimError> {
+pub(crate) fn check_config(config: &SimConfig) -> Result<(), SimError> {
     if !config.duration.is_finite() || config.duration < 0.0 {
         return Err(SimError::new(format!(
             "duration {} must be a finite number >= 0",

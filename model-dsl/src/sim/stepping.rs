@@ -8,14 +8,17 @@
 //! `1e-13 h`; the step is redone to the bracket's far end (where the
 //! switching condition holds strictly), the mode is re-resolved there, and
 //! the remainder of the step follows in the new mode. Output samples and
-//! input breakpoints are step boundaries.
+//! input breakpoints are step boundaries. [`Stepper`] holds a run between
+//! steps; `simulate` drives one from stop to stop.
 
 use super::dopri::dopri_step;
-use super::hybrid::{Mode, System};
+use super::hybrid::{Full, Mode, System};
 use super::pi_loop::sign;
 use super::rk4::rk4_step;
-use super::simulate::{Event, EventKind, Integrator, Sample, SimConfig, Trajectory};
-use super::SimError;
+use super::simulate::{
+    check_config, prepare, Event, EventKind, Integrator, Sample, Scenario, SimConfig, Trajectory,
+};
+use super::{Plant, SimError};
 
 /// Switches at one instant beyond this many mean the modes chatter.
 const MAX_SWITCHES_AT_ONCE: usize = 64;
@@ -27,82 +30,220 @@ const MAX_SWITCHES: usize = 1_000_000;
 /// Relative width of a located event's bracket, in units of the step.
 const EVENT_TOL: f64 = 1e-13;
 
+/// A simulation advanced one step at a time: the robot's state, its mode,
+/// the time and the mode switches so far. [`simulate`](super::simulate)
+/// runs one from `t = 0` to the duration; a caller that wants to time, or
+/// drive, single steps uses it directly.
+#[derive(Clone)]
+pub struct Stepper<'a> {
+    system: System<'a>,
+    mode: Mode,
+    /// The reduced state `[pose, z, wheel angles, integrals]` of `mode`.
+    y: Vec<f64>,
+    t: f64,
+    events: Vec<Event>,
+    guard: SwitchGuard,
+    integration: Integration,
+    locate_events: bool,
+    /// Scratch for the event values.
+    g: Vec<f64>,
+}
+
+impl<'a> Stepper<'a> {
+    /// The robot `plant` under `scenario` at `t = 0`, in the mode it starts
+    /// in, stepped with `config`'s integrator and event location
+    /// (`config.dt` sets only Dormand-Prince's first trial step, a tenth of
+    /// it; `config.duration` is not read: the caller steps as long as it
+    /// likes).
+    pub fn new(
+        plant: &'a dyn Plant,
+        scenario: &Scenario,
+        config: &SimConfig,
+    ) -> Result<Stepper<'a>, SimError> {
+        check_config(config)?;
+        let (system, initial, _) = prepare(plant, scenario)?;
+        Stepper::start(system, initial, config)
+    }
+
+    /// The stepper of `system` from `initial` at `t = 0`.
+    pub(crate) fn start(
+        system: System<'a>,
+        initial: Full,
+        config: &SimConfig,
+    ) -> Result<Stepper<'a>, SimError> {
+        let rim = system.rim_speeds(&initial.eta, &vec![false; system.n]);
+        let dir: Vec<f64> = rim.iter().map(|&v| sign(v)).collect();
+        let (mode, full) = system.resolve(0.0, &initial, &vec![false; system.n], &dir)?;
+        let y = system.reduce(&mode, &full);
+        Ok(Stepper {
+            system,
+            mode,
+            y,
+            t: 0.0,
+            events: Vec::new(),
+            guard: SwitchGuard::default(),
+            integration: Integration::new(config),
+            locate_events: config.locate_events,
+            g: Vec::new(),
+        })
+    }
+
+    /// Advances the simulation by `dt` seconds: RK4 in equal steps no
+    /// longer than its `step` (one step for `dt <= step`), Dormand-Prince
+    /// with step-size control to exactly `t + dt`; mode switches inside are
+    /// located and handled as in `simulate`. Errors when `dt` is not a
+    /// positive finite number that advances the time, and as `simulate`
+    /// does (chattering modes, a state no longer finite). An open-loop
+    /// force's knots should fall on step ends, which `simulate` ensures
+    /// by stopping there: RK4 across a kink loses its order.
+    pub fn step(&mut self, dt: f64) -> Result<(), SimError> {
+        let stop = self.t + dt;
+        if !(dt.is_finite() && dt > 0.0 && stop > self.t) {
+            return Err(SimError::new(format!(
+                "the step dt = {dt} must be > 0 and advance the time t = {} s",
+                self.t
+            )));
+        }
+        if let Integrator::Rk4 { step } = self.integration.integrator {
+            if dt / step > MAX_STEPS_AT_ONCE {
+                return Err(SimError::new(format!(
+                    "dt = {dt} s in RK4 steps of {step} s is more than {MAX_STEPS_AT_ONCE:e} steps; \
+                     increase the RK4 step"
+                )));
+            }
+        }
+        self.advance_to(stop)
+    }
+
+    /// The time in s.
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// The state now.
+    pub fn sample(&self) -> Sample {
+        let point = self.system.evaluate(&self.mode, self.t, &self.y, None);
+        let full = self.system.expand(&self.mode, &self.y);
+        Sample {
+            t: self.t,
+            pose: full.pose,
+            eta: point.eta,
+            rim_speed: point.rim,
+            force: point.force,
+            friction: point.friction,
+            stuck: self.mode.stuck.clone(),
+            wheel_angle: full.wheel_angle,
+        }
+    }
+
+    /// Every mode switch so far, in time order.
+    pub fn events(&self) -> &[Event] {
+        &self.events
+    }
+
+    /// Steps to exactly `stop > t` (see `step`).
+    fn advance_to(&mut self, stop: f64) -> Result<(), SimError> {
+        let system = &self.system;
+        let grid = self.integration.grid(self.t, stop);
+        let mut grid_index = 1;
+        while self.t < stop {
+            system.event_values(&self.mode, self.t, &self.y, &mut self.g);
+            if self.g.iter().any(|&v| v < 0.0) {
+                switch(
+                    system,
+                    &mut self.mode,
+                    &mut self.y,
+                    self.t,
+                    &mut self.events,
+                )?;
+                self.guard.record(self.t)?;
+                continue;
+            }
+            let t = self.t;
+            let target = match &grid {
+                Some(points) => {
+                    while points.point(grid_index) <= t {
+                        grid_index += 1;
+                    }
+                    points.point(grid_index)
+                }
+                None => stop,
+            };
+            let (h, y_end) = self
+                .integration
+                .step(system, &self.mode, t, &self.y, target)?;
+            let end = if h == target - t { target } else { t + h };
+            system.event_values(&self.mode, end, &y_end, &mut self.g);
+            let triggered: Vec<usize> = (0..self.g.len()).filter(|&j| self.g[j] < 0.0).collect();
+            if triggered.is_empty() {
+                self.t = end;
+                self.y = y_end;
+                self.integration.accept();
+                continue;
+            }
+            if self.locate_events {
+                let tau = locate(
+                    system,
+                    &self.mode,
+                    &self.integration,
+                    t,
+                    &self.y,
+                    h,
+                    &triggered,
+                )?;
+                if tau >= h {
+                    self.t = end;
+                    self.y = y_end;
+                } else {
+                    self.y = self
+                        .integration
+                        .fixed_step(system, &self.mode, t, &self.y, tau);
+                    self.t = (t + tau).min(end);
+                }
+            } else {
+                self.t = end;
+                self.y = y_end;
+            }
+            self.integration.accept();
+            check_finite(&self.y, self.t)?;
+            switch(
+                system,
+                &mut self.mode,
+                &mut self.y,
+                self.t,
+                &mut self.events,
+            )?;
+            self.guard.record(self.t)?;
+        }
+        self.t = stop;
+        check_finite(&self.y, self.t)
+    }
+}
+
+/// RK4 steps one `Stepper::step` may take.
+const MAX_STEPS_AT_ONCE: f64 = 1e9;
+
+/// `simulate`'s loop: `stepper` from `t = 0` through every stop, sampled
+/// at the output times.
 pub(crate) fn run(
-    system: &System,
-    initial: super::hybrid::Full,
+    mut stepper: Stepper,
     config: &SimConfig,
     breakpoints: &[f64],
 ) -> Result<Trajectory, SimError> {
     let (sample_times, stops) = schedule(config, breakpoints);
-    let rim = system.rim_speeds(&initial.eta, &vec![false; system.n]);
-    let dir: Vec<f64> = rim.iter().map(|&v| sign(v)).collect();
-    let (mut mode, full) = system.resolve(0.0, &initial, &vec![false; system.n], &dir)?;
-    let mut y = system.reduce(&mode, &full);
-    let mut t = 0.0;
-    let mut samples = vec![sample(system, &mode, t, &y)];
-    let mut events = Vec::new();
-    let mut stepper = Stepper::new(config);
+    let mut samples = vec![stepper.sample()];
     let mut next_sample = 1;
-    let mut guard = SwitchGuard::default();
-    let mut g = Vec::new();
     for &stop in &stops[1..] {
-        let grid = stepper.grid(t, stop);
-        let mut grid_index = 0;
-        while t < stop {
-            system.event_values(&mode, t, &y, &mut g);
-            if g.iter().any(|&v| v < 0.0) {
-                switch(system, &mut mode, &mut y, t, &mut events)?;
-                guard.record(t)?;
-                continue;
-            }
-            let target = match &grid {
-                Some(points) => {
-                    while points[grid_index] <= t {
-                        grid_index += 1;
-                    }
-                    points[grid_index]
-                }
-                None => stop,
-            };
-            let (h, y_end) = stepper.step(system, &mode, t, &y, target)?;
-            let end = if h == target - t { target } else { t + h };
-            system.event_values(&mode, end, &y_end, &mut g);
-            let triggered: Vec<usize> = (0..g.len()).filter(|&j| g[j] < 0.0).collect();
-            if triggered.is_empty() {
-                t = end;
-                y = y_end;
-                stepper.accept();
-                continue;
-            }
-            if config.locate_events {
-                let tau = locate(system, &mode, &stepper, t, &y, h, &triggered)?;
-                let (t_event, y_event) = if tau >= h {
-                    (end, y_end)
-                } else {
-                    (
-                        (t + tau).min(end),
-                        stepper.fixed_step(system, &mode, t, &y, tau),
-                    )
-                };
-                t = t_event;
-                y = y_event;
-            } else {
-                t = end;
-                y = y_end;
-            }
-            stepper.accept();
-            check_finite(&y, t)?;
-            switch(system, &mut mode, &mut y, t, &mut events)?;
-            guard.record(t)?;
-        }
-        t = stop;
-        check_finite(&y, t)?;
+        stepper.advance_to(stop)?;
         if next_sample < sample_times.len() && sample_times[next_sample] == stop {
-            samples.push(sample(system, &mode, t, &y));
+            samples.push(stepper.sample());
             next_sample += 1;
         }
     }
-    Ok(Trajectory { samples, events })
+    Ok(Trajectory {
+        samples,
+        events: stepper.events,
+    })
 }
 
 /// Output times `0, dt, 2 dt, .. <= duration` plus the duration itself, and
@@ -178,7 +319,7 @@ fn switch(
 }
 
 /// Counts mode switches to turn chattering into an error.
-#[derive(Default)]
+#[derive(Clone, Default)]
 struct SwitchGuard {
     total: usize,
     at_once: usize,
@@ -217,28 +358,13 @@ fn check_finite(y: &[f64], t: f64) -> Result<(), SimError> {
     }
 }
 
-fn sample(system: &System, mode: &Mode, t: f64, y: &[f64]) -> Sample {
-    let point = system.evaluate(mode, t, y, None);
-    let full = system.expand(mode, y);
-    Sample {
-        t,
-        pose: full.pose,
-        eta: point.eta,
-        rim_speed: point.rim,
-        force: point.force,
-        friction: point.friction,
-        stuck: mode.stuck.clone(),
-        wheel_angle: full.wheel_angle,
-    }
-}
-
 /// The earliest `tau` in `(0, h]` where one of the `triggered` event
 /// functions is negative, to within `EVENT_TOL h`: the far end of an
 /// Illinois (modified regula falsi) bracket on their minimum.
 fn locate(
     system: &System,
     mode: &Mode,
-    stepper: &Stepper,
+    stepper: &Integration,
     t: f64,
     y: &[f64],
     h: f64,
@@ -299,8 +425,30 @@ fn locate(
     Ok(b)
 }
 
+/// The ends of `count` equal RK4 steps from `t` to `stop`, computed as
+/// they are needed (a long step holds many).
+struct Grid {
+    t: f64,
+    h: f64,
+    count: usize,
+    stop: f64,
+}
+
+impl Grid {
+    /// The end of the `j`-th step (`j >= 1`): `t + j h`, exactly `stop`
+    /// from the last on.
+    fn point(&self, j: usize) -> f64 {
+        if j < self.count {
+            self.t + j as f64 * self.h
+        } else {
+            self.stop
+        }
+    }
+}
+
 /// The integrator and its step-size state.
-struct Stepper {
+#[derive(Clone)]
+struct Integration {
     integrator: Integrator,
     /// Dormand-Prince: the step size to try next.
     h: f64,
@@ -308,26 +456,28 @@ struct Stepper {
     next_h: f64,
 }
 
-impl Stepper {
-    fn new(config: &SimConfig) -> Stepper {
+impl Integration {
+    fn new(config: &SimConfig) -> Integration {
         let h = 0.1 * config.dt;
-        Stepper {
+        Integration {
             integrator: config.integrator,
             h,
             next_h: h,
         }
     }
 
-    /// RK4: the equal sub-steps of `[t, stop]`, each at most `step`
-    /// (the last exactly `stop`). Dormand-Prince: none (adaptive).
-    fn grid(&self, t: f64, stop: f64) -> Option<Vec<f64>> {
+    /// RK4: the equal sub-steps of `[t, stop]`, each at most `step`.
+    /// Dormand-Prince: none (adaptive).
+    fn grid(&self, t: f64, stop: f64) -> Option<Grid> {
         match self.integrator {
             Integrator::Rk4 { step } => {
                 let count = ((stop - t) / step - 1e-9).ceil().max(1.0) as usize;
-                let h = (stop - t) / count as f64;
-                let mut points: Vec<f64> = (1..count).map(|j| t + j as f64 * h).collect();
-                points.push(stop);
-                Some(points)
+                Some(Grid {
+                    t,
+                    h: (stop - t) / count as f64,
+                    count,
+                    stop,
+                })
             }
             Integrator::DormandPrince { .. } => None,
         }
