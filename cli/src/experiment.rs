@@ -34,23 +34,11 @@ impl Experiment {
     }
 }
 
-/// The trapezoid of section 3.1 on the right wheel (N over s): up from 0 at
-/// `t = 0` to the 0.5 N peak at 0.25 s, held, back to 0 at `t = 1.5 s`. The
-/// paper gives the peak and the end; the 0.25 s ramps are chosen.
-pub const TRAPEZOID: [(f64, f64); 4] = [(0.0, 0.0), (0.25, 0.5), (1.25, 0.5), (1.5, 0.0)];
-
-/// The left wheel gets 10 % less force than the right (section 3.1).
-pub const LEFT_SHARE: f64 = 0.9;
-
-/// Simulated seconds of the open-loop experiment.
-pub const OPEN_LOOP_DURATION: f64 = 5.0;
-
-/// The closed-loop setpoint of section 3.2: `v_w = 0.5 m/s`, `omega_w = 0.5
-/// rad/s`, the unit circle.
-pub const SETPOINT: [f64; 2] = [0.5, 0.5];
-
-/// One lap of the unit circle at the setpoint: `2 pi / omega_w`.
-pub const CLOSED_LOOP_DURATION: f64 = 4.0 * std::f64::consts::PI;
+/// The paper's experiment definitions (section 3), shared with `verify`'s
+/// checks along them.
+pub use verify::paper::{
+    CLOSED_LOOP_DURATION, LEFT_SHARE, OPEN_LOOP_DURATION, SETPOINT, TRAPEZOID,
+};
 
 /// What an experiment wrote and printed.
 pub struct Report {

@@ -9,14 +9,10 @@ use model_dsl::sim::{
     simulate, Drive, EventKind, InitialState, Integrator, Scenario, SimConfig, Trajectory,
 };
 use std::collections::BTreeMap;
+use verify::checks::{evaluator_trajectory, generated_agrees, PaperExperiment};
 
 const PAPER: &str = include_str!("../../models/paper_diff_drive.chassis");
-
-/// The open-loop force profile `cli/src/experiment.rs::TRAPEZOID` (s, N),
-/// right wheel; the left wheel gets `LEFT_SHARE` of it.
-const TRAPEZOID: [(f64, f64); 4] = [(0.0, 0.0), (0.25, 0.5), (1.25, 0.5), (1.5, 0.0)];
-const LEFT_SHARE: f64 = 0.9;
-const DT: f64 = 1e-3;
+const DT: f64 = verify::checks::DT;
 
 fn runtime() -> Runtime {
     let model = model_dsl::parse_str(PAPER).unwrap();
@@ -38,87 +34,40 @@ fn evaluator(runtime: &Runtime, drive: Drive, duration: f64) -> Trajectory {
     simulate(&runtime.plant, &scenario, &config).unwrap()
 }
 
-/// The force of the piecewise-linear trapezoid scaled by `share` at `t`.
-fn trapezoid(t: f64, share: f64) -> f64 {
-    let k = TRAPEZOID;
-    if t <= k[0].0 {
-        return share * k[0].1;
+/// `verify`'s agreement check of the generated step along one of the
+/// paper's experiments, after `events` are seen in the evaluator's run.
+fn agrees_along(experiment: PaperExperiment, events: [EventKind; 2]) {
+    let reference = evaluator_trajectory(&runtime(), experiment).unwrap();
+    let kinds: Vec<EventKind> = reference.events.iter().map(|e| e.kind).collect();
+    for kind in events {
+        assert!(kinds.contains(&kind), "{kinds:?}");
     }
-    for w in k.windows(2) {
-        let ((t0, f0), (t1, f1)) = (w[0], w[1]);
-        if t <= t1 {
-            return share * f0 + (share * f1 - share * f0) * (t - t0) / (t1 - t0);
-        }
-    }
-    share * k[3].1
-}
-
-fn forces(t: f64) -> [f64; 2] {
-    [trapezoid(t, 1.0), trapezoid(t, LEFT_SHARE)]
-}
-
-/// Runs the generated step between the evaluator's sample times and returns
-/// the largest deviation of pose, velocities and wheel angles, checking that
-/// the stuck flags agree at every sample.
-fn max_deviation(reference: &Trajectory, input_at: impl Fn(f64, f64) -> robot::Input) -> f64 {
-    let p = robot::Params::default();
-    let samples = &reference.samples;
-    let mut s = robot::initial_state(&p, [0.0; 3], [0.0; 2], &input_at(0.0, samples[1].t));
-    let mut worst: f64 = 0.0;
-    for pair in samples.windows(2) {
-        let (a, b) = (&pair[0], &pair[1]);
-        robot::step(&p, &mut s, &input_at(a.t, b.t), b.t - a.t);
-        assert_eq!(s.stuck.to_vec(), b.stuck, "stuck flags at t = {}", b.t);
-        let pairs = s
-            .pose
-            .iter()
-            .zip(&b.pose)
-            .chain(s.eta.iter().zip(&b.eta))
-            .chain(s.wheel_angle.iter().zip(&b.wheel_angle));
-        for (g, e) in pairs {
-            worst = worst.max((g - e).abs());
-        }
-    }
-    worst
+    let result = generated_agrees(
+        "PaperDiffDrive",
+        &robot::Params::default(),
+        &reference,
+        experiment,
+    );
+    assert!(result.passed, "{result:?}");
+    assert!(result.max_deviation < 1e-9, "{result:?}");
 }
 
 #[test]
 fn open_loop_with_friction_matches_the_evaluator() {
-    let rt = runtime();
-    let knots = vec![
-        TRAPEZOID.to_vec(),
-        TRAPEZOID
-            .iter()
-            .map(|&(t, f)| (t, LEFT_SHARE * f))
-            .collect(),
-    ];
-    let reference = evaluator(&rt, Drive::OpenLoop(knots), 5.0);
     // The wheels break away under the ramp and stick again after it.
-    let kinds: Vec<EventKind> = reference.events.iter().map(|e| e.kind).collect();
-    assert!(kinds.contains(&EventKind::Breakaway), "{kinds:?}");
-    assert!(kinds.contains(&EventKind::Stick), "{kinds:?}");
-    let deviation = max_deviation(&reference, |t0, t1| robot::Input::Forces {
-        start: forces(t0),
-        end: forces(t1),
-    });
-    assert!(deviation < 1e-9, "max deviation {deviation:e}");
+    agrees_along(
+        PaperExperiment::OpenLoop,
+        [EventKind::Breakaway, EventKind::Stick],
+    );
 }
 
 #[test]
 fn closed_loop_with_friction_matches_the_evaluator() {
-    let rt = runtime();
-    let setpoint = [0.5, 0.5];
-    let drive = Drive::ClosedLoop {
-        setpoint: setpoint.to_vec(),
-        controller: rt.controller.clone().unwrap(),
-    };
-    let reference = evaluator(&rt, drive, 4.0 * std::f64::consts::PI);
     // The loop starts saturated with its integrators held, and leaves both.
-    let kinds: Vec<EventKind> = reference.events.iter().map(|e| e.kind).collect();
-    assert!(kinds.contains(&EventKind::Desaturate), "{kinds:?}");
-    assert!(kinds.contains(&EventKind::Release), "{kinds:?}");
-    let deviation = max_deviation(&reference, |_, _| robot::Input::Setpoint(setpoint));
-    assert!(deviation < 1e-9, "max deviation {deviation:e}");
+    agrees_along(
+        PaperExperiment::ClosedLoop,
+        [EventKind::Desaturate, EventKind::Release],
+    );
 }
 
 #[test]

@@ -35,6 +35,7 @@
 
 pub mod catalogue;
 pub mod checks;
+pub mod paper;
 pub mod points;
 pub mod reference;
 pub mod run;

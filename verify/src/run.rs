@@ -7,9 +7,10 @@
 
 use crate::catalogue::{reference_for, Reference};
 use crate::checks::{
-    constraint_consistency, deterministic_derivation, dynamics_matches, forward_inverse_roundtrip,
-    forward_kinematics_matches, friction_dissipates, inverse_kinematics_matches,
-    kinematic_model_matches, matches_reference_constraints, residual_along_trajectory, CheckResult,
+    constraint_consistency, deterministic_codegen, deterministic_derivation, dynamics_matches,
+    forward_inverse_roundtrip, forward_kinematics_matches, friction_dissipates,
+    inverse_kinematics_matches, kinematic_model_matches, matches_reference_constraints,
+    paper_implementations_agree, paper_params, residual_along_trajectory, CheckResult,
     KINEMATIC_TOLERANCE,
 };
 use crate::points::{configurations, Rng, Values};
@@ -26,19 +27,15 @@ pub const SEED: u64 = 0x00c4_a551_5eed;
 /// Random configurations per kinematic check.
 pub const POINTS: usize = 200;
 
-/// The open-loop force of the paper's Fig. 7 on the first actuated wheel,
-/// knots `(t [s], F [N])`: up to 0.5 N in 0.25 s, held for 1 s, released.
-pub const TRAPEZOID: [(f64, f64); 4] = [(0.0, 0.0), (0.25, 0.5), (1.25, 0.5), (1.5, 0.0)];
+/// The open-loop force of the paper's Fig. 7 goes on the first actuated
+/// wheel; the experiments' data live in [`crate::paper`].
+pub use crate::paper::{CLOSED_LOOP_DURATION, OPEN_LOOP_DURATION, TRAPEZOID};
 /// Each further wheel gets this fraction of the previous one's force (the
 /// paper's left wheel gets 0.9 of the right one's), so the robot turns.
-pub const SHARE: f64 = 0.9;
-/// Simulated time of the open-loop experiment [s].
-pub const OPEN_LOOP_DURATION: f64 = 5.0;
+pub const SHARE: f64 = crate::paper::LEFT_SHARE;
 /// The closed-loop setpoint of the paper's section 3.2, `0.5` in every
 /// mobility velocity (`v = 0.5 m/s`, `omega = 0.5 rad/s`).
 pub const SETPOINT: f64 = 0.5;
-/// One lap of the paper's unit circle at the setpoint, `2 pi / 0.5` [s].
-pub const CLOSED_LOOP_DURATION: f64 = 4.0 * std::f64::consts::PI;
 /// Simulated time of the friction coast [s].
 pub const COAST_DURATION: f64 = 3.0;
 
@@ -86,11 +83,12 @@ pub fn check_source(origin: &str, source: &str) -> Vec<CheckResult> {
     };
     let mut results = check_model(&model, &derivation);
     results.push(deterministic_derivation(source));
+    results.push(deterministic_codegen(source));
     results
 }
 
-/// Every check on a parsed model and its derivation (the determinism check
-/// needs the text, see [`check_source`]).
+/// Every check on a parsed model and its derivation (the determinism checks
+/// need the text, see [`check_source`]).
 pub fn check_model(model: &Model, derivation: &Derivation) -> Vec<CheckResult> {
     let name = &derivation.robot;
     let values = match model.values(&BTreeMap::new()) {
@@ -128,6 +126,9 @@ pub fn check_model(model: &Model, derivation: &Derivation) -> Vec<CheckResult> {
         match Runtime::new(model, &BTreeMap::new()) {
             Ok(runtime) => {
                 results.extend(dynamic_checks(&runtime, reference.as_ref(), &mut rng));
+                if name == PAPER_ROBOT {
+                    results.extend(paper_agreement(&runtime));
+                }
             }
             Err(e) => results.push(CheckResult::failed(
                 "dynamics",
@@ -138,6 +139,24 @@ pub fn check_model(model: &Model, derivation: &Derivation) -> Vec<CheckResult> {
         }
     }
     results
+}
+
+/// The robot `generated::paper_diff_drive` and `reference::paper_step` are
+/// written for (`robot PaperDiffDrive { .. }`).
+pub const PAPER_ROBOT: &str = "PaperDiffDrive";
+
+/// The evaluator, the generated step and the hand-written step along the
+/// paper's experiments, with the parameters of the model under test.
+fn paper_agreement(runtime: &Runtime) -> Vec<CheckResult> {
+    match paper_params(runtime) {
+        Ok((generated, reference)) => paper_implementations_agree(runtime, &generated, &reference),
+        Err(e) => vec![CheckResult::failed(
+            "agreement",
+            &runtime.derivation.robot,
+            0.0,
+            e,
+        )],
+    }
 }
 
 /// The comparisons with a hand-written reference.

@@ -65,10 +65,14 @@ fn each_model_gets_the_checks_that_apply_to_it() {
     assert!(!checks_of("Tricycle").contains(&"forward-inverse-roundtrip"));
     // Only the paper's robot has reference dynamics.
     assert!(checks_of("PaperDiffDrive").contains(&"reference-dynamics"));
-    // Models without a reference get the consistency and determinism checks.
+    // Models without a reference get the consistency and both determinism checks.
     assert_eq!(
         checks_of("Car"),
-        ["constraint-consistency", "deterministic-derivation"]
+        [
+            "constraint-consistency",
+            "deterministic-derivation",
+            "deterministic-codegen"
+        ]
     );
     // Models with a body, friction and a controller are simulated.
     let paper = checks_of("DiffDriveWithCastor");

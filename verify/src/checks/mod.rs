@@ -7,12 +7,18 @@
 //! with the scale stated by each check, and a check passes when every
 //! compared entry is within `tolerance * scale` (`approx::abs_diff_eq`).
 
+mod agreement;
 mod determinism;
 mod kinematics;
 mod reference;
 mod simulation;
 
-pub use determinism::deterministic_derivation;
+pub use agreement::{
+    evaluator_trajectory, generated_agrees, paper_implementations_agree, paper_params,
+    reference_agrees, PaperExperiment, CLOSED_LOOP_REFERENCE_TOLERANCE, DT, GENERATED_TOLERANCE,
+    REFERENCE_TOLERANCE,
+};
+pub use determinism::{deterministic_codegen, deterministic_derivation};
 pub use kinematics::{constraint_consistency, forward_inverse_roundtrip};
 pub use reference::{
     dynamics_matches, forward_kinematics_matches, inverse_kinematics_matches,

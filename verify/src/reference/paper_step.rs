@@ -142,6 +142,16 @@ pub enum Input {
         /// Left wheel traction force.
         left: f64,
     },
+    /// Open loop: traction forces `[right, left]` [N] linear in time from
+    /// `start` at the step's beginning to `end` at its end, so that a
+    /// piecewise-linear force whose knots fall on step boundaries (the
+    /// paper's trapezoid) is followed exactly; the integrators hold.
+    Ramp {
+        /// Forces at the start of the step.
+        start: [f64; 2],
+        /// Forces at the end of the step.
+        end: [f64; 2],
+    },
 }
 
 /// The forces along each wheel's rolling direction, `[right, left]` [N].
@@ -178,13 +188,15 @@ pub fn step(p: &Params, s: &mut State, input: &Input, dt: f64) {
     if !(dt > 0.0 && dt.is_finite()) {
         return;
     }
+    let input = |tau: f64| instant(input, tau / dt);
     let mut y = load(p, s);
-    let mut mode = resolve(p, at_rest(s, &y), &y, input);
+    let mut mode = resolve(p, at_rest(s, &y), &y, &input(0.0));
     let mut left = dt;
     let tolerance = 1e-12 * dt;
     for _ in 0..MAX_EVENTS {
-        let end = rk4(p, &mode, &y, input, left);
-        let guard = guards(p, &mode, &end, input);
+        let now = dt - left;
+        let end = rk4(p, &mode, &y, &input, now, left);
+        let guard = guards(p, &mode, &end, &input(dt));
         if guard.iter().all(|&g| g >= 0.0) {
             y = end;
             left = 0.0;
@@ -194,7 +206,10 @@ pub fn step(p: &Params, s: &mut State, input: &Input, dt: f64) {
         for (wheel, &g) in guard.iter().enumerate() {
             if g < 0.0 {
                 let h = locate(
-                    |h| guards(p, &mode, &rk4(p, &mode, &y, input, h), input)[wheel],
+                    |h| {
+                        let end = rk4(p, &mode, &y, &input, now, h);
+                        guards(p, &mode, &end, &input(now + h))[wheel]
+                    },
                     left,
                     g,
                     tolerance,
@@ -202,8 +217,8 @@ pub fn step(p: &Params, s: &mut State, input: &Input, dt: f64) {
                 first = first.min(h);
             }
         }
-        y = rk4(p, &mode, &y, input, first);
-        let guard = guards(p, &mode, &y, input);
+        y = rk4(p, &mode, &y, &input, now, first);
+        let guard = guards(p, &mode, &y, &input(now + first));
         let mut rest = [false; 2];
         for wheel in 0..2 {
             match mode[wheel] {
@@ -215,7 +230,7 @@ pub fn step(p: &Params, s: &mut State, input: &Input, dt: f64) {
                 Wheel::Slipping(_) => {}
             }
         }
-        mode = resolve(p, rest, &y, input);
+        mode = resolve(p, rest, &y, &input(now + first));
         left -= first;
         if left <= tolerance {
             left = 0.0;
@@ -223,14 +238,15 @@ pub fn step(p: &Params, s: &mut State, input: &Input, dt: f64) {
         }
     }
     if left > 0.0 {
-        y = rk4(p, &mode, &y, input, left);
+        y = rk4(p, &mode, &y, &input, dt - left, left);
     }
     store(p, &y, &mode, s);
 }
 
-/// Traction and friction forces at the state `s` under `input`, with the
-/// stick/slip mode `step` would start from.
+/// Traction and friction forces at the state `s` under `input` (a ramp at its
+/// start), with the stick/slip mode `step` would start from.
 pub fn wheel_forces(p: &Params, s: &State, input: &Input) -> WheelForces {
+    let input = &instant(input, 0.0);
     let y = load(p, s);
     let mode = resolve(p, at_rest(s, &y), &y, input);
     let (traction, _) = traction(p, &y, input);
@@ -285,10 +301,24 @@ fn body_velocity(p: &Params, y: &Vector) -> (f64, f64) {
     ((right + left) / 2.0, (right - left) / (2.0 * p.robot.b))
 }
 
-/// Traction forces (saturated in closed loop) and the integrators' rates.
+/// The input at the fraction `s` of the step: a ramp's forces there, any
+/// other input as it is.
+fn instant(input: &Input, s: f64) -> Input {
+    match *input {
+        Input::Ramp { start, end } => Input::Forces {
+            right: start[0] + s * (end[0] - start[0]),
+            left: start[1] + s * (end[1] - start[1]),
+        },
+        other => other,
+    }
+}
+
+/// Traction forces (saturated in closed loop) and the integrators' rates;
+/// a ramp counts with its starting forces (callers pass [`instant`]'s).
 fn traction(p: &Params, y: &Vector, input: &Input) -> ([f64; 2], [f64; 2]) {
     match *input {
         Input::Forces { right, left } => ([right, left], [0.0, 0.0]),
+        Input::Ramp { start, .. } => (start, [0.0, 0.0]),
         Input::Setpoint { v, omega } => {
             let (v_now, omega_now) = body_velocity(p, y);
             let error = [v - v_now, omega - omega_now];
@@ -374,12 +404,21 @@ fn derivative(p: &Params, mode: &Mode, y: &Vector, input: &Input) -> Vector {
     ]
 }
 
-fn rk4(p: &Params, mode: &Mode, y: &Vector, input: &Input, h: f64) -> Vector {
+/// One classical RK4 step of size `h` from `y` at `tau` seconds into the
+/// step, `input(tau)` giving the input at each stage's time.
+fn rk4(
+    p: &Params,
+    mode: &Mode,
+    y: &Vector,
+    input: &impl Fn(f64) -> Input,
+    tau: f64,
+    h: f64,
+) -> Vector {
     let along = |k: &Vector, scale: f64| -> Vector { std::array::from_fn(|i| y[i] + scale * k[i]) };
-    let k1 = derivative(p, mode, y, input);
-    let k2 = derivative(p, mode, &along(&k1, h / 2.0), input);
-    let k3 = derivative(p, mode, &along(&k2, h / 2.0), input);
-    let k4 = derivative(p, mode, &along(&k3, h), input);
+    let k1 = derivative(p, mode, y, &input(tau));
+    let k2 = derivative(p, mode, &along(&k1, h / 2.0), &input(tau + h / 2.0));
+    let k3 = derivative(p, mode, &along(&k2, h / 2.0), &input(tau + h / 2.0));
+    let k4 = derivative(p, mode, &along(&k3, h), &input(tau + h));
     std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
 }
 
