@@ -214,7 +214,7 @@ fn human(d: &Derivation, values: &BTreeMap<String, f64>, n: &Numeric) -> String 
     out.push_str(&format!("\nat {}:\n", point.join(", ")));
     let fmt = |rows: &[Vec<f64>]| -> Vec<Vec<String>> {
         rows.iter()
-            .map(|r| r.iter().map(|v| format!("{v:.6}")).collect())
+            .map(|r| r.iter().map(|&v| crate::table::fixed(v, 6)).collect())
             .collect()
     };
     out.push_str(&crate::table::render(

@@ -4,6 +4,7 @@
 
 use crate::plot::{line_plot, Series};
 use crate::simulate::{to_csv, write_atomically};
+use crate::table::fixed;
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{
     simulate, Drive, InitialState, Integrator, Sample, Scenario, SimConfig, Trajectory,
@@ -365,11 +366,11 @@ fn closed_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
         let (v, w) = end_velocity(t);
         let _ = writeln!(
             table,
-            "  {:<26} {:>10.4} {:>10.4} {:>10.4} {:>12.2e} {:>12.2e}",
+            "  {:<26} {:>10} {:>10} {:>10} {:>12.2e} {:>12.2e}",
             name,
-            p[0],
-            p[1],
-            p[2],
+            fixed(p[0], 4),
+            fixed(p[1], 4),
+            fixed(p[2], 4),
             (SETPOINT[0] - v).abs(),
             (SETPOINT[1] - w).abs()
         );
@@ -394,8 +395,10 @@ fn closed_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
     for (i, w) in runtime.wheels().iter().enumerate() {
         let _ = writeln!(
             table,
-            "  steady state, wheel {w}: traction {:.4} N, friction {:.4} N at {:.4} m/s",
-            end.force[i], end.friction[i], end.rim_speed[i]
+            "  steady state, wheel {w}: traction {} N, friction {} N at {} m/s",
+            fixed(end.force[i], 6),
+            fixed(end.friction[i], 6),
+            fixed(end.rim_speed[i], 6)
         );
     }
     Ok(Report { table, files })

@@ -41,6 +41,16 @@ pub fn render(col_labels: &[String], row_labels: &[String], cells: &[Vec<String>
     out
 }
 
+/// `v` with `digits` decimals; a value that rounds to zero prints without a
+/// sign (`-1e-17` from rounding, or `-0.0`, is `0.000000`, not `-0.000000`).
+pub fn fixed(v: f64, digits: usize) -> String {
+    let text = format!("{v:.digits$}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
+        _ => text,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -59,5 +69,15 @@ mod tests {
         assert_eq!(lines[1], "first  [ cos(phi)  0  ]");
         assert_eq!(lines[2], "  2nd  [ 1         -r ]");
         assert_eq!(lines[0], "         a         bb");
+    }
+
+    #[test]
+    fn values_that_round_to_zero_print_without_a_sign() {
+        assert_eq!(fixed(-0.0, 6), "0.000000");
+        assert_eq!(fixed(-1e-17, 6), "0.000000");
+        assert_eq!(fixed(-4e-7, 6), "0.000000");
+        assert_eq!(fixed(-6e-7, 6), "-0.000001");
+        assert_eq!(fixed(-0.5, 4), "-0.5000");
+        assert_eq!(fixed(1.25, 2), "1.25");
     }
 }
