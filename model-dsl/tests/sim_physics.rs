@@ -133,6 +133,35 @@ fn stiction_holds_below_breakaway_and_releases_above() {
     }
 }
 
+/// A robot rolling backwards against a forward force at or just below
+/// breakaway: force and friction both decelerate it, each wheel sticks when
+/// its rim speed reaches 0, and the stuck wheel needs exactly the applied
+/// force, `<= F_s`, so it stays stuck. Exactly one stick event per wheel and
+/// nothing after it: the stick and breakaway conditions must not re-trigger
+/// each other at the boundary (the failure of OpenModelica PR #16022, two
+/// zero crossings firing 1e-12 s apart so a stuck element never settles).
+#[test]
+fn a_wheel_stopped_at_the_breakaway_force_sticks_once_and_stays() {
+    let f_s = paper_friction().f_s();
+    for f in [0.98 * f_s, f_s] {
+        let traj = run(
+            constant(f, f),
+            true,
+            InitialVelocity::Eta(vec![-0.2, 0.0]),
+            &tight(2.0, 1e-2),
+        );
+        let kinds: Vec<EventKind> = traj.events.iter().map(|e| e.kind).collect();
+        assert_eq!(kinds, [EventKind::Stick, EventKind::Stick], "F = {f}");
+        let t_stick = traj.events[1].t;
+        let last = traj.samples.last().unwrap();
+        for s in traj.samples.iter().filter(|s| s.t > t_stick) {
+            assert_eq!(s.pose, last.pose, "moved at t = {}", s.t);
+            assert_eq!(s.eta, vec![0.0, 0.0]);
+            assert_eq!(s.friction, vec![f, f]);
+        }
+    }
+}
+
 /// The right wheel driven by `F_R`, the left one unpowered and held by
 /// stiction: the robot pivots about the left wheel's contact point, at
 /// distance `b` from the centre, so `v = b omega`. Kinetic energy
