@@ -972,9 +972,13 @@ impl Run<'_> {
                 let c = &self.c;
                 let v = rim[i];
                 let dir = mode.dir[i];
-                friction[i] = dir
-                    * (c.f_k[i] + (c.f_s[i] - c.f_k[i]) * exp(-c.c_s * abs(dir * v)))
-                    + c.mu_v * v;
+                let drop = c.f_s[i] - c.f_k[i];
+                let level = if drop == 0.0 {
+                    c.f_k[i]
+                } else {
+                    c.f_k[i] + drop * exp(-c.c_s * abs(dir * v))
+                };
+                friction[i] = dir * level + c.mu_v * v;
             }
         }
         let b = bias(self.p, &eta);

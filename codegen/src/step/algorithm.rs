@@ -233,7 +233,15 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
                     let c = &self.c;
                     let v = rim[i];
                     let dir = mode.dir[i];
-                    friction[i] = dir * (c.f_k[i] + (c.f_s[i] - c.f_k[i]) * exp(-c.c_s * abs(dir * v))) + c.mu_v * v;
+                    // Eq. (28); with mu_s = mu_k the Stribeck term is an
+                    // exponential times exactly 0, so it is skipped.
+                    let drop = c.f_s[i] - c.f_k[i];
+                    let level = if drop == 0.0 {
+                        c.f_k[i]
+                    } else {
+                        c.f_k[i] + drop * exp(-c.c_s * abs(dir * v))
+                    };
+                    friction[i] = dir * level + c.mu_v * v;
                 }
             }
         }
