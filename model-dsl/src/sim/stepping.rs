@@ -556,3 +556,29 @@ impl Integration {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{SwitchGuard, MAX_SWITCHES_AT_ONCE};
+
+    /// Runaway event iterations (mode switches that keep re-triggering at
+    /// one instant) end in an error naming the time, never in a hang;
+    /// switches spread over time are fine.
+    #[test]
+    fn switches_at_one_instant_beyond_the_limit_are_an_error() {
+        let mut spread = SwitchGuard::default();
+        for k in 0..10 * MAX_SWITCHES_AT_ONCE {
+            spread.record(k as f64 * 1e-3).expect("switches spread in time");
+        }
+        let mut stuck = SwitchGuard::default();
+        for _ in 0..MAX_SWITCHES_AT_ONCE {
+            stuck.record(0.25).expect("up to the limit at one instant");
+        }
+        let err = stuck.record(0.25 + 1e-14).expect_err("one more is chatter");
+        assert!(
+            err.message.contains("do not settle at t = 0.25"),
+            "{}",
+            err.message
+        );
+    }
+}
