@@ -568,7 +568,9 @@ mod tests {
     fn switches_at_one_instant_beyond_the_limit_are_an_error() {
         let mut spread = SwitchGuard::default();
         for k in 0..10 * MAX_SWITCHES_AT_ONCE {
-            spread.record(k as f64 * 1e-3).expect("switches spread in time");
+            spread
+                .record(k as f64 * 1e-3)
+                .expect("switches spread in time");
         }
         let mut stuck = SwitchGuard::default();
         for _ in 0..MAX_SWITCHES_AT_ONCE {

@@ -569,14 +569,6 @@ impl SymMatrix {
         NullSpace { basis, free }
     }
 
-    /// A null-space basis with polynomial entries (see
-    /// [`SymMatrix::nullspace_fraction_free`]). It stays finite where a
-    /// rational basis has a pole (a tricycle's `[l*sin(beta), 0, -cos(beta)]`
-    /// direction at `beta = pi/2`).
-    pub fn nullspace_polynomial(&self) -> SymMatrix {
-        self.nullspace_fraction_free().basis
-    }
-
     /// A null-space basis built from minors, without elimination: with `R`
     /// a generically independent set of rows and `P` the pivot columns the
     /// reduced row echelon form would choose (each raising the generic rank
@@ -586,7 +578,9 @@ impl SymMatrix {
     /// are polynomials when the matrix's are; each vector is then divided by
     /// the gcd of its entries (numeric content included) and signed so its
     /// free coordinate's first printed coefficient is positive, which is the
-    /// primitive multiple of the reduced echelon vector.
+    /// primitive multiple of the reduced echelon vector. It stays finite
+    /// where a rational basis has a pole (a tricycle's `[l*sin(beta), 0,
+    /// -cos(beta)]` direction at `beta = pi/2`).
     pub fn nullspace_fraction_free(&self) -> NullSpace {
         let mut rows: Vec<usize> = Vec::new();
         for i in 0..self.rows {
@@ -737,7 +731,7 @@ mod tests {
             ],
             3,
         );
-        let basis = m.nullspace_polynomial();
+        let basis = m.nullspace_fraction_free().basis;
         assert_eq!(strings(&basis), [["-l*sin(beta)"], ["0"], ["cos(beta)"]]);
         assert!(m.mul(&basis).is_zero());
         let rational = m.nullspace();
