@@ -52,7 +52,8 @@ pub fn polish_all(es: &[Expr]) -> Vec<Expr> {
 }
 
 /// Signs and numeric factors where a reader looks for them: `4*w`, not
-/// `w*4`; `-2*x`, not `2*(-x)`; `a - 4*x`, not `a + (-4*x)`. Same value,
+/// `w*4`; `-2*x`, not `2*(-x)`; `-(a*x)`, not `(-a)*x`; `a - 4*x` and
+/// `a - b*x`, not `a + (-4*x)` or `a + (-b*x)`. Same value,
 /// never more operations.
 fn tidy(e: &Expr) -> Expr {
     use crate::expr::ExprKind::*;
@@ -71,15 +72,19 @@ fn tidy(e: &Expr) -> Expr {
             } else {
                 (a, b)
             };
-            match (a.as_rational(), b.kind()) {
-                (Some(c), Neg(inner)) => Expr::rational(-c.clone()) * inner.clone(),
-                (_, Neg(inner)) => -(a * inner.clone()),
-                (Some(c), _) if c == &-num_rational::BigRational::from_integer(1.into()) => -b,
+            match (a.as_rational(), a.kind(), b.kind()) {
+                (Some(c), _, Neg(inner)) => Expr::rational(-c.clone()) * inner.clone(),
+                (_, _, Neg(inner)) => -(a.clone() * inner.clone()),
+                (None, Neg(inner), _) => -(inner.clone() * b.clone()),
+                (Some(c), _, _) if c == &-num_rational::BigRational::from_integer(1.into()) => -b,
                 _ => a * b,
             }
         }
         Add(a, b) => {
             let (a, b) = (tidy(a), tidy(b));
+            if let Neg(x) = b.kind() {
+                return a - x.clone();
+            }
             if let Mul(c, x) = b.kind() {
                 if let Some(c) = negative_num(c) {
                     let magnitude = -c;
@@ -126,6 +131,16 @@ mod tests {
 
     fn simplified(src: &str) -> String {
         simplify(&parse_expr(src).unwrap()).to_string()
+    }
+
+    #[test]
+    fn tidy_moves_a_factor_sign_in_front_of_the_term() {
+        let (x, y, z) = (Expr::sym("x"), Expr::sym("y"), Expr::sym("z"));
+        let raw = x.clone() + (-y.clone()) * z.clone();
+        assert_eq!(raw.to_string(), "x + (-y*z)");
+        assert_eq!(tidy(&raw).to_string(), "x - y*z");
+        assert_eq!(tidy(&((-y) * z)).to_string(), "-y*z");
+        assert!(tidy(&raw).op_count() <= raw.op_count());
     }
 
     #[test]
