@@ -113,6 +113,35 @@ fn time_series(label: &str, t: &Trajectory, f: impl Fn(&Sample) -> f64) -> Serie
     }
 }
 
+/// The forces on wheel `right` over time (paper Fig. 8, 10): traction,
+/// friction and the net force, as `dir/name`.
+fn forces_plot(
+    dir: &Path,
+    name: &str,
+    figure: &str,
+    friction: &Trajectory,
+    right: usize,
+    files: &mut Vec<PathBuf>,
+) -> Result<(), String> {
+    let path = dir.join(name);
+    line_plot(
+        &path,
+        &format!("{figure}: forces on the right wheel, with friction"),
+        "t [s]",
+        "force [N]",
+        &[
+            time_series("traction F_R", friction, |s| s.force[right]),
+            time_series("friction Ffr_R", friction, |s| s.friction[right]),
+            time_series("net F_R - Ffr_R", friction, |s| {
+                s.force[right] - s.friction[right]
+            }),
+        ],
+        false,
+    )?;
+    files.push(path);
+    Ok(())
+}
+
 /// The first time after which every later sample is at rest with every
 /// wheel stuck, if the run ends that way.
 fn stop_time(t: &Trajectory) -> Option<f64> {
@@ -181,22 +210,14 @@ fn open_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
         true,
     )?;
     files.push(path);
-    let path = dir.join("open_loop_forces.svg");
-    line_plot(
-        &path,
-        "Open loop (paper Fig. 8): forces on the right wheel, with friction",
-        "t [s]",
-        "force [N]",
-        &[
-            time_series("traction F_R", &friction, |s| s.force[right]),
-            time_series("friction Ffr_R", &friction, |s| s.friction[right]),
-            time_series("net F_R - Ffr_R", &friction, |s| {
-                s.force[right] - s.friction[right]
-            }),
-        ],
-        false,
+    forces_plot(
+        dir,
+        "open_loop_forces.svg",
+        "Open loop (paper Fig. 8)",
+        &friction,
+        right,
+        &mut files,
     )?;
-    files.push(path);
 
     let mut table = String::from("open loop (paper Fig. 7, 8)\n");
     let (pf, pn) = (final_pose(&friction), final_pose(&free));
@@ -334,22 +355,14 @@ fn closed_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
         true,
     )?;
     files.push(path);
-    let path = dir.join("closed_loop_forces.svg");
-    line_plot(
-        &path,
-        "Closed loop (paper Fig. 10): forces on the right wheel, with friction",
-        "t [s]",
-        "force [N]",
-        &[
-            time_series("traction F_R", &friction, |s| s.force[right]),
-            time_series("friction Ffr_R", &friction, |s| s.friction[right]),
-            time_series("net F_R - Ffr_R", &friction, |s| {
-                s.force[right] - s.friction[right]
-            }),
-        ],
-        false,
+    forces_plot(
+        dir,
+        "closed_loop_forces.svg",
+        "Closed loop (paper Fig. 10)",
+        &friction,
+        right,
+        &mut files,
     )?;
-    files.push(path);
 
     let mut table = String::from("closed loop (paper Fig. 9, 10), one lap of the unit circle\n");
     let _ = writeln!(

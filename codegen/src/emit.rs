@@ -22,87 +22,9 @@ use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::fmt;
 
 /// The operations one function performs per call, each shared subexpression
-/// counted once (the header of every emitted file lists these).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct OpCounts {
-    /// Additions and subtractions.
-    pub add: usize,
-    pub mul: usize,
-    pub div: usize,
-    pub neg: usize,
-    pub sin: usize,
-    pub cos: usize,
-    pub tan: usize,
-    pub sqrt: usize,
-    pub exp: usize,
-    pub abs: usize,
-}
-
-impl OpCounts {
-    /// Every operation, of any kind.
-    pub fn total(&self) -> usize {
-        self.add
-            + self.mul
-            + self.div
-            + self.neg
-            + self.sin
-            + self.cos
-            + self.tan
-            + self.sqrt
-            + self.exp
-            + self.abs
-    }
-
-    fn count_func(&mut self, f: Func) {
-        match f {
-            Func::Sin => self.sin += 1,
-            Func::Cos => self.cos += 1,
-            Func::Tan => self.tan += 1,
-            Func::Sqrt => self.sqrt += 1,
-            Func::Exp => self.exp += 1,
-            Func::Abs => self.abs += 1,
-        }
-    }
-}
-
-impl std::ops::AddAssign for OpCounts {
-    fn add_assign(&mut self, o: OpCounts) {
-        self.add += o.add;
-        self.mul += o.mul;
-        self.div += o.div;
-        self.neg += o.neg;
-        self.sin += o.sin;
-        self.cos += o.cos;
-        self.tan += o.tan;
-        self.sqrt += o.sqrt;
-        self.exp += o.exp;
-        self.abs += o.abs;
-    }
-}
-
-/// `3 add, 4 mul, 0 div, 1 neg, 1 sin, 1 cos` (transcendentals only when used).
-impl fmt::Display for OpCounts {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{} add, {} mul, {} div, {} neg",
-            self.add, self.mul, self.div, self.neg
-        )?;
-        for (n, name) in [
-            (self.sin, "sin"),
-            (self.cos, "cos"),
-            (self.tan, "tan"),
-            (self.sqrt, "sqrt"),
-            (self.exp, "exp"),
-            (self.abs, "abs"),
-        ] {
-            if n > 0 {
-                write!(f, ", {n} {name}")?;
-            }
-        }
-        Ok(())
-    }
-}
+/// counted once (the header of every emitted file lists these): the tape's
+/// counts, one notion of cost for both back ends.
+pub use model_dsl::eval::OpCounts;
 
 /// A symbol the expressions mention that the caller gave no code for.
 #[derive(Clone, Debug, PartialEq, Eq)]

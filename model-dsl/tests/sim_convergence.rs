@@ -4,10 +4,7 @@
 
 mod sim_support;
 
-use model_dsl::model::LoopKind;
-use model_dsl::sim::{
-    simulate, Drive, InitialState, Integrator, PiConfig, Scenario, SimConfig, Trajectory,
-};
+use model_dsl::sim::{simulate, Drive, InitialState, Integrator, Scenario, SimConfig, Trajectory};
 use sim_support::*;
 
 /// The paper's open-loop excitation (section 3.1): a trapezoid rising from
@@ -19,26 +16,6 @@ fn open_loop(friction: bool) -> Scenario {
     let law = paper_friction();
     Scenario {
         drive: Drive::OpenLoop(vec![wheel(0.5), wheel(0.45)]),
-        friction: friction.then(|| vec![law, law]),
-        initial: InitialState::default(),
-    }
-}
-
-/// Paper section 3.2: the unit circle `v_w = 0.5 m/s`, `omega_w = 0.5
-/// rad/s` with the body loop; gains placing both channels' double poles at
-/// -10 1/s (`m s^2 + kp s + ki`, `J s^2 + kp s + ki`), force limit 1 N.
-fn closed_loop(friction: bool) -> Scenario {
-    let law = paper_friction();
-    Scenario {
-        drive: Drive::ClosedLoop {
-            setpoint: vec![0.5, 0.5],
-            controller: PiConfig {
-                loop_kind: LoopKind::Body,
-                kp: vec![10.0, 0.01],
-                ki: vec![50.0, 0.05],
-                force_limit: 1.0,
-            },
-        },
         friction: friction.then(|| vec![law, law]),
         initial: InitialState::default(),
     }
@@ -154,7 +131,7 @@ fn rk4_keeps_fourth_order_with_the_stribeck_effect() {
 /// as well as stick/slip ones; located, RK4 stays fourth order.
 #[test]
 fn rk4_keeps_fourth_order_through_saturation_events() {
-    assert_fourth_order(&errors(&closed_loop(true), &STEPS, true, 3.0));
+    assert_fourth_order(&errors(&paper_closed_loop(true), &STEPS, true, 3.0));
 }
 
 /// RK4 with a 1 ms step and Dormand-Prince at `rtol = 1e-10` give the same
@@ -162,7 +139,7 @@ fn rk4_keeps_fourth_order_through_saturation_events() {
 /// (m, rad, m/s, rad/s) at every 0.1 s sample over 5 s.
 #[test]
 fn rk4_and_dormand_prince_agree_on_the_paper_experiments() {
-    for scenario in [open_loop(true), closed_loop(true)] {
+    for scenario in [open_loop(true), paper_closed_loop(true)] {
         let rk4 = run(&scenario, Integrator::Rk4 { step: 1e-3 }, true, 5.0);
         let dopri = Integrator::DormandPrince {
             rtol: 1e-10,

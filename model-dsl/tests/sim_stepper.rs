@@ -3,30 +3,8 @@
 
 mod sim_support;
 
-use model_dsl::model::LoopKind;
-use model_dsl::sim::{
-    simulate, Drive, InitialState, Integrator, PiConfig, Scenario, SimConfig, Stepper,
-};
+use model_dsl::sim::{simulate, Integrator, SimConfig, Stepper};
 use sim_support::*;
-
-/// The paper's closed loop (section 3.2) with friction: it starts from rest
-/// with both wheels stuck and saturated, so the first steps switch modes.
-fn closed_loop() -> Scenario {
-    let law = paper_friction();
-    Scenario {
-        drive: Drive::ClosedLoop {
-            setpoint: vec![0.5, 0.5],
-            controller: PiConfig {
-                loop_kind: LoopKind::Body,
-                kp: vec![10.0, 0.01],
-                ki: vec![50.0, 0.05],
-                force_limit: 1.0,
-            },
-        },
-        friction: Some(vec![law, law]),
-        initial: InitialState::default(),
-    }
-}
 
 fn rk4(duration: f64, dt: f64) -> SimConfig {
     SimConfig {
@@ -40,7 +18,9 @@ fn rk4(duration: f64, dt: f64) -> SimConfig {
 #[test]
 fn stepping_reproduces_simulate_sample_by_sample() {
     let robot = paper_robot();
-    let scenario = closed_loop();
+    // From rest both wheels are stuck and saturated: the first steps switch
+    // modes.
+    let scenario = paper_closed_loop(true);
     let dt = 1e-3;
     let config = rk4(0.5, dt);
     let whole = simulate(&robot, &scenario, &config).expect("simulation runs");
@@ -82,7 +62,8 @@ fn stepping_reproduces_simulate_sample_by_sample() {
 #[test]
 fn a_step_that_does_not_advance_the_time_is_an_error() {
     let robot = paper_robot();
-    let mut stepper = Stepper::new(&robot, &closed_loop(), &rk4(1.0, 1e-3)).expect("starts");
+    let mut stepper =
+        Stepper::new(&robot, &paper_closed_loop(true), &rk4(1.0, 1e-3)).expect("starts");
     for dt in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
         let err = stepper.step(dt).expect_err("a bad step is refused");
         assert!(err.message.contains("must be > 0"), "{}", err.message);

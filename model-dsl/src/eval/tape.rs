@@ -62,6 +62,57 @@ impl OpCounts {
             + self.exp
             + self.abs
     }
+
+    /// Counts one call of `f`.
+    pub fn count_func(&mut self, f: Func) {
+        match f {
+            Func::Sin => self.sin += 1,
+            Func::Cos => self.cos += 1,
+            Func::Tan => self.tan += 1,
+            Func::Sqrt => self.sqrt += 1,
+            Func::Exp => self.exp += 1,
+            Func::Abs => self.abs += 1,
+        }
+    }
+}
+
+impl std::ops::AddAssign for OpCounts {
+    fn add_assign(&mut self, o: OpCounts) {
+        self.add += o.add;
+        self.mul += o.mul;
+        self.div += o.div;
+        self.neg += o.neg;
+        self.sin += o.sin;
+        self.cos += o.cos;
+        self.tan += o.tan;
+        self.sqrt += o.sqrt;
+        self.exp += o.exp;
+        self.abs += o.abs;
+    }
+}
+
+/// `3 add, 4 mul, 0 div, 1 neg, 1 sin, 1 cos` (transcendentals only when used).
+impl std::fmt::Display for OpCounts {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} add, {} mul, {} div, {} neg",
+            self.add, self.mul, self.div, self.neg
+        )?;
+        for (n, name) in [
+            (self.sin, "sin"),
+            (self.cos, "cos"),
+            (self.tan, "tan"),
+            (self.sqrt, "sqrt"),
+            (self.exp, "exp"),
+            (self.abs, "abs"),
+        ] {
+            if n > 0 {
+                write!(f, ", {n} {name}")?;
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Compiled outputs over an ordered list of inputs.
@@ -163,14 +214,7 @@ impl Tape {
                 Instr::Mul(..) => c.mul += 1,
                 Instr::Div(..) => c.div += 1,
                 Instr::Neg(_) => c.neg += 1,
-                Instr::Func(f, _) => match f {
-                    Func::Sin => c.sin += 1,
-                    Func::Cos => c.cos += 1,
-                    Func::Tan => c.tan += 1,
-                    Func::Sqrt => c.sqrt += 1,
-                    Func::Exp => c.exp += 1,
-                    Func::Abs => c.abs += 1,
-                },
+                Instr::Func(f, _) => c.count_func(*f),
             }
         }
         c

@@ -1,7 +1,8 @@
 //! Hand-written plants and the paper's parameters for the simulator tests.
 #![allow(dead_code)]
 
-use model_dsl::sim::{FrictionLaw, Plant};
+use model_dsl::model::LoopKind;
+use model_dsl::sim::{Drive, FrictionLaw, InitialState, PiConfig, Plant, Scenario};
 use nalgebra::DMatrix;
 
 /// Paper section 3: `m = 0.5 kg`, `J = 5e-4 kg m^2`; the project's `b` and `r`.
@@ -118,5 +119,26 @@ pub fn paper_friction() -> FrictionLaw {
         mu_v: 0.1,
         c_s: 20.0,
         normal: M * G,
+    }
+}
+
+/// Paper section 3.2 from rest: the unit circle `v_w = 0.5 m/s`,
+/// `omega_w = 0.5 rad/s` with the body loop; gains placing both channels'
+/// double poles at -10 1/s (`m s^2 + kp s + ki`, `J s^2 + kp s + ki`), force
+/// limit 1 N.
+pub fn paper_closed_loop(friction: bool) -> Scenario {
+    let law = paper_friction();
+    Scenario {
+        drive: Drive::ClosedLoop {
+            setpoint: vec![0.5, 0.5],
+            controller: PiConfig {
+                loop_kind: LoopKind::Body,
+                kp: vec![10.0, 0.01],
+                ki: vec![50.0, 0.05],
+                force_limit: 1.0,
+            },
+        },
+        friction: friction.then(|| vec![law, law]),
+        initial: InitialState::default(),
     }
 }
