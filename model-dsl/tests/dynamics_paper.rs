@@ -3,6 +3,8 @@
 //! projected Newton-Euler equations for any constant `Sigma`; the numeric
 //! plant over them equals the hand-written one.
 
+mod sim_support;
+
 use model_dsl::dynamics::{derive_dynamics, net_force_symbol, Dynamics};
 use model_dsl::expr::parse_decimal;
 use model_dsl::model::{Body, Friction, Param, Wheel, WheelKind};
@@ -11,6 +13,7 @@ use model_dsl::sym::normal::{canonical, equivalent};
 use model_dsl::{Expr, Model, SymMatrix};
 use nalgebra::{DMatrix, DVector};
 use proc_macro2::Span;
+use sim_support::DiffDrive;
 use std::collections::BTreeMap;
 
 fn num(text: &str) -> Expr {
@@ -356,38 +359,6 @@ fn mismatched_shapes_and_unknown_wheels_are_errors() {
     assert!(err.to_string().contains("singular at pivot 2"), "{err}");
 }
 
-/// The paper's plant as one would write it by hand from eq. (21), (24).
-struct HandPlant {
-    m: f64,
-    j: f64,
-    b: f64,
-    r: f64,
-}
-
-impl Plant for HandPlant {
-    fn mobility(&self) -> usize {
-        2
-    }
-    fn wheels(&self) -> usize {
-        2
-    }
-    fn mass_matrix(&self) -> DMatrix<f64> {
-        DMatrix::from_row_slice(2, 2, &[self.m, 0.0, 0.0, self.j])
-    }
-    fn force_map(&self) -> DMatrix<f64> {
-        DMatrix::from_row_slice(2, 2, &[1.0, 1.0, self.b, -self.b])
-    }
-    fn bias(&self, _eta: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-    }
-    fn body_velocity(&self, eta: &[f64]) -> [f64; 3] {
-        [eta[0], 0.0, eta[1]]
-    }
-    fn wheel_radius(&self, _i: usize) -> f64 {
-        self.r
-    }
-}
-
 #[test]
 fn evaluated_paper_plant_equals_the_hand_written_one() {
     let model = paper_model();
@@ -395,7 +366,7 @@ fn evaluated_paper_plant_equals_the_hand_written_one() {
     let values = model.values(&BTreeMap::new()).unwrap();
     let radii: Vec<Expr> = model.actuated_wheels().map(|w| w.radius.clone()).collect();
     let plant = EvaluatedPlant::new(&d, &values, &radii).unwrap();
-    let hand = HandPlant {
+    let hand = DiffDrive {
         m: 0.5,
         j: 5e-4,
         b: 0.05,
