@@ -1,5 +1,5 @@
 //! Property tests over random wheel configurations: for every robot of two
-//! or three fixed and Swedish wheels that can move, the derived
+//! or three fixed, steered and Swedish wheels that can move, the derived
 //! kinematic model satisfies the constraints (`A S = 0`) and, when it has
 //! forward kinematics (`delta_s = 0`), `forward(inverse(xi)) = xi` on
 //! admissible velocities.
@@ -20,7 +20,7 @@ const CASES: u32 = 256;
 /// The runner's seed.
 const SEED: [u8; 32] = *b"chassis verify proptest seed 001";
 
-/// One wheel: kind (even fixed, odd Swedish), alpha and beta in
+/// One wheel: kind (0 fixed, 1 steered, 2 Swedish), alpha and beta in
 /// twelfths of pi, distance `l` in tenths of a metre, radius in
 /// hundredths, Swedish roller angle index.
 type WheelSpec = (u8, i32, i32, u32, u32, usize);
@@ -42,10 +42,6 @@ const GAMMAS: [&str; 4] = ["0", "pi/4", "-pi/4", "pi/6"];
 fn build(specs: &[WheelSpec]) -> Model {
     let mut robot = Robot::new("Random");
     for (i, &(kind, alpha, beta, l, r, g)) in specs.iter().enumerate() {
-        // Steered wheels are left out: their symbolic coordination and
-        // polynomial null spaces take minutes per robot in a debug build
-        // (the shipped tricycle, car and two-steered robots cover them).
-        let kind = kind % 2 * 2;
         let wheel = match kind {
             0 => Wheel::fixed(),
             1 => Wheel::steered(),
