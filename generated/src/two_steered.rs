@@ -4,7 +4,7 @@
 // Operations per call (f64; shared subexpressions counted once):
 //   inverse_kinematics: 7 add, 10 mul, 6 div, 0 neg, 4 sin, 4 cos
 //   constraint_residual: 15 add, 24 mul, 0 div, 1 neg, 4 sin, 5 cos
-//   kinematic_model: 4 add, 19 mul, 2 div, 0 neg, 3 sin, 3 cos
+//   kinematic_model: 4 add, 19 mul, 2 div, 0 neg, 4 sin, 3 cos
 
 //! Kinematics of the robot `TwoSteered`
 //! (mobility class (1,2), coordinates `x, y, phi, theta_front, theta_rear, beta_front, beta_rear`).
@@ -15,7 +15,7 @@
 //!
 //! - `inverse_kinematics`: 7 add, 10 mul, 6 div, 0 neg, 4 sin, 4 cos
 //! - `constraint_residual`: 15 add, 24 mul, 0 div, 1 neg, 4 sin, 5 cos
-//! - `kinematic_model`: 4 add, 19 mul, 2 div, 0 neg, 3 sin, 3 cos
+//! - `kinematic_model`: 4 add, 19 mul, 2 div, 0 neg, 4 sin, 3 cos
 //!
 //! No `step`: wheel `front` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
 //!
@@ -127,13 +127,11 @@ pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
     let t3 = t0 * t1 * t2;
     let t4 = q[2].cos();
     let t5 = q[2].sin();
-    let t6 = t1 * q[6].cos();
-    let t7 = t2 * q[5].cos();
-    let t8 = t6 + t7;
+    let t6 = t1 * q[6].cos() + t2 * q[5].cos();
     [
-        (t3 * t4 + p.a * t5 * t8) * u[0],
-        (t3 * t5 - p.a * t4 * t8) * u[0],
-        (t6 - t7) * u[0],
+        (t3 * t4 + p.a * t5 * t6) * u[0],
+        (t3 * t5 - p.a * t4 * t6) * u[0],
+        (q[5] - q[6]).sin() * u[0],
         t0 * t2 / p.r * u[0],
         -2.0 * p.a * t1 / p.r * u[0],
         u[1],

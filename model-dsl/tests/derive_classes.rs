@@ -134,6 +134,17 @@ fn two_steered_wheels_are_both_independent() {
     );
 }
 
+/// The shipped two-steered robot's turning rate is the sine of its steering
+/// angles' difference: the angle-difference rule finds it in the entry's own
+/// e-graph, after the e-graph shared by all entries reached its node bound.
+#[test]
+fn two_steered_turning_rate_is_a_sine_of_the_angle_difference() {
+    let source = include_str!("../../models/two_steered.chassis");
+    let d = derive(&model_dsl::parse_str(source).unwrap()).unwrap();
+    let phi_dot = d.kinematic_model.entry("phi_dot", "eta_1").unwrap();
+    assert_eq!(phi_dot.to_string(), "sin(beta_front - beta_rear)");
+}
+
 #[test]
 fn omni_and_mecanum_are_driven_by_their_wheels() {
     for m in [omni(), mecanum()] {

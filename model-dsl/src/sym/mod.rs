@@ -32,8 +32,11 @@ pub fn simplify_all(es: &[Expr]) -> Vec<Expr> {
 
 /// The e-graph pass over entries already in normal form. A product in
 /// normal form (`r*cos(phi)/2`) is already the cheapest form of its value, so
-/// only entries with a sum in them go through the e-graph, all in one; its
-/// extraction replaces an entry only when it needs fewer operations (the
+/// only entries with a sum in them go through the e-graph, all in one; an
+/// entry that one does not improve gets an e-graph of its own, because the
+/// shared one can reach its node bound before a long entry saturates (a
+/// steered robot's `sin(a)*cos(b) - sin(b)*cos(a)` becomes `sin(a - b)` only
+/// alone). A form replaces an entry only when it needs fewer operations (the
 /// normal form's term order reads better at equal cost).
 pub fn polish_all(es: &[Expr]) -> Vec<Expr> {
     let sums: Vec<usize> = (0..es.len()).filter(|&i| has_sum(&es[i])).collect();
@@ -41,11 +44,16 @@ pub fn polish_all(es: &[Expr]) -> Vec<Expr> {
     if sums.is_empty() {
         return out;
     }
-    let polished = egraph::simplify_all(&sums.iter().map(|&i| es[i].clone()).collect::<Vec<_>>());
-    for (i, e) in sums.into_iter().zip(polished) {
+    let shared = egraph::simplify_all(&sums.iter().map(|&i| es[i].clone()).collect::<Vec<_>>());
+    for (&i, e) in sums.iter().zip(shared) {
         let e = tidy(&e);
         if e.op_count() < out[i].op_count() {
             out[i] = e;
+        } else if sums.len() > 1 {
+            let own = tidy(&egraph::simplify(&es[i]));
+            if own.op_count() < out[i].op_count() {
+                out[i] = own;
+            }
         }
     }
     out
