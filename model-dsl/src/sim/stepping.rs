@@ -141,22 +141,28 @@ impl<'a> Stepper<'a> {
         &self.events
     }
 
+    /// Re-resolves the mode at the current time, counting the switch
+    /// against chattering.
+    fn switch_mode(&mut self) -> Result<(), SimError> {
+        switch(
+            &self.system,
+            &mut self.mode,
+            &mut self.y,
+            self.t,
+            &mut self.events,
+        )?;
+        self.guard.record(self.t)
+    }
+
     /// Steps to exactly `stop > t` (see `step`).
     fn advance_to(&mut self, stop: f64) -> Result<(), SimError> {
-        let system = &self.system;
         let grid = self.integration.grid(self.t, stop);
         let mut grid_index = 1;
         while self.t < stop {
-            system.event_values(&self.mode, self.t, &self.y, &mut self.g);
+            self.system
+                .event_values(&self.mode, self.t, &self.y, &mut self.g);
             if self.g.iter().any(|&v| v < 0.0) {
-                switch(
-                    system,
-                    &mut self.mode,
-                    &mut self.y,
-                    self.t,
-                    &mut self.events,
-                )?;
-                self.guard.record(self.t)?;
+                self.switch_mode()?;
                 continue;
             }
             let t = self.t;
@@ -171,9 +177,10 @@ impl<'a> Stepper<'a> {
             };
             let (h, y_end) = self
                 .integration
-                .step(system, &self.mode, t, &self.y, target)?;
+                .step(&self.system, &self.mode, t, &self.y, target)?;
             let end = if h == target - t { target } else { t + h };
-            system.event_values(&self.mode, end, &y_end, &mut self.g);
+            self.system
+                .event_values(&self.mode, end, &y_end, &mut self.g);
             let triggered: Vec<usize> = (0..self.g.len()).filter(|&j| self.g[j] < 0.0).collect();
             if triggered.is_empty() {
                 self.t = end;
@@ -183,7 +190,7 @@ impl<'a> Stepper<'a> {
             }
             if self.locate_events {
                 let tau = locate(
-                    system,
+                    &self.system,
                     &self.mode,
                     &self.integration,
                     t,
@@ -197,7 +204,7 @@ impl<'a> Stepper<'a> {
                 } else {
                     self.y = self
                         .integration
-                        .fixed_step(system, &self.mode, t, &self.y, tau);
+                        .fixed_step(&self.system, &self.mode, t, &self.y, tau);
                     self.t = (t + tau).min(end);
                 }
             } else {
@@ -206,14 +213,7 @@ impl<'a> Stepper<'a> {
             }
             self.integration.accept();
             check_finite(&self.y, self.t)?;
-            switch(
-                system,
-                &mut self.mode,
-                &mut self.y,
-                self.t,
-                &mut self.events,
-            )?;
-            self.guard.record(self.t)?;
+            self.switch_mode()?;
         }
         self.t = stop;
         check_finite(&self.y, self.t)
