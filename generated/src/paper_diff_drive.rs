@@ -323,8 +323,8 @@ pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -
     for i in 0..NA {
         dir[i] = sign(rim[i]);
     }
-    let (mode, full) = run.resolve(0.0, &full, &[false; NA], &dir);
-    store(&mode, &full)
+    let (mode, y) = run.resolve(0.0, &full, &[false; NA], &dir);
+    store(&mode, &expand(&mode, &y))
 }
 
 /// Advances `s` by `dt` seconds under `input`: one classical RK4 step
@@ -1168,20 +1168,21 @@ impl Run<'_> {
     /// Re-resolves the mode at `t` and projects `y` on it.
     fn switch(&self, mode: &mut Mode, y: &mut [f64; NY], t: f64) {
         let full = expand(mode, y);
-        let (next, projected) = self.resolve(t, &full, &mode.stuck, &mode.dir);
-        *y = reduce(&next, &projected);
+        let (next, reduced) = self.resolve(t, &full, &mode.stuck, &mode.dir);
+        *y = reduced;
         *mode = next;
     }
     /// The mode the state `full` is in at `t`, coming from a mode with
     /// stuck set `stuck` and directions `dir`, and the state
-    /// projected on it (`hybrid.rs`, `System::resolve`).
+    /// projected on it in the mode's coordinates, where its event
+    /// offsets were measured (`hybrid.rs`, `System::resolve`).
     fn resolve(
         &self,
         t: f64,
         full: &Full,
         stuck: &[bool; NA],
         dir: &[f64; NA],
-    ) -> (Mode, Full) {
+    ) -> (Mode, [f64; NY]) {
         let mut pi = Pi::LINEAR;
         if let Input::Setpoint(w) = self.input {
             let eta = full.eta;
@@ -1227,7 +1228,7 @@ impl Run<'_> {
         stuck: &[bool; NA],
         dir: &[f64; NA],
         pi: Pi,
-    ) -> (Mode, Full, Point) {
+    ) -> (Mode, [f64; NY], Point) {
         let rim = self.rim_speeds(&full.eta, stuck);
         let mut set = [false; NA];
         let mut dirs = [0.0; NA];
@@ -1262,8 +1263,7 @@ impl Run<'_> {
                 mode.rim_offset[i] = (dirs[i] * point.rim[i]).min(0.0);
             }
         }
-        let projected = expand(&mode, &y);
-        (mode, projected, point)
+        (mode, y, point)
     }
     /// The loop's saturation and hold state at `err`, `commands`
     /// (`pi_loop.rs`, `PiLoop::mode`).

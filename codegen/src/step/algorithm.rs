@@ -359,7 +359,9 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
     } else {
         quote! {
             let _ = (t, stuck, dir);
-            (self.build_mode([false; NA], [0.0; NA], pi), *full)
+            let mode = self.build_mode([false; NA], [0.0; NA], pi);
+            let y = reduce(&mode, full);
+            (mode, y)
         }
     };
     let settle_fn = friction.then(|| {
@@ -369,7 +371,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             /// exceeding it most breaks away in the direction of its required
             /// force, and the rest are solved again (`hybrid.rs`,
             /// `settle_friction`).
-            fn settle(&self, t: #f, full: &Full, stuck: &[bool; NA], dir: &[#f; NA], pi: Pi) -> (Mode, Full, Point) {
+            fn settle(&self, t: #f, full: &Full, stuck: &[bool; NA], dir: &[#f; NA], pi: Pi) -> (Mode, [#f; NY], Point) {
                 let rim = self.rim_speeds(&full.eta, stuck);
                 let mut set = [false; NA];
                 let mut dirs = [0.0; NA];
@@ -405,8 +407,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
                         mode.rim_offset[i] = (dirs[i] * point.rim[i]).min(0.0);
                     }
                 }
-                let projected = expand(&mode, &y);
-                (mode, projected, point)
+                (mode, y, point)
             }
         }
     });
@@ -475,8 +476,8 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             for i in 0..NA {
                 dir[i] = sign(rim[i]);
             }
-            let (mode, full) = run.resolve(0.0, &full, &[false; NA], &dir);
-            store(&mode, &full)
+            let (mode, y) = run.resolve(0.0, &full, &[false; NA], &dir);
+            store(&mode, &expand(&mode, &y))
         }
 
         /// Advances `s` by `dt` seconds under `input`: one classical RK4 step
@@ -1144,15 +1145,16 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             /// Re-resolves the mode at `t` and projects `y` on it.
             fn switch(&self, mode: &mut Mode, y: &mut [#f; NY], t: #f) {
                 let full = expand(mode, y);
-                let (next, projected) = self.resolve(t, &full, &mode.stuck, &mode.dir);
-                *y = reduce(&next, &projected);
+                let (next, reduced) = self.resolve(t, &full, &mode.stuck, &mode.dir);
+                *y = reduced;
                 *mode = next;
             }
 
             /// The mode the state `full` is in at `t`, coming from a mode with
             /// stuck set `stuck` and directions `dir`, and the state
-            /// projected on it (`hybrid.rs`, `System::resolve`).
-            fn resolve(&self, t: #f, full: &Full, stuck: &[bool; NA], dir: &[#f; NA]) -> (Mode, Full) {
+            /// projected on it in the mode's coordinates, where its event
+            /// offsets were measured (`hybrid.rs`, `System::resolve`).
+            fn resolve(&self, t: #f, full: &Full, stuck: &[bool; NA], dir: &[#f; NA]) -> (Mode, [#f; NY]) {
                 #resolve_initial_pi
                 #resolve_body
             }

@@ -57,7 +57,9 @@ const E: [f64; 7] = [
 /// One Dormand-Prince step of size `h` from `(t, y)`: the fifth-order
 /// solution goes to `out`, and the return value is the error norm
 /// `sqrt(mean((err_i / (atol + rtol max(|y_i|, |out_i|)))^2))` (a step is
-/// acceptable when it is `<= 1`).
+/// acceptable when it is `<= 1`). `work` holds the stages; it is resized
+/// as needed, so a caller that keeps it between steps allocates nothing.
+#[allow(clippy::too_many_arguments)]
 pub fn dopri_step<F>(
     f: &mut F,
     t: f64,
@@ -66,28 +68,31 @@ pub fn dopri_step<F>(
     rtol: f64,
     atol: f64,
     out: &mut [f64],
+    work: &mut Vec<f64>,
 ) -> f64
 where
     F: FnMut(f64, &[f64], &mut [f64]),
 {
     let n = y.len();
-    let mut k = vec![vec![0.0; n]; 7];
-    let mut tmp = vec![0.0; n];
+    work.resize(8 * n, 0.0);
+    let (k, tmp) = work.split_at_mut(7 * n);
     for s in 0..7 {
+        let (done, rest) = k.split_at_mut(s * n);
         for i in 0..n {
-            tmp[i] = y[i] + h * (0..s).map(|j| A[s][j] * k[j][i]).sum::<f64>();
+            tmp[i] = y[i] + h * (0..s).map(|j| A[s][j] * done[j * n + i]).sum::<f64>();
         }
-        f(t + C[s] * h, &tmp, &mut k[s]);
+        f(t + C[s] * h, tmp, &mut rest[..n]);
     }
+    let k = &*k;
     for i in 0..n {
-        out[i] = y[i] + h * (0..7).map(|s| B[s] * k[s][i]).sum::<f64>();
+        out[i] = y[i] + h * (0..7).map(|s| B[s] * k[s * n + i]).sum::<f64>();
     }
     if n == 0 {
         return 0.0;
     }
     let sum: f64 = (0..n)
         .map(|i| {
-            let err = h * (0..7).map(|s| E[s] * k[s][i]).sum::<f64>();
+            let err = h * (0..7).map(|s| E[s] * k[s * n + i]).sum::<f64>();
             let scale = atol + rtol * y[i].abs().max(out[i].abs());
             (err / scale).powi(2)
         })

@@ -74,9 +74,17 @@ impl FrictionLaw {
     /// of read from `sgn(v)`. The simulator slides a wheel in a fixed
     /// direction for a whole mode, so the law is smooth inside the mode and
     /// the wheel can leave rest (`v = 0`) with the full `F_s` opposing it.
+    /// Without a Stribeck drop (`F_s = F_k`) the exponential's factor is
+    /// exactly 0, so it is not computed; the result is the same to the bit.
     pub fn sliding_along(&self, dir: f64, v: f64) -> f64 {
         let f_k = self.f_k();
-        dir * (f_k + (self.f_s() - f_k) * (-self.c_s * (dir * v).abs()).exp()) + self.mu_v * v
+        let drop = self.f_s() - f_k;
+        let level = if drop == 0.0 {
+            f_k
+        } else {
+            f_k + drop * (-self.c_s * (dir * v).abs()).exp()
+        };
+        dir * level + self.mu_v * v
     }
 
     /// The stuck rule of eq. (27), (29): a wheel at rest stays at rest when

@@ -114,6 +114,7 @@ pub(crate) struct Mode {
 }
 
 /// Everything known at one instant of a mode.
+#[derive(Clone, Default)]
 pub(crate) struct Point {
     pub eta: Vec<f64>,
     pub rim: Vec<f64>,
@@ -121,6 +122,10 @@ pub(crate) struct Point {
     pub friction: Vec<f64>,
     err: Vec<f64>,
     commands: Vec<f64>,
+    /// The generalised force `B (F - F_fr)_free - bias`.
+    general: Vec<f64>,
+    /// `general` with the stuck wheels' traction added.
+    with_stuck: Vec<f64>,
 }
 
 impl<'a> System<'a> {
@@ -238,29 +243,44 @@ impl<'a> System<'a> {
     }
 
     fn eta_of(&self, mode: &Mode, z: &[f64]) -> Vec<f64> {
+        let mut eta = Vec::new();
+        self.eta_into(mode, z, &mut eta);
+        eta
+    }
+
+    /// `eta = N_S z` into `out`, reusing its allocation.
+    fn eta_into(&self, mode: &Mode, z: &[f64], out: &mut Vec<f64>) {
+        out.clear();
         if let Forcing::Kinematic(setpoint) = &self.forcing {
-            return setpoint.clone();
+            out.extend_from_slice(setpoint);
+        } else if mode.stuck_idx.is_empty() {
+            out.extend_from_slice(z);
+        } else {
+            // `+ 0.0` turns the `-0.0` of an empty sum (a fully stuck robot) into 0.
+            out.extend(
+                (0..self.k)
+                    .map(|r| (0..z.len()).map(|c| mode.basis[(r, c)] * z[c]).sum::<f64>() + 0.0),
+            );
         }
-        if mode.stuck_idx.is_empty() {
-            return z.to_vec();
-        }
-        // `+ 0.0` turns the `-0.0` of an empty sum (a fully stuck robot) into 0.
-        (0..self.k)
-            .map(|r| (0..z.len()).map(|c| mode.basis[(r, c)] * z[c]).sum::<f64>() + 0.0)
-            .collect()
     }
 
     /// The rim speeds `force_map^T eta`, exactly 0 for the `stuck` wheels.
     pub fn rim_speeds(&self, eta: &[f64], stuck: &[bool]) -> Vec<f64> {
-        (0..self.n)
-            .map(|i| {
-                if stuck[i] {
-                    0.0
-                } else {
-                    (0..self.k).map(|r| self.force_map[(r, i)] * eta[r]).sum()
-                }
-            })
-            .collect()
+        let mut rim = Vec::new();
+        self.rim_speeds_into(eta, stuck, &mut rim);
+        rim
+    }
+
+    /// [`System::rim_speeds`] into `out`, reusing its allocation.
+    fn rim_speeds_into(&self, eta: &[f64], stuck: &[bool], out: &mut Vec<f64>) {
+        out.clear();
+        out.extend((0..self.n).map(|i| {
+            if stuck[i] {
+                0.0
+            } else {
+                (0..self.k).map(|r| self.force_map[(r, i)] * eta[r]).sum()
+            }
+        }));
     }
 
     /// Builds the mode's matrices for the stuck set and directions.
@@ -327,60 +347,79 @@ impl<'a> System<'a> {
 
     /// Evaluates the mode at `(t, y)`; with `rate` it also writes `y'`.
     pub fn evaluate(&self, mode: &Mode, t: f64, y: &[f64], rate: Option<&mut [f64]>) -> Point {
+        let mut point = Point::default();
+        self.evaluate_into(mode, t, y, &mut point, rate);
+        point
+    }
+
+    /// [`System::evaluate`] into `p`, reusing its buffers: the simulator's
+    /// hot path, which allocates nothing once `p` has been filled once.
+    pub fn evaluate_into(
+        &self,
+        mode: &Mode,
+        t: f64,
+        y: &[f64],
+        p: &mut Point,
+        rate: Option<&mut [f64]>,
+    ) {
         let (o1, o2) = self.offsets(mode);
-        let eta = self.eta_of(mode, &y[3..o1]);
-        let rim = self.rim_speeds(&eta, &mode.stuck);
+        self.eta_into(mode, &y[3..o1], &mut p.eta);
+        self.rim_speeds_into(&p.eta, &mode.stuck, &mut p.rim);
         let integral = &y[o2..];
-        let (force, err, commands) = match &self.forcing {
-            Forcing::Open(inputs) => (
-                inputs.iter().map(|f| f.at(t)).collect(),
-                Vec::new(),
-                Vec::new(),
-            ),
+        p.err.clear();
+        p.commands.clear();
+        p.force.clear();
+        match &self.forcing {
+            Forcing::Open(inputs) => p.force.extend(inputs.iter().map(|f| f.at(t))),
             Forcing::Closed(pi) => {
-                let err = pi.errors(&eta, &rim);
-                let commands = pi.commands(&err, integral);
+                pi.errors_into(&p.eta, &p.rim, &mut p.err);
+                pi.commands_into(&p.err, integral, &mut p.commands);
                 let pi_mode = mode.pi.as_ref().expect("closed-loop modes carry a PI mode");
-                (pi.forces(&commands, pi_mode), err, commands)
+                pi.forces_into(&p.commands, pi_mode, &mut p.force);
             }
-            Forcing::Kinematic(_) => (vec![0.0; self.n], Vec::new(), Vec::new()),
-        };
-        let mut friction = vec![0.0; self.n];
+            Forcing::Kinematic(_) => p.force.resize(self.n, 0.0),
+        }
+        p.friction.clear();
+        p.friction.resize(self.n, 0.0);
         if let Some(laws) = &self.friction {
-            for i in 0..self.n {
+            for (i, law) in laws.iter().enumerate() {
                 if !mode.stuck[i] {
-                    friction[i] = laws[i].sliding_along(mode.dir[i], rim[i]);
+                    p.friction[i] = law.sliding_along(mode.dir[i], p.rim[i]);
                 }
             }
         }
         let kinematic = matches!(self.forcing, Forcing::Kinematic(_));
-        let mut general = vec![0.0; self.k];
+        let general = &mut p.general;
+        general.clear();
+        general.resize(self.k, 0.0);
         if !kinematic {
-            self.plant.bias(&eta, &mut general);
+            self.plant.bias(&p.eta, general);
             for g in general.iter_mut() {
                 *g = -*g;
             }
             for i in (0..self.n).filter(|&i| !mode.stuck[i]) {
                 for (r, g) in general.iter_mut().enumerate() {
-                    *g += self.force_map[(r, i)] * (force[i] - friction[i]);
+                    *g += self.force_map[(r, i)] * (p.force[i] - p.friction[i]);
                 }
             }
         }
         if !mode.stuck_idx.is_empty() {
-            let mut with_stuck = general.clone();
+            let with_stuck = &mut p.with_stuck;
+            with_stuck.clear();
+            with_stuck.extend_from_slice(general);
             for &i in &mode.stuck_idx {
                 for (r, g) in with_stuck.iter_mut().enumerate() {
-                    *g += self.force_map[(r, i)] * force[i];
+                    *g += self.force_map[(r, i)] * p.force[i];
                 }
             }
             for (s, &i) in mode.stuck_idx.iter().enumerate() {
-                friction[i] = (0..self.k)
+                p.friction[i] = (0..self.k)
                     .map(|r| mode.hold_map[(s, r)] * with_stuck[r])
                     .sum();
             }
         }
         if let Some(rate) = rate {
-            let [vx, vy, w] = self.plant.body_velocity(&eta);
+            let [vx, vy, w] = self.plant.body_velocity(&p.eta);
             let (sin, cos) = y[2].sin_cos();
             rate[0] = cos * vx - sin * vy;
             rate[1] = sin * vx + cos * vy;
@@ -389,31 +428,22 @@ impl<'a> System<'a> {
                 rate[3 + j] = (0..self.k).map(|r| mode.reduced[(j, r)] * general[r]).sum();
             }
             for i in 0..self.n {
-                rate[o1 + i] = rim[i] / self.radius[i];
+                rate[o1 + i] = p.rim[i] / self.radius[i];
             }
             if let (Forcing::Closed(pi), Some(pi_mode)) = (&self.forcing, &mode.pi) {
-                for (c, r) in pi.integral_rates(&err, pi_mode).into_iter().enumerate() {
-                    rate[o2 + c] = r;
-                }
+                pi.integral_rates(&p.err, pi_mode, &mut rate[o2..]);
             }
-        }
-        Point {
-            eta,
-            rim,
-            force,
-            friction,
-            err,
-            commands,
         }
     }
 
-    /// The mode's event functions at `(t, y)`, each `>= 0` inside the mode.
-    pub fn event_values(&self, mode: &Mode, t: f64, y: &[f64], out: &mut Vec<f64>) {
+    /// The mode's event functions at `(t, y)`, each `>= 0` inside it, into
+    /// `out`; `p` is scratch for the evaluation.
+    pub fn event_values(&self, mode: &Mode, t: f64, y: &[f64], p: &mut Point, out: &mut Vec<f64>) {
         out.clear();
         if matches!(self.forcing, Forcing::Kinematic(_)) {
             return;
         }
-        let p = self.evaluate(mode, t, y, None);
+        self.evaluate_into(mode, t, y, p, None);
         if let Some(laws) = &self.friction {
             for (i, law) in laws.iter().enumerate() {
                 out.push(if mode.stuck[i] {
@@ -430,14 +460,17 @@ impl<'a> System<'a> {
 
     /// The mode the state `full` is in at time `t`, coming from a mode with
     /// stuck set `stuck` and directions `dir` (see the module docs), and the
-    /// state projected on it.
+    /// state projected on it, reduced to the mode's coordinates. The reduced
+    /// state is the one the mode's event offsets were measured at: a round
+    /// trip through the full coordinates would move them by rounding, enough
+    /// to fire an event at once and switch back and forth at one instant.
     pub fn resolve(
         &self,
         t: f64,
         full: &Full,
         stuck: &[bool],
         dir: &[f64],
-    ) -> Result<(Mode, Full), SimError> {
+    ) -> Result<(Mode, Vec<f64>), SimError> {
         let rim = self.rim_speeds(&full.eta, stuck);
         let mut pi_mode = match &self.forcing {
             Forcing::Closed(pi) => {
@@ -448,7 +481,8 @@ impl<'a> System<'a> {
         };
         let Some(laws) = &self.friction else {
             let mode = self.build_mode(vec![false; self.n], vec![0.0; self.n], pi_mode)?;
-            return Ok((mode, full.clone()));
+            let y = self.reduce(&mode, full);
+            return Ok((mode, y));
         };
         let mut settled = self.settle_friction(laws, t, full, stuck, dir, pi_mode.clone())?;
         for _pass in 0..2 {
@@ -463,8 +497,8 @@ impl<'a> System<'a> {
             pi_mode = next_pi;
             settled = self.settle_friction(laws, t, full, stuck, dir, pi_mode.clone())?;
         }
-        let (mode, full, _) = settled;
-        Ok((mode, full))
+        let (mode, y, _) = settled;
+        Ok((mode, y))
     }
 
     /// The friction part of `System::resolve` for a given controller
@@ -478,7 +512,7 @@ impl<'a> System<'a> {
         stuck: &[bool],
         dir: &[f64],
         pi_mode: Option<PiMode>,
-    ) -> Result<(Mode, Full, Point), SimError> {
+    ) -> Result<(Mode, Vec<f64>, Point), SimError> {
         let rim = self.rim_speeds(&full.eta, stuck);
         let mut set: Vec<bool> = (0..self.n)
             .map(|i| stuck[i] || dir[i] * rim[i] <= 0.0)
@@ -505,8 +539,7 @@ impl<'a> System<'a> {
                     for i in (0..self.n).filter(|&i| !set[i]) {
                         mode.rim_offset[i] = (dirs[i] * point.rim[i]).min(0.0);
                     }
-                    let projected = self.expand(&mode, &y);
-                    return Ok((mode, projected, point));
+                    return Ok((mode, y, point));
                 }
             }
         }

@@ -107,34 +107,50 @@ impl PiLoop {
 
     /// The velocity errors `e = w - q` (paper Fig. 4).
     pub fn errors(&self, eta: &[f64], rim_speed: &[f64]) -> Vec<f64> {
+        let mut err = Vec::new();
+        self.errors_into(eta, rim_speed, &mut err);
+        err
+    }
+
+    /// [`PiLoop::errors`] into `out`, reusing its allocation.
+    pub fn errors_into(&self, eta: &[f64], rim_speed: &[f64], out: &mut Vec<f64>) {
         let measured = match self.loop_kind {
             LoopKind::Body => eta,
             LoopKind::Wheels => rim_speed,
         };
-        self.setpoint
-            .iter()
-            .zip(measured)
-            .map(|(w, q)| w - q)
-            .collect()
+        out.clear();
+        out.extend(self.setpoint.iter().zip(measured).map(|(w, q)| w - q));
     }
 
     /// The unsaturated wheel commands `alloc (kp e + ki integral)`.
     pub fn commands(&self, err: &[f64], integral: &[f64]) -> Vec<f64> {
-        let out: Vec<f64> = (0..self.channels())
-            .map(|c| self.kp[c] * err[c] + self.ki[c] * integral[c])
-            .collect();
-        (0..self.alloc.nrows())
-            .map(|i| (0..out.len()).map(|c| self.alloc[(i, c)] * out[c]).sum())
-            .collect()
+        let mut commands = Vec::new();
+        self.commands_into(err, integral, &mut commands);
+        commands
     }
 
-    /// The traction forces the mode's saturation gives the commands.
-    pub fn forces(&self, commands: &[f64], mode: &PiMode) -> Vec<f64> {
-        commands
-            .iter()
-            .zip(&mode.sat)
-            .map(|(&u, &s)| if s == 0 { u } else { f64::from(s) * self.limit })
-            .collect()
+    /// [`PiLoop::commands`] into `out`, reusing its allocation.
+    pub fn commands_into(&self, err: &[f64], integral: &[f64], out: &mut Vec<f64>) {
+        let channel = |c: usize| self.kp[c] * err[c] + self.ki[c] * integral[c];
+        out.clear();
+        out.extend((0..self.alloc.nrows()).map(|i| {
+            (0..self.channels())
+                .map(|c| self.alloc[(i, c)] * channel(c))
+                .sum::<f64>()
+        }));
+    }
+
+    /// The traction forces the mode's saturation gives the commands, into
+    /// `out`.
+    pub fn forces_into(&self, commands: &[f64], mode: &PiMode, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(commands.iter().zip(&mode.sat).map(|(&u, &s)| {
+            if s == 0 {
+                u
+            } else {
+                f64::from(s) * self.limit
+            }
+        }));
     }
 
     /// The mode the state is in: a wheel is saturated when its command
@@ -179,12 +195,11 @@ impl PiLoop {
         }
     }
 
-    /// The integrators' rates: the error, or 0 while holding.
-    pub fn integral_rates(&self, err: &[f64], mode: &PiMode) -> Vec<f64> {
-        err.iter()
-            .zip(&mode.hold)
-            .map(|(&e, &h)| if h { 0.0 } else { e })
-            .collect()
+    /// The integrators' rates into `out`: the error, or 0 while holding.
+    pub fn integral_rates(&self, err: &[f64], mode: &PiMode, out: &mut [f64]) {
+        for ((rate, &e), &h) in out.iter_mut().zip(err).zip(&mode.hold) {
+            *rate = if h { 0.0 } else { e };
+        }
     }
 
     /// Event functions of the mode, each `>= 0` inside it: per wheel the

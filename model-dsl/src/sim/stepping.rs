@@ -12,7 +12,7 @@
 //! steps; `simulate` drives one from stop to stop.
 
 use super::dopri::dopri_step;
-use super::hybrid::{Full, Mode, System};
+use super::hybrid::{Full, Mode, Point, System};
 use super::pi_loop::sign;
 use super::rk4::rk4_step;
 use super::simulate::{
@@ -45,8 +45,26 @@ pub struct Stepper<'a> {
     guard: SwitchGuard,
     integration: Integration,
     locate_events: bool,
-    /// Scratch for the event values.
+    work: Work,
+}
+
+/// The buffers the stepping loop reuses, so that a step allocates nothing
+/// once they have been filled.
+#[derive(Clone, Default)]
+struct Work {
+    point: Point,
+    /// The integrator's stages.
+    stages: Vec<f64>,
+    /// The state at the end of a trial step.
+    y_end: Vec<f64>,
+    /// The state after a trial step of an event search.
+    y_tau: Vec<f64>,
+    /// The event values at a step's start or end.
     g: Vec<f64>,
+    /// The event values at a trial time of an event search.
+    values: Vec<f64>,
+    /// The events that fired in the last trial step.
+    triggered: Vec<usize>,
 }
 
 impl<'a> Stepper<'a> {
@@ -73,8 +91,8 @@ impl<'a> Stepper<'a> {
     ) -> Result<Stepper<'a>, SimError> {
         let rim = system.rim_speeds(&initial.eta, &vec![false; system.n]);
         let dir: Vec<f64> = rim.iter().map(|&v| sign(v)).collect();
-        let (mode, full) = system.resolve(0.0, &initial, &vec![false; system.n], &dir)?;
-        let y = system.reduce(&mode, &full);
+        let (mode, y) = system.resolve(0.0, &initial, &vec![false; system.n], &dir)?;
+        let work = Work::sized(&system, &mode, &y);
         Ok(Stepper {
             system,
             mode,
@@ -84,7 +102,7 @@ impl<'a> Stepper<'a> {
             guard: SwitchGuard::default(),
             integration: Integration::new(config),
             locate_events: config.locate_events,
-            g: Vec::new(),
+            work,
         })
     }
 
@@ -159,9 +177,10 @@ impl<'a> Stepper<'a> {
         let grid = self.integration.grid(self.t, stop);
         let mut grid_index = 1;
         while self.t < stop {
+            let work = &mut self.work;
             self.system
-                .event_values(&self.mode, self.t, &self.y, &mut self.g);
-            if self.g.iter().any(|&v| v < 0.0) {
+                .event_values(&self.mode, self.t, &self.y, &mut work.point, &mut work.g);
+            if work.g.iter().any(|&v| v < 0.0) {
                 self.switch_mode()?;
                 continue;
             }
@@ -175,16 +194,18 @@ impl<'a> Stepper<'a> {
                 }
                 None => stop,
             };
-            let (h, y_end) = self
+            let h = self
                 .integration
-                .step(&self.system, &self.mode, t, &self.y, target)?;
+                .step(&self.system, &self.mode, t, &self.y, target, work)?;
             let end = if h == target - t { target } else { t + h };
             self.system
-                .event_values(&self.mode, end, &y_end, &mut self.g);
-            let triggered: Vec<usize> = (0..self.g.len()).filter(|&j| self.g[j] < 0.0).collect();
-            if triggered.is_empty() {
+                .event_values(&self.mode, end, &work.y_end, &mut work.point, &mut work.g);
+            work.triggered.clear();
+            work.triggered
+                .extend((0..work.g.len()).filter(|&j| work.g[j] < 0.0));
+            if work.triggered.is_empty() {
                 self.t = end;
-                self.y = y_end;
+                std::mem::swap(&mut self.y, &mut work.y_end);
                 self.integration.accept();
                 continue;
             }
@@ -196,20 +217,26 @@ impl<'a> Stepper<'a> {
                     t,
                     &self.y,
                     h,
-                    &triggered,
+                    work,
                 )?;
                 if tau >= h {
                     self.t = end;
-                    self.y = y_end;
+                    std::mem::swap(&mut self.y, &mut work.y_end);
                 } else {
-                    self.y = self
-                        .integration
-                        .fixed_step(&self.system, &self.mode, t, &self.y, tau);
+                    work.fixed_step(
+                        self.integration.integrator,
+                        &self.system,
+                        &self.mode,
+                        t,
+                        &self.y,
+                        tau,
+                    );
+                    std::mem::swap(&mut self.y, &mut work.y_tau);
                     self.t = (t + tau).min(end);
                 }
             } else {
                 self.t = end;
-                self.y = y_end;
+                std::mem::swap(&mut self.y, &mut work.y_end);
             }
             self.integration.accept();
             check_finite(&self.y, self.t)?;
@@ -277,7 +304,7 @@ fn switch(
     events: &mut Vec<Event>,
 ) -> Result<(), SimError> {
     let full = system.expand(mode, y);
-    let (next, projected) = system.resolve(t, &full, &mode.stuck, &mode.dir)?;
+    let (next, reduced) = system.resolve(t, &full, &mode.stuck, &mode.dir)?;
     let mut push = |kind, index| events.push(Event { t, kind, index });
     for i in 0..system.n {
         match (mode.stuck[i], next.stuck[i]) {
@@ -313,7 +340,7 @@ fn switch(
             }
         }
     }
-    *y = system.reduce(&next, &projected);
+    *y = reduced;
     *mode = next;
     Ok(())
 }
@@ -358,7 +385,7 @@ fn check_finite(y: &[f64], t: f64) -> Result<(), SimError> {
     }
 }
 
-/// The earliest `tau` in `(0, h]` where one of the `triggered` event
+/// The earliest `tau` in `(0, h]` where one of the `work.triggered` event
 /// functions is negative, to within `EVENT_TOL h`: the far end of an
 /// Illinois (modified regula falsi) bracket on their minimum.
 fn locate(
@@ -368,15 +395,20 @@ fn locate(
     t: f64,
     y: &[f64],
     h: f64,
-    triggered: &[usize],
+    work: &mut Work,
 ) -> Result<f64, SimError> {
-    let mut values = Vec::new();
     let mut g = |tau: f64| {
-        let y_tau = stepper.fixed_step(system, mode, t, y, tau);
-        system.event_values(mode, t + tau, &y_tau, &mut values);
-        triggered
+        work.fixed_step(stepper.integrator, system, mode, t, y, tau);
+        system.event_values(
+            mode,
+            t + tau,
+            &work.y_tau,
+            &mut work.point,
+            &mut work.values,
+        );
+        work.triggered
             .iter()
-            .map(|&j| values[j])
+            .map(|&j| work.values[j])
             .fold(f64::INFINITY, f64::min)
     };
     let (mut a, mut fa) = (0.0, g(0.0));
@@ -485,7 +517,8 @@ impl Integration {
 
     /// One step from `t` in `mode` that ends at or before `target`: RK4
     /// exactly to `target`; Dormand-Prince with step-size control (rejected
-    /// steps are retried smaller). Returns the step size and the state.
+    /// steps are retried smaller). Returns the step size; the state goes to
+    /// `work.y_end`.
     fn step(
         &mut self,
         system: &System,
@@ -493,22 +526,29 @@ impl Integration {
         t: f64,
         y: &[f64],
         target: f64,
-    ) -> Result<(f64, Vec<f64>), SimError> {
+        work: &mut Work,
+    ) -> Result<f64, SimError> {
+        let Work {
+            point,
+            stages,
+            y_end: out,
+            ..
+        } = work;
         let mut f = |t: f64, y: &[f64], dy: &mut [f64]| {
-            system.evaluate(mode, t, y, Some(dy));
+            system.evaluate_into(mode, t, y, point, Some(dy));
         };
-        let mut out = vec![0.0; y.len()];
+        out.resize(y.len(), 0.0);
         match self.integrator {
             Integrator::Rk4 { .. } => {
                 let h = target - t;
-                rk4_step(&mut f, t, y, h, &mut out);
-                Ok((h, out))
+                rk4_step(&mut f, t, y, h, out, stages);
+                Ok(h)
             }
             Integrator::DormandPrince { rtol, atol } => loop {
                 let remaining = target - t;
                 let clamped = self.h >= remaining * (1.0 - 1e-9);
                 let h = if clamped { remaining } else { self.h };
-                let err = dopri_step(&mut f, t, y, h, rtol, atol, &mut out);
+                let err = dopri_step(&mut f, t, y, h, rtol, atol, out, stages);
                 let factor = if err == 0.0 {
                     5.0
                 } else {
@@ -520,7 +560,7 @@ impl Integration {
                     } else {
                         h * factor
                     };
-                    return Ok((h, out));
+                    return Ok(h);
                 }
                 if !err.is_finite() {
                     self.h = 0.2 * h;
@@ -540,20 +580,48 @@ impl Integration {
     fn accept(&mut self) {
         self.h = self.next_h;
     }
+}
 
-    /// One step of size `tau` without error control (for event location).
-    fn fixed_step(&self, system: &System, mode: &Mode, t: f64, y: &[f64], tau: f64) -> Vec<f64> {
+impl Work {
+    /// The buffers filled to their sizes for `mode` at `y`, so that neither
+    /// the stepper nor a clone of it allocates in its first step.
+    fn sized(system: &System, mode: &Mode, y: &[f64]) -> Work {
+        let mut work = Work::default();
+        system.event_values(mode, 0.0, y, &mut work.point, &mut work.g);
+        work.values = work.g.clone();
+        work.stages = vec![0.0; 8 * y.len()];
+        work.y_end = y.to_vec();
+        work.y_tau = y.to_vec();
+        work
+    }
+
+    /// One step of size `tau` without error control (for event location),
+    /// into `y_tau`.
+    fn fixed_step(
+        &mut self,
+        integrator: Integrator,
+        system: &System,
+        mode: &Mode,
+        t: f64,
+        y: &[f64],
+        tau: f64,
+    ) {
+        let Work {
+            point,
+            stages,
+            y_tau: out,
+            ..
+        } = self;
         let mut f = |t: f64, y: &[f64], dy: &mut [f64]| {
-            system.evaluate(mode, t, y, Some(dy));
+            system.evaluate_into(mode, t, y, point, Some(dy));
         };
-        let mut out = vec![0.0; y.len()];
-        match self.integrator {
-            Integrator::Rk4 { .. } => rk4_step(&mut f, t, y, tau, &mut out),
+        out.resize(y.len(), 0.0);
+        match integrator {
+            Integrator::Rk4 { .. } => rk4_step(&mut f, t, y, tau, out, stages),
             Integrator::DormandPrince { rtol, atol } => {
-                dopri_step(&mut f, t, y, tau, rtol, atol, &mut out);
+                dopri_step(&mut f, t, y, tau, rtol, atol, out, stages);
             }
         }
-        out
     }
 }
 
