@@ -379,7 +379,7 @@ pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -
     for i in 0..NA {
         dir[i] = sign(rim[i]);
     }
-    let (mode, y) = run.resolve(0.0, &full, &[false; NA], &dir);
+    let (mode, y) = run.resolve(0.0, &full, &[false; NA], &dir, None);
     store(&mode, &expand(&mode, &y))
 }
 
@@ -1224,7 +1224,7 @@ impl Run<'_> {
     /// Re-resolves the mode at `t` and projects `y` on it.
     fn switch(&self, mode: &mut Mode, y: &mut [f64; NY], t: f64) {
         let full = expand(mode, y);
-        let (next, reduced) = self.resolve(t, &full, &mode.stuck, &mode.dir);
+        let (next, reduced) = self.resolve(t, &full, &mode.stuck, &mode.dir, Some(y));
         *y = reduced;
         *mode = next;
     }
@@ -1238,6 +1238,7 @@ impl Run<'_> {
         full: &Full,
         stuck: &[bool; NA],
         dir: &[f64; NA],
+        current: Option<&[f64; NY]>,
     ) -> (Mode, [f64; NY]) {
         let mut pi = Pi::LINEAR;
         if let Input::Setpoint(w) = self.input {
@@ -1259,7 +1260,7 @@ impl Run<'_> {
             }
             pi = self.pi_mode(&err, &commands);
         }
-        let mut settled = self.settle(t, full, stuck, dir, pi);
+        let mut settled = self.settle(t, full, stuck, dir, pi, current);
         if let Input::Setpoint(_) = self.input {
             for _pass in 0..2 {
                 let next = self.pi_mode(&settled.2.err, &settled.2.commands);
@@ -1267,7 +1268,7 @@ impl Run<'_> {
                     break;
                 }
                 pi = next;
-                settled = self.settle(t, full, stuck, dir, pi);
+                settled = self.settle(t, full, stuck, dir, pi, current);
             }
         }
         (settled.0, settled.1)
@@ -1284,7 +1285,12 @@ impl Run<'_> {
         stuck: &[bool; NA],
         dir: &[f64; NA],
         pi: Pi,
+        current: Option<&[f64; NY]>,
     ) -> (Mode, [f64; NY], Point) {
+        let reduce_from = |mode: &Mode| match current {
+            Some(y) if mode.stuck == *stuck => *y,
+            _ => reduce(mode, full),
+        };
         let rim = self.rim_speeds(&full.eta, stuck);
         let mut set = [false; NA];
         let mut dirs = [0.0; NA];
@@ -1293,7 +1299,7 @@ impl Run<'_> {
             dirs[i] = if set[i] { 0.0 } else { dir[i] };
         }
         let mut mode = self.build_mode(set, dirs, pi);
-        let mut y = reduce(&mode, full);
+        let mut y = reduce_from(&mode);
         let mut point = self.evaluate::<false>(&mode, t, &y);
         for _pass in 0..NA {
             let mut worst: Option<(usize, f64)> = None;
@@ -1311,7 +1317,7 @@ impl Run<'_> {
             set[i] = false;
             dirs[i] = if point.friction[i].is_sign_negative() { -1.0 } else { 1.0 };
             mode = self.build_mode(set, dirs, pi);
-            y = reduce(&mode, full);
+            y = reduce_from(&mode);
             point = self.evaluate::<false>(&mode, t, &y);
         }
         for i in 0..NA {

@@ -1,6 +1,5 @@
-//! A wheel breaking away while another stays stuck, on the shipped
-//! three-wheel omnidirectional model: the mode switch happens once and the
-//! run goes on.
+//! Wheels breaking away while others stay stuck, on the shipped models with
+//! friction: every mode switch happens once and the run goes on.
 //!
 //! Wheel `one` is driven by a ramp `F = 0.8 t` N, wheel `two` by a constant
 //! 0.5 N, wheel `three` by nothing. `two` slides from the start, `three`
@@ -15,34 +14,48 @@
 
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{
-    simulate, Drive, EventKind, InitialState, Integrator, Scenario, SimConfig, Trajectory,
+    simulate, Drive, EventKind, InitialState, Integrator, Scenario, SimConfig, SimError, Trajectory,
 };
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::collections::BTreeMap;
 
 const MU_S: f64 = 0.06;
 const M: f64 = 2.0;
 const G: f64 = 9.81;
 
-fn run(integrator: Integrator) -> Trajectory {
-    let model = model_dsl::parse_str(include_str!("../../models/omni3.chassis"))
-        .expect("the omni3 model parses");
-    let rt = Runtime::new(&model, &BTreeMap::new()).expect("the omni3 model has dynamics");
+const OMNI3: &str = include_str!("../../models/omni3.chassis");
+
+/// `source`'s robot from rest for `duration` seconds under `drive`.
+fn simulate_model(
+    source: &str,
+    drive: Drive,
+    duration: f64,
+    integrator: Integrator,
+) -> Result<Trajectory, SimError> {
+    let model = model_dsl::parse_str(source).expect("a shipped model parses");
+    let rt = Runtime::new(&model, &BTreeMap::new()).expect("a shipped model has dynamics");
     let scenario = Scenario {
-        drive: Drive::OpenLoop(vec![
-            vec![(0.0, 0.0), (1.0, 0.8)],
-            vec![(0.0, 0.5)],
-            Vec::new(),
-        ]),
+        drive,
         friction: rt.friction.clone(),
         initial: InitialState::default(),
     };
     let config = SimConfig {
-        duration: 1.0,
+        duration,
         dt: 1e-3,
         integrator,
         locate_events: true,
     };
-    simulate(&rt.plant, &scenario, &config).expect("the run settles every mode switch")
+    simulate(&rt.plant, &scenario, &config)
+}
+
+fn run(integrator: Integrator) -> Trajectory {
+    let drive = Drive::OpenLoop(vec![
+        vec![(0.0, 0.0), (1.0, 0.8)],
+        vec![(0.0, 0.5)],
+        Vec::new(),
+    ]);
+    simulate_model(OMNI3, drive, 1.0, integrator).expect("the run settles every mode switch")
 }
 
 #[test]
@@ -82,4 +95,82 @@ fn one_wheel_breaks_away_once_while_another_stays_stuck() {
         (rk4 - dopri).abs() < 1e-6,
         "RK4 {rk4} s, Dormand-Prince {dopri} s"
     );
+}
+
+/// Constant forces on wheels `one` and `three` of the omni robot: `two`
+/// and `three` are held from rest until each in turn needs more than `F_s`.
+/// At the located instant a held wheel's event says "more than `F_s`"; the
+/// switch must decide on that very state, or the wheel holds there by
+/// rounding, the event fires again at once, and the run never settles.
+#[test]
+fn held_wheels_break_away_one_at_a_time() {
+    let drive = Drive::OpenLoop(vec![vec![(0.25, 0.709)], Vec::new(), vec![(1.0, -0.062)]]);
+    let traj = simulate_model(OMNI3, drive, 2.0, DOPRI).expect("the run settles");
+    let kinds: Vec<_> = traj.events.iter().map(|e| (e.kind, e.index)).collect();
+    assert_eq!(
+        kinds,
+        [(EventKind::Breakaway, 1), (EventKind::Breakaway, 2)],
+        "{:?}",
+        traj.events
+    );
+    let last = traj.samples.last().unwrap();
+    assert_eq!(last.stuck, [false; 3]);
+}
+
+const DOPRI: Integrator = Integrator::DormandPrince {
+    rtol: 1e-9,
+    atol: 1e-12,
+};
+
+/// Random piecewise-linear forces on every shipped model with friction,
+/// from rest for 2 s, RK4 and Dormand-Prince: the stick/slip modes always
+/// settle (no "do not settle" error), whatever sticks and breaks away when.
+/// A fixed ChaCha seed makes CI run the same cases every time.
+#[test]
+fn random_forces_on_the_shipped_models_always_settle() {
+    const SEED: [u8; 32] = *b"chassis breakaway proptest seed1";
+    let models = [
+        include_str!("../../models/paper_diff_drive.chassis"),
+        include_str!("../../models/paper_diff_drive_castor.chassis"),
+        OMNI3,
+        include_str!("../../models/mecanum4.chassis"),
+    ];
+    let knots = prop::collection::vec((0u8..=6, -1.5f64..1.5), 0..=3);
+    let case = (
+        0..models.len(),
+        prop::collection::vec(knots, 4),
+        any::<bool>(),
+    );
+    let config = Config {
+        cases: 48,
+        failure_persistence: None,
+        rng_algorithm: RngAlgorithm::ChaCha,
+        ..Config::default()
+    };
+    let mut runner =
+        TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &SEED));
+    let result = runner.run(&case, |(m, wheels, rk4)| {
+        let source = models[m];
+        let model = model_dsl::parse_str(source).unwrap();
+        let n = model.wheels.iter().filter(|w| w.actuated).count();
+        let forces = wheels[..n]
+            .iter()
+            .map(|ks| {
+                let mut ks: Vec<(f64, f64)> =
+                    ks.iter().map(|&(t, f)| (0.25 * f64::from(t), f)).collect();
+                ks.sort_by(|a, b| a.0.total_cmp(&b.0));
+                ks.dedup_by(|a, b| a.0 == b.0);
+                ks
+            })
+            .collect();
+        let integrator = if rk4 {
+            Integrator::Rk4 { step: 1e-3 }
+        } else {
+            DOPRI
+        };
+        let run = simulate_model(source, Drive::OpenLoop(forces), 2.0, integrator);
+        prop_assert!(run.is_ok(), "{}: {:?}", model.name, run.err());
+        Ok(())
+    });
+    result.unwrap();
 }

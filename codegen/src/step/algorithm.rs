@@ -341,7 +341,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
                             break;
                         }
                         pi = next;
-                        settled = self.settle(t, full, stuck, dir, pi);
+                        settled = self.settle(t, full, stuck, dir, pi, current);
                     }
                 }
             }
@@ -352,13 +352,13 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             quote!(let settled)
         };
         quote! {
-            #binding = self.settle(t, full, stuck, dir, pi);
+            #binding = self.settle(t, full, stuck, dir, pi, current);
             #passes
             (settled.0, settled.1)
         }
     } else {
         quote! {
-            let _ = (t, stuck, dir);
+            let _ = (t, stuck, dir, current);
             let mode = self.build_mode([false; NA], [0.0; NA], pi);
             let y = reduce(&mode, full);
             (mode, y)
@@ -371,7 +371,22 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             /// exceeding it most breaks away in the direction of its required
             /// force, and the rest are solved again (`hybrid.rs`,
             /// `settle_friction`).
-            fn settle(&self, t: #f, full: &Full, stuck: &[bool; NA], dir: &[#f; NA], pi: Pi) -> (Mode, [#f; NY], Point) {
+            fn settle(
+                &self,
+                t: #f,
+                full: &Full,
+                stuck: &[bool; NA],
+                dir: &[#f; NA],
+                pi: Pi,
+                current: Option<&[#f; NY]>,
+            ) -> (Mode, [#f; NY], Point) {
+                // The same stuck set has the same basis: the state an event
+                // was found on is kept as it is, so that the decisions here
+                // agree with that event's sign.
+                let reduce_from = |mode: &Mode| match current {
+                    Some(y) if mode.stuck == *stuck => *y,
+                    _ => reduce(mode, full),
+                };
                 let rim = self.rim_speeds(&full.eta, stuck);
                 let mut set = [false; NA];
                 let mut dirs = [0.0; NA];
@@ -380,7 +395,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
                     dirs[i] = if set[i] { 0.0 } else { dir[i] };
                 }
                 let mut mode = self.build_mode(set, dirs, pi);
-                let mut y = reduce(&mode, full);
+                let mut y = reduce_from(&mode);
                 let mut point = self.evaluate::<false>(&mode, t, &y);
                 // Each pass frees one wheel, so `NA` passes settle every set.
                 for _pass in 0..NA {
@@ -399,7 +414,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
                     set[i] = false;
                     dirs[i] = if point.friction[i].is_sign_negative() { -1.0 } else { 1.0 };
                     mode = self.build_mode(set, dirs, pi);
-                    y = reduce(&mode, full);
+                    y = reduce_from(&mode);
                     point = self.evaluate::<false>(&mode, t, &y);
                 }
                 for i in 0..NA {
@@ -476,7 +491,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             for i in 0..NA {
                 dir[i] = sign(rim[i]);
             }
-            let (mode, y) = run.resolve(0.0, &full, &[false; NA], &dir);
+            let (mode, y) = run.resolve(0.0, &full, &[false; NA], &dir, None);
             store(&mode, &expand(&mode, &y))
         }
 
@@ -1145,7 +1160,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             /// Re-resolves the mode at `t` and projects `y` on it.
             fn switch(&self, mode: &mut Mode, y: &mut [#f; NY], t: #f) {
                 let full = expand(mode, y);
-                let (next, reduced) = self.resolve(t, &full, &mode.stuck, &mode.dir);
+                let (next, reduced) = self.resolve(t, &full, &mode.stuck, &mode.dir, Some(y));
                 *y = reduced;
                 *mode = next;
             }
@@ -1154,7 +1169,14 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             /// stuck set `stuck` and directions `dir`, and the state
             /// projected on it in the mode's coordinates, where its event
             /// offsets were measured (`hybrid.rs`, `System::resolve`).
-            fn resolve(&self, t: #f, full: &Full, stuck: &[bool; NA], dir: &[#f; NA]) -> (Mode, [#f; NY]) {
+            fn resolve(
+                &self,
+                t: #f,
+                full: &Full,
+                stuck: &[bool; NA],
+                dir: &[#f; NA],
+                current: Option<&[#f; NY]>,
+            ) -> (Mode, [#f; NY]) {
                 #resolve_initial_pi
                 #resolve_body
             }

@@ -113,6 +113,14 @@ pub(crate) struct Mode {
     hold_map: DMatrix<f64>,
 }
 
+/// The mode a switch comes from: its stuck set, its sliding directions,
+/// and the reduced state in it (none at the start of a run).
+pub(crate) struct Origin<'a> {
+    pub stuck: &'a [bool],
+    pub dir: &'a [f64],
+    pub y: Option<&'a [f64]>,
+}
+
 /// Everything known at one instant of a mode.
 #[derive(Clone, Default)]
 pub(crate) struct Point {
@@ -468,10 +476,9 @@ impl<'a> System<'a> {
         &self,
         t: f64,
         full: &Full,
-        stuck: &[bool],
-        dir: &[f64],
+        from: &Origin,
     ) -> Result<(Mode, Vec<f64>), SimError> {
-        let rim = self.rim_speeds(&full.eta, stuck);
+        let rim = self.rim_speeds(&full.eta, from.stuck);
         let mut pi_mode = match &self.forcing {
             Forcing::Closed(pi) => {
                 let err = pi.errors(&full.eta, &rim);
@@ -484,7 +491,7 @@ impl<'a> System<'a> {
             let y = self.reduce(&mode, full);
             return Ok((mode, y));
         };
-        let mut settled = self.settle_friction(laws, t, full, stuck, dir, pi_mode.clone())?;
+        let mut settled = self.settle_friction(laws, t, full, from, pi_mode.clone())?;
         for _pass in 0..2 {
             let Forcing::Closed(pi) = &self.forcing else {
                 break;
@@ -495,7 +502,7 @@ impl<'a> System<'a> {
                 break;
             }
             pi_mode = next_pi;
-            settled = self.settle_friction(laws, t, full, stuck, dir, pi_mode.clone())?;
+            settled = self.settle_friction(laws, t, full, from, pi_mode.clone())?;
         }
         let (mode, y, _) = settled;
         Ok((mode, y))
@@ -509,20 +516,27 @@ impl<'a> System<'a> {
         laws: &[FrictionLaw],
         t: f64,
         full: &Full,
-        stuck: &[bool],
-        dir: &[f64],
+        from: &Origin,
         pi_mode: Option<PiMode>,
     ) -> Result<(Mode, Vec<f64>, Point), SimError> {
-        let rim = self.rim_speeds(&full.eta, stuck);
+        let rim = self.rim_speeds(&full.eta, from.stuck);
         let mut set: Vec<bool> = (0..self.n)
-            .map(|i| stuck[i] || dir[i] * rim[i] <= 0.0)
+            .map(|i| from.stuck[i] || from.dir[i] * rim[i] <= 0.0)
             .collect();
         let mut dirs: Vec<f64> = (0..self.n)
-            .map(|i| if set[i] { 0.0 } else { dir[i] })
+            .map(|i| if set[i] { 0.0 } else { from.dir[i] })
             .collect();
         loop {
             let mode = self.build_mode(set.clone(), dirs.clone(), pi_mode.clone())?;
-            let y = self.reduce(&mode, full);
+            // The same stuck set has the same basis: the state an event was
+            // found on is kept as it is, so that the decisions here agree
+            // with that event's sign (a round trip through full coordinates
+            // would move the forces by rounding, and a stuck wheel at its
+            // breakaway force could then hold here and fire again at once).
+            let y = match from.y {
+                Some(y) if mode.stuck == from.stuck => y.to_vec(),
+                _ => self.reduce(&mode, full),
+            };
             let point = self.evaluate(&mode, t, &y, None);
             let worst = (0..self.n)
                 .filter(|&i| set[i])

@@ -8,6 +8,13 @@
 //! loop's right-hand side piecewise smooth: the saturation of each wheel and
 //! the sign of each channel's error are part of the simulator's mode, and
 //! their switches are events located in time (see `hybrid.rs`).
+//!
+//! Not modelled: a wheel whose command both modes push back onto the limit
+//! (released, the integrator winds it over; held, the error lets it fall
+//! below). The exact solution then slides along the limit with the
+//! integrator integrating part of the error (Filippov); the simulator
+//! instead switches back and forth at one instant and stops with its
+//! "do not settle" error.
 
 use super::SimError;
 use crate::model::LoopKind;

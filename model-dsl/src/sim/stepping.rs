@@ -12,7 +12,7 @@
 //! steps; `simulate` drives one from stop to stop.
 
 use super::dopri::dopri_step;
-use super::hybrid::{Full, Mode, Point, System};
+use super::hybrid::{Full, Mode, Origin, Point, System};
 use super::pi_loop::sign;
 use super::rk4::rk4_step;
 use super::simulate::{
@@ -91,7 +91,12 @@ impl<'a> Stepper<'a> {
     ) -> Result<Stepper<'a>, SimError> {
         let rim = system.rim_speeds(&initial.eta, &vec![false; system.n]);
         let dir: Vec<f64> = rim.iter().map(|&v| sign(v)).collect();
-        let (mode, y) = system.resolve(0.0, &initial, &vec![false; system.n], &dir)?;
+        let origin = Origin {
+            stuck: &vec![false; system.n],
+            dir: &dir,
+            y: None,
+        };
+        let (mode, y) = system.resolve(0.0, &initial, &origin)?;
         let work = Work::sized(&system, &mode, &y);
         Ok(Stepper {
             system,
@@ -304,7 +309,12 @@ fn switch(
     events: &mut Vec<Event>,
 ) -> Result<(), SimError> {
     let full = system.expand(mode, y);
-    let (next, reduced) = system.resolve(t, &full, &mode.stuck, &mode.dir)?;
+    let origin = Origin {
+        stuck: &mode.stuck,
+        dir: &mode.dir,
+        y: Some(y),
+    };
+    let (next, reduced) = system.resolve(t, &full, &origin)?;
     let mut push = |kind, index| events.push(Event { t, kind, index });
     for i in 0..system.n {
         match (mode.stuck[i], next.stuck[i]) {
