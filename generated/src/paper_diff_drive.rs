@@ -278,6 +278,16 @@ pub struct State {
     /// Per channel: the sign of its error when the mode began, `0`
     /// when no saturated wheel depends on it.
     pub error_sign: [f64; NC],
+    /// Per wheel: saturated and sliding along its limit, the channels
+    /// it holds integrating the part of their errors that keeps its
+    /// command on the limit.
+    pub slide: [bool; NA],
+    /// Per wheel: its saturation event's value when the mode began,
+    /// if negative; the event counts from there.
+    pub saturation_offset: [f64; NA],
+    /// Per sliding wheel: the value of its slide's end event when the
+    /// slide began, if negative.
+    pub slide_offset: [f64; NA],
 }
 
 /// What drives the robot during one step.
@@ -323,7 +333,7 @@ pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -
     for i in 0..NA {
         dir[i] = sign(rim[i]);
     }
-    let (mode, y) = run.resolve(0.0, &full, &[false; NA], &dir, None);
+    let (mode, y) = run.resolve(0.0, &full, &[false; NA], &dir, None, None);
     store(&mode, &expand(&mode, &y))
 }
 
@@ -350,6 +360,9 @@ pub fn step(p: &Params, s: &mut State, input: &Input, dt: f64) {
                 sat: s.saturated,
                 hold: s.hold,
                 err_sign: s.error_sign,
+                slide: s.slide,
+                sat_offset: s.saturation_offset,
+                slide_offset: s.slide_offset,
             },
         );
     mode.rim_offset = s.rim_offset;
@@ -421,7 +434,7 @@ const NI: usize = NC;
 /// controller one per wheel (saturation) and one per channel (hold).
 const FRICTION_EVENTS: usize = NA;
 
-const NE: usize = FRICTION_EVENTS + NA + NC;
+const NE: usize = FRICTION_EVENTS + NA + NC + NA;
 
 /// The parameters' numbers one step uses.
 struct Consts {
@@ -474,6 +487,9 @@ struct Pi {
     sat: [i8; NA],
     hold: [bool; NC],
     err_sign: [f64; NC],
+    slide: [bool; NA],
+    sat_offset: [f64; NA],
+    slide_offset: [f64; NA],
 }
 
 impl Pi {
@@ -481,6 +497,9 @@ impl Pi {
         sat: [0; NA],
         hold: [false; NC],
         err_sign: [0.0; NC],
+        slide: [false; NA],
+        sat_offset: [0.0; NA],
+        slide_offset: [0.0; NA],
     };
 }
 
@@ -539,6 +558,9 @@ fn store(mode: &Mode, full: &Full) -> State {
         saturated: mode.pi.sat,
         hold: mode.pi.hold,
         error_sign: mode.pi.err_sign,
+        slide: mode.pi.slide,
+        saturation_offset: mode.pi.sat_offset,
+        slide_offset: mode.pi.slide_offset,
     }
 }
 
@@ -993,6 +1015,16 @@ impl Run<'_> {
             for ch in 0..NC {
                 rate[INTEGRAL + ch] = if mode.pi.hold[ch] { 0.0 } else { point.err[ch] };
             }
+            let (_, lambda) = self.sliding(mode, &point);
+            for i in 0..NA {
+                if mode.pi.slide[i] {
+                    for ch in 0..NC {
+                        if self.pushes(i, mode.pi.sat[i], ch, &point.err) {
+                            rate[INTEGRAL + ch] = lambda[i] * point.err[ch];
+                        }
+                    }
+                }
+            }
         }
         rate
     }
@@ -1033,7 +1065,10 @@ impl Run<'_> {
         t: f64,
         y: &[f64; NY],
     ) -> [f64; NE] {
-        let point = self.evaluate_with::<FREE>(mode, t, y, !FREE && mode.ns > 0);
+        let point = self
+            .evaluate_with::<
+                FREE,
+            >(mode, t, y, (!FREE && mode.ns > 0) || mode.pi.slide.iter().any(|&s| s));
         let mut out = [f64::INFINITY; NE];
         for i in 0..NA {
             out[i] = if !FREE && mode.stuck[i] {
@@ -1044,18 +1079,19 @@ impl Run<'_> {
             };
         }
         if let Input::Setpoint(_) = self.input {
-            let limit = self.c.limit;
+            let (slide, _) = self.sliding(mode, &point);
+            let values = self.saturation_values(&mode.pi, &point.commands, &slide);
             for i in 0..NA {
-                let u = point.commands[i];
-                let s = mode.pi.sat[i];
-                out[FRICTION_EVENTS + i] = if s == 0 {
-                    limit * limit - u * u
-                } else {
-                    f64::from(s) * u - limit
-                };
+                out[FRICTION_EVENTS + i] = values[i] - mode.pi.sat_offset[i];
             }
             for ch in 0..NC {
                 out[FRICTION_EVENTS + NA + ch] = mode.pi.err_sign[ch] * point.err[ch];
+            }
+            for i in 0..NA {
+                if mode.pi.slide[i] {
+                    out[FRICTION_EVENTS + NA + NC + i] = slide[i].1
+                        - mode.pi.slide_offset[i];
+                }
             }
         }
         let _ = (&point, &mode.rim_offset);
@@ -1168,7 +1204,8 @@ impl Run<'_> {
     /// Re-resolves the mode at `t` and projects `y` on it.
     fn switch(&self, mode: &mut Mode, y: &mut [f64; NY], t: f64) {
         let full = expand(mode, y);
-        let (next, reduced) = self.resolve(t, &full, &mode.stuck, &mode.dir, Some(y));
+        let (next, reduced) = self
+            .resolve(t, &full, &mode.stuck, &mode.dir, Some(y), Some(mode.pi));
         *y = reduced;
         *mode = next;
     }
@@ -1183,6 +1220,7 @@ impl Run<'_> {
         stuck: &[bool; NA],
         dir: &[f64; NA],
         current: Option<&[f64; NY]>,
+        prev: Option<Pi>,
     ) -> (Mode, [f64; NY]) {
         let mut pi = Pi::LINEAR;
         if let Input::Setpoint(w) = self.input {
@@ -1215,7 +1253,12 @@ impl Run<'_> {
                 settled = self.settle(t, full, stuck, dir, pi, current);
             }
         }
-        (settled.0, settled.1)
+        let (mode, y) = (settled.0, settled.1);
+        let mut mode = mode;
+        if let Some(prev) = prev {
+            self.settle_limits(t, &mut mode, &y, &prev);
+        }
+        (mode, y)
     }
     /// The friction part of `resolve` for the controller mode `pi`:
     /// the candidates stick unless they need more than `F_s`; the one
@@ -1275,11 +1318,20 @@ impl Run<'_> {
     /// (`pi_loop.rs`, `PiLoop::mode`).
     fn pi_mode(&self, err: &[f64; NC], commands: &[f64; NA]) -> Pi {
         let c = &self.c;
-        let mut pi = Pi::LINEAR;
+        let mut sat = [0; NA];
         for i in 0..NA {
             let u = commands[i];
-            pi.sat[i] = if u > c.limit { 1 } else if u < -c.limit { -1 } else { 0 };
+            sat[i] = if u > c.limit { 1 } else if u < -c.limit { -1 } else { 0 };
         }
+        self.pi_mode_with(err, sat, [false; NA])
+    }
+    /// The loop's mode with the saturation `sat` and the sliding
+    /// wheels `slide` given (`pi_loop.rs`, `PiLoop::mode_with`).
+    fn pi_mode_with(&self, err: &[f64; NC], sat: [i8; NA], slide: [bool; NA]) -> Pi {
+        let c = &self.c;
+        let mut pi = Pi::LINEAR;
+        pi.sat = sat;
+        pi.slide = slide;
         for ch in 0..NC {
             for i in 0..NA {
                 let push = f64::from(pi.sat[i]) * c.alloc[i][ch] * c.ki[ch];
@@ -1296,5 +1348,172 @@ impl Run<'_> {
             }
         }
         pi
+    }
+    /// Whether integrating channel `ch`'s error pushes wheel `i`,
+    /// saturated at `s`, further into saturation (`PiLoop::pushes`).
+    fn pushes(&self, i: usize, s: i8, ch: usize, err: &[f64; NC]) -> bool {
+        f64::from(s) * self.c.alloc[i][ch] * self.c.ki[ch] * err[ch] > 0.0
+    }
+    /// Per sliding wheel of `mode` at `point`: the rates `(d_hold,
+    /// d_int)` of `s u` with its channels held and integrating, and
+    /// the fraction of their errors they integrate
+    /// (`hybrid.rs`, `sliding_into`; `PiLoop::slide_rates`).
+    fn sliding(&self, mode: &Mode, point: &Point) -> ([(f64, f64); NA], [f64; NA]) {
+        let mut rates = [(0.0, 0.0); NA];
+        let mut lambda = [0.0; NA];
+        if !mode.pi.slide.iter().any(|&s| s) {
+            return (rates, lambda);
+        }
+        let c = &self.c;
+        let m = if mode.ns == 0 { K } else { mode.m };
+        let mut z_dot = [0.0; K];
+        for j in 0..m {
+            let mut s = 0.0;
+            for r in 0..K {
+                s += mode.reduced[j][r] * point.general[r];
+            }
+            z_dot[j] = s;
+        }
+        let mut eta_dot = [0.0; K];
+        for r in 0..K {
+            let mut s = 0.0;
+            for j in 0..m {
+                s += mode.basis[r][j] * z_dot[j];
+            }
+            eta_dot[r] = s;
+        }
+        let measured_rate = eta_dot;
+        let mut err_rate = [0.0; NC];
+        for ch in 0..NC {
+            err_rate[ch] = -measured_rate[ch];
+        }
+        for i in 0..NA {
+            if mode.pi.slide[i] {
+                let s = mode.pi.sat[i];
+                let mut d_hold = 0.0;
+                let mut gain = 0.0;
+                for ch in 0..NC {
+                    let a = c.alloc[i][ch];
+                    let rate = if mode.pi.hold[ch] { 0.0 } else { point.err[ch] };
+                    d_hold += a * (c.kp[ch] * err_rate[ch] + c.ki[ch] * rate);
+                    if self.pushes(i, s, ch, &point.err) {
+                        gain += a * c.ki[ch] * point.err[ch];
+                    }
+                }
+                let s = f64::from(s);
+                let (d_hold, d_int) = (s * d_hold, s * (d_hold + gain));
+                rates[i] = (d_hold, d_int);
+                lambda[i] = if d_int > d_hold {
+                    (-d_hold / (d_int - d_hold)).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+            }
+        }
+        (rates, lambda)
+    }
+    /// Each wheel's saturation event value without its offset:
+    /// `limit^2 - u^2` linear, `s u - limit` saturated, `-d_hold`
+    /// sliding (`PiLoop::event_values`).
+    fn saturation_values(
+        &self,
+        pi: &Pi,
+        commands: &[f64; NA],
+        slide: &[(f64, f64); NA],
+    ) -> [f64; NA] {
+        let limit = self.c.limit;
+        let mut out = [0.0; NA];
+        for i in 0..NA {
+            let u = commands[i];
+            let s = pi.sat[i];
+            out[i] = if pi.slide[i] {
+                -slide[i].0
+            } else if s == 0 {
+                limit * limit - u * u
+            } else {
+                f64::from(s) * u - limit
+            };
+        }
+        out
+    }
+    /// `current` with wheel `i` on its limit at `s` decided by its
+    /// rates: saturated, linear or sliding (`hybrid.rs`,
+    /// `limit_decision`).
+    fn limit_decision(
+        &self,
+        err: &[f64; NC],
+        current: &Pi,
+        i: usize,
+        s: i8,
+        rates: (f64, f64),
+    ) -> Pi {
+        let (d_hold, d_int) = rates;
+        let mut sat = current.sat;
+        let mut slide = current.slide;
+        sat[i] = if d_hold < 0.0 && d_int <= 0.0 { 0 } else { s };
+        slide[i] = d_hold < 0.0 && d_int > 0.0;
+        self.pi_mode_with(err, sat, slide)
+    }
+    /// The controller part of `resolve` for the wheels on their
+    /// force limit, decided by their rates, then the offsets of the
+    /// controller's wheel events on `y` (`hybrid.rs`,
+    /// `settle_limits`).
+    fn settle_limits(&self, t: f64, mode: &mut Mode, y: &[f64; NY], prev: &Pi) {
+        let Input::Setpoint(_) = self.input else { return };
+        let mut current = mode.pi;
+        mode.pi = *prev;
+        let before = self.evaluate::<false>(mode, t, y);
+        let err = before.err;
+        let (before_rates, _) = self.sliding(mode, &before);
+        for i in 0..NA {
+            if prev.slide[i] {
+                current = self
+                    .limit_decision(&err, &current, i, prev.sat[i], before_rates[i]);
+            }
+        }
+        for i in 0..NA {
+            if prev.slide[i] || prev.sat[i] == current.sat[i] {
+                continue;
+            }
+            let s = if current.sat[i] != 0 { current.sat[i] } else { prev.sat[i] };
+            let mut held = false;
+            let mut shared = false;
+            for ch in 0..NC {
+                if self.pushes(i, s, ch, &err) {
+                    held = true;
+                    for j in 0..NA {
+                        if j != i && current.sat[j] != 0
+                            && self.pushes(j, current.sat[j], ch, &err)
+                        {
+                            shared = true;
+                        }
+                    }
+                }
+            }
+            if !held || shared {
+                continue;
+            }
+            let mut sat = current.sat;
+            let mut slide = current.slide;
+            sat[i] = s;
+            slide[i] = true;
+            mode.pi = self.pi_mode_with(&err, sat, slide);
+            let p = self.evaluate::<false>(mode, t, y);
+            let rates = self.sliding(mode, &p).0[i];
+            current = self.limit_decision(&err, &current, i, s, rates);
+        }
+        mode.pi = current;
+        let p = self.evaluate::<false>(mode, t, y);
+        let (rates, _) = self.sliding(mode, &p);
+        let values = self.saturation_values(&current, &p.commands, &rates);
+        for i in 0..NA {
+            current.sat_offset[i] = values[i].min(0.0);
+            current.slide_offset[i] = if current.slide[i] {
+                rates[i].1.min(0.0)
+            } else {
+                0.0
+            };
+        }
+        mode.pi = current;
     }
 }

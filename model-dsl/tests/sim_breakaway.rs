@@ -12,12 +12,14 @@
 //! state the mode starts from, or it fires at once and the wheel sticks and
 //! breaks away again at one instant until the simulator gives up.
 
+mod sim_support;
+
+use model_dsl::model::LoopKind;
 use model_dsl::runtime::Runtime;
-use model_dsl::sim::{
-    simulate, Drive, EventKind, InitialState, Integrator, Scenario, SimConfig, SimError, Trajectory,
-};
+use model_dsl::sim::{Drive, EventKind, Integrator, Trajectory};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use sim_support::simulate_shipped;
 use std::collections::BTreeMap;
 
 const MU_S: f64 = 0.06;
@@ -26,36 +28,13 @@ const G: f64 = 9.81;
 
 const OMNI3: &str = include_str!("../../models/omni3.chassis");
 
-/// `source`'s robot from rest for `duration` seconds under `drive`.
-fn simulate_model(
-    source: &str,
-    drive: Drive,
-    duration: f64,
-    integrator: Integrator,
-) -> Result<Trajectory, SimError> {
-    let model = model_dsl::parse_str(source).expect("a shipped model parses");
-    let rt = Runtime::new(&model, &BTreeMap::new()).expect("a shipped model has dynamics");
-    let scenario = Scenario {
-        drive,
-        friction: rt.friction.clone(),
-        initial: InitialState::default(),
-    };
-    let config = SimConfig {
-        duration,
-        dt: 1e-3,
-        integrator,
-        locate_events: true,
-    };
-    simulate(&rt.plant, &scenario, &config)
-}
-
 fn run(integrator: Integrator) -> Trajectory {
     let drive = Drive::OpenLoop(vec![
         vec![(0.0, 0.0), (1.0, 0.8)],
         vec![(0.0, 0.5)],
         Vec::new(),
     ]);
-    simulate_model(OMNI3, drive, 1.0, integrator).expect("the run settles every mode switch")
+    simulate_shipped(OMNI3, drive, 1.0, integrator).expect("the run settles every mode switch")
 }
 
 #[test]
@@ -105,7 +84,7 @@ fn one_wheel_breaks_away_once_while_another_stays_stuck() {
 #[test]
 fn held_wheels_break_away_one_at_a_time() {
     let drive = Drive::OpenLoop(vec![vec![(0.25, 0.709)], Vec::new(), vec![(1.0, -0.062)]]);
-    let traj = simulate_model(OMNI3, drive, 2.0, DOPRI).expect("the run settles");
+    let traj = simulate_shipped(OMNI3, drive, 2.0, DOPRI).expect("the run settles");
     let kinds: Vec<_> = traj.events.iter().map(|e| (e.kind, e.index)).collect();
     assert_eq!(
         kinds,
@@ -122,12 +101,14 @@ const DOPRI: Integrator = Integrator::DormandPrince {
     atol: 1e-12,
 };
 
-/// Random piecewise-linear forces on every shipped model with friction,
-/// from rest for 2 s, RK4 and Dormand-Prince: the stick/slip modes always
-/// settle (no "do not settle" error), whatever sticks and breaks away when.
-/// A fixed ChaCha seed makes CI run the same cases every time.
+/// Random piecewise-linear forces or random setpoints of the model's own
+/// PI loop, on every shipped model with friction, from rest for 2 s, RK4
+/// and Dormand-Prince: the stick/slip and controller modes always settle
+/// (no "do not settle" error), whatever sticks, breaks away, saturates or
+/// slides along the force limit when. A fixed ChaCha seed makes CI run the
+/// same cases every time.
 #[test]
-fn random_forces_on_the_shipped_models_always_settle() {
+fn random_drives_on_the_shipped_models_always_settle() {
     const SEED: [u8; 32] = *b"chassis breakaway proptest seed1";
     let models = [
         include_str!("../../models/paper_diff_drive.chassis"),
@@ -136,39 +117,56 @@ fn random_forces_on_the_shipped_models_always_settle() {
         include_str!("../../models/mecanum4.chassis"),
     ];
     let knots = prop::collection::vec((0u8..=6, -1.5f64..1.5), 0..=3);
+    let setpoint = prop::collection::vec(-2.0f64..2.0, 4);
     let case = (
         0..models.len(),
         prop::collection::vec(knots, 4),
+        prop::option::of(setpoint),
         any::<bool>(),
     );
     let config = Config {
-        cases: 48,
+        cases: 64,
         failure_persistence: None,
         rng_algorithm: RngAlgorithm::ChaCha,
         ..Config::default()
     };
     let mut runner =
         TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &SEED));
-    let result = runner.run(&case, |(m, wheels, rk4)| {
+    let result = runner.run(&case, |(m, wheels, setpoint, rk4)| {
         let source = models[m];
         let model = model_dsl::parse_str(source).unwrap();
-        let n = model.wheels.iter().filter(|w| w.actuated).count();
-        let forces = wheels[..n]
-            .iter()
-            .map(|ks| {
-                let mut ks: Vec<(f64, f64)> =
-                    ks.iter().map(|&(t, f)| (0.25 * f64::from(t), f)).collect();
-                ks.sort_by(|a, b| a.0.total_cmp(&b.0));
-                ks.dedup_by(|a, b| a.0 == b.0);
-                ks
-            })
-            .collect();
+        let rt = Runtime::new(&model, &BTreeMap::new()).unwrap();
+        let n = rt.dynamics.wheels.len();
+        let drive = match (setpoint, &rt.controller) {
+            (Some(w), Some(controller)) => {
+                let channels = match controller.loop_kind {
+                    LoopKind::Body => rt.dynamics.eta.len(),
+                    LoopKind::Wheels => n,
+                };
+                Drive::ClosedLoop {
+                    setpoint: w[..channels].to_vec(),
+                    controller: controller.clone(),
+                }
+            }
+            _ => Drive::OpenLoop(
+                wheels[..n]
+                    .iter()
+                    .map(|ks| {
+                        let mut ks: Vec<(f64, f64)> =
+                            ks.iter().map(|&(t, f)| (0.25 * f64::from(t), f)).collect();
+                        ks.sort_by(|a, b| a.0.total_cmp(&b.0));
+                        ks.dedup_by(|a, b| a.0 == b.0);
+                        ks
+                    })
+                    .collect(),
+            ),
+        };
         let integrator = if rk4 {
             Integrator::Rk4 { step: 1e-3 }
         } else {
             DOPRI
         };
-        let run = simulate_model(source, Drive::OpenLoop(forces), 2.0, integrator);
+        let run = simulate_shipped(source, drive, 2.0, integrator);
         prop_assert!(run.is_ok(), "{}: {:?}", model.name, run.err());
         Ok(())
     });

@@ -77,7 +77,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
     let integral_len = if controller { quote!(NC) } else { quote!(0) };
     let friction_events = if friction { quote!(NA) } else { quote!(0) };
     let events = if controller {
-        quote!(FRICTION_EVENTS + NA + NC)
+        quote!(FRICTION_EVENTS + NA + NC + NA)
     } else {
         quote!(FRICTION_EVENTS)
     };
@@ -97,6 +97,16 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             /// Per channel: the sign of its error when the mode began, `0`
             /// when no saturated wheel depends on it.
             pub error_sign: [#f; NC],
+            /// Per wheel: saturated and sliding along its limit, the channels
+            /// it holds integrating the part of their errors that keeps its
+            /// command on the limit.
+            pub slide: [bool; NA],
+            /// Per wheel: its saturation event's value when the mode began,
+            /// if negative; the event counts from there.
+            pub saturation_offset: [#f; NA],
+            /// Per sliding wheel: the value of its slide's end event when the
+            /// slide began, if negative.
+            pub slide_offset: [#f; NA],
         }
     });
     let input_setpoint = controller.then(|| {
@@ -155,10 +165,20 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
                 sat: [i8; NA],
                 hold: [bool; NC],
                 err_sign: [#f; NC],
+                slide: [bool; NA],
+                sat_offset: [#f; NA],
+                slide_offset: [#f; NA],
             }
 
             impl Pi {
-                const LINEAR: Pi = Pi { sat: [0; NA], hold: [false; NC], err_sign: [0.0; NC] };
+                const LINEAR: Pi = Pi {
+                    sat: [0; NA],
+                    hold: [false; NC],
+                    err_sign: [0.0; NC],
+                    slide: [false; NA],
+                    sat_offset: [0.0; NA],
+                    slide_offset: [0.0; NA],
+                };
             }
         }
     } else {
@@ -175,7 +195,10 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
         quote!(Pi {
             sat: s.saturated,
             hold: s.hold,
-            err_sign: s.error_sign
+            err_sign: s.error_sign,
+            slide: s.slide,
+            sat_offset: s.saturation_offset,
+            slide_offset: s.slide_offset
         })
     } else {
         quote!(Pi)
@@ -186,6 +209,9 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             saturated: mode.pi.sat,
             hold: mode.pi.hold,
             error_sign: mode.pi.err_sign,
+            slide: mode.pi.slide,
+            saturation_offset: mode.pi.sat_offset,
+            slide_offset: mode.pi.slide_offset,
         }
     });
     let integral_of_state = if controller {
@@ -199,6 +225,11 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
         Some(true) => quote!(eta),
         _ => quote!(rim),
     };
+    let measured_rate = match features.controller {
+        Some(true) => quote!(let measured_rate = eta_dot;),
+        _ => quote!(let measured_rate = self.rim_speeds(&eta_dot, &mode.stuck);),
+    };
+    let slide_forces = controller.then(|| quote!(|| mode.pi.slide.iter().any(|&s| s)));
     let measured_now = match features.controller {
         Some(true) => quote!(let eta = full.eta;),
         _ => quote!(let rim = self.rim_speeds(&full.eta, stuck);),
@@ -252,6 +283,16 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
                 for ch in 0..NC {
                     rate[INTEGRAL + ch] = if mode.pi.hold[ch] { 0.0 } else { point.err[ch] };
                 }
+                let (_, lambda) = self.sliding(mode, &point);
+                for i in 0..NA {
+                    if mode.pi.slide[i] {
+                        for ch in 0..NC {
+                            if self.pushes(i, mode.pi.sat[i], ch, &point.err) {
+                                rate[INTEGRAL + ch] = lambda[i] * point.err[ch];
+                            }
+                        }
+                    }
+                }
             }
         }
     });
@@ -270,14 +311,18 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
     let pi_event_values = controller.then(|| {
         quote! {
             if let Input::Setpoint(_) = self.input {
-                let limit = self.c.limit;
+                let (slide, _) = self.sliding(mode, &point);
+                let values = self.saturation_values(&mode.pi, &point.commands, &slide);
                 for i in 0..NA {
-                    let u = point.commands[i];
-                    let s = mode.pi.sat[i];
-                    out[FRICTION_EVENTS + i] = if s == 0 { limit * limit - u * u } else { #f::from(s) * u - limit };
+                    out[FRICTION_EVENTS + i] = values[i] - mode.pi.sat_offset[i];
                 }
                 for ch in 0..NC {
                     out[FRICTION_EVENTS + NA + ch] = mode.pi.err_sign[ch] * point.err[ch];
+                }
+                for i in 0..NA {
+                    if mode.pi.slide[i] {
+                        out[FRICTION_EVENTS + NA + NC + i] = slide[i].1 - mode.pi.slide_offset[i];
+                    }
                 }
             }
         }
@@ -288,11 +333,21 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             /// (`pi_loop.rs`, `PiLoop::mode`).
             fn pi_mode(&self, err: &[#f; NC], commands: &[#f; NA]) -> Pi {
                 let c = &self.c;
-                let mut pi = Pi::LINEAR;
+                let mut sat = [0; NA];
                 for i in 0..NA {
                     let u = commands[i];
-                    pi.sat[i] = if u > c.limit { 1 } else if u < -c.limit { -1 } else { 0 };
+                    sat[i] = if u > c.limit { 1 } else if u < -c.limit { -1 } else { 0 };
                 }
+                self.pi_mode_with(err, sat, [false; NA])
+            }
+
+            /// The loop's mode with the saturation `sat` and the sliding
+            /// wheels `slide` given (`pi_loop.rs`, `PiLoop::mode_with`).
+            fn pi_mode_with(&self, err: &[#f; NC], sat: [i8; NA], slide: [bool; NA]) -> Pi {
+                let c = &self.c;
+                let mut pi = Pi::LINEAR;
+                pi.sat = sat;
+                pi.slide = slide;
                 for ch in 0..NC {
                     for i in 0..NA {
                         let push = #f::from(pi.sat[i]) * c.alloc[i][ch] * c.ki[ch];
@@ -305,6 +360,159 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
                     }
                 }
                 pi
+            }
+
+            /// Whether integrating channel `ch`'s error pushes wheel `i`,
+            /// saturated at `s`, further into saturation (`PiLoop::pushes`).
+            fn pushes(&self, i: usize, s: i8, ch: usize, err: &[#f; NC]) -> bool {
+                #f::from(s) * self.c.alloc[i][ch] * self.c.ki[ch] * err[ch] > 0.0
+            }
+
+            /// Per sliding wheel of `mode` at `point`: the rates `(d_hold,
+            /// d_int)` of `s u` with its channels held and integrating, and
+            /// the fraction of their errors they integrate
+            /// (`hybrid.rs`, `sliding_into`; `PiLoop::slide_rates`).
+            fn sliding(&self, mode: &Mode, point: &Point) -> ([(#f, #f); NA], [#f; NA]) {
+                let mut rates = [(0.0, 0.0); NA];
+                let mut lambda = [0.0; NA];
+                if !mode.pi.slide.iter().any(|&s| s) {
+                    return (rates, lambda);
+                }
+                let c = &self.c;
+                let m = if mode.ns == 0 { K } else { mode.m };
+                let mut z_dot = [0.0; K];
+                for j in 0..m {
+                    let mut s = 0.0;
+                    for r in 0..K {
+                        s += mode.reduced[j][r] * point.general[r];
+                    }
+                    z_dot[j] = s;
+                }
+                let mut eta_dot = [0.0; K];
+                for r in 0..K {
+                    let mut s = 0.0;
+                    for j in 0..m {
+                        s += mode.basis[r][j] * z_dot[j];
+                    }
+                    eta_dot[r] = s;
+                }
+                #measured_rate
+                let mut err_rate = [0.0; NC];
+                for ch in 0..NC {
+                    err_rate[ch] = -measured_rate[ch];
+                }
+                for i in 0..NA {
+                    if mode.pi.slide[i] {
+                        let s = mode.pi.sat[i];
+                        let mut d_hold = 0.0;
+                        let mut gain = 0.0;
+                        for ch in 0..NC {
+                            let a = c.alloc[i][ch];
+                            let rate = if mode.pi.hold[ch] { 0.0 } else { point.err[ch] };
+                            d_hold += a * (c.kp[ch] * err_rate[ch] + c.ki[ch] * rate);
+                            if self.pushes(i, s, ch, &point.err) {
+                                gain += a * c.ki[ch] * point.err[ch];
+                            }
+                        }
+                        let s = #f::from(s);
+                        let (d_hold, d_int) = (s * d_hold, s * (d_hold + gain));
+                        rates[i] = (d_hold, d_int);
+                        lambda[i] = if d_int > d_hold {
+                            (-d_hold / (d_int - d_hold)).clamp(0.0, 1.0)
+                        } else {
+                            0.0
+                        };
+                    }
+                }
+                (rates, lambda)
+            }
+
+            /// Each wheel's saturation event value without its offset:
+            /// `limit^2 - u^2` linear, `s u - limit` saturated, `-d_hold`
+            /// sliding (`PiLoop::event_values`).
+            fn saturation_values(&self, pi: &Pi, commands: &[#f; NA], slide: &[(#f, #f); NA]) -> [#f; NA] {
+                let limit = self.c.limit;
+                let mut out = [0.0; NA];
+                for i in 0..NA {
+                    let u = commands[i];
+                    let s = pi.sat[i];
+                    out[i] = if pi.slide[i] {
+                        -slide[i].0
+                    } else if s == 0 {
+                        limit * limit - u * u
+                    } else {
+                        #f::from(s) * u - limit
+                    };
+                }
+                out
+            }
+
+            /// `current` with wheel `i` on its limit at `s` decided by its
+            /// rates: saturated, linear or sliding (`hybrid.rs`,
+            /// `limit_decision`).
+            fn limit_decision(&self, err: &[#f; NC], current: &Pi, i: usize, s: i8, rates: (#f, #f)) -> Pi {
+                let (d_hold, d_int) = rates;
+                let mut sat = current.sat;
+                let mut slide = current.slide;
+                sat[i] = if d_hold < 0.0 && d_int <= 0.0 { 0 } else { s };
+                slide[i] = d_hold < 0.0 && d_int > 0.0;
+                self.pi_mode_with(err, sat, slide)
+            }
+
+            /// The controller part of `resolve` for the wheels on their
+            /// force limit, decided by their rates, then the offsets of the
+            /// controller's wheel events on `y` (`hybrid.rs`,
+            /// `settle_limits`).
+            fn settle_limits(&self, t: #f, mode: &mut Mode, y: &[#f; NY], prev: &Pi) {
+                let Input::Setpoint(_) = self.input else { return };
+                let mut current = mode.pi;
+                mode.pi = *prev;
+                let before = self.evaluate::<false>(mode, t, y);
+                let err = before.err;
+                let (before_rates, _) = self.sliding(mode, &before);
+                for i in 0..NA {
+                    if prev.slide[i] {
+                        current = self.limit_decision(&err, &current, i, prev.sat[i], before_rates[i]);
+                    }
+                }
+                for i in 0..NA {
+                    if prev.slide[i] || prev.sat[i] == current.sat[i] {
+                        continue;
+                    }
+                    let s = if current.sat[i] != 0 { current.sat[i] } else { prev.sat[i] };
+                    let mut held = false;
+                    let mut shared = false;
+                    for ch in 0..NC {
+                        if self.pushes(i, s, ch, &err) {
+                            held = true;
+                            for j in 0..NA {
+                                if j != i && current.sat[j] != 0 && self.pushes(j, current.sat[j], ch, &err) {
+                                    shared = true;
+                                }
+                            }
+                        }
+                    }
+                    if !held || shared {
+                        continue;
+                    }
+                    let mut sat = current.sat;
+                    let mut slide = current.slide;
+                    sat[i] = s;
+                    slide[i] = true;
+                    mode.pi = self.pi_mode_with(&err, sat, slide);
+                    let p = self.evaluate::<false>(mode, t, y);
+                    let rates = self.sliding(mode, &p).0[i];
+                    current = self.limit_decision(&err, &current, i, s, rates);
+                }
+                mode.pi = current;
+                let p = self.evaluate::<false>(mode, t, y);
+                let (rates, _) = self.sliding(mode, &p);
+                let values = self.saturation_values(&current, &p.commands, &rates);
+                for i in 0..NA {
+                    current.sat_offset[i] = values[i].min(0.0);
+                    current.slide_offset[i] = if current.slide[i] { rates[i].1.min(0.0) } else { 0.0 };
+                }
+                mode.pi = current;
             }
         }
     });
@@ -331,6 +539,21 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
     } else {
         quote!(let pi = Pi::LINEAR;)
     };
+    // A closed loop settles the wheels on their force limit last.
+    let settle_limits = if controller {
+        quote! {
+            let mut mode = mode;
+            if let Some(prev) = prev {
+                self.settle_limits(t, &mut mode, &y, &prev);
+            }
+            (mode, y)
+        }
+    } else {
+        quote! {
+            let _ = prev;
+            (mode, y)
+        }
+    };
     let resolve_body = if friction {
         let passes = controller.then(|| {
             quote! {
@@ -354,14 +577,18 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
         quote! {
             #binding = self.settle(t, full, stuck, dir, pi, current);
             #passes
-            (settled.0, settled.1)
+            let (mode, y) = (settled.0, settled.1);
+            #settle_limits
         }
     } else {
         quote! {
-            let _ = (t, stuck, dir, current);
+            let _ = (t, stuck, dir);
             let mode = self.build_mode([false; NA], [0.0; NA], pi);
-            let y = reduce(&mode, full);
-            (mode, y)
+            let y = match current {
+                Some(y) => *y,
+                None => reduce(&mode, full),
+            };
+            #settle_limits
         }
     };
     let settle_fn = friction.then(|| {
@@ -491,7 +718,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             for i in 0..NA {
                 dir[i] = sign(rim[i]);
             }
-            let (mode, y) = run.resolve(0.0, &full, &[false; NA], &dir, None);
+            let (mode, y) = run.resolve(0.0, &full, &[false; NA], &dir, None, None);
             store(&mode, &expand(&mode, &y))
         }
 
@@ -1062,7 +1289,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             /// controller's are `+inf` in open loop.
             #[inline(always)]
             fn event_values<const FREE: bool>(&self, mode: &Mode, t: #f, y: &[#f; NY]) -> [#f; NE] {
-                let point = self.evaluate_with::<FREE>(mode, t, y, !FREE && mode.ns > 0);
+                let point = self.evaluate_with::<FREE>(mode, t, y, (!FREE && mode.ns > 0) #slide_forces);
                 let mut out = [#f::INFINITY; NE];
                 #friction_event_values
                 #pi_event_values
@@ -1160,7 +1387,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             /// Re-resolves the mode at `t` and projects `y` on it.
             fn switch(&self, mode: &mut Mode, y: &mut [#f; NY], t: #f) {
                 let full = expand(mode, y);
-                let (next, reduced) = self.resolve(t, &full, &mode.stuck, &mode.dir, Some(y));
+                let (next, reduced) = self.resolve(t, &full, &mode.stuck, &mode.dir, Some(y), Some(mode.pi));
                 *y = reduced;
                 *mode = next;
             }
@@ -1176,6 +1403,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
                 stuck: &[bool; NA],
                 dir: &[#f; NA],
                 current: Option<&[#f; NY]>,
+                prev: Option<Pi>,
             ) -> (Mode, [#f; NY]) {
                 #resolve_initial_pi
                 #resolve_body

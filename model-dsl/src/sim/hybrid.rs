@@ -54,6 +54,7 @@ use super::friction::FrictionLaw;
 use super::input::PiecewiseLinear;
 use super::pi_loop::{pseudo_inverse, PiLoop, PiMode};
 use super::{Plant, SimError};
+use crate::model::LoopKind;
 use nalgebra::{DMatrix, DVector};
 
 /// What drives the robot.
@@ -114,11 +115,14 @@ pub(crate) struct Mode {
 }
 
 /// The mode a switch comes from: its stuck set, its sliding directions,
-/// and the reduced state in it (none at the start of a run).
+/// the reduced state in it and its controller mode (no state and no
+/// controller mode at the start of a run).
 pub(crate) struct Origin<'a> {
     pub stuck: &'a [bool],
     pub dir: &'a [f64],
     pub y: Option<&'a [f64]>,
+    /// The controller's mode there.
+    pub pi: Option<&'a PiMode>,
 }
 
 /// Everything known at one instant of a mode.
@@ -129,11 +133,17 @@ pub(crate) struct Point {
     pub force: Vec<f64>,
     pub friction: Vec<f64>,
     err: Vec<f64>,
-    commands: Vec<f64>,
+    pub commands: Vec<f64>,
     /// The generalised force `B (F - F_fr)_free - bias`.
     general: Vec<f64>,
     /// `general` with the stuck wheels' traction added.
     with_stuck: Vec<f64>,
+    /// Per wheel sliding along its limit: `(d_hold, d_int)` of
+    /// `PiLoop::slide_rates`; empty when none slides.
+    slide: Vec<(f64, f64)>,
+    /// Per wheel: the fraction of their errors its held channels integrate
+    /// while it slides.
+    lambda: Vec<f64>,
 }
 
 impl<'a> System<'a> {
@@ -426,6 +436,7 @@ impl<'a> System<'a> {
                     .sum();
             }
         }
+        self.sliding_into(mode, p);
         if let Some(rate) = rate {
             let [vx, vy, w] = self.plant.body_velocity(&p.eta);
             let (sin, cos) = y[2].sin_cos();
@@ -433,14 +444,60 @@ impl<'a> System<'a> {
             rate[1] = sin * vx + cos * vy;
             rate[2] = w;
             for j in 0..(o1 - 3) {
-                rate[3 + j] = (0..self.k).map(|r| mode.reduced[(j, r)] * general[r]).sum();
+                rate[3 + j] = (0..self.k)
+                    .map(|r| mode.reduced[(j, r)] * p.general[r])
+                    .sum();
             }
             for i in 0..self.n {
                 rate[o1 + i] = p.rim[i] / self.radius[i];
             }
             if let (Forcing::Closed(pi), Some(pi_mode)) = (&self.forcing, &mode.pi) {
-                pi.integral_rates(&p.err, pi_mode, &mut rate[o2..]);
+                pi.integral_rates(&p.err, pi_mode, &p.lambda, &mut rate[o2..]);
             }
+        }
+    }
+
+    /// The sliding wheels' rates (`PiLoop::slide_rates`) and integration
+    /// fractions into `p`, from the generalised force already in it; empty
+    /// when no wheel slides along its limit.
+    fn sliding_into(&self, mode: &Mode, p: &mut Point) {
+        p.slide.clear();
+        p.lambda.clear();
+        let (Forcing::Closed(pi), Some(pi_mode)) = (&self.forcing, &mode.pi) else {
+            return;
+        };
+        if !pi_mode.slide.iter().any(|&s| s) {
+            return;
+        }
+        let m = mode.basis.ncols();
+        let z_dot: Vec<f64> = (0..m)
+            .map(|j| {
+                (0..self.k)
+                    .map(|r| mode.reduced[(j, r)] * p.general[r])
+                    .sum()
+            })
+            .collect();
+        let eta_dot: Vec<f64> = (0..self.k)
+            .map(|r| (0..m).map(|j| mode.basis[(r, j)] * z_dot[j]).sum())
+            .collect();
+        let measured_rate = match pi.loop_kind {
+            LoopKind::Body => eta_dot,
+            LoopKind::Wheels => self.rim_speeds(&eta_dot, &mode.stuck),
+        };
+        // The setpoint is constant: the errors change as the measurements do.
+        let err_rate: Vec<f64> = measured_rate.iter().map(|q| -q).collect();
+        for i in 0..self.n {
+            let (d_hold, d_int) = if pi_mode.slide[i] {
+                pi.slide_rates(i, &p.err, &err_rate, pi_mode)
+            } else {
+                (0.0, 0.0)
+            };
+            p.slide.push((d_hold, d_int));
+            p.lambda.push(if d_int > d_hold {
+                (-d_hold / (d_int - d_hold)).clamp(0.0, 1.0)
+            } else {
+                0.0
+            });
         }
     }
 
@@ -462,7 +519,7 @@ impl<'a> System<'a> {
             }
         }
         if let (Forcing::Closed(pi), Some(pi_mode)) = (&self.forcing, &mode.pi) {
-            pi.event_values(&p.err, &p.commands, pi_mode, out);
+            pi.event_values(&p.err, &p.commands, pi_mode, &p.slide, out);
         }
     }
 
@@ -487,8 +544,12 @@ impl<'a> System<'a> {
             _ => None,
         };
         let Some(laws) = &self.friction else {
-            let mode = self.build_mode(vec![false; self.n], vec![0.0; self.n], pi_mode)?;
-            let y = self.reduce(&mode, full);
+            let mut mode = self.build_mode(vec![false; self.n], vec![0.0; self.n], pi_mode)?;
+            let y = match from.y {
+                Some(y) => y.to_vec(),
+                None => self.reduce(&mode, full),
+            };
+            self.settle_limits(t, &mut mode, &y, from);
             return Ok((mode, y));
         };
         let mut settled = self.settle_friction(laws, t, full, from, pi_mode.clone())?;
@@ -504,8 +565,99 @@ impl<'a> System<'a> {
             pi_mode = next_pi;
             settled = self.settle_friction(laws, t, full, from, pi_mode.clone())?;
         }
-        let (mode, y, _) = settled;
+        let (mut mode, y, _) = settled;
+        self.settle_limits(t, &mut mode, &y, from);
         Ok((mode, y))
+    }
+
+    /// The controller part of `resolve` for the wheels on their force
+    /// limit: those that were sliding along it, or whose saturation just
+    /// switched. The rates of `PiLoop::slide_rates` decide, not the command
+    /// itself, which sits on the limit to rounding: with the channels held
+    /// the command stays beyond it (saturated), with them integrating it
+    /// comes back inside (linear), or neither, and the wheel slides along
+    /// the limit. A wheel that was sliding is decided on the rates of the
+    /// mode it slid in, the values its events saw. A wheel slides only when
+    /// no other saturated wheel holds a channel it holds, so that each held
+    /// channel has one integration fraction. Then the offsets of the
+    /// controller's wheel events are measured on `y`.
+    fn settle_limits(&self, t: f64, mode: &mut Mode, y: &[f64], from: &Origin) {
+        let (Forcing::Closed(pi), Some(prev)) = (&self.forcing, from.pi) else {
+            return;
+        };
+        let Some(mut current) = mode.pi.clone() else {
+            return;
+        };
+        mode.pi = Some(prev.clone());
+        let before = self.evaluate(mode, t, y, None);
+        let err = before.err.clone();
+        for i in (0..self.n).filter(|&i| prev.slide[i]) {
+            current = self.limit_decision(pi, &err, &current, (i, prev.sat[i]), before.slide[i]);
+        }
+        for i in 0..self.n {
+            if prev.slide[i] || prev.sat[i] == current.sat[i] {
+                continue;
+            }
+            let s = if current.sat[i] != 0 {
+                current.sat[i]
+            } else {
+                prev.sat[i]
+            };
+            let held: Vec<usize> = (0..pi.channels())
+                .filter(|&c| pi.pushes(i, s, c, &err))
+                .collect();
+            let shared = (0..self.n).any(|j| {
+                j != i
+                    && current.sat[j] != 0
+                    && held.iter().any(|&c| pi.pushes(j, current.sat[j], c, &err))
+            });
+            if held.is_empty() || shared {
+                continue;
+            }
+            let mut sat = current.sat.clone();
+            let mut slide = current.slide.clone();
+            sat[i] = s;
+            slide[i] = true;
+            mode.pi = Some(pi.mode_with(&err, sat, slide));
+            let rates = self.evaluate(mode, t, y, None).slide[i];
+            current = self.limit_decision(pi, &err, &current, (i, s), rates);
+        }
+        mode.pi = Some(current.clone());
+        let p = self.evaluate(mode, t, y, None);
+        current.sat_offset = pi
+            .saturation_values(&p.commands, &current)
+            .enumerate()
+            .map(|(i, v)| if current.slide[i] { -p.slide[i].0 } else { v }.min(0.0))
+            .collect();
+        current.slide_offset = (0..self.n)
+            .map(|i| {
+                if current.slide[i] {
+                    p.slide[i].1.min(0.0)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        mode.pi = Some(current);
+    }
+
+    /// `current` with wheel `i` on its limit at `s` decided by its rates:
+    /// saturated when holding keeps it beyond the limit (`d_hold >= 0`),
+    /// linear when integrating brings it inside (`d_int <= 0`), sliding
+    /// otherwise.
+    fn limit_decision(
+        &self,
+        pi: &PiLoop,
+        err: &[f64],
+        current: &PiMode,
+        (i, s): (usize, i8),
+        (d_hold, d_int): (f64, f64),
+    ) -> PiMode {
+        let mut sat = current.sat.clone();
+        let mut slide = current.slide.clone();
+        sat[i] = if d_hold < 0.0 && d_int <= 0.0 { 0 } else { s };
+        slide[i] = d_hold < 0.0 && d_int > 0.0;
+        pi.mode_with(err, sat, slide)
     }
 
     /// The friction part of `System::resolve` for a given controller

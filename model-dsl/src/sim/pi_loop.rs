@@ -9,12 +9,19 @@
 //! the sign of each channel's error are part of the simulator's mode, and
 //! their switches are events located in time (see `hybrid.rs`).
 //!
-//! Not modelled: a wheel whose command both modes push back onto the limit
-//! (released, the integrator winds it over; held, the error lets it fall
-//! below). The exact solution then slides along the limit with the
-//! integrator integrating part of the error (Filippov); the simulator
-//! instead switches back and forth at one instant and stops with its
-//! "do not settle" error.
+//! **Sliding along the limit.** A saturated wheel can sit where neither
+//! choice is consistent: with its channels held its command falls back
+//! inside the limit, and with them integrating it climbs straight back over
+//! (`d_hold < 0 < d_int`, `PiLoop::slide_rates`). Switching between the
+//! two would chatter at one instant. The exact (Filippov) solution is a
+//! third state of the wheel: its force is the limit, its command stays on
+//! the limit, and the channels it holds integrate the fraction
+//! `lambda = -d_hold / (d_int - d_hold)` of their errors. It ends when
+//! holding alone keeps the command beyond the limit (`d_hold` reaches 0:
+//! saturated) or integrating alone brings it inside (`d_int` reaches 0:
+//! linear). A wheel slides only when no other saturated wheel holds one of
+//! its channels, so each held channel has one fraction; where two saturated
+//! wheels share a held channel, the switches are taken as before.
 
 use super::SimError;
 use crate::model::LoopKind;
@@ -46,6 +53,17 @@ pub(crate) struct PiMode {
     /// Per channel: the sign of the error when the mode began, `0` if the
     /// channel cannot wind up (no saturated wheel depends on it).
     pub err_sign: Vec<f64>,
+    /// Per wheel: saturated and sliding along its limit, the channels it
+    /// holds integrating the fraction of their errors that keeps its
+    /// command exactly on the limit (see the module docs).
+    pub slide: Vec<bool>,
+    /// Per wheel: the value of its saturation event when the mode began, if
+    /// negative (a command on the limit to rounding, at a switch decided by
+    /// the rates of `slide_rates`); the event counts from there.
+    pub sat_offset: Vec<f64>,
+    /// Per wheel: the value of its `d_int` event when its slide began, if
+    /// negative.
+    pub slide_offset: Vec<f64>,
 }
 
 /// A [`PiConfig`] checked against a plant, with its setpoint.
@@ -164,7 +182,7 @@ impl PiLoop {
     /// exceeds the limit strictly; a channel holds when some saturated wheel
     /// it drives would be pushed further by integrating its error.
     pub fn mode(&self, err: &[f64], commands: &[f64]) -> PiMode {
-        let sat: Vec<i8> = commands
+        let sat = commands
             .iter()
             .map(|&u| {
                 if u > self.limit {
@@ -176,6 +194,12 @@ impl PiLoop {
                 }
             })
             .collect();
+        self.mode_with(err, sat, vec![false; commands.len()])
+    }
+
+    /// The mode with the saturation `sat` and the sliding wheels `slide`
+    /// given, the holds and error signs from them and `err`.
+    pub fn mode_with(&self, err: &[f64], sat: Vec<i8>, slide: Vec<bool>) -> PiMode {
         let mut hold = vec![false; self.channels()];
         let mut err_sign = vec![0.0; self.channels()];
         for c in 0..self.channels() {
@@ -195,34 +219,114 @@ impl PiLoop {
                 }
             }
         }
+        let sat_offset = vec![0.0; sat.len()];
+        let slide_offset = vec![0.0; sat.len()];
         PiMode {
             sat,
             hold,
             err_sign,
+            slide,
+            sat_offset,
+            slide_offset,
         }
     }
 
-    /// The integrators' rates into `out`: the error, or 0 while holding.
-    pub fn integral_rates(&self, err: &[f64], mode: &PiMode, out: &mut [f64]) {
-        for ((rate, &e), &h) in out.iter_mut().zip(err).zip(&mode.hold) {
-            *rate = if h { 0.0 } else { e };
+    /// Whether integrating channel `c`'s error pushes wheel `i`, saturated
+    /// at `s`, further into saturation (the hold rule of `mode_with`).
+    pub fn pushes(&self, i: usize, s: i8, c: usize, err: &[f64]) -> bool {
+        f64::from(s) * self.alloc[(i, c)] * self.ki[c] * err[c] > 0.0
+    }
+
+    /// For wheel `i` of `mode`, saturated at `s`: `(d_hold, d_int)`, the
+    /// rate of `s u_i` with the channels it holds held and with them
+    /// integrating their whole errors, given the errors' rates `err_rate`.
+    /// On the limit, `d_hold < 0 < d_int` is the sliding mode: either
+    /// choice alone would leave the limit towards the other.
+    pub fn slide_rates(
+        &self,
+        i: usize,
+        err: &[f64],
+        err_rate: &[f64],
+        mode: &PiMode,
+    ) -> (f64, f64) {
+        let s = mode.sat[i];
+        let mut d_hold = 0.0;
+        let mut gain = 0.0;
+        for c in 0..self.channels() {
+            let a = self.alloc[(i, c)];
+            let rate = if mode.hold[c] { 0.0 } else { err[c] };
+            d_hold += a * (self.kp[c] * err_rate[c] + self.ki[c] * rate);
+            if self.pushes(i, s, c, err) {
+                gain += a * self.ki[c] * err[c];
+            }
+        }
+        let s = f64::from(s);
+        (s * d_hold, s * (d_hold + gain))
+    }
+
+    /// The integrators' rates into `out`: the error, or 0 while holding; a
+    /// channel held by a sliding wheel `i` integrates `lambda[i]` of it
+    /// (Filippov's combination of holding and integrating that keeps the
+    /// wheel's command on the limit).
+    pub fn integral_rates(&self, err: &[f64], mode: &PiMode, lambda: &[f64], out: &mut [f64]) {
+        for (c, rate) in out.iter_mut().enumerate() {
+            *rate = if mode.hold[c] { 0.0 } else { err[c] };
+        }
+        for (i, &l) in lambda.iter().enumerate() {
+            if mode.slide[i] {
+                for (c, rate) in out.iter_mut().enumerate() {
+                    if self.pushes(i, mode.sat[i], c, err) {
+                        *rate = l * err[c];
+                    }
+                }
+            }
         }
     }
 
-    /// Event functions of the mode, each `>= 0` inside it: per wheel the
-    /// distance to the saturation switch (`limit^2 - u^2` while linear,
-    /// `s u - limit` while saturated at `s`), then per channel that can wind
-    /// up its error times the error's sign at the mode's start.
-    pub fn event_values(&self, err: &[f64], commands: &[f64], mode: &PiMode, out: &mut Vec<f64>) {
-        for (&u, &s) in commands.iter().zip(&mode.sat) {
-            out.push(if s == 0 {
+    /// The saturation switch's distance for each wheel, without the mode's
+    /// offset: `limit^2 - u^2` while linear, `s u - limit` while saturated
+    /// at `s`.
+    pub fn saturation_values<'a>(
+        &'a self,
+        commands: &'a [f64],
+        mode: &'a PiMode,
+    ) -> impl Iterator<Item = f64> + 'a {
+        commands.iter().zip(&mode.sat).map(|(&u, &s)| {
+            if s == 0 {
                 self.limit * self.limit - u * u
             } else {
                 f64::from(s) * u - self.limit
-            });
+            }
+        })
+    }
+
+    /// Event functions of the mode, each `>= 0` inside it: per wheel the
+    /// saturation switch's distance (counted from its offset), or for a
+    /// sliding wheel `-d_hold`; then per channel that can wind up its error
+    /// times the error's sign at the mode's start; then per wheel `d_int`
+    /// while sliding, `+inf` otherwise. `slide` holds each wheel's
+    /// `slide_rates` (read for the sliding ones only).
+    pub fn event_values(
+        &self,
+        err: &[f64],
+        commands: &[f64],
+        mode: &PiMode,
+        slide: &[(f64, f64)],
+        out: &mut Vec<f64>,
+    ) {
+        for (i, v) in self.saturation_values(commands, mode).enumerate() {
+            let v = if mode.slide[i] { -slide[i].0 } else { v };
+            out.push(v - mode.sat_offset[i]);
         }
         for (&e, &sign) in err.iter().zip(&mode.err_sign) {
             out.push(sign * e);
+        }
+        for (i, &sliding) in mode.slide.iter().enumerate() {
+            out.push(if sliding {
+                slide[i].1 - mode.slide_offset[i]
+            } else {
+                f64::INFINITY
+            });
         }
     }
 }

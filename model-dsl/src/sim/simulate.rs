@@ -122,6 +122,9 @@ pub struct Sample {
     pub stuck: Vec<bool>,
     /// Rolling angles in rad (integrated rim speed over radius).
     pub wheel_angle: Vec<f64>,
+    /// Closed loop: each wheel's command in N before saturation (the PI
+    /// loop's `alloc (kp e + ki integral)`); empty otherwise.
+    pub command: Vec<f64>,
 }
 
 /// What changed at an event.
@@ -141,6 +144,12 @@ pub enum EventKind {
     Hold,
     /// A held integrator resumed.
     Release,
+    /// A saturated wheel's command began to slide along the limit: the
+    /// integrators it holds integrate the part of their errors that keeps
+    /// it there (`pi_loop.rs`).
+    Slide,
+    /// A wheel's command left its slide along the limit.
+    EndSlide,
 }
 
 /// A mode switch at time `t` (s). `index` is the wheel for the wheel kinds,

@@ -95,6 +95,7 @@ impl<'a> Stepper<'a> {
             stuck: &vec![false; system.n],
             dir: &dir,
             y: None,
+            pi: None,
         };
         let (mode, y) = system.resolve(0.0, &initial, &origin)?;
         let work = Work::sized(&system, &mode, &y);
@@ -156,6 +157,7 @@ impl<'a> Stepper<'a> {
             friction: point.friction,
             stuck: self.mode.stuck.clone(),
             wheel_angle: full.wheel_angle,
+            command: point.commands,
         }
     }
 
@@ -313,6 +315,7 @@ fn switch(
         stuck: &mode.stuck,
         dir: &mode.dir,
         y: Some(y),
+        pi: mode.pi.as_ref(),
     };
     let (next, reduced) = system.resolve(t, &full, &origin)?;
     let mut push = |kind, index| events.push(Event { t, kind, index });
@@ -332,6 +335,18 @@ fn switch(
                         EventKind::Desaturate
                     } else {
                         EventKind::Saturate
+                    },
+                    i,
+                );
+            }
+        }
+        for (i, (&a, &b)) in old.slide.iter().zip(&new.slide).enumerate() {
+            if a != b {
+                push(
+                    if b {
+                        EventKind::Slide
+                    } else {
+                        EventKind::EndSlide
                     },
                     i,
                 );

@@ -142,3 +142,29 @@ pub fn paper_closed_loop(friction: bool) -> Scenario {
         initial: InitialState::default(),
     }
 }
+
+/// The shipped model `source` (the text of a `models/` file) from rest for
+/// `duration` seconds under `drive`, with its own friction, output every
+/// millisecond.
+pub fn simulate_shipped(
+    source: &str,
+    drive: Drive,
+    duration: f64,
+    integrator: model_dsl::sim::Integrator,
+) -> Result<model_dsl::sim::Trajectory, model_dsl::sim::SimError> {
+    let model = model_dsl::parse_str(source).expect("a shipped model parses");
+    let rt = model_dsl::runtime::Runtime::new(&model, &std::collections::BTreeMap::new())
+        .expect("a shipped model has dynamics");
+    let scenario = Scenario {
+        drive,
+        friction: rt.friction.clone(),
+        initial: InitialState::default(),
+    };
+    let config = model_dsl::sim::SimConfig {
+        duration,
+        dt: 1e-3,
+        integrator,
+        locate_events: true,
+    };
+    model_dsl::sim::simulate(&rt.plant, &scenario, &config)
+}
