@@ -429,7 +429,7 @@ pub fn step(p: &Params, s: &mut State, input: &Input, dt: f64) {
     let mut switches = 0;
     while t < dt {
         let can_switch = switches < MAX_SWITCHES;
-        let switch = if mode.ns == 0 {
+        let switch = if mode.ns == 0 && !mode.pi.slides() {
             run.advance::<true>(&mode, &mut t, &mut y, can_switch)
         } else {
             run.advance::<false>(&mode, &mut t, &mut y, can_switch)
@@ -553,6 +553,10 @@ impl Pi {
         sat_offset: [0.0; NA],
         slide_offset: [0.0; NA],
     };
+    /// Whether some wheel slides along its force limit.
+    fn slides(&self) -> bool {
+        self.slide.iter().any(|&s| s)
+    }
 }
 
 /// One mode and the matrices of its reduced dynamics (`hybrid.rs`).
@@ -919,7 +923,8 @@ impl Run<'_> {
     }
     /// The mode at sub-step time `t` and reduced state `y`
     /// (`hybrid.rs`, `System::evaluate`). `FREE` promises a mode
-    /// without stuck wheels, and the code for it drops their branches.
+    /// without stuck wheels and without a wheel sliding along its
+    /// force limit, and the code for it drops their branches.
     #[inline(always)]
     fn evaluate<const FREE: bool>(&self, mode: &Mode, t: f64, y: &[f64; NY]) -> Point {
         self.evaluate_with::<FREE>(mode, t, y, true)
@@ -1067,12 +1072,14 @@ impl Run<'_> {
             for ch in 0..NC {
                 rate[INTEGRAL + ch] = if mode.pi.hold[ch] { 0.0 } else { point.err[ch] };
             }
-            let (_, lambda) = self.sliding(mode, &point);
-            for i in 0..NA {
-                if mode.pi.slide[i] {
-                    for ch in 0..NC {
-                        if self.pushes(i, mode.pi.sat[i], ch, &point.err) {
-                            rate[INTEGRAL + ch] = lambda[i] * point.err[ch];
+            if !FREE {
+                let (_, lambda) = self.sliding(mode, &point);
+                for i in 0..NA {
+                    if mode.pi.slide[i] {
+                        for ch in 0..NC {
+                            if self.pushes(i, mode.pi.sat[i], ch, &point.err) {
+                                rate[INTEGRAL + ch] = lambda[i] * point.err[ch];
+                            }
                         }
                     }
                 }
@@ -1120,7 +1127,7 @@ impl Run<'_> {
         let point = self
             .evaluate_with::<
                 FREE,
-            >(mode, t, y, (!FREE && mode.ns > 0) || mode.pi.slide.iter().any(|&s| s));
+            >(mode, t, y, !FREE && (mode.ns > 0 || mode.pi.slides()));
         let mut out = [f64::INFINITY; NE];
         for i in 0..NA {
             out[i] = if !FREE && mode.stuck[i] {
@@ -1131,7 +1138,11 @@ impl Run<'_> {
             };
         }
         if let Input::Setpoint(_) = self.input {
-            let (slide, _) = self.sliding(mode, &point);
+            let slide = if FREE {
+                [(0.0, 0.0); NA]
+            } else {
+                self.sliding(mode, &point).0
+            };
             let values = self.saturation_values(&mode.pi, &point.commands, &slide);
             for i in 0..NA {
                 out[FRICTION_EVENTS + i] = values[i] - mode.pi.sat_offset[i];
@@ -1140,7 +1151,7 @@ impl Run<'_> {
                 out[FRICTION_EVENTS + NA + ch] = mode.pi.err_sign[ch] * point.err[ch];
             }
             for i in 0..NA {
-                if mode.pi.slide[i] {
+                if !FREE && mode.pi.slide[i] {
                     out[FRICTION_EVENTS + NA + NC + i] = slide[i].1
                         - mode.pi.slide_offset[i];
                 }
@@ -1467,6 +1478,7 @@ impl Run<'_> {
     /// Each wheel's saturation event value without its offset:
     /// `limit^2 - u^2` linear, `s u - limit` saturated, `-d_hold`
     /// sliding (`PiLoop::event_values`).
+    #[inline(always)]
     fn saturation_values(
         &self,
         pi: &Pi,

@@ -10,8 +10,8 @@ use crate::checks::{
     constraint_consistency, deterministic_codegen, deterministic_derivation, dynamics_matches,
     forward_inverse_roundtrip, forward_kinematics_matches, friction_dissipates,
     inverse_kinematics_matches, kinematic_model_matches, matches_reference_constraints,
-    paper_implementations_agree, paper_params, residual_along_trajectory, CheckResult,
-    KINEMATIC_TOLERANCE,
+    paper_implementations_agree, paper_params, residual_along_trajectory, shipped_step_agreement,
+    CheckResult, KINEMATIC_TOLERANCE,
 };
 use crate::points::{configurations, Rng, Values};
 use model_dsl::model::LoopKind;
@@ -82,6 +82,11 @@ pub fn check_source(origin: &str, source: &str) -> Vec<CheckResult> {
         }
     };
     let mut results = check_model(&model, &derivation);
+    if model.body.is_some() {
+        if let Ok(runtime) = Runtime::new(&model, &BTreeMap::new()) {
+            results.extend(shipped_step_agreement(source, &runtime));
+        }
+    }
     results.push(deterministic_derivation(source));
     results.push(deterministic_codegen(source));
     results

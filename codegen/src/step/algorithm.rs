@@ -179,6 +179,11 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
                     sat_offset: [0.0; NA],
                     slide_offset: [0.0; NA],
                 };
+
+                /// Whether some wheel slides along its force limit.
+                fn slides(&self) -> bool {
+                    self.slide.iter().any(|&s| s)
+                }
             }
         }
     } else {
@@ -188,6 +193,10 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
 
             impl Pi {
                 const LINEAR: Pi = Pi;
+
+                fn slides(&self) -> bool {
+                    false
+                }
             }
         }
     };
@@ -229,7 +238,6 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
         Some(true) => quote!(let measured_rate = eta_dot;),
         _ => quote!(let measured_rate = self.rim_speeds(&eta_dot, &mode.stuck);),
     };
-    let slide_forces = controller.then(|| quote!(|| mode.pi.slide.iter().any(|&s| s)));
     let measured_now = match features.controller {
         Some(true) => quote!(let eta = full.eta;),
         _ => quote!(let rim = self.rim_speeds(&full.eta, stuck);),
@@ -283,12 +291,14 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
                 for ch in 0..NC {
                     rate[INTEGRAL + ch] = if mode.pi.hold[ch] { 0.0 } else { point.err[ch] };
                 }
-                let (_, lambda) = self.sliding(mode, &point);
-                for i in 0..NA {
-                    if mode.pi.slide[i] {
-                        for ch in 0..NC {
-                            if self.pushes(i, mode.pi.sat[i], ch, &point.err) {
-                                rate[INTEGRAL + ch] = lambda[i] * point.err[ch];
+                if !FREE {
+                    let (_, lambda) = self.sliding(mode, &point);
+                    for i in 0..NA {
+                        if mode.pi.slide[i] {
+                            for ch in 0..NC {
+                                if self.pushes(i, mode.pi.sat[i], ch, &point.err) {
+                                    rate[INTEGRAL + ch] = lambda[i] * point.err[ch];
+                                }
                             }
                         }
                     }
@@ -311,7 +321,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
     let pi_event_values = controller.then(|| {
         quote! {
             if let Input::Setpoint(_) = self.input {
-                let (slide, _) = self.sliding(mode, &point);
+                let slide = if FREE { [(0.0, 0.0); NA] } else { self.sliding(mode, &point).0 };
                 let values = self.saturation_values(&mode.pi, &point.commands, &slide);
                 for i in 0..NA {
                     out[FRICTION_EVENTS + i] = values[i] - mode.pi.sat_offset[i];
@@ -320,7 +330,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
                     out[FRICTION_EVENTS + NA + ch] = mode.pi.err_sign[ch] * point.err[ch];
                 }
                 for i in 0..NA {
-                    if mode.pi.slide[i] {
+                    if !FREE && mode.pi.slide[i] {
                         out[FRICTION_EVENTS + NA + NC + i] = slide[i].1 - mode.pi.slide_offset[i];
                     }
                 }
@@ -430,6 +440,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             /// Each wheel's saturation event value without its offset:
             /// `limit^2 - u^2` linear, `s u - limit` saturated, `-d_hold`
             /// sliding (`PiLoop::event_values`).
+            #[inline(always)]
             fn saturation_values(&self, pi: &Pi, commands: &[#f; NA], slide: &[(#f, #f); NA]) -> [#f; NA] {
                 let limit = self.c.limit;
                 let mut out = [0.0; NA];
@@ -740,9 +751,11 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             let mut switches = 0;
             while t < dt {
                 let can_switch = switches < MAX_SWITCHES;
-                // A mode without stuck wheels (the common one) runs code
-                // specialised for it: constant loop bounds, no stuck branches.
-                let switch = if mode.ns == 0 {
+                // A mode without stuck wheels and without a wheel sliding
+                // along its force limit (the common one) runs code
+                // specialised for it: constant loop bounds, no stuck or
+                // sliding branches.
+                let switch = if mode.ns == 0 && !mode.pi.slides() {
                     run.advance::<true>(&mode, &mut t, &mut y, can_switch)
                 } else {
                     run.advance::<false>(&mode, &mut t, &mut y, can_switch)
@@ -1172,7 +1185,8 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
 
             /// The mode at sub-step time `t` and reduced state `y`
             /// (`hybrid.rs`, `System::evaluate`). `FREE` promises a mode
-            /// without stuck wheels, and the code for it drops their branches.
+            /// without stuck wheels and without a wheel sliding along its
+            /// force limit, and the code for it drops their branches.
             #[inline(always)]
             fn evaluate<const FREE: bool>(&self, mode: &Mode, t: #f, y: &[#f; NY]) -> Point {
                 self.evaluate_with::<FREE>(mode, t, y, true)
@@ -1289,7 +1303,7 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
             /// controller's are `+inf` in open loop.
             #[inline(always)]
             fn event_values<const FREE: bool>(&self, mode: &Mode, t: #f, y: &[#f; NY]) -> [#f; NE] {
-                let point = self.evaluate_with::<FREE>(mode, t, y, (!FREE && mode.ns > 0) #slide_forces);
+                let point = self.evaluate_with::<FREE>(mode, t, y, !FREE && (mode.ns > 0 || mode.pi.slides()));
                 let mut out = [#f::INFINITY; NE];
                 #friction_event_values
                 #pi_event_values

@@ -151,26 +151,37 @@ pub fn evaluator_trajectory(
 }
 
 /// What one implementation shows at a sample time.
-struct Observed {
-    pose: [f64; 3],
-    eta: [f64; 2],
-    wheel_angle: [f64; 2],
-    stuck: [bool; 2],
+pub(crate) struct Observed {
+    pub pose: [f64; 3],
+    pub eta: Vec<f64>,
+    pub wheel_angle: Vec<f64>,
+    pub stuck: Vec<bool>,
+}
+
+/// The paper robot's mobility velocities and actuated wheels, in order.
+const PAPER_NAMES: Names = Names {
+    eta: &["v", "omega"],
+    wheels: &["right", "left"],
+};
+
+/// The names a comparison reports entries by: the mobility velocities and
+/// the actuated wheels, in the implementations' order.
+pub(crate) struct Names<'a> {
+    pub eta: &'a [&'a str],
+    pub wheels: &'a [&'a str],
 }
 
 /// Steps an implementation between the samples of `trajectory` (`advance`
-/// takes the step's start and end times) and compares every sample.
-fn compare_along(
-    check: &str,
-    model: &str,
+/// takes the step's start and end times) and compares every sample: pose,
+/// mobility velocities, wheel angles and stuck flags, named by `names`.
+pub(crate) fn compare_along(
+    (check, model): (&str, &str),
     tolerance: f64,
     trajectory: &Trajectory,
-    what: &str,
+    (what, names): (&str, &Names),
     mut advance: impl FnMut(f64, f64) -> Observed,
 ) -> CheckResult {
-    const WHEELS: [&str; 2] = ["right", "left"];
     const POSE: [&str; 3] = ["x", "y", "phi"];
-    const ETA: [&str; 2] = ["v", "omega"];
     let mut worst = Worst::new(tolerance);
     let samples = &trajectory.samples;
     for pair in samples.windows(2) {
@@ -183,10 +194,10 @@ fn compare_along(
         for (i, name) in POSE.iter().enumerate() {
             entry(got.pose[i], b.pose[i], name);
         }
-        for (i, name) in ETA.iter().enumerate() {
+        for (i, name) in names.eta.iter().enumerate() {
             entry(got.eta[i], b.eta.get(i).copied().unwrap_or(f64::NAN), name);
         }
-        for (i, wheel) in WHEELS.iter().enumerate() {
+        for (i, wheel) in names.wheels.iter().enumerate() {
             let expected = b.wheel_angle.get(i).copied().unwrap_or(f64::NAN);
             entry(got.wheel_angle[i], expected, &format!("theta_{wheel}"));
             let expected = b.stuck.get(i).map_or(f64::NAN, |&s| f64::from(u8::from(s)));
@@ -198,8 +209,9 @@ fn compare_along(
         }
     }
     let detail = format!(
-        "{what} against the evaluator, RK4 at dt = {DT:e}: pose, v, omega, wheel angles and \
-         stuck flags at {} samples, relative to max(1, |evaluator|)",
+        "{what} against the evaluator, RK4 at dt = {DT:e}: pose, {}, wheel angles and stuck \
+         flags at {} samples, relative to max(1, |evaluator|)",
+        names.eta.join(", "),
         samples.len().saturating_sub(1)
     );
     worst.result(check, model, &detail)
@@ -221,18 +233,17 @@ pub fn generated_agrees(
     let first = experiment.generated_input(0.0, second.t);
     let mut s = robot::initial_state(params, [0.0; 3], [0.0; 2], &first);
     compare_along(
-        &check,
-        model,
+        (&check, model),
         GENERATED_TOLERANCE,
         trajectory,
-        "generated::paper_diff_drive::step",
+        ("generated::paper_diff_drive::step", &PAPER_NAMES),
         |t0, t1| {
             robot::step(params, &mut s, &experiment.generated_input(t0, t1), t1 - t0);
             Observed {
                 pose: s.pose,
-                eta: s.eta,
-                wheel_angle: s.wheel_angle,
-                stuck: s.stuck,
+                eta: s.eta.to_vec(),
+                wheel_angle: s.wheel_angle.to_vec(),
+                stuck: s.stuck.to_vec(),
             }
         },
     )
@@ -250,18 +261,17 @@ pub fn reference_agrees(
     let check = format!("agreement/{}/reference-vs-evaluator", experiment.name());
     let mut s = paper_step::State::default();
     compare_along(
-        &check,
-        model,
+        (&check, model),
         experiment.reference_tolerance(),
         trajectory,
-        "verify::reference::paper_step::step",
+        ("verify::reference::paper_step::step", &PAPER_NAMES),
         |t0, t1| {
             paper_step::step(params, &mut s, &experiment.reference_input(t0, t1), t1 - t0);
             Observed {
                 pose: [s.x, s.y, s.phi],
-                eta: [s.v, s.omega],
-                wheel_angle: [s.theta_right, s.theta_left],
-                stuck: [s.stuck_right, s.stuck_left],
+                eta: vec![s.v, s.omega],
+                wheel_angle: vec![s.theta_right, s.theta_left],
+                stuck: vec![s.stuck_right, s.stuck_left],
             }
         },
     )

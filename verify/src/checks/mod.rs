@@ -11,6 +11,7 @@ mod agreement;
 mod determinism;
 mod kinematics;
 mod reference;
+mod shipped;
 mod simulation;
 
 pub use agreement::{
@@ -24,6 +25,7 @@ pub use reference::{
     dynamics_matches, forward_kinematics_matches, inverse_kinematics_matches,
     kinematic_model_matches, matches_reference_constraints,
 };
+pub use shipped::shipped_step_agreement;
 pub use simulation::{friction_dissipates, kinetic_energy, residual_along_trajectory};
 
 use nalgebra::{DMatrix, DVector};
