@@ -344,8 +344,10 @@ fn initial_state(args: &[String], runtime: &Runtime) -> Result<InitialState, Str
 }
 
 /// The CSV of cli.md: `t, x, y, phi, v, omega` (and `v_y` for robots that
-/// move sideways), then per actuated wheel `v_, F_, Ffr_, stuck_, theta_`.
-/// Numbers in Rust's shortest round-trip form.
+/// move sideways), then per actuated wheel `v_, F_, Ffr_, stuck_, theta_`,
+/// and in closed loop, last, per wheel `u_`, its command before saturation
+/// (it differs from `F_` while the wheel is saturated, and equals the limit
+/// while it slides along it). Numbers in Rust's shortest round-trip form.
 pub fn to_csv(runtime: &Runtime, trajectory: &Trajectory) -> String {
     let lateral = runtime.eta().iter().any(|n| n == "v_y");
     let mut header = vec!["t", "x", "y", "phi", "v", "omega"]
@@ -359,6 +361,10 @@ pub fn to_csv(runtime: &Runtime, trajectory: &Trajectory) -> String {
         for prefix in ["v", "F", "Ffr", "stuck", "theta"] {
             header.push(format!("{prefix}_{w}"));
         }
+    }
+    let closed = trajectory.samples.iter().any(|s| !s.command.is_empty());
+    if closed {
+        header.extend(runtime.wheels().iter().map(|w| format!("u_{w}")));
     }
     let mut out = header.join(",");
     out.push('\n');
@@ -377,6 +383,9 @@ pub fn to_csv(runtime: &Runtime, trajectory: &Trajectory) -> String {
             row.push(s.friction[i].to_string());
             row.push(if s.stuck[i] { "1" } else { "0" }.to_string());
             row.push(s.wheel_angle[i].to_string());
+        }
+        if closed {
+            row.extend(s.command.iter().map(f64::to_string));
         }
         out.push_str(&row.join(","));
         out.push('\n');

@@ -305,6 +305,53 @@ fn simulate_rejects_bad_input_with_a_message_and_no_file() {
     );
 }
 
+/// In closed loop the CSV ends with each wheel's command `u_<wheel>`: the
+/// force equals it while the wheel is linear, and is the limit (5 N for
+/// `omni3`) while the command is beyond it or, sliding, on it.
+#[test]
+fn closed_loop_csv_carries_the_commands() {
+    let dir = scratch("commands");
+    let out = dir.join("omni.csv");
+    let o = chassis(&[
+        "simulate",
+        "models/omni3.chassis",
+        "--setpoint",
+        "one=1.5,two=0,three=-1.5",
+        "--duration",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv(&out);
+    assert_eq!(&header[header.len() - 3..], ["u_one", "u_two", "u_three"]);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (mut beyond, mut on) = (0, 0);
+    for r in &rows {
+        for w in ["one", "two", "three"] {
+            let (f, u) = (r[col(&format!("F_{w}"))], r[col(&format!("u_{w}"))]);
+            if f == u {
+                continue;
+            }
+            assert_eq!(f.abs(), 5.0, "{w} at t = {}: F = {f}, u = {u}", r[0]);
+            assert!(
+                f.signum() * u >= 5.0 - 1e-9,
+                "{w} at t = {}: F = {f}, u = {u}",
+                r[0]
+            );
+            if f.signum() * u > 5.0 + 1e-3 {
+                beyond += 1;
+            } else {
+                on += 1;
+            }
+        }
+    }
+    assert!(
+        beyond > 0 && on > 0,
+        "saturated beyond the limit {beyond}, on it {on}"
+    );
+}
+
 #[test]
 fn kinematic_simulation_follows_the_unit_circle() {
     let dir = scratch("kinematic");

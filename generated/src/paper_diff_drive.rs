@@ -431,7 +431,8 @@ const INTEGRAL: usize = K + 3 + NA;
 const NI: usize = NC;
 
 /// Event functions: one per wheel with friction, then with a
-/// controller one per wheel (saturation) and one per channel (hold).
+/// controller one per wheel (saturation, or a slide's `d_hold`),
+/// one per channel (hold) and one per wheel (a slide's `d_int`).
 const FRICTION_EVENTS: usize = NA;
 
 const NE: usize = FRICTION_EVENTS + NA + NC + NA;

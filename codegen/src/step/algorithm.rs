@@ -795,7 +795,8 @@ pub fn tokens(target: Target, features: Features) -> TokenStream {
         /// The integrators the state carries.
         const NI: usize = #integral_len;
         /// Event functions: one per wheel with friction, then with a
-        /// controller one per wheel (saturation) and one per channel (hold).
+        /// controller one per wheel (saturation, or a slide's `d_hold`),
+        /// one per channel (hold) and one per wheel (a slide's `d_int`).
         const FRICTION_EVENTS: usize = #friction_events;
         const NE: usize = #events;
 
