@@ -144,6 +144,10 @@ pub(crate) struct Point {
     /// Per wheel: the fraction of their errors its held channels integrate
     /// while it slides.
     lambda: Vec<f64>,
+    /// Scratch of the slides' rates: `z_dot`, `eta_dot`, the errors' rates.
+    z_dot: Vec<f64>,
+    eta_dot: Vec<f64>,
+    err_rate: Vec<f64>,
 }
 
 impl<'a> System<'a> {
@@ -470,25 +474,37 @@ impl<'a> System<'a> {
             return;
         }
         let m = mode.basis.ncols();
-        let z_dot: Vec<f64> = (0..m)
-            .map(|j| {
-                (0..self.k)
-                    .map(|r| mode.reduced[(j, r)] * p.general[r])
-                    .sum()
-            })
-            .collect();
-        let eta_dot: Vec<f64> = (0..self.k)
-            .map(|r| (0..m).map(|j| mode.basis[(r, j)] * z_dot[j]).sum())
-            .collect();
-        let measured_rate = match pi.loop_kind {
-            LoopKind::Body => eta_dot,
-            LoopKind::Wheels => self.rim_speeds(&eta_dot, &mode.stuck),
-        };
+        let Point {
+            general,
+            z_dot,
+            eta_dot,
+            err_rate,
+            ..
+        } = p;
+        z_dot.clear();
+        z_dot.extend((0..m).map(|j| {
+            (0..self.k)
+                .map(|r| mode.reduced[(j, r)] * general[r])
+                .sum::<f64>()
+        }));
+        eta_dot.clear();
+        eta_dot.extend(
+            (0..self.k).map(|r| (0..m).map(|j| mode.basis[(r, j)] * z_dot[j]).sum::<f64>()),
+        );
+        match pi.loop_kind {
+            LoopKind::Body => {
+                err_rate.clear();
+                err_rate.extend_from_slice(eta_dot);
+            }
+            LoopKind::Wheels => self.rim_speeds_into(eta_dot, &mode.stuck, err_rate),
+        }
         // The setpoint is constant: the errors change as the measurements do.
-        let err_rate: Vec<f64> = measured_rate.iter().map(|q| -q).collect();
+        for e in err_rate.iter_mut() {
+            *e = -*e;
+        }
         for i in 0..self.n {
             let (d_hold, d_int) = if pi_mode.slide[i] {
-                pi.slide_rates(i, &p.err, &err_rate, pi_mode)
+                pi.slide_rates(i, &p.err, &p.err_rate, pi_mode)
             } else {
                 (0.0, 0.0)
             };
@@ -592,7 +608,7 @@ impl<'a> System<'a> {
         let before = self.evaluate(mode, t, y, None);
         let err = before.err.clone();
         for i in (0..self.n).filter(|&i| prev.slide[i]) {
-            current = self.limit_decision(pi, &err, &current, (i, prev.sat[i]), before.slide[i]);
+            current = Self::limit_decision(pi, &err, &current, (i, prev.sat[i]), before.slide[i]);
         }
         for i in 0..self.n {
             if prev.slide[i] || prev.sat[i] == current.sat[i] {
@@ -620,7 +636,7 @@ impl<'a> System<'a> {
             slide[i] = true;
             mode.pi = Some(pi.mode_with(&err, sat, slide));
             let rates = self.evaluate(mode, t, y, None).slide[i];
-            current = self.limit_decision(pi, &err, &current, (i, s), rates);
+            current = Self::limit_decision(pi, &err, &current, (i, s), rates);
         }
         mode.pi = Some(current.clone());
         let p = self.evaluate(mode, t, y, None);
@@ -646,7 +662,6 @@ impl<'a> System<'a> {
     /// linear when integrating brings it inside (`d_int <= 0`), sliding
     /// otherwise.
     fn limit_decision(
-        &self,
         pi: &PiLoop,
         err: &[f64],
         current: &PiMode,
