@@ -229,6 +229,15 @@ impl<'a> System<'a> {
         &self.force_map
     }
 
+    /// Closed loop: sets the setpoint for the interval that starts at `t`
+    /// (`PiLoop::select`) and returns the time of its next jump, if any.
+    pub fn select_setpoint(&mut self, t: f64) -> Option<f64> {
+        match &mut self.forcing {
+            Forcing::Closed(pi) => pi.select(t),
+            _ => None,
+        }
+    }
+
     pub fn channels(&self) -> usize {
         match &self.forcing {
             Forcing::Closed(pi) => pi.channels(),
@@ -262,6 +271,12 @@ impl<'a> System<'a> {
             wheel_angle: y[o1..o2].to_vec(),
             integral: y[o2..].to_vec(),
         }
+    }
+
+    /// The wheels' rolling angles in the reduced `y` of `mode`.
+    pub fn wheel_angles<'y>(&self, mode: &Mode, y: &'y [f64]) -> &'y [f64] {
+        let (o1, o2) = self.offsets(mode);
+        &y[o1..o2]
     }
 
     fn eta_of(&self, mode: &Mode, z: &[f64]) -> Vec<f64> {

@@ -28,7 +28,7 @@ pub use input::PiecewiseLinear;
 pub use pi_loop::PiConfig;
 pub use plant::Plant;
 pub use simulate::{
-    simulate, Drive, Event, EventKind, InitialState, InitialVelocity, Integrator, Sample, Scenario,
-    SimConfig, Trajectory,
+    simulate, simulate_each, Drive, Event, EventKind, InitialState, InitialVelocity, Integrator,
+    Sample, Scenario, SimConfig, Trajectory,
 };
 pub use stepping::Stepper;

@@ -74,6 +74,9 @@ pub(crate) struct PiLoop {
     pub ki: Vec<f64>,
     pub limit: f64,
     pub setpoint: Vec<f64>,
+    /// A piecewise-constant setpoint's knots `(t_i, w_i)`; empty for a
+    /// constant one. `setpoint` is the value of the interval being stepped.
+    schedule: Vec<(f64, Vec<f64>)>,
     /// `wheels x channels`: a channel output's share of each wheel's force.
     /// `pinv(force_map)` for the body loop (least-squares allocation of the
     /// generalised force `[F, tau]`), the identity for the wheel loop.
@@ -93,17 +96,7 @@ impl PiLoop {
             LoopKind::Body => (k, "mobility velocities"),
             LoopKind::Wheels => (n, "actuated wheels"),
         };
-        if setpoint.len() != channels {
-            return Err(SimError::new(format!(
-                "the setpoint has {} values; the loop needs one per channel ({channels} {what})",
-                setpoint.len()
-            )));
-        }
-        if let Some(bad) = setpoint.iter().find(|s| !s.is_finite()) {
-            return Err(SimError::new(format!(
-                "setpoint value {bad} is not a finite number"
-            )));
-        }
+        check_setpoint(setpoint, channels, what)?;
         let kp = broadcast("kp", &config.kp, channels)?;
         let ki = broadcast("ki", &config.ki, channels)?;
         if config.force_limit.is_nan() || config.force_limit <= 0.0 {
@@ -122,8 +115,46 @@ impl PiLoop {
             ki,
             limit: config.force_limit,
             setpoint: setpoint.to_vec(),
+            schedule: Vec::new(),
             alloc,
         })
+    }
+
+    /// Makes the setpoint piecewise constant through `knots` (see
+    /// `Drive::ClosedLoopSchedule`), checking each value as `new` checks a
+    /// constant one and the times as strictly increasing.
+    pub fn schedule(&mut self, knots: &[(f64, Vec<f64>)]) -> Result<(), SimError> {
+        let what = match self.loop_kind {
+            LoopKind::Body => "mobility velocities",
+            LoopKind::Wheels => "actuated wheels",
+        };
+        for (i, (t, w)) in knots.iter().enumerate() {
+            if !t.is_finite() {
+                return Err(SimError::new(format!(
+                    "setpoint knot {i} is at t = {t}; times must be finite"
+                )));
+            }
+            if i > 0 && *t <= knots[i - 1].0 {
+                return Err(SimError::new(format!(
+                    "setpoint knots are not increasing in time: knot {i} at t = {t} follows t = {}",
+                    knots[i - 1].0
+                )));
+            }
+            check_setpoint(w, self.channels(), what)?;
+        }
+        self.schedule = knots.to_vec();
+        self.select(0.0);
+        Ok(())
+    }
+
+    /// Sets `setpoint` to the scheduled value for the interval that starts
+    /// at `t`, and returns the next knot's time after `t`, if any.
+    pub fn select(&mut self, t: f64) -> Option<f64> {
+        let next = self.schedule.partition_point(|&(ti, _)| ti <= t);
+        if let Some((_, w)) = self.schedule.get(next.saturating_sub(1)) {
+            self.setpoint.clone_from(w);
+        }
+        self.schedule.get(next).map(|&(ti, _)| ti)
     }
 
     pub fn channels(&self) -> usize {
@@ -340,6 +371,21 @@ pub(crate) fn sign(x: f64) -> f64 {
     } else {
         0.0
     }
+}
+
+fn check_setpoint(setpoint: &[f64], channels: usize, what: &str) -> Result<(), SimError> {
+    if setpoint.len() != channels {
+        return Err(SimError::new(format!(
+            "the setpoint has {} values; the loop needs one per channel ({channels} {what})",
+            setpoint.len()
+        )));
+    }
+    if let Some(bad) = setpoint.iter().find(|s| !s.is_finite()) {
+        return Err(SimError::new(format!(
+            "setpoint value {bad} is not a finite number"
+        )));
+    }
+    Ok(())
 }
 
 fn broadcast(name: &str, gains: &[f64], channels: usize) -> Result<Vec<f64>, SimError> {

@@ -66,6 +66,15 @@ pub enum Drive {
         setpoint: Vec<f64>,
         controller: PiConfig,
     },
+    /// The internal PI loop tracking a piecewise-constant setpoint: each
+    /// knot `(t_i, w_i)` holds `w_i` from `t_i` until the next knot, the
+    /// first knot's value also before it; times strictly increasing, each
+    /// `w_i` as `ClosedLoop`'s setpoint. A jump is a mode switch at its
+    /// time, located exactly (the knots are steps' ends).
+    ClosedLoopSchedule {
+        setpoints: Vec<(f64, Vec<f64>)>,
+        controller: PiConfig,
+    },
     /// The ideal kinematic model: `eta = setpoint` from `t = 0`, no forces,
     /// no friction.
     Kinematic { setpoint: Vec<f64> },
@@ -103,7 +112,7 @@ pub struct Scenario {
 
 /// The state at one output time. Per-wheel vectors follow the plant's
 /// actuated wheels.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Sample {
     /// Time in s.
     pub t: f64,
@@ -177,12 +186,32 @@ pub fn simulate(
     scenario: &Scenario,
     config: &SimConfig,
 ) -> Result<Trajectory, SimError> {
+    let mut samples = Vec::new();
+    let events = simulate_each(plant, scenario, config, &mut |s: &Sample| {
+        samples.push(s.clone())
+    })?;
+    Ok(Trajectory { samples, events })
+}
+
+/// [`simulate`], handing each sample to `each` as soon as it is made
+/// instead of collecting them, and returning the events: memory stays
+/// bounded however long the run. The sample's buffers are reused from one
+/// call to the next, so a caller that copies out what it needs allocates
+/// nothing per sample. On an error, the samples before it have been handed
+/// out.
+pub fn simulate_each(
+    plant: &dyn Plant,
+    scenario: &Scenario,
+    config: &SimConfig,
+    each: &mut dyn FnMut(&Sample),
+) -> Result<Vec<Event>, SimError> {
     check_config(config)?;
     let (system, initial, breakpoints) = prepare(plant, scenario)?;
     stepping::run(
         Stepper::start(system, initial, config)?,
         config,
         &breakpoints,
+        each,
     )
 }
 
@@ -216,6 +245,18 @@ pub(crate) fn prepare<'a>(
             setpoint,
             controller,
         } => Forcing::Closed(PiLoop::new(controller, setpoint, &force_map)?),
+        Drive::ClosedLoopSchedule {
+            setpoints,
+            controller,
+        } => {
+            let Some((_, first)) = setpoints.first() else {
+                return Err(SimError::new("the setpoint schedule has no knot"));
+            };
+            let mut pi = PiLoop::new(controller, first, &force_map)?;
+            pi.schedule(setpoints)?;
+            breakpoints.extend(setpoints.iter().map(|&(t, _)| t));
+            Forcing::Closed(pi)
+        }
         Drive::Kinematic { setpoint } => {
             check_len("kinematic setpoint", setpoint, k, "mobility velocities")?;
             Forcing::Kinematic(setpoint.clone())

@@ -16,7 +16,7 @@ use super::hybrid::{Full, Mode, Origin, Point, System};
 use super::pi_loop::sign;
 use super::rk4::rk4_step;
 use super::simulate::{
-    check_config, prepare, Event, EventKind, Integrator, Sample, Scenario, SimConfig, Trajectory,
+    check_config, prepare, Event, EventKind, Integrator, Sample, Scenario, SimConfig,
 };
 use super::{Plant, SimError};
 
@@ -146,19 +146,35 @@ impl<'a> Stepper<'a> {
 
     /// The state now.
     pub fn sample(&self) -> Sample {
-        let point = self.system.evaluate(&self.mode, self.t, &self.y, None);
-        let full = self.system.expand(&self.mode, &self.y);
-        Sample {
-            t: self.t,
-            pose: full.pose,
-            eta: point.eta,
-            rim_speed: point.rim,
-            force: point.force,
-            friction: point.friction,
-            stuck: self.mode.stuck.clone(),
-            wheel_angle: full.wheel_angle,
-            command: point.commands,
-        }
+        let mut sample = Sample::default();
+        let mut point = Point::default();
+        self.fill(&mut sample, &mut point);
+        sample
+    }
+
+    /// [`Stepper::sample`] into `out`, reusing its buffers (and the
+    /// stepper's own), so that sampling allocates nothing once `out` has
+    /// been filled once.
+    pub fn sample_into(&mut self, out: &mut Sample) {
+        let mut point = std::mem::take(&mut self.work.point);
+        self.fill(out, &mut point);
+        self.work.point = point;
+    }
+
+    fn fill(&self, out: &mut Sample, point: &mut Point) {
+        self.system
+            .evaluate_into(&self.mode, self.t, &self.y, point, None);
+        out.t = self.t;
+        out.pose = [self.y[0], self.y[1], self.y[2]];
+        out.eta.clone_from(&point.eta);
+        out.rim_speed.clone_from(&point.rim);
+        out.force.clone_from(&point.force);
+        out.friction.clone_from(&point.friction);
+        out.stuck.clone_from(&self.mode.stuck);
+        out.wheel_angle.clear();
+        out.wheel_angle
+            .extend_from_slice(self.system.wheel_angles(&self.mode, &self.y));
+        out.command.clone_from(&point.commands);
     }
 
     /// Every mode switch so far, in time order.
@@ -179,8 +195,21 @@ impl<'a> Stepper<'a> {
         self.guard.record(self.t)
     }
 
-    /// Steps to exactly `stop > t` (see `step`).
+    /// Steps to exactly `stop > t` (see `step`), ending a step at every
+    /// jump of a piecewise-constant setpoint on the way.
     fn advance_to(&mut self, stop: f64) -> Result<(), SimError> {
+        while self.t < stop {
+            let end = match self.system.select_setpoint(self.t) {
+                Some(jump) if jump < stop => jump,
+                _ => stop,
+            };
+            self.advance_within(end)?;
+        }
+        Ok(())
+    }
+
+    /// Steps to exactly `stop > t` with the forcing of `[t, stop]`.
+    fn advance_within(&mut self, stop: f64) -> Result<(), SimError> {
         let grid = self.integration.grid(self.t, stop);
         let mut grid_index = 1;
         while self.t < stop {
@@ -257,27 +286,28 @@ impl<'a> Stepper<'a> {
 /// RK4 steps one `Stepper::step` may take.
 const MAX_STEPS_AT_ONCE: f64 = 1e9;
 
-/// `simulate`'s loop: `stepper` from `t = 0` through every stop, sampled
-/// at the output times.
+/// `simulate`'s loop: `stepper` from `t = 0` through every stop, each
+/// sample at the output times handed to `each`; returns the events.
 pub(crate) fn run(
     mut stepper: Stepper,
     config: &SimConfig,
     breakpoints: &[f64],
-) -> Result<Trajectory, SimError> {
+    each: &mut dyn FnMut(&Sample),
+) -> Result<Vec<Event>, SimError> {
     let (sample_times, stops) = schedule(config, breakpoints);
-    let mut samples = vec![stepper.sample()];
+    let mut sample = Sample::default();
+    stepper.sample_into(&mut sample);
+    each(&sample);
     let mut next_sample = 1;
     for &stop in &stops[1..] {
         stepper.advance_to(stop)?;
         if next_sample < sample_times.len() && sample_times[next_sample] == stop {
-            samples.push(stepper.sample());
+            stepper.sample_into(&mut sample);
+            each(&sample);
             next_sample += 1;
         }
     }
-    Ok(Trajectory {
-        samples,
-        events: stepper.events,
-    })
+    Ok(stepper.events)
 }
 
 /// Output times `0, dt, 2 dt, .. <= duration` plus the duration itself, and
