@@ -169,13 +169,10 @@ pub fn generate(
     )?;
 
     let step = crate::step::generate(model, derivation, &params.symbols(), target)?;
-    let step_allow = step.as_ref().map(|step| {
+    if let Some(step) = &step {
         items.extend(step.items.clone());
         counts.extend(step.counts.iter().cloned());
-        // The fixed algorithm indexes several fixed-size arrays by one loop
-        // variable, which reads best as it is.
-        quote!(#![allow(clippy::needless_range_loop)])
-    });
+    }
     let notes = step.map(|s| s.notes).unwrap_or_default();
     let doc = module_doc(model, derivation, options, &counts, &notes);
     let math_note = match target.math {
@@ -188,7 +185,6 @@ pub fn generate(
         items: quote! {
             #(#![doc = #doc])*
             #math_note
-            #step_allow
             #items
         },
         counts,
@@ -397,9 +393,10 @@ fn module_doc(
             [
                 " `step` advances a `State` by one classical RK4 step of the dynamics with",
                 " friction (stick/slip events located inside the step) and the internal PI",
-                " loop: the algorithm of `chassis simulate`'s RK4 (`model_dsl::sim`), on",
-                " fixed-size arrays, with no allocation. `initial_state` makes the first",
-                " `State`; `Input` carries the wheel forces (open loop) or the setpoint.",
+                " loop: `chassis_sim`'s algorithm, the one `chassis simulate` runs, over",
+                " this robot's functions (`Dynamics`), with no allocation. `initial_state`",
+                " makes the first `State`; `Input` carries the wheel forces (open loop) or",
+                " the setpoint.",
             ]
             .map(String::from),
         ),

@@ -1,9 +1,10 @@
 //! # codegen
 //!
 //! Lowers a model derived by `model-dsl` to Rust source: straight-line
-//! kinematics built with `quote` and formatted by `prettyplease`, one
-//! self-contained file per model that needs no crate (`core` and `std`'s
-//! float methods, or `libm` for `#![no_std]`).
+//! kinematics and dynamics built with `quote` and formatted by
+//! `prettyplease`, one file per model whose only dependencies are the ones
+//! its header names: `chassis-sim` (the stepping algorithm) for a robot
+//! with dynamics, and `libm` for `#![no_std]`.
 //!
 //! The pipeline: [`emit::lower`] turns a function's output expressions into
 //! `let` bindings (shared subexpressions once, constants folded, powers as
@@ -11,9 +12,11 @@
 //! and functions; [`render::render`] formats them under an `@generated`
 //! header with each function's operation counts; [`golden`] keeps the
 //! checked-in copies in `generated/` fresh. For robots with dynamics,
-//! [`step`] adds the hybrid stick/slip RK4 `step` with its PI loop, the
-//! algorithm of `model_dsl::sim` on fixed-size arrays. The `robot!` macro in
-//! `codegen/macros` is [`expand`] and nothing more.
+//! [`step`] adds the dynamics as straight-line functions, their
+//! implementation of `chassis_sim::Plant`, and a `step` that calls the
+//! `chassis_sim` crate's hybrid stick/slip RK4: the model is emitted, the
+//! algorithm is not. The `robot!` macro in `codegen/macros` is [`expand`]
+//! and nothing more.
 
 pub mod emit;
 pub mod function;
@@ -25,7 +28,7 @@ pub mod target;
 
 pub use emit::{lower, Lowered, OpCounts};
 pub use generate::{generate, module_name, Generated, Options};
-pub use render::{render, write_if_changed, REGENERATE};
+pub use render::{dependencies, render, write_if_changed, REGENERATE, SIM_PATH};
 pub use target::{Float, Math, Target};
 
 use proc_macro2::TokenStream;

@@ -2,6 +2,7 @@
 //! header, and touch the disk only when the content changed.
 
 use crate::generate::{generate, Options};
+use crate::target::{Math, Target};
 use model_dsl::derive::Derivation;
 use model_dsl::Model;
 use std::path::Path;
@@ -29,6 +30,14 @@ pub fn render(model: &Model, derivation: &Derivation, options: &Options) -> syn:
     out.push_str(&format!(
         "// Regenerate the checked-in copies with `{REGENERATE}`.\n//\n"
     ));
+    let dependencies = dependencies(model, options.target);
+    if !dependencies.is_empty() {
+        out.push_str("// Dependencies, the lines to add to `[dependencies]` in Cargo.toml:\n");
+        for line in &dependencies {
+            out.push_str(&format!("//   {line}\n"));
+        }
+        out.push_str("//\n");
+    }
     out.push_str(&format!(
         "// Operations per call ({}; shared subexpressions counted once):\n",
         options.target.float_name()
@@ -40,6 +49,29 @@ pub fn render(model: &Model, derivation: &Derivation, options: &Options) -> syn:
     out.push_str(&separate_items(&prettyplease::unparse(&file)));
     Ok(out)
 }
+
+/// The `Cargo.toml` lines the emitted file needs: the stepping crate for a
+/// robot with a `step` (its path is the `sim/` folder of chassis), `libm`
+/// for `#![no_std]`.
+pub fn dependencies(model: &Model, target: Target) -> Vec<String> {
+    let mut lines = Vec::new();
+    if crate::step::missing_dynamics(model).is_none() {
+        lines.push(match target.math {
+            Math::Std => format!("chassis-sim = {{ path = \"{SIM_PATH}\" }}"),
+            Math::Libm => {
+                format!("chassis-sim = {{ path = \"{SIM_PATH}\", default-features = false }}")
+            }
+        });
+    }
+    if target.math == Math::Libm {
+        lines.push("libm = \"0.2\"".to_string());
+    }
+    lines
+}
+
+/// Where `dependencies` points to the stepping crate: chassis's `sim/`
+/// folder, written with a placeholder for wherever chassis is checked out.
+pub const SIM_PATH: &str = "<chassis>/sim";
 
 /// `prettyplease` puts no blank line between top-level items; one before
 /// each item (or its doc comment) makes the golden files readable.

@@ -36,9 +36,11 @@ fn function<'a>(code: &'a str, name: &str) -> &'a str {
 fn the_paper_robot_has_the_step_surface() {
     let code = std_f64(PAPER);
     for item in [
-        "pub fn step(p: &Params, s: &mut State, input: &Input, dt: f64)",
+        "pub fn step(\n    p: &Params,\n    s: &mut State,\n    input: &Input,\n    dt: f64,\n) -> Result<(), chassis_sim::Error<f64>> {",
         "pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -> State",
-        "pub struct State {",
+        "pub type State = chassis_sim::State<f64, K, NA, NC>;",
+        "impl chassis_sim::Plant<f64, K, NA> for Dynamics<'_> {",
+        "pub fn robot(p: &Params) -> chassis_sim::Robot<Dynamics<'_>, f64, NA, NC> {",
         "pub enum Input {",
         "Setpoint([f64; NC]),",
         "pub const K: usize = 2;",
@@ -48,7 +50,8 @@ fn the_paper_robot_has_the_step_surface() {
     ] {
         assert!(code.contains(item), "missing `{item}` in\n{code}");
     }
-    // No heap, no dynamic dispatch, no panicking macros.
+    // No heap, no dynamic dispatch, no panicking macros; and no copy of the
+    // stepping algorithm: the emitted code is straight-line, without loops.
     for banned in [
         "Vec",
         "Box",
@@ -57,6 +60,9 @@ fn the_paper_robot_has_the_step_surface() {
         "unwrap",
         "expect(",
         "unreachable!",
+        "while ",
+        "loop {",
+        " in 0..",
     ] {
         assert!(!code.contains(banned), "`{banned}` in\n{code}");
     }
@@ -72,6 +78,15 @@ fn the_paper_robots_dynamics_are_eq_21_and_24() {
     // A differential drive has no Coriolis term along `v` and `omega`.
     assert!(function(&code, "bias").contains("[0.0, 0.0]"));
     assert!(function(&code, "body_velocity").contains("[eta[0], 0.0, eta[1]]"));
+    // The rim speeds `v +- b omega`, and eq. (21), (24) for the net forces.
+    let rims = function(&code, "rim_speeds");
+    assert!(rims.contains("let t0 = p.b * eta[1];"), "{rims}");
+    assert!(rims.contains("[t0 + eta[0], eta[0] - t0]"), "{rims}");
+    let acc = function(&code, "acceleration");
+    assert!(
+        acc.contains("[(net[1] + net[0]) / p.m, (net[0] * p.b - net[1] * p.b) / p.J]"),
+        "{acc}"
+    );
     // F_R = F/2 + tau/(2b), F_L = F/2 - tau/(2b) (conventions.md).
     let alloc = function(&code, "allocation");
     assert!(alloc.contains("let t0 = 2.0 * p.b;"), "{alloc}");
@@ -131,7 +146,8 @@ fn gains_that_fit_no_channel_count_leave_open_loop_only() {
 #[test]
 fn f32_emits_f32_throughout() {
     let code = emit(PAPER, Float::F32, Math::Std);
-    assert!(code.contains("pub fn step(p: &Params, s: &mut State, input: &Input, dt: f32)"));
+    assert!(code.contains("    dt: f32,\n) -> Result<(), chassis_sim::Error<f32>> {"));
+    assert!(code.contains("impl chassis_sim::Plant<f32, K, NA> for Dynamics<'_> {"));
     assert!(!code.contains("f64"), "f64 in\n{code}");
 }
 
@@ -139,13 +155,20 @@ fn f32_emits_f32_throughout() {
 fn no_std_calls_libm_for_every_float_function() {
     for (float, suffix) in [(Float::F64, ""), (Float::F32, "f")] {
         let code = emit(PAPER, float, Math::Libm);
-        for f in ["exp", "sqrt", "sin", "cos", "fabs"] {
+        for f in ["sin", "cos"] {
             assert!(
-                code.contains(&format!("libm::{f}{suffix}(x)")),
+                code.contains(&format!("libm::{f}{suffix}(q[2])")),
                 "no libm::{f}{suffix} in\n{code}"
             );
         }
-        for method in [".exp()", ".sqrt()", ".sin_cos()", ".abs()"] {
+        for method in [
+            ".exp()",
+            ".sqrt()",
+            ".sin()",
+            ".cos()",
+            ".sin_cos()",
+            ".abs()",
+        ] {
             assert!(!code.contains(method), "`{method}` in\n{code}");
         }
     }

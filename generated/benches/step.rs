@@ -27,7 +27,7 @@ fn cruising() -> robot::State {
     let input = robot::Input::Setpoint(SETPOINT);
     let mut s = robot::initial_state(&p, [0.0; 3], [0.0; 2], &input);
     for _ in 0..2000 {
-        robot::step(&p, &mut s, &input, DT);
+        robot::step(&p, &mut s, &input, DT).expect("the closed-loop step succeeds");
     }
     s
 }
@@ -41,7 +41,8 @@ fn paper_closed_loop(c: &mut Criterion) {
     group.bench_function("generated", |b| {
         b.iter(|| {
             let mut s = black_box(start);
-            robot::step(black_box(&p), &mut s, black_box(&input), black_box(DT));
+            robot::step(black_box(&p), &mut s, black_box(&input), black_box(DT))
+                .expect("the closed-loop step succeeds");
             s
         })
     });

@@ -1,50 +1,82 @@
-//! Every emission compiles on its own with `rustc -D warnings` and no
-//! crates: the default (`std`, `f64`), `--float f32`, and `--no-std`
-//! (`#![no_std]` against `libm` only, in both float types).
+//! Every emission builds on its own, in a scratch crate whose
+//! `[dependencies]` are exactly the lines its header names, under
+//! `-D warnings`: the default (`std`, `f64`), `--float f32`, and `--no-std`
+//! (a `#![no_std]` crate, in both float types) for every model.
 
-use codegen::{Float, Math, Options, Target};
+use codegen::{Float, Math, Options, Target, SIM_PATH};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-/// The `liblibm-*.rlib` cargo built next to this test (a dev-dependency).
-fn libm_rlib() -> (PathBuf, PathBuf) {
-    let exe = std::env::current_exe().unwrap();
-    let deps = exe.parent().unwrap().to_path_buf();
-    let mut rlibs: Vec<PathBuf> = std::fs::read_dir(&deps)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .canonicalize()
         .unwrap()
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            let name = p.file_name().unwrap().to_string_lossy();
-            name.starts_with("liblibm-") && name.ends_with(".rlib")
-        })
-        .collect();
-    rlibs.sort();
-    let rlib = rlibs
-        .pop()
-        .expect("libm is a dev-dependency, so its rlib is built");
-    (rlib, deps)
 }
 
-/// Compiles `crate_root` as a library; `Err` holds rustc's diagnostics.
-fn rustc(crate_root: &Path, out_dir: &Path, libm: bool) -> Result<(), String> {
-    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
-    let mut cmd = Command::new(rustc);
-    cmd.args(["--crate-type", "lib", "--edition", "2021", "-D", "warnings"])
-        .arg("--out-dir")
-        .arg(out_dir)
-        .arg(crate_root);
-    if libm {
-        let (rlib, deps) = libm_rlib();
-        cmd.arg("--extern")
-            .arg(format!("libm={}", rlib.display()))
-            .arg("-L")
-            .arg(format!("dependency={}", deps.display()));
+/// The `[dependencies]` lines of an emitted file's header.
+fn header_dependencies(code: &str) -> Vec<String> {
+    code.lines()
+        .skip_while(|l| !l.starts_with("// Dependencies"))
+        .skip(1)
+        .take_while(|l| l.starts_with("//   "))
+        .map(|l| l.trim_start_matches("//   ").to_string())
+        .collect()
+}
+
+/// Builds every model's emission for `target` as modules of one crate whose
+/// dependencies are the union of their headers' lines; `Err` holds cargo's
+/// diagnostics.
+fn build_every_model(float: Float, math: Math) -> Result<(), String> {
+    let target = Target { float, math };
+    let root = root();
+    let name = format!("standalone-{float:?}-{math:?}").to_lowercase();
+    let dir = root.join("target").join("standalone").join(&name);
+    let src = dir.join("src");
+    std::fs::create_dir_all(&src).unwrap();
+    let mut dependencies = std::collections::BTreeSet::new();
+    let mut lib = String::new();
+    if math == Math::Libm {
+        lib.push_str("#![no_std]\n");
     }
-    let output = cmd.output().map_err(|e| format!("cannot run rustc: {e}"))?;
+    for model in codegen::golden::model_files(&root).unwrap() {
+        let stem = model.file_stem().unwrap().to_string_lossy().into_owned();
+        let options = Options {
+            target,
+            command: format!("chassis codegen models/{stem}.chassis"),
+        };
+        let code =
+            codegen::generate_source(&std::fs::read_to_string(&model).unwrap(), &options).unwrap();
+        dependencies.extend(header_dependencies(&code));
+        std::fs::write(src.join(format!("{stem}.rs")), &code).unwrap();
+        lib.push_str(&format!("pub mod {stem};\n"));
+    }
+    std::fs::write(src.join("lib.rs"), lib).unwrap();
+    let chassis = root.to_string_lossy();
+    let lines: Vec<String> = dependencies
+        .iter()
+        .map(|l| l.replace(SIM_PATH.trim_end_matches("/sim"), &chassis))
+        .collect();
+    std::fs::write(
+        dir.join("Cargo.toml"),
+        format!(
+            "[package]\nname = \"{name}\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\n\
+             [workspace]\n\n[dependencies]\n{}\n",
+            lines.join("\n")
+        ),
+    )
+    .unwrap();
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let output = Command::new(cargo)
+        .args(["build", "--quiet", "--offline"])
+        .current_dir(&dir)
+        .env(
+            "CARGO_TARGET_DIR",
+            root.join("target").join("standalone").join("build"),
+        )
+        .env("RUSTFLAGS", "-D warnings")
+        .output()
+        .map_err(|e| format!("cannot run cargo: {e}"))?;
     if output.status.success() {
         Ok(())
     } else {
@@ -52,57 +84,59 @@ fn rustc(crate_root: &Path, out_dir: &Path, libm: bool) -> Result<(), String> {
     }
 }
 
-fn compile_every_model(float: Float, math: Math) {
-    let target = Target { float, math };
-    let dir = std::env::temp_dir().join(format!(
-        "chassis-standalone-{}-{float:?}-{math:?}",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&dir).unwrap();
-    let mut failures = Vec::new();
-    for model in codegen::golden::model_files(&root()).unwrap() {
-        let stem = model.file_stem().unwrap().to_string_lossy().into_owned();
-        let src = std::fs::read_to_string(&model).unwrap();
-        let options = Options {
-            target,
-            command: format!("chassis codegen models/{stem}.chassis"),
-        };
-        let code = codegen::generate_source(&src, &options).unwrap();
-        let file = dir.join(format!("{stem}.rs"));
-        std::fs::write(&file, &code).unwrap();
-        let crate_root = match math {
-            Math::Std => file,
-            Math::Libm => {
-                let root = dir.join(format!("{stem}_no_std.rs"));
-                let wrapper = format!("#![no_std]\n#[path = \"{stem}.rs\"]\npub mod {stem};\n");
-                std::fs::write(&root, wrapper).unwrap();
-                root
-            }
-        };
-        if let Err(e) = rustc(&crate_root, &dir, math == Math::Libm) {
-            failures.push(format!("{stem} ({float:?}, {math:?}):\n{e}"));
-        }
+fn builds(float: Float, math: Math) {
+    if let Err(e) = build_every_model(float, math) {
+        panic!("the {float:?} {math:?} emissions do not build alone:\n{e}");
     }
-    std::fs::remove_dir_all(&dir).unwrap();
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 #[test]
-fn std_f64_compiles_alone() {
-    compile_every_model(Float::F64, Math::Std);
+fn std_f64_builds_alone() {
+    builds(Float::F64, Math::Std);
 }
 
 #[test]
-fn std_f32_compiles_alone() {
-    compile_every_model(Float::F32, Math::Std);
+fn std_f32_builds_alone() {
+    builds(Float::F32, Math::Std);
 }
 
 #[test]
-fn no_std_f64_compiles_against_libm_only() {
-    compile_every_model(Float::F64, Math::Libm);
+fn no_std_f64_builds_against_its_header_only() {
+    builds(Float::F64, Math::Libm);
 }
 
 #[test]
-fn no_std_f32_compiles_against_libm_only() {
-    compile_every_model(Float::F32, Math::Libm);
+fn no_std_f32_builds_against_its_header_only() {
+    builds(Float::F32, Math::Libm);
+}
+
+/// The header names the stepping crate for a robot with a step, and `libm`
+/// exactly for `--no-std`.
+#[test]
+fn the_header_names_the_dependencies() {
+    let paper = std::fs::read_to_string(root().join("models/paper_diff_drive.chassis")).unwrap();
+    let car = std::fs::read_to_string(root().join("models/car.chassis")).unwrap();
+    let emit = |src: &str, math| {
+        let options = Options {
+            target: Target {
+                float: Float::F64,
+                math,
+            },
+            command: String::new(),
+        };
+        header_dependencies(&codegen::generate_source(src, &options).unwrap())
+    };
+    assert_eq!(
+        emit(&paper, Math::Std),
+        ["chassis-sim = { path = \"<chassis>/sim\" }"]
+    );
+    assert_eq!(
+        emit(&paper, Math::Libm),
+        [
+            "chassis-sim = { path = \"<chassis>/sim\", default-features = false }",
+            "libm = \"0.2\""
+        ]
+    );
+    assert!(emit(&car, Math::Std).is_empty(), "kinematics need no crate");
+    assert_eq!(emit(&car, Math::Libm), ["libm = \"0.2\""]);
 }

@@ -77,7 +77,8 @@ fn a_step_that_is_not_positive_and_finite_changes_nothing() {
     let s0 = robot::initial_state(&p, [1.0, 2.0, 0.5], [0.1, 0.2], &input);
     for dt in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
         let mut s = s0;
-        robot::step(&p, &mut s, &input, dt);
+        let err = robot::step(&p, &mut s, &input, dt).expect_err("a bad step is an error");
+        assert!(err.to_string().contains("must be > 0"), "dt = {dt}: {err}");
         assert_eq!(s, s0, "dt = {dt}");
     }
 }
@@ -94,7 +95,15 @@ fn non_finite_inputs_do_not_panic() {
     ] {
         let mut s = robot::initial_state(&p, [0.0; 3], [0.0; 2], &input);
         for _ in 0..10 {
-            robot::step(&p, &mut s, &input, 1e-3);
+            let before = s;
+            match robot::step(&p, &mut s, &input, 1e-3) {
+                Ok(()) => assert!(s.pose.iter().chain(&s.eta).all(|v| v.is_finite())),
+                Err(e) => {
+                    assert!(e.to_string().contains("finite"), "{e}");
+                    // Debug text, as NaN != NaN: the failed step left the state.
+                    assert_eq!(format!("{s:?}"), format!("{before:?}"));
+                }
+            }
         }
     }
 }
@@ -113,7 +122,8 @@ macro_rules! deviation {
         let mut worst: f64 = 0.0;
         for pair in samples.windows(2) {
             let (a, b) = (&pair[0], &pair[1]);
-            r::step(&p, &mut s, &input_at(a.t, b.t), b.t - a.t);
+            r::step(&p, &mut s, &input_at(a.t, b.t), b.t - a.t)
+                .expect("the generated step succeeds");
             assert_eq!(s.stuck.to_vec(), b.stuck, "stuck flags at t = {}", b.t);
             let pairs = s
                 .pose

@@ -7,7 +7,7 @@ use crate::derive::Derivation;
 use crate::dynamics::{derive_dynamics, Dynamics};
 use crate::model::{LoopKind, Model, WheelKind};
 use crate::sim::evaluated::EvaluatedPlant;
-use crate::sim::{FrictionLaw, PiConfig};
+use crate::sim::{FrictionLaw, PiConfig, SimError};
 use crate::Error;
 use std::collections::BTreeMap;
 
@@ -101,8 +101,9 @@ impl Runtime {
                     })
                     .collect();
                 for law in &laws {
-                    law.validate()
-                        .map_err(|e| Error::from(syn::Error::new(f.span, e.message)))?;
+                    law.validate().map_err(|e| {
+                        Error::from(syn::Error::new(f.span, SimError::from(e).message))
+                    })?;
                 }
                 Some(laws)
             }

@@ -42,7 +42,7 @@ fn lockstep(
         evaluator
             .step(dt)
             .expect("the evaluator settles every switch");
-        robot::step(&p, &mut s, &input, dt);
+        robot::step(&p, &mut s, &input, dt).expect("the generated step succeeds");
         let e = evaluator.sample();
         assert_eq!(e.stuck, s.stuck, "at t = {} s", e.t);
         each(&e, &s);
@@ -88,7 +88,7 @@ fn generated_omni_step_follows_the_evaluator_along_the_force_limit() {
     let mut sliding_steps = 0;
     let worst = lockstep(drive, robot::Input::Setpoint(setpoint), 3000, |e, s| {
         for i in 0..3 {
-            if s.slide[i] {
+            if s.pi.slide[i] {
                 sliding_steps += 1;
                 assert_eq!(e.force[i].abs(), 5.0, "at t = {} s", e.t);
             }

@@ -1,5 +1,6 @@
 //! Open-loop inputs: a traction force per wheel, piecewise linear in time.
 
+use super::bounded::MAX_WHEELS;
 use super::SimError;
 
 /// A force through knots `(t, F)` (s, N), linear between them, held at the
@@ -50,5 +51,20 @@ impl PiecewiseLinear {
     /// to keep the integrator's order.
     pub fn breakpoints(&self) -> impl Iterator<Item = f64> + '_ {
         self.knots.iter().map(|&(t, _)| t)
+    }
+}
+
+/// One piecewise-linear force per actuated wheel, as the stepping
+/// algorithm's open-loop input.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Knots(pub Vec<PiecewiseLinear>);
+
+impl chassis_sim::Forces<f64, MAX_WHEELS> for Knots {
+    fn at(&self, t: f64) -> [f64; MAX_WHEELS] {
+        let mut force = [0.0; MAX_WHEELS];
+        for (f, input) in force.iter_mut().zip(&self.0) {
+            *f = input.at(t);
+        }
+        force
     }
 }

@@ -2,33 +2,37 @@
 //!
 //! [`simulate`] steps a [`Plant`] (the numeric dynamics, paper eq. 21, 24
 //! generalised) under a [`Drive`]: open-loop forces, the internal PI loop of
-//! Fig. 1 and 4 ([`pi_loop`]), or the ideal kinematic model. Friction
-//! ([`friction`], eq. 25-29) makes the model hybrid: [`hybrid`] explains
-//! the stick/slip modes, and the RK4 ([`rk4`]) and Dormand-Prince
-//! ([`dopri`]) steps locate the switches between them in time. A
-//! [`Stepper`] is one run held between steps, for callers that take the
-//! steps themselves (`simulate` drives one).
+//! Fig. 1 and 4, or the ideal kinematic model. The stepping algorithm
+//! itself, the hybrid stick/slip modes of the friction law (eq. 25-29), the
+//! PI loop's saturation and anti-windup, RK4 and Dormand-Prince with every
+//! mode switch located in time, is the `chassis_sim` crate, the one every
+//! generated step runs too; this module gives it the tape-evaluated plant
+//! of a model file ([`EvaluatedPlant`]) and the run around it: checked
+//! inputs, the output schedule, samples and events. A [`Stepper`] is one
+//! run held between steps, for callers that take the steps themselves
+//! (`simulate` drives one).
 
-pub mod dopri;
+mod bounded;
 pub mod error;
 pub mod evaluated;
-pub mod friction;
-pub mod hybrid;
 pub mod input;
 pub mod pi_loop;
 pub mod plant;
-pub mod rk4;
 pub mod simulate;
 mod stepping;
 
+pub use bounded::MAX_WHEELS;
+pub use chassis_sim::{Event, EventKind, Integrator};
+
+/// The friction law of one actuated wheel (paper eq. 25-29) in `f64`.
+pub type FrictionLaw = chassis_sim::FrictionLaw<f64>;
 pub use error::SimError;
 pub use evaluated::EvaluatedPlant;
-pub use friction::FrictionLaw;
 pub use input::PiecewiseLinear;
 pub use pi_loop::PiConfig;
 pub use plant::Plant;
 pub use simulate::{
-    simulate, simulate_each, Drive, Event, EventKind, InitialState, InitialVelocity, Integrator,
-    Sample, Scenario, SimConfig, Trajectory,
+    simulate, simulate_each, Drive, InitialState, InitialVelocity, Sample, Scenario, SimConfig,
+    Trajectory,
 };
 pub use stepping::Stepper;

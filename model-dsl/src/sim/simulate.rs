@@ -1,12 +1,13 @@
 //! The simulation API: configuration, inputs, initial state, trajectory.
 
-use super::friction::FrictionLaw;
-use super::hybrid::{Forcing, Full, System};
-use super::input::PiecewiseLinear;
-use super::pi_loop::{pseudo_inverse, PiConfig, PiLoop};
+use super::bounded::{Bounded, MAX_WHEELS, MOBILITY};
+use super::input::{Knots, PiecewiseLinear};
+use super::pi_loop::{self, channel_names, check_setpoint, pseudo_inverse, PiConfig};
 use super::stepping::{self, Stepper};
-use super::{Plant, SimError};
-use nalgebra::DVector;
+use super::{Event, FrictionLaw, Integrator, Plant, SimError};
+use crate::model::LoopKind;
+use chassis_sim::{Initial, Robot};
+use nalgebra::{DMatrix, DVector};
 
 /// How the simulator steps.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,19 +38,6 @@ impl Default for SimConfig {
             locate_events: true,
         }
     }
-}
-
-/// The integration method; both locate events the same way.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Integrator {
-    /// Classical RK4 with the fixed step `step` (s); each interval between
-    /// output samples and input breakpoints is cut into equal steps no
-    /// longer than `step`, and events split a step in two.
-    Rk4 { step: f64 },
-    /// Dormand-Prince 5(4) with step-size control on the local error
-    /// `|err_i| <= atol + rtol |y_i|` (RMS norm); steps end exactly on output
-    /// samples and input breakpoints.
-    DormandPrince { rtol: f64, atol: f64 },
 }
 
 /// What drives the robot.
@@ -136,40 +124,6 @@ pub struct Sample {
     pub command: Vec<f64>,
 }
 
-/// What changed at an event.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum EventKind {
-    /// A sliding wheel's rim speed reached 0 and static friction holds it.
-    Stick,
-    /// A stuck wheel's required friction reached `F_s`: it slides.
-    Breakaway,
-    /// A sliding wheel's rim speed reached 0 and it slides back.
-    Reverse,
-    /// A wheel's command reached the force limit.
-    Saturate,
-    /// A saturated wheel's command came back inside the limit.
-    Desaturate,
-    /// A controller channel's integrator stopped (anti-windup).
-    Hold,
-    /// A held integrator resumed.
-    Release,
-    /// A saturated wheel's command began to slide along the limit: the
-    /// integrators it holds integrate the part of their errors that keeps
-    /// it there (`pi_loop.rs`).
-    Slide,
-    /// A wheel's command left its slide along the limit.
-    EndSlide,
-}
-
-/// A mode switch at time `t` (s). `index` is the wheel for the wheel kinds,
-/// the controller channel for `Hold` and `Release`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Event {
-    pub t: f64,
-    pub kind: EventKind,
-    pub index: usize,
-}
-
 /// A simulation's output.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trajectory {
@@ -206,26 +160,43 @@ pub fn simulate_each(
     each: &mut dyn FnMut(&Sample),
 ) -> Result<Vec<Event>, SimError> {
     check_config(config)?;
-    let (system, initial, breakpoints) = prepare(plant, scenario)?;
-    stepping::run(
-        Stepper::start(system, initial, config)?,
-        config,
-        &breakpoints,
-        each,
-    )
+    let prepared = prepare(plant, scenario)?;
+    let breakpoints = prepared.breakpoints.clone();
+    stepping::run(Stepper::start(prepared, config), config, &breakpoints, each)
 }
 
-/// The system `scenario` makes of `plant`, its initial state, and the
+/// What `scenario` makes of `plant`: the robot and its drive for the
+/// stepping algorithm, the initial state, the setpoint schedule, the
 /// open-loop inputs' breakpoints.
+pub(crate) struct Prepared<'a> {
+    pub robot: Robot<Bounded<'a>, f64, MAX_WHEELS, MAX_WHEELS>,
+    pub drive: chassis_sim::Drive<Knots, f64, MOBILITY, MAX_WHEELS>,
+    pub initial: Initial<f64, MOBILITY>,
+    /// A piecewise-constant setpoint's knots; empty for a constant one.
+    pub setpoints: Vec<(f64, [f64; MAX_WHEELS])>,
+    pub breakpoints: Vec<f64>,
+}
+
 pub(crate) fn prepare<'a>(
     plant: &'a dyn Plant,
     scenario: &Scenario,
-) -> Result<(System<'a>, Full, Vec<f64>), SimError> {
+) -> Result<Prepared<'a>, SimError> {
     let k = plant.mobility();
     let n = plant.wheels();
-    let force_map = plant.force_map();
+    let bounded = Bounded::new(plant)?;
+    let force_map = bounded.force_map();
     let mut breakpoints = Vec::new();
-    let forcing = match &scenario.drive {
+    let mut setpoints = Vec::new();
+    let mut controller = None;
+    let closed_loop = |config: &PiConfig, setpoint: &[f64]| {
+        let channels = match config.loop_kind {
+            LoopKind::Body => k,
+            LoopKind::Wheels => n,
+        };
+        let w = check_setpoint(setpoint, channels, channel_names(config.loop_kind))?;
+        Ok::<_, SimError>((pi_loop::controller(config, &force_map)?, w))
+    };
+    let drive = match &scenario.drive {
         Drive::OpenLoop(knots) => {
             if knots.len() != n {
                 return Err(SimError::new(format!(
@@ -239,32 +210,85 @@ pub(crate) fn prepare<'a>(
                 .map(|(i, k)| PiecewiseLinear::new(k.clone(), i))
                 .collect::<Result<Vec<_>, _>>()?;
             breakpoints.extend(inputs.iter().flat_map(PiecewiseLinear::breakpoints));
-            Forcing::Open(inputs)
+            chassis_sim::Drive::Forces(Knots(inputs))
         }
         Drive::ClosedLoop {
             setpoint,
-            controller,
-        } => Forcing::Closed(PiLoop::new(controller, setpoint, &force_map)?),
-        Drive::ClosedLoopSchedule {
-            setpoints,
-            controller,
+            controller: config,
         } => {
-            let Some((_, first)) = setpoints.first() else {
+            let (c, w) = closed_loop(config, setpoint)?;
+            controller = Some(c);
+            chassis_sim::Drive::Setpoint(w)
+        }
+        Drive::ClosedLoopSchedule {
+            setpoints: knots,
+            controller: config,
+        } => {
+            let Some((_, first)) = knots.first() else {
                 return Err(SimError::new("the setpoint schedule has no knot"));
             };
-            let mut pi = PiLoop::new(controller, first, &force_map)?;
-            pi.schedule(setpoints)?;
-            breakpoints.extend(setpoints.iter().map(|&(t, _)| t));
-            Forcing::Closed(pi)
+            let (c, w) = closed_loop(config, first)?;
+            for (i, (t, w)) in knots.iter().enumerate() {
+                if !t.is_finite() {
+                    return Err(SimError::new(format!(
+                        "setpoint knot {i} is at t = {t}; times must be finite"
+                    )));
+                }
+                if i > 0 && *t <= knots[i - 1].0 {
+                    return Err(SimError::new(format!(
+                        "setpoint knots are not increasing in time: knot {i} at t = {t} follows t = {}",
+                        knots[i - 1].0
+                    )));
+                }
+                let w = check_setpoint(w, c.channels, channel_names(config.loop_kind))?;
+                setpoints.push((*t, w));
+            }
+            breakpoints.extend(knots.iter().map(|&(t, _)| t));
+            controller = Some(c);
+            chassis_sim::Drive::Setpoint(w)
         }
         Drive::Kinematic { setpoint } => {
             check_len("kinematic setpoint", setpoint, k, "mobility velocities")?;
-            Forcing::Kinematic(setpoint.clone())
+            let mut eta = [0.0; MOBILITY];
+            eta[..k].copy_from_slice(setpoint);
+            chassis_sim::Drive::Kinematic(eta)
         }
     };
-    let system = System::new(plant, scenario.friction.clone(), forcing)?;
-    let initial = initial_state(&system, &scenario.initial)?;
-    Ok((system, initial, breakpoints))
+    let friction = match &scenario.friction {
+        None => None,
+        Some(laws) => {
+            if laws.len() != n {
+                return Err(SimError::new(format!(
+                    "{} friction laws for {n} actuated wheels",
+                    laws.len()
+                )));
+            }
+            let mut padded = [FrictionLaw {
+                mu_k: 0.0,
+                mu_s: 0.0,
+                mu_v: 0.0,
+                c_s: 0.0,
+                normal: 0.0,
+            }; MAX_WHEELS];
+            for (p, law) in padded.iter_mut().zip(laws) {
+                law.validate()?;
+                *p = *law;
+            }
+            Some(padded)
+        }
+    };
+    let initial = initial_state(&force_map, &scenario.initial)?;
+    Ok(Prepared {
+        robot: Robot {
+            plant: bounded,
+            friction,
+            controller,
+        },
+        drive,
+        initial,
+        setpoints,
+        breakpoints,
+    })
 }
 
 /// Output samples one run may produce (each holds a few vectors).
@@ -329,10 +353,12 @@ fn check_len(what: &str, values: &[f64], expected: usize, unit: &str) -> Result<
     Ok(())
 }
 
-fn initial_state(system: &System, initial: &InitialState) -> Result<Full, SimError> {
+fn initial_state(
+    force_map: &DMatrix<f64>,
+    initial: &InitialState,
+) -> Result<Initial<f64, MOBILITY>, SimError> {
     check_len("initial pose", &initial.pose, 3, "pose coordinates")?;
-    let k = system.k;
-    let n = system.n;
+    let (k, n) = force_map.shape();
     let eta = match &initial.velocity {
         InitialVelocity::Rest => vec![0.0; k],
         InitialVelocity::Eta(eta) => {
@@ -341,7 +367,7 @@ fn initial_state(system: &System, initial: &InitialState) -> Result<Full, SimErr
         }
         InitialVelocity::RimSpeeds(rims) => {
             check_len("initial rim-speed list", rims, n, "actuated wheels")?;
-            let rim_map = system.force_map().transpose();
+            let rim_map = force_map.transpose();
             let rims = DVector::from_column_slice(rims);
             let eta = pseudo_inverse(&rim_map)? * &rims;
             let residual = (&rim_map * &eta - &rims).amax();
@@ -354,10 +380,10 @@ fn initial_state(system: &System, initial: &InitialState) -> Result<Full, SimErr
             eta.iter().copied().collect()
         }
     };
-    Ok(Full {
+    let mut padded = [0.0; MOBILITY];
+    padded[..k].copy_from_slice(&eta);
+    Ok(Initial {
         pose: initial.pose,
-        eta,
-        wheel_angle: vec![0.0; n],
-        integral: vec![0.0; system.channels()],
+        eta: padded,
     })
 }

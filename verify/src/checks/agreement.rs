@@ -179,14 +179,20 @@ pub(crate) fn compare_along(
     tolerance: f64,
     trajectory: &Trajectory,
     (what, names): (&str, &Names),
-    mut advance: impl FnMut(f64, f64) -> Observed,
+    mut advance: impl FnMut(f64, f64) -> Result<Observed, String>,
 ) -> CheckResult {
     const POSE: [&str; 3] = ["x", "y", "phi"];
     let mut worst = Worst::new(tolerance);
     let samples = &trajectory.samples;
     for pair in samples.windows(2) {
         let (a, b) = (&pair[0], &pair[1]);
-        let got = advance(a.t, b.t);
+        let got = match advance(a.t, b.t) {
+            Ok(got) => got,
+            Err(e) => {
+                let detail = format!("{what} failed from t = {} s: {e}", a.t);
+                return CheckResult::failed(check, model, tolerance, detail);
+            }
+        };
         let mut entry = |actual: f64, expected: f64, name: &str| {
             let scale = expected.abs().max(1.0);
             worst.compare(actual, expected, scale, || format!("{name} at t = {}", b.t));
@@ -238,13 +244,14 @@ pub fn generated_agrees(
         trajectory,
         ("generated::paper_diff_drive::step", &PAPER_NAMES),
         |t0, t1| {
-            robot::step(params, &mut s, &experiment.generated_input(t0, t1), t1 - t0);
-            Observed {
+            robot::step(params, &mut s, &experiment.generated_input(t0, t1), t1 - t0)
+                .map_err(|e| e.to_string())?;
+            Ok(Observed {
                 pose: s.pose,
                 eta: s.eta.to_vec(),
                 wheel_angle: s.wheel_angle.to_vec(),
                 stuck: s.stuck.to_vec(),
-            }
+            })
         },
     )
 }
@@ -267,12 +274,12 @@ pub fn reference_agrees(
         ("verify::reference::paper_step::step", &PAPER_NAMES),
         |t0, t1| {
             paper_step::step(params, &mut s, &experiment.reference_input(t0, t1), t1 - t0);
-            Observed {
+            Ok(Observed {
                 pose: [s.x, s.y, s.phi],
                 eta: vec![s.v, s.omega],
                 wheel_angle: vec![s.theta_right, s.theta_left],
                 stuck: vec![s.stuck_right, s.stuck_left],
-            }
+            })
         },
     )
 }

@@ -143,13 +143,13 @@ macro_rules! shipped {
                             let p = module::Params::default();
                             let mut s = module::initial_state(&p, [0.0; 3], [0.0; module::K], &input);
                             compare_along((&check, robot), GENERATED_TOLERANCE, &trajectory, (what, &names), |t0, t1| {
-                                module::step(&p, &mut s, &input, t1 - t0);
-                                Observed {
+                                module::step(&p, &mut s, &input, t1 - t0).map_err(|e| e.to_string())?;
+                                Ok(Observed {
                                     pose: s.pose,
                                     eta: s.eta.to_vec(),
                                     wheel_angle: s.wheel_angle.to_vec(),
                                     stuck: s.stuck.to_vec(),
-                                }
+                                })
                             })
                         })
                         .collect();

@@ -1,28 +1,33 @@
-//! The emitted `step`: one fixed RK4 step of a robot's dynamics with
-//! friction (paper eq. 21, 24, 25-29, generalised) and its internal PI loop
-//! (Fig. 1, 4), the same algorithm as `model_dsl::sim`'s RK4.
+//! The emitted dynamics and `step`: the model, as straight-line functions
+//! lowered from the symbolic dynamics ([`model_dsl::dynamics::Dynamics`]),
+//! and the stepping algorithm's view of it, an implementation of
+//! `chassis_sim::Plant`. The algorithm itself (friction, stick/slip modes,
+//! located events, the PI loop, RK4) is not emitted: `step` and
+//! `initial_state` call `chassis_sim`, the crate `chassis simulate` runs
+//! too.
 //!
-//! It has two halves. The model-specific one is straight-line code lowered
-//! from the symbolic dynamics ([`model_dsl::dynamics::Dynamics`]): the mass
-//! matrix and its inverse, the force map, the bias `Sigma^T (omega x m v)`,
-//! `Sigma eta`, the wheel radii, the friction coefficients and normal loads,
-//! the PI gains and the allocation `pinv(force_map)`. The model-independent
-//! one ([`algorithm`]) is written once and reads them.
+//! The functions: the mass matrix and its exact inverse, the force map, the
+//! bias `Sigma^T (omega x m v)`, `Sigma eta`, the rim speeds, the
+//! accelerations of eq. (21), (24) generalised, the wheel radii, the
+//! friction coefficients and normal loads, the PI gains, the force limit
+//! and the allocation `pinv(force_map)`.
 //!
 //! Only robots with dynamics get a step: no steered wheel (`delta_s = 0`), no
 //! actuated castor, and a `body` block, the robots `Runtime::new` accepts.
 
-pub mod algorithm;
-
 use crate::emit::{lower, OpCounts};
 use crate::target::Target;
 use model_dsl::derive::Derivation;
-use model_dsl::dynamics::derive_dynamics;
+use model_dsl::dynamics::{derive_dynamics, net_force_symbol};
 use model_dsl::model::{LoopKind, WheelKind};
+use model_dsl::sym::normal::canonical;
 use model_dsl::{Expr, Model, SymMatrix};
 use proc_macro2::{Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeMap;
+
+/// The name of the stepping crate as the emitted code calls it.
+pub const CRATE: &str = "chassis_sim";
 
 /// Why a model gets no `step`, for the module's doc; `None` when it gets one.
 pub fn missing_dynamics(model: &Model) -> Option<String> {
@@ -53,9 +58,9 @@ pub fn missing_dynamics(model: &Model) -> Option<String> {
     None
 }
 
-/// The step's items for `model` and what its model-specific functions
-/// cost, or `None` when the model has no dynamics ([`missing_dynamics`]).
-/// `params` maps each parameter to its code (`p.m`).
+/// The step's items for `model` and what its functions cost, or `None`
+/// when the model has no dynamics ([`missing_dynamics`]). `params` maps
+/// each parameter to its code (`p.m`).
 pub fn generate(
     model: &Model,
     derivation: &Derivation,
@@ -74,19 +79,22 @@ pub fn generate(
         &derivation.rolling_rows.matrix,
         &actuated,
     )?;
-    for name in &dynamics.eta {
+    let net: Vec<String> = actuated.iter().map(|w| net_force_symbol(w)).collect();
+    for (name, what) in dynamics
+        .eta
+        .iter()
+        .map(|n| (n, "a mobility velocity"))
+        .chain(net.iter().map(|n| (n, "a wheel's net force")))
+    {
         if params.iter().any(|(p, _)| p == name) {
             return Err(syn::Error::new(
                 model.param(name).map_or(span, |p| p.span),
-                format!(
-                    "parameter `{name}` has the name of a mobility velocity; rename the parameter"
-                ),
+                format!("parameter `{name}` has the name of {what}; rename the parameter"),
             ));
         }
     }
     let mut parts = Parts {
         params,
-        eta: &dynamics.eta,
         target,
         span,
         items: TokenStream::new(),
@@ -103,13 +111,23 @@ pub fn generate(
         /// The mobility velocities, in order (`Sigma`'s columns).
         pub const ETA_NAMES: [&str; K] = [#(#eta_names),*];
     });
+    let eta = Vector {
+        name: "eta",
+        len: quote!(K),
+        symbols: &dynamics.eta,
+    };
+    let forces = Vector {
+        name: "net",
+        len: quote!(NA),
+        symbols: &net,
+    };
 
     let kk = Shape::Matrix(k, quote!([[#f; K]; K]));
     parts.function(
         "mass_matrix",
         " `Sigma^T diag(m, m, J) Sigma`: the mass matrix of the dynamics in `eta` \
          (the paper's eq. 21, 24 generalised).",
-        false,
+        &[],
         dynamics.mass_matrix.entries(),
         kk.clone(),
     )?;
@@ -123,7 +141,7 @@ pub fn generate(
     parts.function(
         "mass_matrix_inverse",
         " The inverse of `mass_matrix`, exact in the parameters.",
-        false,
+        &[],
         inverse.entries(),
         kk,
     )?;
@@ -131,7 +149,7 @@ pub fn generate(
         "force_map",
         " `Sigma^T [d_1 .. d_na]`: the generalised force of a unit traction force on \
          each actuated wheel; its transpose maps `eta` to the rim speeds.",
-        false,
+        &[],
         dynamics.force_map.entries(),
         Shape::Matrix(na, quote!([[#f; NA]; K])),
     )?;
@@ -139,7 +157,7 @@ pub fn generate(
         "bias",
         " The velocity terms `Sigma^T (omega x m v)` at `eta`: \
          `mass_matrix eta_dot + bias = force_map (F - F_fr)`.",
-        true,
+        &[&eta],
         &dynamics.bias,
         Shape::Vector(quote!([#f; K])),
     )?;
@@ -147,15 +165,38 @@ pub fn generate(
     parts.function(
         "body_velocity",
         " The robot-frame velocity `[x_dot_L, y_dot_L, phi_dot] = Sigma eta`.",
-        true,
+        &[&eta],
         dynamics.sigma.mul(&eta_col).entries(),
         Shape::Vector(quote!([#f; 3])),
+    )?;
+    let rims: Vec<Expr> = dynamics
+        .force_map
+        .transpose()
+        .mul(&eta_col)
+        .entries()
+        .iter()
+        .map(canonical)
+        .collect();
+    parts.function(
+        "rim_speeds",
+        " Each actuated wheel's rim speed `force_map^T eta` in m/s.",
+        &[&eta],
+        &rims,
+        Shape::Vector(quote!([#f; NA])),
+    )?;
+    parts.function(
+        "acceleration",
+        " `eta_dot = mass_matrix^-1 (force_map net - bias)` for the net wheel forces \
+         `net = F - F_fr` in N (the paper's eq. 21, 24 generalised), with no wheel stuck.",
+        &[&eta, &forces],
+        &dynamics.acceleration,
+        Shape::Vector(quote!([#f; K])),
     )?;
     let radii: Vec<Expr> = model.actuated_wheels().map(|w| w.radius.clone()).collect();
     parts.function(
         "wheel_radii",
         " Each actuated wheel's radius: its rolling rate is its rim speed over it.",
-        false,
+        &[],
         &radii,
         Shape::Vector(quote!([#f; NA])),
     )?;
@@ -163,7 +204,7 @@ pub fn generate(
         parts.function(
             "normal_loads",
             " Each actuated wheel's normal load `F_N` in N (the paper's eq. 25).",
-            false,
+            &[],
             &dynamics.normal_loads,
             Shape::Vector(quote!([#f; NA])),
         )?;
@@ -171,7 +212,7 @@ pub fn generate(
             "friction_coefficients",
             " `[mu_k, mu_s, mu_v, c_s]` of eq. (25)-(28): kinetic and static \
              coefficients, viscous N/(m/s), Stribeck decay 1/(m/s).",
-            false,
+            &[],
             &[
                 fr.mu_k.clone(),
                 fr.mu_s.clone(),
@@ -204,7 +245,7 @@ pub fn generate(
                 }
                 (kp, _, alloc) => {
                     // The simulator refuses the same closed loop at run time
-                    // (`PiLoop::new`); open loop still runs.
+                    // (`pi_loop::controller`); open loop still runs.
                     let why = if alloc.is_none() {
                         "`loop = body` needs a force map of full rank to allocate the body \
                          forces to the wheels"
@@ -224,14 +265,10 @@ pub fn generate(
             }
         }
     };
-    let features = algorithm::Features {
-        friction: model.friction.is_some(),
-        controller,
-    };
     let Parts {
         mut items, counts, ..
     } = parts;
-    items.extend(algorithm::tokens(target, features));
+    items.extend(stepping(target, model.friction.is_some(), controller));
     Ok(Some(Step {
         items,
         counts,
@@ -242,10 +279,169 @@ pub fn generate(
 /// The emitted step of one robot.
 pub struct Step {
     pub items: TokenStream,
-    /// `(function, operations per call)` of the model-specific functions.
+    /// `(function, operations per call)` of the model's functions.
     pub counts: Vec<(String, OpCounts)>,
     /// Sentences for the module's doc on what the step leaves out.
     pub notes: Vec<String>,
+}
+
+/// The plant's implementation of `chassis_sim::Plant`, the robot, `State`,
+/// `Input`, `initial_state` and `step`. `controller` is `Some(true)` for a
+/// loop on the body velocities `eta`, `Some(false)` on the rim speeds.
+fn stepping(target: Target, friction: bool, controller: Option<bool>) -> TokenStream {
+    let f = target.float_type();
+    let sim = format_ident!("{CRATE}");
+    let nc = if controller.is_some() {
+        quote!(NC)
+    } else {
+        quote!(0)
+    };
+    let friction_laws = if friction {
+        quote! {{
+            let [mu_k, mu_s, mu_v, c_s] = friction_coefficients(p);
+            Some(normal_loads(p).map(|normal| #sim::FrictionLaw { mu_k, mu_s, mu_v, c_s, normal }))
+        }}
+    } else {
+        quote!(None)
+    };
+    let pi = match controller {
+        None => quote!(None),
+        Some(body) => {
+            let measured = if body {
+                quote!(#sim::Measured::Body)
+            } else {
+                quote!(#sim::Measured::Wheels)
+            };
+            quote! {{
+                let [kp, ki] = pi_gains(p);
+                Some(#sim::Controller {
+                    measured: #measured,
+                    channels: NC,
+                    kp,
+                    ki,
+                    limit: force_limit(p),
+                    alloc: allocation(p),
+                })
+            }}
+        }
+    };
+    let setpoint_variant = controller.is_some().then(|| {
+        quote! {
+            /// Closed loop: the PI loop tracks this constant setpoint (the
+            /// mobility velocities `eta` for `loop = body`, the rim speeds in
+            /// m/s for `loop = wheels`).
+            Setpoint([#f; NC]),
+        }
+    });
+    let setpoint_arm = controller
+        .is_some()
+        .then(|| quote!(Input::Setpoint(w) => #sim::Drive::Setpoint(w),));
+    quote! {
+        /// The dynamics at the parameters as the stepping algorithm
+        /// (`chassis_sim`) reads them: the functions above.
+        #[derive(Clone, Copy, Debug)]
+        pub struct Dynamics<'a>(pub &'a Params);
+
+        impl #sim::Plant<#f, K, NA> for Dynamics<'_> {
+            #[inline(always)]
+            fn mass_matrix(&self) -> [[#f; K]; K] {
+                mass_matrix(self.0)
+            }
+            #[inline(always)]
+            fn mass_matrix_inverse(&self) -> [[#f; K]; K] {
+                mass_matrix_inverse(self.0)
+            }
+            #[inline(always)]
+            fn force_map(&self) -> [[#f; NA]; K] {
+                force_map(self.0)
+            }
+            #[inline(always)]
+            fn wheel_radii(&self) -> [#f; NA] {
+                wheel_radii(self.0)
+            }
+            #[inline(always)]
+            fn bias(&self, eta: &[#f; K]) -> [#f; K] {
+                bias(self.0, eta)
+            }
+            #[inline(always)]
+            fn body_velocity(&self, eta: &[#f; K]) -> [#f; 3] {
+                body_velocity(self.0, eta)
+            }
+            #[inline(always)]
+            fn rim_speeds(&self, eta: &[#f; K]) -> [#f; NA] {
+                rim_speeds(self.0, eta)
+            }
+            #[inline(always)]
+            fn acceleration(&self, eta: &[#f; K], net: &[#f; NA]) -> [#f; K] {
+                acceleration(self.0, eta, net)
+            }
+        }
+
+        /// The robot `step` runs at the parameters `p`: its dynamics, its
+        /// wheels' friction (eq. 25-29) and its internal PI loop (Fig. 1, 4).
+        #[must_use]
+        pub fn robot(p: &Params) -> #sim::Robot<Dynamics<'_>, #f, NA, #nc> {
+            #sim::Robot {
+                plant: Dynamics(p),
+                friction: #friction_laws,
+                controller: #pi,
+            }
+        }
+
+        /// The robot between steps: the pose `[x, y, phi]`, the mobility
+        /// velocities `eta` (`ETA_NAMES` order), the rolling angles
+        /// (`ACTUATED_WHEELS` order), the controller's integrals, and the
+        /// hybrid mode carried from step to step (stuck wheels, sliding
+        /// directions, the PI loop's saturation and hold state). Make the
+        /// first one with `initial_state`, which resolves the mode.
+        pub type State = #sim::State<#f, K, NA, #nc>;
+
+        /// What drives the robot during one step.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub enum Input {
+            /// Open loop: each actuated wheel's traction force in N at the
+            /// step's start and at its end, linear in between (a
+            /// piecewise-linear force whose knots fall on step boundaries is
+            /// reproduced exactly). The integrators hold.
+            Forces {
+                /// Forces at the start of the step.
+                start: [#f; NA],
+                /// Forces at the end of the step.
+                end: [#f; NA],
+            },
+            #setpoint_variant
+        }
+
+        impl Input {
+            /// The stepping algorithm's drive over a step of `dt` seconds.
+            #[must_use]
+            pub fn drive(&self, dt: #f) -> #sim::Drive<#sim::Ramp<#f, NA>, #f, K, #nc> {
+                match *self {
+                    Input::Forces { start, end } => #sim::Drive::Forces(#sim::Ramp { start, end, duration: dt }),
+                    #setpoint_arm
+                }
+            }
+        }
+
+        /// The state at `pose` moving with the mobility velocities `eta`, the
+        /// wheels' angles and the integrators at 0, in the mode the simulator
+        /// starts in under `input` (`chassis simulate` at `t = 0`): a wheel
+        /// at rest sticks unless holding it needs more than static friction.
+        #[must_use]
+        pub fn initial_state(p: &Params, pose: [#f; 3], eta: [#f; K], input: &Input) -> State {
+            #sim::initial_state(robot(p), input.drive(1.0), #sim::Initial { pose, eta })
+        }
+
+        /// Advances `s` by `dt` seconds under `input`: one classical RK4 step
+        /// of the hybrid stick/slip dynamics, the mode switches inside it
+        /// located in time (`chassis_sim::step`, the algorithm `chassis
+        /// simulate`'s RK4 runs with step `dt`). On an error (a `dt` that is
+        /// not positive and finite, modes that chatter, a state no longer
+        /// finite) `s` is left as it was.
+        pub fn step(p: &Params, s: &mut State, input: &Input, dt: #f) -> Result<(), #sim::Error<#f>> {
+            #sim::step(robot(p), s, input.drive(dt), dt)
+        }
+    }
 }
 
 /// What an emitted function returns.
@@ -257,10 +453,15 @@ enum Shape {
     Matrix(usize, TokenStream),
 }
 
+/// An array argument `name: &[F; len]` whose entry `i` is `symbols[i]`.
+struct Vector<'a> {
+    name: &'static str,
+    len: TokenStream,
+    symbols: &'a [String],
+}
+
 struct Parts<'a> {
     params: &'a [(String, TokenStream)],
-    /// The mobility velocities' names, `eta[i]` in the functions that take `eta`.
-    eta: &'a [String],
     target: Target,
     span: Span,
     items: TokenStream,
@@ -289,14 +490,14 @@ impl Parts<'_> {
         self.function(
             "pi_gains",
             " `[kp, ki]` per channel of the internal PI loop (Fig. 1, 4).",
-            false,
+            &[],
             &both,
             Shape::Matrix(channels, quote!([[#f; NC]; 2])),
         )?;
         self.function(
             "force_limit",
             " The saturation of every wheel's traction force, N.",
-            false,
+            &[],
             std::slice::from_ref(force_limit),
             Shape::Scalar(quote!(#f)),
         )?;
@@ -305,47 +506,47 @@ impl Parts<'_> {
             " A channel output's share of each wheel's force: `pinv(force_map)` for \
              `loop = body` (least-squares allocation of the generalised force), the \
              identity for `loop = wheels`.",
-            false,
+            &[],
             alloc.entries(),
             Shape::Matrix(channels, quote!([[#f; NC]; NA])),
         )
     }
 
-    /// Emits `pub fn name(p: &Params[, eta: &[F; K]]) -> shape` computing
+    /// Emits `pub fn name(p: &Params, <vectors>) -> shape` computing
     /// `outputs` straight-line; an argument the body does not read gets a
     /// leading underscore.
     fn function(
         &mut self,
         name: &str,
         doc: &str,
-        takes_eta: bool,
+        vectors: &[&Vector],
         outputs: &[Expr],
         shape: Shape,
     ) -> syn::Result<()> {
         let mut symbols: BTreeMap<String, TokenStream> = self.params.iter().cloned().collect();
-        if takes_eta {
-            for (i, name) in self.eta.iter().enumerate() {
+        for v in vectors {
+            let ident = format_ident!("{}", v.name);
+            for (i, s) in v.symbols.iter().enumerate() {
                 let i = Literal::usize_unsuffixed(i);
-                symbols.insert(name.clone(), quote!(eta[#i]));
+                symbols.insert(s.clone(), quote!(#ident[#i]));
             }
         }
         let lowered = lower(outputs, &symbols, self.target, "t")
             .map_err(|e| syn::Error::new(self.span, e.to_string()))?;
-        let reads_params = self.params.iter().any(|(p, _)| lowered.used.contains(p));
-        let p = if reads_params {
-            format_ident!("p")
-        } else {
-            format_ident!("_p")
-        };
-        let f = self.target.float_type();
-        let eta_arg = takes_eta.then(|| {
-            let reads = self.eta.iter().any(|s| lowered.used.contains(s));
-            let eta = if reads {
-                format_ident!("eta")
+        let used = |names: &[&String], arg: &str| {
+            if names.iter().any(|s| lowered.used.contains(*s)) {
+                format_ident!("{arg}")
             } else {
-                format_ident!("_eta")
-            };
-            quote!(, #eta: &[#f; K])
+                format_ident!("_{arg}")
+            }
+        };
+        let params: Vec<&String> = self.params.iter().map(|(p, _)| p).collect();
+        let p = used(&params, "p");
+        let f = self.target.float_type();
+        let args = vectors.iter().map(|v| {
+            let ident = used(&v.symbols.iter().collect::<Vec<_>>(), v.name);
+            let len = &v.len;
+            quote!(, #ident: &[#f; #len])
         });
         let statements = &lowered.statements;
         let outs = &lowered.outputs;
@@ -361,7 +562,7 @@ impl Parts<'_> {
         self.items.extend(quote! {
             #[doc = #doc]
             #[must_use]
-            pub fn #ident(#p: &Params #eta_arg) -> #ret {
+            pub fn #ident(#p: &Params #(#args)*) -> #ret {
                 #statements
                 #value
             }

@@ -1,0 +1,963 @@
+//! The hybrid stick/slip model: each actuated wheel is stuck or slipping,
+//! and inside a mode the dynamics are smooth.
+//!
+//! # Design
+//!
+//! A mode fixes the set `S` of stuck wheels, the sliding direction of every
+//! slipping wheel, and (closed loop) which wheels are saturated and which
+//! integrators hold. Inside a mode the admissible mobility velocities are
+//! parametrised as `eta = N_S z`, with `N_S` an orthonormal basis of the null
+//! space of the stuck wheels' rim-speed rows `C_S = force_map[:, S]^T`. The
+//! stuck rim speeds are therefore zero by construction, not by a force
+//! balance that rounding would violate; a fully stuck robot has an empty
+//! `z`, so its pose is carried over bit for bit. The reduced dynamics are
+//! the projection of `M eta_dot + bias = B (F - F_fr)` (paper eq. 21, 24,
+//! generalised; `M`, `B`, `bias` from the [`Plant`]) on the basis:
+//!
+//! `N^T M N z_dot = N^T (B_free (F - F_fr)_free - bias)`,
+//!
+//! where the stuck wheels' traction and friction drop out because
+//! `N^T B_S = 0`. The friction a stuck set needs is solved jointly from the
+//! full dynamics: `C_S eta_dot = 0` gives
+//! `(C_S M^-1 C_S^T) F_fr,S = C_S M^-1 (B_free (F - F_fr)_free + B_S F_S - bias)`,
+//! solved by least squares (pseudo-inverse) where the stuck rows are
+//! redundant. A slipping wheel's friction is eq. (28) with its direction
+//! fixed by the mode, so the right-hand side is smooth in the mode and a
+//! Runge-Kutta method keeps its order between events.
+//!
+//! Each mode has event functions that are `>= 0` inside it: `dir_i v_i` for a
+//! slipping wheel (its rim speed reaching zero), `F_s^2 - F_fr,i^2` for a
+//! stuck one (its required force reaching `F_s`, eq. 27, 29), and the
+//! controller's saturation and anti-windup switches (`pi_loop.rs`). The
+//! stepper locates their zeros in time and calls `System::resolve` there,
+//! which decides the next mode from the state alone: the stuck candidates
+//! are the wheels stuck before plus the slipping wheels whose rim speed has
+//! reached zero; while some candidate needs more than `F_s`, the one that
+//! exceeds it most breaks away and slides in the direction of its required
+//! force (against which friction then acts with `F_s`). A wheel that sticks
+//! with zero net excitation needs zero force and stays put, so modes do not
+//! chatter.
+//!
+//! A mode switch decides on the state its event was found on: when the
+//! stuck set does not change, the reduced state is kept as it is, and the
+//! new mode's event offsets are measured on the very state it starts from.
+//! A round trip through full coordinates moves a force or a rim speed by
+//! rounding, which at a breakaway beside a stuck wheel was enough to stick
+//! and break away again at one instant.
+//!
+//! # Difference from the paper
+//!
+//! The paper's Simulink model (Fig. 6) integrates `v` and `omega` freely and
+//! resets the integrators when a *Hit crossing* block sees a wheel's speed
+//! cross zero, and resets `omega` only when both wheels stop. Resetting after
+//! the fact leaves the state off the constraint between resets (the robot
+//! creeps under stiction) and handles only the both-wheels-stopped case. The
+//! reduced coordinates here keep the stuck constraint exact at every
+//! instant, cover every stick/slip combination of any number of wheels
+//! (one wheel pivoting about the other included), and the located events
+//! keep the integration error of the smooth pieces.
+
+use crate::drive::{Drive, Forces};
+use crate::friction::FrictionLaw;
+use crate::linalg::{dot, invert, orthonormal_basis};
+use crate::pi_loop::{Controller, Measured, PiMode};
+use crate::plant::Plant;
+use crate::real::Real;
+use crate::state::{Full, Reduced, Sizes};
+
+/// The robot with its friction, its controller and its drive, and the
+/// constant matrices of its dynamics read once.
+#[derive(Clone, Debug)]
+pub(crate) struct System<F, P, S, const K: usize, const NA: usize, const NC: usize> {
+    pub plant: P,
+    mass: [[F; K]; K],
+    mass_inv: [[F; K]; K],
+    map: [[F; NA]; K],
+    radius: [F; NA],
+    friction: Option<[FrictionLaw<F>; NA]>,
+    controller: Option<Controller<F, NA, NC>>,
+    pub drive: Drive<S, F, K, NC>,
+}
+
+/// One mode: stuck set, sliding directions, controller state, and the
+/// matrices of the reduced dynamics.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Mode<F, const K: usize, const NA: usize, const NC: usize> {
+    pub stuck: [bool; NA],
+    /// `+-1` for a slipping wheel under friction, `0` otherwise.
+    pub dir: [F; NA],
+    /// Per slipping wheel, `min(0, dir v)` when the mode began: a wheel that
+    /// just broke away sits at a rim speed of rounding size (`N_S z` is
+    /// orthogonal to its row only to rounding), possibly on the wrong side of
+    /// zero; its event function counts from there so that it does not fire
+    /// at once.
+    pub rim_offset: [F; NA],
+    pub pi: PiMode<F, NA, NC>,
+    /// The stuck wheels, `ns` of them.
+    stuck_idx: [usize; NA],
+    pub ns: usize,
+    /// `N_S` (`k x m`, the first `m` columns), orthonormal.
+    basis: [[F; K]; K],
+    pub m: usize,
+    /// `(N^T M N)^-1 N^T` (`m x k`).
+    reduced: [[F; K]; K],
+    /// `pinv(C_S M^-1 C_S^T) C_S M^-1` (`ns x k`).
+    hold_map: [[F; K]; NA],
+    /// The rank of the stuck rows `C_S`.
+    rank: usize,
+}
+
+impl<F: Real, const K: usize, const NA: usize, const NC: usize> Mode<F, K, NA, NC> {
+    /// No stuck wheel and no wheel sliding along its force limit: the mode
+    /// of code specialised without their branches.
+    #[inline(always)]
+    pub fn is_free(&self) -> bool {
+        self.ns == 0 && !self.pi.slides()
+    }
+}
+
+/// The mode a switch comes from: its stuck set, its sliding directions,
+/// the reduced state in it and its controller mode (no state and no
+/// controller mode at the start of a run).
+pub(crate) struct Origin<'a, F, const K: usize, const NA: usize, const NC: usize> {
+    pub stuck: &'a [bool; NA],
+    pub dir: &'a [F; NA],
+    pub y: Option<&'a Reduced<F, K, NA, NC>>,
+    pub pi: Option<&'a PiMode<F, NA, NC>>,
+}
+
+/// Everything known at one instant of a mode.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Point<F, const K: usize, const NA: usize, const NC: usize> {
+    pub eta: [F; K],
+    pub rim: [F; NA],
+    pub force: [F; NA],
+    pub friction: [F; NA],
+    pub err: [F; NC],
+    pub commands: [F; NA],
+    /// A free mode: the accelerations `eta_dot`; otherwise the generalised
+    /// force `B (F - F_fr)_free - bias`.
+    general: [F; K],
+    /// Per wheel sliding along its limit: `(d_hold, d_int)` of
+    /// `Controller::slide_rates`.
+    slide: [(F, F); NA],
+    /// Per wheel: the fraction of their errors its held channels integrate
+    /// while it slides.
+    lambda: [F; NA],
+}
+
+/// The event functions of a mode, each `>= 0` inside it; `+inf` where a
+/// mode has none.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Events<F, const NA: usize, const NC: usize> {
+    /// Per wheel with friction: `F_s^2 - F_fr^2` while stuck, `dir v`
+    /// (counted from the mode's offset) while slipping.
+    pub wheel: [F; NA],
+    /// Per wheel in closed loop: the saturation switch's distance, or a
+    /// sliding wheel's `-d_hold`.
+    pub limit: [F; NA],
+    /// Per channel that can wind up: its error times the error's sign at the
+    /// mode's start.
+    pub hold: [F; NC],
+    /// Per sliding wheel: its `d_int`.
+    pub slide_end: [F; NA],
+}
+
+impl<F: Real, const NA: usize, const NC: usize> Events<F, NA, NC> {
+    pub const NONE: Events<F, NA, NC> = Events {
+        wheel: [F::INFINITY; NA],
+        limit: [F::INFINITY; NA],
+        hold: [F::INFINITY; NC],
+        slide_end: [F::INFINITY; NA],
+    };
+
+    /// The negative ones: the events that fired.
+    #[inline(always)]
+    pub fn negative(&self) -> Fired<NA, NC> {
+        Fired {
+            wheel: self.wheel.map(|g| g < F::ZERO),
+            limit: self.limit.map(|g| g < F::ZERO),
+            hold: self.hold.map(|g| g < F::ZERO),
+            slide_end: self.slide_end.map(|g| g < F::ZERO),
+        }
+    }
+
+    /// The least value among the `fired` events.
+    #[inline(always)]
+    pub fn least(&self, fired: &Fired<NA, NC>) -> F {
+        let mut least = F::INFINITY;
+        let mut take = |values: &[F], mask: &[bool]| {
+            for (&g, &f) in values.iter().zip(mask) {
+                if f {
+                    least = least.min(g);
+                }
+            }
+        };
+        take(&self.wheel, &fired.wheel);
+        take(&self.limit, &fired.limit);
+        take(&self.hold, &fired.hold);
+        take(&self.slide_end, &fired.slide_end);
+        least
+    }
+}
+
+/// Which event functions are negative.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Fired<const NA: usize, const NC: usize> {
+    wheel: [bool; NA],
+    limit: [bool; NA],
+    hold: [bool; NC],
+    slide_end: [bool; NA],
+}
+
+impl<const NA: usize, const NC: usize> Fired<NA, NC> {
+    #[inline(always)]
+    pub fn any(&self) -> bool {
+        self.wheel.iter().any(|&f| f)
+            || self.limit.iter().any(|&f| f)
+            || self.hold.iter().any(|&f| f)
+            || self.slide_end.iter().any(|&f| f)
+    }
+}
+
+impl<F, P, S, const K: usize, const NA: usize, const NC: usize> System<F, P, S, K, NA, NC>
+where
+    F: Real,
+    P: Plant<F, K, NA>,
+    S: Forces<F, NA>,
+{
+    /// The system of `plant` with `friction` (one law per wheel, or none),
+    /// `controller`, driven by `drive`. The kinematic drive ignores the
+    /// friction; a setpoint without a controller is the caller's mistake and
+    /// drives nothing (the forces stay 0).
+    pub fn new(
+        plant: P,
+        friction: Option<[FrictionLaw<F>; NA]>,
+        controller: Option<Controller<F, NA, NC>>,
+        drive: Drive<S, F, K, NC>,
+    ) -> Self {
+        let friction = match drive {
+            Drive::Kinematic(_) => None,
+            _ => friction,
+        };
+        System {
+            mass: plant.mass_matrix(),
+            mass_inv: plant.mass_matrix_inverse(),
+            map: plant.force_map(),
+            radius: plant.wheel_radii(),
+            plant,
+            friction,
+            controller,
+            drive,
+        }
+    }
+
+    #[inline(always)]
+    pub fn k(&self) -> usize {
+        self.plant.mobility()
+    }
+
+    #[inline(always)]
+    pub fn n(&self) -> usize {
+        self.plant.wheels()
+    }
+
+    /// The controller and its setpoint, in closed loop.
+    #[inline(always)]
+    fn closed(&self) -> Option<(&Controller<F, NA, NC>, &[F; NC])> {
+        match (&self.drive, &self.controller) {
+            (Drive::Setpoint(w), Some(c)) => Some((c, w)),
+            _ => None,
+        }
+    }
+
+    #[inline(always)]
+    fn kinematic(&self) -> bool {
+        matches!(self.drive, Drive::Kinematic(_))
+    }
+
+    /// How many entries of a reduced state `mode` integrates.
+    #[inline(always)]
+    pub fn sizes(&self, mode: &Mode<F, K, NA, NC>) -> Sizes {
+        Sizes {
+            m: mode.m,
+            n: self.n(),
+            channels: self.closed().map_or(0, |(c, _)| c.channels),
+        }
+    }
+
+    /// The rim speeds `force_map^T eta`, exactly 0 for the `stuck` wheels.
+    #[inline(always)]
+    pub fn rim_speeds(&self, eta: &[F; K], stuck: &[bool; NA]) -> [F; NA] {
+        let mut rim = self.plant.rim_speeds(eta);
+        for i in 0..self.n() {
+            if stuck[i] {
+                rim[i] = F::ZERO;
+            }
+        }
+        rim
+    }
+
+    /// The reduced state of `full` in `mode` (`z = N^T eta`).
+    pub fn reduce(
+        &self,
+        mode: &Mode<F, K, NA, NC>,
+        full: &Full<F, K, NA, NC>,
+    ) -> Reduced<F, K, NA, NC> {
+        let mut y = Reduced::ZERO;
+        y.pose = full.pose;
+        if self.kinematic() {
+        } else if mode.ns == 0 {
+            y.z = full.eta;
+        } else {
+            let k = self.k();
+            for c in 0..mode.m {
+                let mut z = -F::ZERO;
+                for r in 0..k {
+                    z += mode.basis[r][c] * full.eta[r];
+                }
+                y.z[c] = z;
+            }
+        }
+        y.theta = full.theta;
+        y.integral = full.integral;
+        y
+    }
+
+    /// The full state of the reduced `y` in `mode`.
+    pub fn expand(
+        &self,
+        mode: &Mode<F, K, NA, NC>,
+        y: &Reduced<F, K, NA, NC>,
+    ) -> Full<F, K, NA, NC> {
+        Full {
+            pose: y.pose,
+            eta: self.eta_of::<false>(mode, y),
+            theta: y.theta,
+            integral: y.integral,
+        }
+    }
+
+    /// `eta = N_S z`; `+ 0.0` turns the `-0.0` of an empty sum (a fully
+    /// stuck robot) into 0. `FREE` promises a mode without stuck wheels
+    /// (`N_S = I`).
+    #[inline(always)]
+    fn eta_of<const FREE: bool>(
+        &self,
+        mode: &Mode<F, K, NA, NC>,
+        y: &Reduced<F, K, NA, NC>,
+    ) -> [F; K] {
+        if let Drive::Kinematic(w) = &self.drive {
+            return *w;
+        }
+        if FREE || mode.ns == 0 {
+            return y.z;
+        }
+        let mut eta = [F::ZERO; K];
+        for (r, e) in eta.iter_mut().enumerate().take(self.k()) {
+            let mut s = -F::ZERO;
+            for c in 0..mode.m {
+                s += mode.basis[r][c] * y.z[c];
+            }
+            *e = s + F::ZERO;
+        }
+        eta
+    }
+
+    /// Builds the mode's matrices for the stuck set and directions.
+    pub fn build_mode(
+        &self,
+        stuck: [bool; NA],
+        dir: [F; NA],
+        pi: PiMode<F, NA, NC>,
+    ) -> Mode<F, K, NA, NC> {
+        let (k, n) = (self.k(), self.n());
+        let mut mode = Mode {
+            stuck,
+            dir,
+            rim_offset: [F::ZERO; NA],
+            pi,
+            stuck_idx: [0; NA],
+            ns: 0,
+            basis: [[F::ZERO; K]; K],
+            m: k,
+            reduced: self.mass_inv,
+            hold_map: [[F::ZERO; K]; NA],
+            rank: 0,
+        };
+        if self.kinematic() {
+            mode.m = 0;
+            return mode;
+        }
+        let mut rows = [[F::ZERO; K]; NA];
+        for i in 0..n {
+            if stuck[i] {
+                mode.stuck_idx[mode.ns] = i;
+                for r in 0..k {
+                    rows[mode.ns][r] = self.map[r][i];
+                }
+                mode.ns += 1;
+            }
+        }
+        if mode.ns == 0 {
+            for r in 0..k {
+                mode.basis[r][r] = F::ONE;
+            }
+            return mode;
+        }
+        // `q[..rank]` spans the stuck rows, `q[rank..]` their null space.
+        let (q, rank) = orthonormal_basis(&rows, mode.ns, k, if k > n { k } else { n });
+        let m = k - rank;
+        mode.m = m;
+        mode.rank = rank;
+        mode.reduced = [[F::ZERO; K]; K];
+        for j in 0..m {
+            for r in 0..k {
+                mode.basis[r][j] = q[rank + j][r];
+            }
+        }
+        if m > 0 {
+            let mut projected = [[F::ZERO; K]; K];
+            for i in 0..m {
+                for j in 0..m {
+                    let mut s = F::ZERO;
+                    for r in 0..k {
+                        let mut mb = F::ZERO;
+                        for c in 0..k {
+                            mb += self.mass[r][c] * q[rank + j][c];
+                        }
+                        s += q[rank + i][r] * mb;
+                    }
+                    projected[i][j] = s;
+                }
+            }
+            let inv = invert(&projected, m);
+            for i in 0..m {
+                for r in 0..k {
+                    let mut s = F::ZERO;
+                    for j in 0..m {
+                        s += inv[i][j] * q[rank + j][r];
+                    }
+                    mode.reduced[i][r] = s;
+                }
+            }
+        }
+        // With `C_S = L Q` (`L = C_S Q^T` of full column rank) and
+        // `W = M^-1`: `pinv(C W C^T) C W = L (L^T L)^-1 (Q W Q^T)^-1 Q W`.
+        let mut l = [[F::ZERO; K]; NA];
+        for s in 0..mode.ns {
+            for j in 0..rank {
+                l[s][j] = dot(&rows[s], &q[j], k);
+            }
+        }
+        let mut ltl = [[F::ZERO; K]; K];
+        let mut qw = [[F::ZERO; K]; K];
+        for i in 0..rank {
+            for j in 0..rank {
+                let mut s = F::ZERO;
+                for row in l.iter().take(mode.ns) {
+                    s += row[i] * row[j];
+                }
+                ltl[i][j] = s;
+            }
+            for col in 0..k {
+                let mut s = F::ZERO;
+                for r in 0..k {
+                    s += q[i][r] * self.mass_inv[r][col];
+                }
+                qw[i][col] = s;
+            }
+        }
+        let mut gram = [[F::ZERO; K]; K];
+        for i in 0..rank {
+            for j in 0..rank {
+                gram[i][j] = dot(&qw[i], &q[j], k);
+            }
+        }
+        let ltl_inv = invert(&ltl, rank);
+        let gram_inv = invert(&gram, rank);
+        let mut right = [[F::ZERO; K]; K];
+        for i in 0..rank {
+            for col in 0..k {
+                let mut s = F::ZERO;
+                for j in 0..rank {
+                    let mut gq = F::ZERO;
+                    for jj in 0..rank {
+                        gq += gram_inv[j][jj] * qw[jj][col];
+                    }
+                    s += ltl_inv[i][j] * gq;
+                }
+                right[i][col] = s;
+            }
+        }
+        for s in 0..mode.ns {
+            for col in 0..k {
+                let mut v = F::ZERO;
+                for j in 0..rank {
+                    v += l[s][j] * right[j][col];
+                }
+                mode.hold_map[s][col] = v;
+            }
+        }
+        mode
+    }
+
+    /// The mode at `(t, y)`. `FREE` promises a mode without stuck wheels
+    /// and without a wheel sliding along its force limit, and the code for
+    /// it drops their branches. Without `forces` the friction and the
+    /// dynamics are left at 0 (the event functions of a free mode read
+    /// neither).
+    #[inline(always)]
+    pub fn evaluate<const FREE: bool>(
+        &self,
+        mode: &Mode<F, K, NA, NC>,
+        t: F,
+        y: &Reduced<F, K, NA, NC>,
+        forces: bool,
+    ) -> Point<F, K, NA, NC> {
+        let n = self.n();
+        let stuck = if FREE { [false; NA] } else { mode.stuck };
+        let eta = self.eta_of::<FREE>(mode, y);
+        let rim = if FREE {
+            self.plant.rim_speeds(&eta)
+        } else {
+            self.rim_speeds(&eta, &stuck)
+        };
+        let mut p = Point {
+            eta,
+            rim,
+            force: [F::ZERO; NA],
+            friction: [F::ZERO; NA],
+            err: [F::ZERO; NC],
+            commands: [F::ZERO; NA],
+            general: [F::ZERO; K],
+            slide: [(F::ZERO, F::ZERO); NA],
+            lambda: [F::ZERO; NA],
+        };
+        match &self.drive {
+            Drive::Forces(source) => p.force = source.at(t),
+            Drive::Setpoint(w) => {
+                if let Some(c) = &self.controller {
+                    p.err = c.errors(w, &p.eta, &p.rim);
+                    p.commands = c.commands(&p.err, &y.integral, n);
+                    p.force = c.forces(&p.commands, &mode.pi, n);
+                }
+            }
+            Drive::Kinematic(_) => return p,
+        }
+        if !forces {
+            return p;
+        }
+        if let Some(laws) = &self.friction {
+            for i in 0..n {
+                if !stuck[i] {
+                    p.friction[i] = laws[i].sliding_along(mode.dir[i], p.rim[i]);
+                }
+            }
+        }
+        let mut net = [F::ZERO; NA];
+        for i in 0..n {
+            net[i] = p.force[i] - p.friction[i];
+        }
+        if FREE {
+            p.general = self.plant.acceleration(&p.eta, &net);
+            return p;
+        }
+        let k = self.k();
+        let bias = self.plant.bias(&p.eta);
+        for r in 0..k {
+            p.general[r] = -bias[r];
+        }
+        for i in 0..n {
+            if !stuck[i] {
+                for r in 0..k {
+                    p.general[r] += self.map[r][i] * net[i];
+                }
+            }
+        }
+        if mode.ns > 0 {
+            // Independent stuck rows: `hold_map B_S = I`, so each stuck
+            // wheel's own traction passes into its friction exactly (a
+            // wheel pushed below breakaway is held by exactly the push).
+            // Redundant ones: the least-squares share of the whole.
+            let independent = mode.rank == mode.ns;
+            let mut with_stuck = p.general;
+            if !independent {
+                for &i in mode.stuck_idx.iter().take(mode.ns) {
+                    for r in 0..k {
+                        with_stuck[r] += self.map[r][i] * p.force[i];
+                    }
+                }
+            }
+            for s in 0..mode.ns {
+                let i = mode.stuck_idx[s];
+                let mut v = -F::ZERO;
+                for r in 0..k {
+                    v += mode.hold_map[s][r] * with_stuck[r];
+                }
+                p.friction[i] = if independent { p.force[i] + v } else { v };
+            }
+        }
+        self.sliding(mode, &mut p);
+        p
+    }
+
+    /// The reduced accelerations `z_dot` at `p`.
+    #[inline(always)]
+    fn z_rates<const FREE: bool>(
+        &self,
+        mode: &Mode<F, K, NA, NC>,
+        p: &Point<F, K, NA, NC>,
+    ) -> [F; K] {
+        if FREE {
+            return p.general;
+        }
+        let mut z_dot = [F::ZERO; K];
+        for (j, rate) in z_dot.iter_mut().enumerate().take(mode.m) {
+            let mut s = -F::ZERO;
+            for r in 0..self.k() {
+                s += mode.reduced[j][r] * p.general[r];
+            }
+            *rate = s;
+        }
+        z_dot
+    }
+
+    /// The sliding wheels' rates (`Controller::slide_rates`) and
+    /// integration fractions into `p`, from the generalised force already
+    /// in it.
+    fn sliding(&self, mode: &Mode<F, K, NA, NC>, p: &mut Point<F, K, NA, NC>) {
+        let Some((c, _)) = self.closed() else {
+            return;
+        };
+        if !mode.pi.slides() {
+            return;
+        }
+        let k = self.k();
+        let z_dot = self.z_rates::<false>(mode, p);
+        let mut eta_dot = [F::ZERO; K];
+        for (r, e) in eta_dot.iter_mut().enumerate().take(k) {
+            let mut s = -F::ZERO;
+            for j in 0..mode.m {
+                s += mode.basis[r][j] * z_dot[j];
+            }
+            *e = s;
+        }
+        // The setpoint is constant: the errors change as the measurements do.
+        let mut err_rate = [F::ZERO; NC];
+        match c.measured {
+            Measured::Body => err_rate[..k].copy_from_slice(&eta_dot[..k]),
+            Measured::Wheels => {
+                let rim_rate = self.rim_speeds(&eta_dot, &mode.stuck);
+                err_rate[..self.n()].copy_from_slice(&rim_rate[..self.n()]);
+            }
+        }
+        for e in err_rate.iter_mut() {
+            *e = -*e;
+        }
+        for i in 0..self.n() {
+            let (d_hold, d_int) = if mode.pi.slide[i] {
+                c.slide_rates(i, &p.err, &err_rate, &mode.pi)
+            } else {
+                (F::ZERO, F::ZERO)
+            };
+            p.slide[i] = (d_hold, d_int);
+            p.lambda[i] = if d_int > d_hold {
+                (-d_hold / (d_int - d_hold)).clamp(F::ZERO, F::ONE)
+            } else {
+                F::ZERO
+            };
+        }
+    }
+
+    /// `y'` in `mode` at `(t, y)`: the pose rate from `Sigma eta`, the
+    /// reduced dynamics, the rolling rates and the integrators.
+    #[inline(always)]
+    pub fn derivative<const FREE: bool>(
+        &self,
+        mode: &Mode<F, K, NA, NC>,
+        t: F,
+        y: &Reduced<F, K, NA, NC>,
+    ) -> Reduced<F, K, NA, NC> {
+        let p = self.evaluate::<FREE>(mode, t, y, true);
+        let mut rate = Reduced::ZERO;
+        let [vx, vy, w] = self.plant.body_velocity(&p.eta);
+        let (sin, cos) = y.pose[2].sin_cos();
+        rate.pose = [cos * vx - sin * vy, sin * vx + cos * vy, w];
+        if !self.kinematic() {
+            rate.z = self.z_rates::<FREE>(mode, &p);
+        }
+        for i in 0..self.n() {
+            rate.theta[i] = p.rim[i] / self.radius[i];
+        }
+        if let Some((c, _)) = self.closed() {
+            rate.integral = c.integral_rates(&p.err, &mode.pi, &p.lambda, self.n(), !FREE);
+        }
+        rate
+    }
+
+    /// The mode's event functions at `(t, y)`.
+    #[inline(always)]
+    pub fn events<const FREE: bool>(
+        &self,
+        mode: &Mode<F, K, NA, NC>,
+        t: F,
+        y: &Reduced<F, K, NA, NC>,
+    ) -> Events<F, NA, NC> {
+        let mut out = Events::NONE;
+        if self.kinematic() {
+            return out;
+        }
+        let p = self.evaluate::<FREE>(mode, t, y, !FREE);
+        let n = self.n();
+        if let Some(laws) = &self.friction {
+            for i in 0..n {
+                out.wheel[i] = if !FREE && mode.stuck[i] {
+                    let f_s = laws[i].f_s();
+                    f_s * f_s - p.friction[i] * p.friction[i]
+                } else {
+                    mode.dir[i] * p.rim[i] - mode.rim_offset[i]
+                };
+            }
+        }
+        if let Some((c, _)) = self.closed() {
+            for i in 0..n {
+                let v = if !FREE && mode.pi.slide[i] {
+                    -p.slide[i].0
+                } else {
+                    c.saturation_value(p.commands[i], mode.pi.sat[i])
+                };
+                out.limit[i] = v - mode.pi.sat_offset[i];
+            }
+            for ch in 0..c.channels {
+                out.hold[ch] = mode.pi.err_sign[ch] * p.err[ch];
+            }
+            if !FREE {
+                for i in 0..n {
+                    if mode.pi.slide[i] {
+                        out.slide_end[i] = p.slide[i].1 - mode.pi.slide_offset[i];
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// What a sample shows of `(t, y)` in `mode`.
+    pub fn observe(
+        &self,
+        mode: &Mode<F, K, NA, NC>,
+        t: F,
+        y: &Reduced<F, K, NA, NC>,
+    ) -> Point<F, K, NA, NC> {
+        self.evaluate::<false>(mode, t, y, true)
+    }
+
+    /// The mode the state `full` is in at time `t`, coming from `from` (see
+    /// the module docs), and the state reduced to the mode's coordinates:
+    /// the one its event offsets were measured at.
+    pub fn resolve(
+        &self,
+        t: F,
+        full: &Full<F, K, NA, NC>,
+        from: &Origin<F, K, NA, NC>,
+    ) -> (Mode<F, K, NA, NC>, Reduced<F, K, NA, NC>) {
+        let n = self.n();
+        let mut pi_mode = PiMode::LINEAR;
+        if let Some((c, w)) = self.closed() {
+            let rim = self.rim_speeds(&full.eta, from.stuck);
+            let err = c.errors(w, &full.eta, &rim);
+            pi_mode = c.mode(&err, &c.commands(&err, &full.integral, n), n);
+        }
+        let Some(laws) = &self.friction else {
+            let mut mode = self.build_mode([false; NA], [F::ZERO; NA], pi_mode);
+            let y = match from.y {
+                Some(y) => *y,
+                None => self.reduce(&mode, full),
+            };
+            self.settle_limits(t, &mut mode, &y, from);
+            return (mode, y);
+        };
+        let mut settled = self.settle_friction(laws, t, full, from, pi_mode);
+        if let Some((c, _)) = self.closed() {
+            for _pass in 0..2 {
+                let point = &settled.2;
+                let next = c.mode(&point.err, &point.commands, n);
+                if next == pi_mode {
+                    break;
+                }
+                pi_mode = next;
+                settled = self.settle_friction(laws, t, full, from, pi_mode);
+            }
+        }
+        let (mut mode, y, _) = settled;
+        self.settle_limits(t, &mut mode, &y, from);
+        (mode, y)
+    }
+
+    /// The friction part of `resolve` for a given controller mode: the
+    /// candidates stick unless they need more than `F_s`; the one exceeding
+    /// it most breaks away first, and the rest are re-solved.
+    fn settle_friction(
+        &self,
+        laws: &[FrictionLaw<F>; NA],
+        t: F,
+        full: &Full<F, K, NA, NC>,
+        from: &Origin<F, K, NA, NC>,
+        pi_mode: PiMode<F, NA, NC>,
+    ) -> (
+        Mode<F, K, NA, NC>,
+        Reduced<F, K, NA, NC>,
+        Point<F, K, NA, NC>,
+    ) {
+        let n = self.n();
+        let rim = self.rim_speeds(&full.eta, from.stuck);
+        let mut set = [false; NA];
+        let mut dirs = [F::ZERO; NA];
+        for i in 0..n {
+            set[i] = from.stuck[i] || from.dir[i] * rim[i] <= F::ZERO;
+            dirs[i] = if set[i] { F::ZERO } else { from.dir[i] };
+        }
+        // The same stuck set has the same basis: the state an event was
+        // found on is kept as it is, so that the decisions here agree with
+        // that event's sign (a round trip through full coordinates would
+        // move the forces by rounding, and a stuck wheel at its breakaway
+        // force could then hold here and fire again at once).
+        let reduce_from = |mode: &Mode<F, K, NA, NC>| match from.y {
+            Some(y) if mode.stuck == *from.stuck => *y,
+            _ => self.reduce(mode, full),
+        };
+        let mut mode = self.build_mode(set, dirs, pi_mode);
+        let mut y = reduce_from(&mode);
+        let mut point = self.evaluate::<false>(&mode, t, &y, true);
+        // Each pass frees one wheel, so `n` passes settle every set.
+        for _pass in 0..n {
+            let mut worst: Option<(usize, F)> = None;
+            for i in 0..n {
+                let excess = point.friction[i].abs() - laws[i].f_s();
+                let beyond = match worst {
+                    None => true,
+                    Some((_, w)) => excess >= w,
+                };
+                if set[i] && excess > F::ZERO && beyond {
+                    worst = Some((i, excess));
+                }
+            }
+            let Some((i, _)) = worst else { break };
+            set[i] = false;
+            dirs[i] = point.friction[i].signum();
+            mode = self.build_mode(set, dirs, pi_mode);
+            y = reduce_from(&mode);
+            point = self.evaluate::<false>(&mode, t, &y, true);
+        }
+        for i in 0..n {
+            if !set[i] {
+                mode.rim_offset[i] = (dirs[i] * point.rim[i]).min(F::ZERO);
+            }
+        }
+        (mode, y, point)
+    }
+
+    /// The controller part of `resolve` for the wheels on their force
+    /// limit: those that were sliding along it, or whose saturation just
+    /// switched. The rates of `Controller::slide_rates` decide, not the
+    /// command itself, which sits on the limit to rounding: with the
+    /// channels held the command stays beyond it (saturated), with them
+    /// integrating it comes back inside (linear), or neither, and the wheel
+    /// slides along the limit. A wheel that was sliding is decided on the
+    /// rates of the mode it slid in, the values its events saw. A wheel
+    /// slides only when no other saturated wheel holds a channel it holds,
+    /// so that each held channel has one integration fraction. Then the
+    /// offsets of the controller's wheel events are measured on `y`.
+    fn settle_limits(
+        &self,
+        t: F,
+        mode: &mut Mode<F, K, NA, NC>,
+        y: &Reduced<F, K, NA, NC>,
+        from: &Origin<F, K, NA, NC>,
+    ) {
+        let (Some((c, _)), Some(prev)) = (self.closed(), from.pi) else {
+            return;
+        };
+        let n = self.n();
+        let mut current = mode.pi;
+        mode.pi = *prev;
+        let before = self.evaluate::<false>(mode, t, y, true);
+        let err = before.err;
+        for i in 0..n {
+            if prev.slide[i] {
+                current = limit_decision(c, &err, &current, (i, prev.sat[i]), before.slide[i], n);
+            }
+        }
+        for i in 0..n {
+            if prev.slide[i] || prev.sat[i] == current.sat[i] {
+                continue;
+            }
+            let s = if current.sat[i] != 0 {
+                current.sat[i]
+            } else {
+                prev.sat[i]
+            };
+            let mut held = false;
+            let mut shared = false;
+            for ch in 0..c.channels {
+                if c.pushes(i, s, ch, &err) {
+                    held = true;
+                    for j in 0..n {
+                        if j != i && current.sat[j] != 0 && c.pushes(j, current.sat[j], ch, &err) {
+                            shared = true;
+                        }
+                    }
+                }
+            }
+            if !held || shared {
+                continue;
+            }
+            let mut sat = current.sat;
+            let mut slide = current.slide;
+            sat[i] = s;
+            slide[i] = true;
+            mode.pi = c.mode_with(&err, sat, slide, n);
+            let rates = self.evaluate::<false>(mode, t, y, true).slide[i];
+            current = limit_decision(c, &err, &current, (i, s), rates, n);
+        }
+        mode.pi = current;
+        let p = self.evaluate::<false>(mode, t, y, true);
+        for i in 0..n {
+            let v = if current.slide[i] {
+                -p.slide[i].0
+            } else {
+                c.saturation_value(p.commands[i], current.sat[i])
+            };
+            current.sat_offset[i] = v.min(F::ZERO);
+            current.slide_offset[i] = if current.slide[i] {
+                p.slide[i].1.min(F::ZERO)
+            } else {
+                F::ZERO
+            };
+        }
+        mode.pi = current;
+    }
+}
+
+/// `current` with wheel `i` on its limit at `s` decided by its rates:
+/// saturated when holding keeps it beyond the limit (`d_hold >= 0`), linear
+/// when integrating brings it inside (`d_int <= 0`), sliding otherwise.
+fn limit_decision<F: Real, const NA: usize, const NC: usize>(
+    c: &Controller<F, NA, NC>,
+    err: &[F; NC],
+    current: &PiMode<F, NA, NC>,
+    (i, s): (usize, i8),
+    (d_hold, d_int): (F, F),
+    n: usize,
+) -> PiMode<F, NA, NC> {
+    let mut sat = current.sat;
+    let mut slide = current.slide;
+    sat[i] = if d_hold < F::ZERO && d_int <= F::ZERO {
+        0
+    } else {
+        s
+    };
+    slide[i] = d_hold < F::ZERO && d_int > F::ZERO;
+    c.mode_with(err, sat, slide, n)
+}

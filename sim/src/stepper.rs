@@ -1,0 +1,690 @@
+//! The stepping loop: RK4 or Dormand-Prince between mode switches, with the
+//! switches located in time by root finding on the step size.
+//!
+//! A step from `t` of size `h` is taken in the current mode; if some event
+//! function (`hybrid.rs`) is negative at its end, the earliest zero of their
+//! minimum `g(tau)`, each value taken after a step of size `tau` from `t`
+//! with the same method, is bracketed by the Illinois method to
+//! `1e-13 h` (`Real::EVENT_TOL`); the step is redone to the bracket's far
+//! end (where the switching condition holds strictly), the mode is
+//! re-resolved there, and the remainder of the step follows in the new
+//! mode. A mode without stuck wheels and without a wheel sliding along its
+//! force limit (the common one) runs code specialised for it.
+
+use crate::dopri::dopri_step;
+use crate::drive::{Drive, Forces};
+use crate::error::Error;
+use crate::event::{Event, EventKind};
+use crate::hybrid::{Fired, Mode, Origin, System};
+use crate::plant::Plant;
+use crate::real::Real;
+use crate::rk4::rk4_step;
+use crate::robot::Robot;
+use crate::state::{Full, Reduced, State};
+
+/// Switches at one instant beyond this many mean the modes chatter.
+pub const MAX_SWITCHES_AT_ONCE: usize = 64;
+
+/// More switches than this in one run mean the modes chatter (Zeno-like
+/// sequences of ever closer events).
+pub const MAX_SWITCHES: usize = 1_000_000;
+
+/// The integration method; both locate events the same way.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Integrator<F = f64> {
+    /// Classical RK4 with the fixed step `step` (s): each stretch the
+    /// stepper is advanced by is cut into equal steps no longer than
+    /// `step`, and events split a step in two.
+    Rk4 { step: F },
+    /// Dormand-Prince 5(4) with step-size control on the local error
+    /// `|err_i| <= atol + rtol |y_i|` (RMS norm); steps end exactly where
+    /// the stepper is advanced to.
+    DormandPrince { rtol: F, atol: F },
+}
+
+/// How a [`Stepper`] steps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Config<F = f64> {
+    pub integrator: Integrator<F>,
+    /// Dormand-Prince's first trial step (s).
+    pub first_step: F,
+    /// Locate mode switches inside a step. Off, a switch happens at the
+    /// end of the step that detected it, which costs the integrator its
+    /// order; the switch exists to show that.
+    pub locate_events: bool,
+}
+
+/// The start of a run: the pose and the mobility velocities; the rolling
+/// angles and the integrals start at 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Initial<F, const K: usize> {
+    pub pose: [F; 3],
+    pub eta: [F; K],
+}
+
+/// What a run shows at one instant. Per-wheel arrays follow the plant's
+/// actuated wheels (the first [`Plant::wheels`] entries).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Observation<F, const K: usize, const NA: usize> {
+    /// Time in s.
+    pub t: F,
+    /// `[x, y, phi]` in m, m, rad.
+    pub pose: [F; 3],
+    /// The mobility velocities.
+    pub eta: [F; K],
+    /// Rim speeds in m/s; exactly 0 for a stuck wheel.
+    pub rim_speed: [F; NA],
+    /// Traction forces in N, after saturation.
+    pub force: [F; NA],
+    /// Friction forces in N, signed so that a wheel's net force is
+    /// `force - friction`; for a stuck wheel the force holding it.
+    pub friction: [F; NA],
+    /// Whether static friction holds the wheel's rim speed at exactly 0.
+    pub stuck: [bool; NA],
+    /// Rolling angles in rad.
+    pub wheel_angle: [F; NA],
+    /// Closed loop: each wheel's command in N before saturation; 0 in open
+    /// loop.
+    pub command: [F; NA],
+}
+
+/// A run of the hybrid dynamics held between steps: the robot, its drive,
+/// its mode, the reduced state and the time.
+#[derive(Clone, Debug)]
+pub struct Stepper<F, P, S, const K: usize, const NA: usize, const NC: usize> {
+    system: System<F, P, S, K, NA, NC>,
+    mode: Mode<F, K, NA, NC>,
+    y: Reduced<F, K, NA, NC>,
+    t: F,
+    guard: SwitchGuard<F>,
+    integration: Integration<F>,
+    locate_events: bool,
+}
+
+impl<F, P, S, const K: usize, const NA: usize, const NC: usize> Stepper<F, P, S, K, NA, NC>
+where
+    F: Real,
+    P: Plant<F, K, NA>,
+    S: Forces<F, NA>,
+{
+    /// The robot under `drive` from `initial` at `t = 0`, in the mode it
+    /// starts in: a wheel at rest sticks unless holding it needs more than
+    /// static friction.
+    pub fn new(
+        robot: Robot<P, F, NA, NC>,
+        drive: Drive<S, F, K, NC>,
+        initial: Initial<F, K>,
+        config: Config<F>,
+    ) -> Self {
+        let system = System::new(robot.plant, robot.friction, robot.controller, drive);
+        let none = [false; NA];
+        let rim = system.rim_speeds(&initial.eta, &none);
+        let mut dir = [F::ZERO; NA];
+        for i in 0..system.n() {
+            dir[i] = rim[i].sign();
+        }
+        let full = Full {
+            pose: initial.pose,
+            eta: initial.eta,
+            theta: [F::ZERO; NA],
+            integral: [F::ZERO; NC],
+        };
+        let origin = Origin {
+            stuck: &none,
+            dir: &dir,
+            y: None,
+            pi: None,
+        };
+        let (mode, y) = system.resolve(F::ZERO, &full, &origin);
+        Stepper {
+            system,
+            mode,
+            y,
+            t: F::ZERO,
+            guard: SwitchGuard::default(),
+            integration: Integration::new(config),
+            locate_events: config.locate_events,
+        }
+    }
+
+    /// The robot under `drive` from `state` (its mode included) at time `t`.
+    pub fn resume(
+        robot: Robot<P, F, NA, NC>,
+        drive: Drive<S, F, K, NC>,
+        state: &State<F, K, NA, NC>,
+        t: F,
+        config: Config<F>,
+    ) -> Self {
+        let system = System::new(robot.plant, robot.friction, robot.controller, drive);
+        let mut mode = system.build_mode(state.stuck, state.slip_direction, state.pi);
+        mode.rim_offset = state.rim_offset;
+        let full = Full {
+            pose: state.pose,
+            eta: state.eta,
+            theta: state.wheel_angle,
+            integral: state.integral,
+        };
+        let y = system.reduce(&mode, &full);
+        Stepper {
+            system,
+            mode,
+            y,
+            t,
+            guard: SwitchGuard::default(),
+            integration: Integration::new(config),
+            locate_events: config.locate_events,
+        }
+    }
+
+    /// The time in s.
+    pub fn time(&self) -> F {
+        self.t
+    }
+
+    /// The state now, mode included.
+    pub fn state(&self) -> State<F, K, NA, NC> {
+        let full = self.system.expand(&self.mode, &self.y);
+        State {
+            pose: full.pose,
+            eta: full.eta,
+            wheel_angle: full.theta,
+            integral: full.integral,
+            stuck: self.mode.stuck,
+            slip_direction: self.mode.dir,
+            rim_offset: self.mode.rim_offset,
+            pi: self.mode.pi,
+        }
+    }
+
+    /// What the run shows now.
+    pub fn observe(&self) -> Observation<F, K, NA> {
+        let p = self.system.observe(&self.mode, self.t, &self.y);
+        Observation {
+            t: self.t,
+            pose: self.y.pose,
+            eta: p.eta,
+            rim_speed: p.rim,
+            force: p.force,
+            friction: p.friction,
+            stuck: self.mode.stuck,
+            wheel_angle: self.y.theta,
+            command: p.commands,
+        }
+    }
+
+    /// The drive from now on (a new setpoint, the forces of the next
+    /// stretch). The mode is not resolved here: if the new drive makes an
+    /// event function negative, the next advance switches first.
+    pub fn set_drive(&mut self, drive: Drive<S, F, K, NC>) {
+        self.system.drive = drive;
+    }
+
+    /// The robot's plant.
+    pub fn plant(&self) -> &P {
+        &self.system.plant
+    }
+
+    /// Steps to exactly `stop > t` with the current drive, handing every
+    /// mode switch to `record`. A `stop` at or before the time does nothing.
+    pub fn advance_to(
+        &mut self,
+        stop: F,
+        record: &mut impl FnMut(Event<F>),
+    ) -> Result<(), Error<F>> {
+        let grid = self.integration.grid(self.t, stop);
+        let mut grid_index = 1;
+        while self.t < stop {
+            let target = match &grid {
+                Some(points) => {
+                    while points.point(grid_index) <= self.t {
+                        grid_index += 1;
+                    }
+                    points.point(grid_index)
+                }
+                None => stop,
+            };
+            let switch = if self.mode.is_free() {
+                self.advance::<true>(target)?
+            } else {
+                self.advance::<false>(target)?
+            };
+            if switch {
+                self.switch_mode(record)?;
+            }
+        }
+        self.t = stop;
+        check_finite(&self.y, self.t)
+    }
+
+    /// Steps from `t` in the mode towards `target`: `true` when the mode
+    /// must switch at the new `t` first (an event function is negative
+    /// there, or one was located inside the step, which then ends at the
+    /// event). `FREE` promises a free mode (`Mode::is_free`).
+    #[inline(always)]
+    fn advance<const FREE: bool>(&mut self, target: F) -> Result<bool, Error<F>> {
+        let system = &self.system;
+        let mode = &self.mode;
+        let t = self.t;
+        if system.events::<FREE>(mode, t, &self.y).negative().any() {
+            return Ok(true);
+        }
+        let (h, y_end) = self
+            .integration
+            .step::<FREE, _, _, K, NA, NC>(system, mode, t, &self.y, target)?;
+        let end = if h == target - t { target } else { t + h };
+        let fired = system.events::<FREE>(mode, end, &y_end).negative();
+        if !fired.any() {
+            self.t = end;
+            self.y = y_end;
+            self.integration.accept();
+            return Ok(false);
+        }
+        if self.locate_events {
+            let tau = locate::<FREE, _, _, _, K, NA, NC>(
+                system,
+                mode,
+                self.integration.integrator,
+                t,
+                &self.y,
+                h,
+                &fired,
+            )?;
+            if tau >= h {
+                self.t = end;
+                self.y = y_end;
+            } else {
+                self.y = fixed_step::<FREE, _, _, _, K, NA, NC>(
+                    self.integration.integrator,
+                    system,
+                    mode,
+                    t,
+                    &self.y,
+                    tau,
+                );
+                self.t = (t + tau).min(end);
+            }
+        } else {
+            self.t = end;
+            self.y = y_end;
+        }
+        self.integration.accept();
+        check_finite(&self.y, self.t)?;
+        Ok(true)
+    }
+
+    /// Re-resolves the mode at the current time, records what changed, and
+    /// counts the switch against chattering.
+    fn switch_mode(&mut self, record: &mut impl FnMut(Event<F>)) -> Result<(), Error<F>> {
+        let t = self.t;
+        let full = self.system.expand(&self.mode, &self.y);
+        let origin = Origin {
+            stuck: &self.mode.stuck,
+            dir: &self.mode.dir,
+            y: Some(&self.y),
+            pi: Some(&self.mode.pi),
+        };
+        let (next, reduced) = self.system.resolve(t, &full, &origin);
+        let old = &self.mode;
+        let mut push = |kind, index| record(Event { t, kind, index });
+        let n = self.system.n();
+        for i in 0..n {
+            match (old.stuck[i], next.stuck[i]) {
+                (false, true) => push(EventKind::Stick, i),
+                (true, false) => push(EventKind::Breakaway, i),
+                (false, false) if old.dir[i] * next.dir[i] < F::ZERO => push(EventKind::Reverse, i),
+                _ => {}
+            }
+        }
+        for i in 0..n {
+            if old.pi.sat[i] != next.pi.sat[i] {
+                let kind = if next.pi.sat[i] == 0 {
+                    EventKind::Desaturate
+                } else {
+                    EventKind::Saturate
+                };
+                push(kind, i);
+            }
+        }
+        for i in 0..n {
+            if old.pi.slide[i] != next.pi.slide[i] {
+                let kind = if next.pi.slide[i] {
+                    EventKind::Slide
+                } else {
+                    EventKind::EndSlide
+                };
+                push(kind, i);
+            }
+        }
+        for c in 0..NC {
+            if old.pi.hold[c] != next.pi.hold[c] {
+                let kind = if next.pi.hold[c] {
+                    EventKind::Hold
+                } else {
+                    EventKind::Release
+                };
+                push(kind, c);
+            }
+        }
+        self.y = reduced;
+        self.mode = next;
+        self.guard.record(t)
+    }
+}
+
+/// The state after one step of `dt` seconds from `state` under `drive`:
+/// the classical RK4 step of the hybrid dynamics, the mode switches inside
+/// it located in time, exactly as a [`Stepper`] with RK4 of step `dt`
+/// advanced by `dt`. On an error `state` is left as it was.
+pub fn step<F, P, S, const K: usize, const NA: usize, const NC: usize>(
+    robot: Robot<P, F, NA, NC>,
+    state: &mut State<F, K, NA, NC>,
+    drive: Drive<S, F, K, NC>,
+    dt: F,
+) -> Result<(), Error<F>>
+where
+    F: Real,
+    P: Plant<F, K, NA>,
+    S: Forces<F, NA>,
+{
+    if !(dt > F::ZERO && dt.is_finite()) {
+        return Err(Error::BadStep { dt, t: F::ZERO });
+    }
+    let config = Config {
+        integrator: Integrator::Rk4 { step: dt },
+        first_step: dt,
+        locate_events: true,
+    };
+    let mut stepper = Stepper::resume(robot, drive, state, F::ZERO, config);
+    stepper.advance_to(dt, &mut |_| {})?;
+    *state = stepper.state();
+    Ok(())
+}
+
+/// The state at `pose` moving with `eta`, the rolling angles and the
+/// integrals at 0, in the mode a run under `drive` starts in.
+pub fn initial_state<F, P, S, const K: usize, const NA: usize, const NC: usize>(
+    robot: Robot<P, F, NA, NC>,
+    drive: Drive<S, F, K, NC>,
+    initial: Initial<F, K>,
+) -> State<F, K, NA, NC>
+where
+    F: Real,
+    P: Plant<F, K, NA>,
+    S: Forces<F, NA>,
+{
+    let config = Config {
+        integrator: Integrator::Rk4 { step: F::ONE },
+        first_step: F::ONE,
+        locate_events: true,
+    };
+    Stepper::new(robot, drive, initial, config).state()
+}
+
+/// Counts mode switches to turn chattering into an error.
+#[derive(Clone, Copy, Debug, Default)]
+struct SwitchGuard<F> {
+    total: usize,
+    at_once: usize,
+    last: Option<F>,
+}
+
+impl<F: Real> SwitchGuard<F> {
+    fn record(&mut self, t: F) -> Result<(), Error<F>> {
+        self.total += 1;
+        match self.last {
+            Some(last) if t - last <= F::of(1e-12) * (F::ONE + t.abs()) => self.at_once += 1,
+            _ => self.at_once = 1,
+        }
+        self.last = Some(t);
+        if self.at_once > MAX_SWITCHES_AT_ONCE {
+            return Err(Error::Chatter { t });
+        }
+        if self.total > MAX_SWITCHES {
+            return Err(Error::TooManySwitches { t });
+        }
+        Ok(())
+    }
+}
+
+fn check_finite<F: Real, const K: usize, const NA: usize, const NC: usize>(
+    y: &Reduced<F, K, NA, NC>,
+    t: F,
+) -> Result<(), Error<F>> {
+    if y.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::NotFinite { t })
+    }
+}
+
+/// One step of size `tau` without error control (for event location).
+#[inline(always)]
+fn fixed_step<const FREE: bool, F, P, S, const K: usize, const NA: usize, const NC: usize>(
+    integrator: Integrator<F>,
+    system: &System<F, P, S, K, NA, NC>,
+    mode: &Mode<F, K, NA, NC>,
+    t: F,
+    y: &Reduced<F, K, NA, NC>,
+    tau: F,
+) -> Reduced<F, K, NA, NC>
+where
+    F: Real,
+    P: Plant<F, K, NA>,
+    S: Forces<F, NA>,
+{
+    let f = |t: F, y: &Reduced<F, K, NA, NC>| system.derivative::<FREE>(mode, t, y);
+    match integrator {
+        Integrator::Rk4 { .. } => rk4_step(f, t, y, tau),
+        Integrator::DormandPrince { rtol, atol } => {
+            dopri_step(f, t, y, tau, rtol, atol, system.sizes(mode)).0
+        }
+    }
+}
+
+/// The earliest `tau` in `(0, h]` where one of the `fired` event functions
+/// is negative, to within `EVENT_TOL h`: the far end of an Illinois
+/// (modified regula falsi) bracket on their minimum.
+#[allow(clippy::too_many_arguments)]
+fn locate<const FREE: bool, F, P, S, const K: usize, const NA: usize, const NC: usize>(
+    system: &System<F, P, S, K, NA, NC>,
+    mode: &Mode<F, K, NA, NC>,
+    integrator: Integrator<F>,
+    t: F,
+    y: &Reduced<F, K, NA, NC>,
+    h: F,
+    fired: &Fired<NA, NC>,
+) -> Result<F, Error<F>>
+where
+    F: Real,
+    P: Plant<F, K, NA>,
+    S: Forces<F, NA>,
+{
+    let g = |tau: F| {
+        let y_tau = fixed_step::<FREE, _, _, _, K, NA, NC>(integrator, system, mode, t, y, tau);
+        system.events::<FREE>(mode, t + tau, &y_tau).least(fired)
+    };
+    let (mut a, mut fa) = (F::ZERO, g(F::ZERO));
+    let (mut b, mut fb) = (h, g(h));
+    if fa < F::ZERO {
+        return Ok(F::ZERO);
+    }
+    if fb >= F::ZERO {
+        return Ok(h);
+    }
+    let tol = F::EVENT_TOL * h;
+    let quarter = F::of(0.25) * tol;
+    let mut side = 0;
+    for _ in 0..200 {
+        if b - a <= tol {
+            break;
+        }
+        let mut c = if fa - fb > F::ZERO {
+            a + fa * (b - a) / (fa - fb)
+        } else {
+            F::of(0.5) * (a + b)
+        };
+        c = c.clamp(a + quarter, b - quarter);
+        let fc = g(c);
+        if !fc.is_finite() {
+            return Err(Error::EventNotFinite { t: t + c });
+        }
+        if fc < F::ZERO {
+            b = c;
+            fb = fc;
+            if side == -1 {
+                fa *= F::of(0.5);
+            }
+            side = -1;
+        } else {
+            a = c;
+            fa = fc;
+            if side == 1 {
+                fb *= F::of(0.5);
+            }
+            side = 1;
+        }
+    }
+    Ok(b)
+}
+
+/// The ends of `count` equal RK4 steps from `t` to `stop`, computed as
+/// they are needed (a long stretch holds many).
+#[derive(Clone, Copy, Debug)]
+struct Grid<F> {
+    t: F,
+    h: F,
+    count: usize,
+    stop: F,
+}
+
+impl<F: Real> Grid<F> {
+    /// The end of the `j`-th step (`j >= 1`): `t + j h`, exactly `stop`
+    /// from the last on.
+    fn point(&self, j: usize) -> F {
+        if j < self.count {
+            self.t + F::of(j as f64) * self.h
+        } else {
+            self.stop
+        }
+    }
+}
+
+/// The integrator and its step-size state.
+#[derive(Clone, Copy, Debug)]
+struct Integration<F> {
+    integrator: Integrator<F>,
+    /// Dormand-Prince: the step size to try next.
+    h: F,
+    /// Dormand-Prince: the step size to continue with after `accept`.
+    next_h: F,
+}
+
+impl<F: Real> Integration<F> {
+    fn new(config: Config<F>) -> Self {
+        Integration {
+            integrator: config.integrator,
+            h: config.first_step,
+            next_h: config.first_step,
+        }
+    }
+
+    /// RK4: the equal steps of `[t, stop]`, each at most `step`.
+    /// Dormand-Prince: none (adaptive).
+    fn grid(&self, t: F, stop: F) -> Option<Grid<F>> {
+        match self.integrator {
+            Integrator::Rk4 { step } => {
+                let count = ((stop - t) / step - F::of(1e-9)).ceil().max(F::ONE);
+                let count = count.to_f64() as usize;
+                Some(Grid {
+                    t,
+                    h: (stop - t) / F::of(count as f64),
+                    count,
+                    stop,
+                })
+            }
+            Integrator::DormandPrince { .. } => None,
+        }
+    }
+
+    /// One step from `t` in `mode` that ends at or before `target`: RK4
+    /// exactly to `target`; Dormand-Prince with step-size control (rejected
+    /// steps are retried smaller). Returns the step size and the state.
+    #[inline(always)]
+    fn step<const FREE: bool, P, S, const K: usize, const NA: usize, const NC: usize>(
+        &mut self,
+        system: &System<F, P, S, K, NA, NC>,
+        mode: &Mode<F, K, NA, NC>,
+        t: F,
+        y: &Reduced<F, K, NA, NC>,
+        target: F,
+    ) -> Result<(F, Reduced<F, K, NA, NC>), Error<F>>
+    where
+        P: Plant<F, K, NA>,
+        S: Forces<F, NA>,
+    {
+        let f = |t: F, y: &Reduced<F, K, NA, NC>| system.derivative::<FREE>(mode, t, y);
+        match self.integrator {
+            Integrator::Rk4 { .. } => {
+                let h = target - t;
+                Ok((h, rk4_step(f, t, y, h)))
+            }
+            Integrator::DormandPrince { rtol, atol } => loop {
+                let remaining = target - t;
+                let clamped = self.h >= remaining * (F::ONE - F::of(1e-9));
+                let h = if clamped { remaining } else { self.h };
+                let (out, err) = dopri_step(f, t, y, h, rtol, atol, system.sizes(mode));
+                let factor = if err == F::ZERO {
+                    F::of(5.0)
+                } else {
+                    (F::of(0.9) * err.powf(F::of(-0.2))).clamp(F::of(0.2), F::of(5.0))
+                };
+                if err <= F::ONE {
+                    self.next_h = if clamped {
+                        self.h.max(h * factor)
+                    } else {
+                        h * factor
+                    };
+                    return Ok((h, out));
+                }
+                if !err.is_finite() {
+                    self.h = F::of(0.2) * h;
+                } else {
+                    self.h = h * factor;
+                }
+                if self.h <= F::of(1e-15) * (F::ONE + t.abs()) {
+                    return Err(Error::StepUnderflow { t });
+                }
+            },
+        }
+    }
+
+    /// Commits the step-size proposal of the last accepted step.
+    fn accept(&mut self) {
+        self.h = self.next_h;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{SwitchGuard, MAX_SWITCHES_AT_ONCE};
+    use crate::error::Error;
+
+    /// Runaway event iterations (mode switches that keep re-triggering at
+    /// one instant) end in an error naming the time, never in a hang;
+    /// switches spread over time are fine.
+    #[test]
+    fn switches_at_one_instant_beyond_the_limit_are_an_error() {
+        let mut spread = SwitchGuard::default();
+        for k in 0..10 * MAX_SWITCHES_AT_ONCE {
+            spread
+                .record(k as f64 * 1e-3)
+                .expect("switches spread in time");
+        }
+        let mut stuck = SwitchGuard::default();
+        for _ in 0..MAX_SWITCHES_AT_ONCE {
+            stuck.record(0.25).expect("up to the limit at one instant");
+        }
+        let err = stuck.record(0.25 + 1e-14).expect_err("one more is chatter");
+        assert_eq!(err, Error::Chatter { t: 0.25 + 1e-14 });
+    }
+}
