@@ -336,6 +336,9 @@ fn stepping(target: Target, friction: bool, controller: Option<bool>) -> TokenSt
     let setpoint_arm = controller
         .is_some()
         .then(|| quote!(Input::Setpoint(w) => #sim::Drive::Setpoint(w),));
+    let setpoint_step = controller
+        .is_some()
+        .then(|| quote!(Input::Setpoint(_) => #sim::step(robot(p), s, input.drive(dt), dt),));
     quote! {
         /// The dynamics at the parameters as the stepping algorithm
         /// (`chassis_sim`) reads them: the functions above.
@@ -343,35 +346,27 @@ fn stepping(target: Target, friction: bool, controller: Option<bool>) -> TokenSt
         pub struct Dynamics<'a>(pub &'a Params);
 
         impl #sim::Plant<#f, K, NA> for Dynamics<'_> {
-            #[inline(always)]
             fn mass_matrix(&self) -> [[#f; K]; K] {
                 mass_matrix(self.0)
             }
-            #[inline(always)]
             fn mass_matrix_inverse(&self) -> [[#f; K]; K] {
                 mass_matrix_inverse(self.0)
             }
-            #[inline(always)]
             fn force_map(&self) -> [[#f; NA]; K] {
                 force_map(self.0)
             }
-            #[inline(always)]
             fn wheel_radii(&self) -> [#f; NA] {
                 wheel_radii(self.0)
             }
-            #[inline(always)]
             fn bias(&self, eta: &[#f; K]) -> [#f; K] {
                 bias(self.0, eta)
             }
-            #[inline(always)]
             fn body_velocity(&self, eta: &[#f; K]) -> [#f; 3] {
                 body_velocity(self.0, eta)
             }
-            #[inline(always)]
             fn rim_speeds(&self, eta: &[#f; K]) -> [#f; NA] {
                 rim_speeds(self.0, eta)
             }
-            #[inline(always)]
             fn acceleration(&self, eta: &[#f; K], net: &[#f; NA]) -> [#f; K] {
                 acceleration(self.0, eta, net)
             }
@@ -388,12 +383,10 @@ fn stepping(target: Target, friction: bool, controller: Option<bool>) -> TokenSt
             }
         }
 
-        /// The robot between steps: the pose `[x, y, phi]`, the mobility
-        /// velocities `eta` (`ETA_NAMES` order), the rolling angles
-        /// (`ACTUATED_WHEELS` order), the controller's integrals, and the
-        /// hybrid mode carried from step to step (stuck wheels, sliding
-        /// directions, the PI loop's saturation and hold state). Make the
-        /// first one with `initial_state`, which resolves the mode.
+        /// The robot between steps: pose `[x, y, phi]`, `eta` (`ETA_NAMES`),
+        /// rolling angles (`ACTUATED_WHEELS`), the controller's integrals, and
+        /// the hybrid mode (stuck wheels, sliding directions, the PI loop's
+        /// saturation and holds). `initial_state` makes the first one.
         pub type State = #sim::State<#f, K, NA, #nc>;
 
         /// What drives the robot during one step.
@@ -437,9 +430,15 @@ fn stepping(target: Target, friction: bool, controller: Option<bool>) -> TokenSt
         /// located in time (`chassis_sim::step`, the algorithm `chassis
         /// simulate`'s RK4 runs with step `dt`). On an error (a `dt` that is
         /// not positive and finite, modes that chatter, a state no longer
-        /// finite) `s` is left as it was.
+        /// finite) `s` is left as it was. Each kind of input calls the
+        /// algorithm from its own site, so that each copy is specialised for
+        /// its drive.
         pub fn step(p: &Params, s: &mut State, input: &Input, dt: #f) -> Result<(), #sim::Error<#f>> {
-            #sim::step(robot(p), s, input.drive(dt), dt)
+            // One call per kind of input, each specialised for its drive.
+            match input {
+                Input::Forces { .. } => #sim::step(robot(p), s, input.drive(dt), dt),
+                #setpoint_step
+            }
         }
     }
 }

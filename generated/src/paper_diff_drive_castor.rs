@@ -313,35 +313,27 @@ pub fn allocation(p: &Params) -> [[f64; NC]; NA] {
 pub struct Dynamics<'a>(pub &'a Params);
 
 impl chassis_sim::Plant<f64, K, NA> for Dynamics<'_> {
-    #[inline(always)]
     fn mass_matrix(&self) -> [[f64; K]; K] {
         mass_matrix(self.0)
     }
-    #[inline(always)]
     fn mass_matrix_inverse(&self) -> [[f64; K]; K] {
         mass_matrix_inverse(self.0)
     }
-    #[inline(always)]
     fn force_map(&self) -> [[f64; NA]; K] {
         force_map(self.0)
     }
-    #[inline(always)]
     fn wheel_radii(&self) -> [f64; NA] {
         wheel_radii(self.0)
     }
-    #[inline(always)]
     fn bias(&self, eta: &[f64; K]) -> [f64; K] {
         bias(self.0, eta)
     }
-    #[inline(always)]
     fn body_velocity(&self, eta: &[f64; K]) -> [f64; 3] {
         body_velocity(self.0, eta)
     }
-    #[inline(always)]
     fn rim_speeds(&self, eta: &[f64; K]) -> [f64; NA] {
         rim_speeds(self.0, eta)
     }
-    #[inline(always)]
     fn acceleration(&self, eta: &[f64; K], net: &[f64; NA]) -> [f64; K] {
         acceleration(self.0, eta, net)
     }
@@ -380,12 +372,10 @@ pub fn robot(p: &Params) -> chassis_sim::Robot<Dynamics<'_>, f64, NA, NC> {
     }
 }
 
-/// The robot between steps: the pose `[x, y, phi]`, the mobility
-/// velocities `eta` (`ETA_NAMES` order), the rolling angles
-/// (`ACTUATED_WHEELS` order), the controller's integrals, and the
-/// hybrid mode carried from step to step (stuck wheels, sliding
-/// directions, the PI loop's saturation and hold state). Make the
-/// first one with `initial_state`, which resolves the mode.
+/// The robot between steps: pose `[x, y, phi]`, `eta` (`ETA_NAMES`),
+/// rolling angles (`ACTUATED_WHEELS`), the controller's integrals, and
+/// the hybrid mode (stuck wheels, sliding directions, the PI loop's
+/// saturation and holds). `initial_state` makes the first one.
 pub type State = chassis_sim::State<f64, K, NA, NC>;
 
 /// What drives the robot during one step.
@@ -445,12 +435,17 @@ pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -
 /// located in time (`chassis_sim::step`, the algorithm `chassis
 /// simulate`'s RK4 runs with step `dt`). On an error (a `dt` that is
 /// not positive and finite, modes that chatter, a state no longer
-/// finite) `s` is left as it was.
+/// finite) `s` is left as it was. Each kind of input calls the
+/// algorithm from its own site, so that each copy is specialised for
+/// its drive.
 pub fn step(
     p: &Params,
     s: &mut State,
     input: &Input,
     dt: f64,
 ) -> Result<(), chassis_sim::Error<f64>> {
-    chassis_sim::step(robot(p), s, input.drive(dt), dt)
+    match input {
+        Input::Forces { .. } => chassis_sim::step(robot(p), s, input.drive(dt), dt),
+        Input::Setpoint(_) => chassis_sim::step(robot(p), s, input.drive(dt), dt),
+    }
 }

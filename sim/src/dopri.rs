@@ -3,6 +3,7 @@
 //! fourth-order one whose difference estimates the local error.
 
 use crate::real::Real;
+use crate::rk4::Rates;
 use crate::state::{Reduced, Sizes};
 
 const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
@@ -75,7 +76,7 @@ fn weighted<F: Real>(w: &[f64], k: &[F; 7], count: usize) -> F {
 /// angles, integrals); a step is acceptable when it is `<= 1`.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn dopri_step<F: Real, const K: usize, const NA: usize, const NC: usize>(
-    mut f: impl FnMut(F, &Reduced<F, K, NA, NC>) -> Reduced<F, K, NA, NC>,
+    f: &impl Rates<F, K, NA, NC>,
     t: F,
     y: &Reduced<F, K, NA, NC>,
     h: F,
@@ -86,7 +87,7 @@ pub(crate) fn dopri_step<F: Real, const K: usize, const NA: usize, const NC: usi
     let mut k = [Reduced::ZERO; 7];
     for s in 0..7 {
         let tmp = y.combine(&k, |y, ks| y + h * weighted(&A[s], &ks, s));
-        k[s] = f(t + F::of(C[s]) * h, &tmp);
+        k[s] = f.at(t + F::of(C[s]) * h, &tmp);
     }
     let out = y.combine(&k, |y, ks| y + h * weighted(&B, &ks, 7));
     let err = Reduced::ZERO.combine(&k, |_, ks| h * weighted(&E, &ks, 7));

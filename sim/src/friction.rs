@@ -87,14 +87,20 @@ impl<F: Real> FrictionLaw<F> {
     /// exactly 0, so it is not computed; the result is the same to the bit.
     #[inline(always)]
     pub fn sliding_along(&self, dir: F, v: F) -> F {
+        self.forces().sliding_along(dir, v)
+    }
+
+    /// The law with its forces worked out once, for evaluating it often.
+    #[inline(always)]
+    pub fn forces(&self) -> Forces<F> {
         let f_k = self.f_k();
-        let drop = self.f_s() - f_k;
-        let level = if drop == F::ZERO {
-            f_k
-        } else {
-            f_k + drop * (-self.c_s * (dir * v).abs()).exp()
-        };
-        dir * level + self.mu_v * v
+        Forces {
+            f_k,
+            f_s: self.f_s(),
+            drop: self.f_s() - f_k,
+            c_s: self.c_s,
+            mu_v: self.mu_v,
+        }
     }
 
     /// The stuck rule of eq. (27), (29): a wheel at rest stays at rest when
@@ -118,5 +124,29 @@ impl<F: Real> FrictionLaw<F> {
         } else {
             self.f_s() * f_e.signum()
         }
+    }
+}
+
+/// A [`FrictionLaw`] with its forces worked out: `F_k`, `F_s` and the
+/// Stribeck drop `F_s - F_k` in N.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Forces<F = f64> {
+    pub f_k: F,
+    pub f_s: F,
+    pub drop: F,
+    pub c_s: F,
+    pub mu_v: F,
+}
+
+impl<F: Real> Forces<F> {
+    /// Eq. (28) along the direction `dir` ([`FrictionLaw::sliding_along`]).
+    #[inline(always)]
+    pub fn sliding_along(&self, dir: F, v: F) -> F {
+        let level = if self.drop == F::ZERO {
+            self.f_k
+        } else {
+            self.f_k + self.drop * (-self.c_s * (dir * v).abs()).exp()
+        };
+        dir * level + self.mu_v * v
     }
 }

@@ -58,7 +58,7 @@
 //! keep the integration error of the smooth pieces.
 
 use crate::drive::{Drive, Forces};
-use crate::friction::FrictionLaw;
+use crate::friction::{self, FrictionLaw};
 use crate::linalg::{dot, invert, orthonormal_basis};
 use crate::pi_loop::{Controller, Measured, PiMode};
 use crate::plant::Plant;
@@ -74,7 +74,7 @@ pub(crate) struct System<F, P, S, const K: usize, const NA: usize, const NC: usi
     mass_inv: [[F; K]; K],
     map: [[F; NA]; K],
     radius: [F; NA],
-    friction: Option<[FrictionLaw<F>; NA]>,
+    friction: Option<[friction::Forces<F>; NA]>,
     controller: Option<Controller<F, NA, NC>>,
     pub drive: Drive<S, F, K, NC>,
 }
@@ -171,6 +171,16 @@ impl<F: Real, const NA: usize, const NC: usize> Events<F, NA, NC> {
         slide_end: [F::INFINITY; NA],
     };
 
+    /// Whether some event fired (is negative).
+    #[inline(always)]
+    pub fn any_negative(&self) -> bool {
+        let negative = |values: &[F]| values.iter().any(|&g| g < F::ZERO);
+        negative(&self.wheel)
+            || negative(&self.limit)
+            || negative(&self.hold)
+            || negative(&self.slide_end)
+    }
+
     /// The negative ones: the events that fired.
     #[inline(always)]
     pub fn negative(&self) -> Fired<NA, NC> {
@@ -210,16 +220,6 @@ pub(crate) struct Fired<const NA: usize, const NC: usize> {
     slide_end: [bool; NA],
 }
 
-impl<const NA: usize, const NC: usize> Fired<NA, NC> {
-    #[inline(always)]
-    pub fn any(&self) -> bool {
-        self.wheel.iter().any(|&f| f)
-            || self.limit.iter().any(|&f| f)
-            || self.hold.iter().any(|&f| f)
-            || self.slide_end.iter().any(|&f| f)
-    }
-}
-
 impl<F, P, S, const K: usize, const NA: usize, const NC: usize> System<F, P, S, K, NA, NC>
 where
     F: Real,
@@ -230,6 +230,7 @@ where
     /// `controller`, driven by `drive`. The kinematic drive ignores the
     /// friction; a setpoint without a controller is the caller's mistake and
     /// drives nothing (the forces stay 0).
+    #[inline(always)]
     pub fn new(
         plant: P,
         friction: Option<[FrictionLaw<F>; NA]>,
@@ -238,7 +239,7 @@ where
     ) -> Self {
         let friction = match drive {
             Drive::Kinematic(_) => None,
-            _ => friction,
+            _ => friction.map(|laws| laws.map(|law| law.forces())),
         };
         System {
             mass: plant.mass_matrix(),
@@ -262,6 +263,15 @@ where
         self.plant.wheels()
     }
 
+    /// The controller's channels: `NC` unless the plant's sizes are bounds.
+    #[inline(always)]
+    fn nc(&self) -> usize {
+        match &self.controller {
+            Some(c) if P::BOUNDED => c.channels,
+            _ => NC,
+        }
+    }
+
     /// The controller and its setpoint, in closed loop.
     #[inline(always)]
     fn closed(&self) -> Option<(&Controller<F, NA, NC>, &[F; NC])> {
@@ -282,7 +292,11 @@ where
         Sizes {
             m: mode.m,
             n: self.n(),
-            channels: self.closed().map_or(0, |(c, _)| c.channels),
+            channels: if self.closed().is_some() {
+                self.nc()
+            } else {
+                0
+            },
         }
     }
 
@@ -535,11 +549,20 @@ where
             lambda: [F::ZERO; NA],
         };
         match &self.drive {
-            Drive::Forces(source) => p.force = source.at(t),
+            Drive::Forces(source) => {
+                if !forces {
+                    return p;
+                }
+                p.force = source.at(t);
+            }
             Drive::Setpoint(w) => {
                 if let Some(c) = &self.controller {
-                    p.err = c.errors(w, &p.eta, &p.rim);
-                    p.commands = c.commands(&p.err, &y.integral, n);
+                    let nc = self.nc();
+                    p.err = c.errors(w, &p.eta, &p.rim, nc);
+                    p.commands = c.commands(&p.err, &y.integral, n, nc);
+                    if !forces {
+                        return p;
+                    }
                     p.force = c.forces(&p.commands, &mode.pi, n);
                 }
             }
@@ -657,7 +680,7 @@ where
         }
         for i in 0..self.n() {
             let (d_hold, d_int) = if mode.pi.slide[i] {
-                c.slide_rates(i, &p.err, &err_rate, &mode.pi)
+                c.slide_rates(i, &p.err, &err_rate, &mode.pi, self.nc())
             } else {
                 (F::ZERO, F::ZERO)
             };
@@ -691,7 +714,8 @@ where
             rate.theta[i] = p.rim[i] / self.radius[i];
         }
         if let Some((c, _)) = self.closed() {
-            rate.integral = c.integral_rates(&p.err, &mode.pi, &p.lambda, self.n(), !FREE);
+            rate.integral =
+                c.integral_rates(&p.err, &mode.pi, &p.lambda, (self.n(), self.nc()), !FREE);
         }
         rate
     }
@@ -713,7 +737,7 @@ where
         if let Some(laws) = &self.friction {
             for i in 0..n {
                 out.wheel[i] = if !FREE && mode.stuck[i] {
-                    let f_s = laws[i].f_s();
+                    let f_s = laws[i].f_s;
                     f_s * f_s - p.friction[i] * p.friction[i]
                 } else {
                     mode.dir[i] * p.rim[i] - mode.rim_offset[i]
@@ -729,7 +753,7 @@ where
                 };
                 out.limit[i] = v - mode.pi.sat_offset[i];
             }
-            for ch in 0..c.channels {
+            for ch in 0..self.nc() {
                 out.hold[ch] = mode.pi.err_sign[ch] * p.err[ch];
             }
             if !FREE {
@@ -766,8 +790,9 @@ where
         let mut pi_mode = PiMode::LINEAR;
         if let Some((c, w)) = self.closed() {
             let rim = self.rim_speeds(&full.eta, from.stuck);
-            let err = c.errors(w, &full.eta, &rim);
-            pi_mode = c.mode(&err, &c.commands(&err, &full.integral, n), n);
+            let nc = self.nc();
+            let err = c.errors(w, &full.eta, &rim, nc);
+            pi_mode = c.mode(&err, &c.commands(&err, &full.integral, n, nc), n, nc);
         }
         let Some(laws) = &self.friction else {
             let mut mode = self.build_mode([false; NA], [F::ZERO; NA], pi_mode);
@@ -782,7 +807,7 @@ where
         if let Some((c, _)) = self.closed() {
             for _pass in 0..2 {
                 let point = &settled.2;
-                let next = c.mode(&point.err, &point.commands, n);
+                let next = c.mode(&point.err, &point.commands, n, self.nc());
                 if next == pi_mode {
                     break;
                 }
@@ -800,7 +825,7 @@ where
     /// it most breaks away first, and the rest are re-solved.
     fn settle_friction(
         &self,
-        laws: &[FrictionLaw<F>; NA],
+        laws: &[friction::Forces<F>; NA],
         t: F,
         full: &Full<F, K, NA, NC>,
         from: &Origin<F, K, NA, NC>,
@@ -834,7 +859,7 @@ where
         for _pass in 0..n {
             let mut worst: Option<(usize, F)> = None;
             for i in 0..n {
-                let excess = point.friction[i].abs() - laws[i].f_s();
+                let excess = point.friction[i].abs() - laws[i].f_s;
                 let beyond = match worst {
                     None => true,
                     Some((_, w)) => excess >= w,
@@ -886,7 +911,14 @@ where
         let err = before.err;
         for i in 0..n {
             if prev.slide[i] {
-                current = limit_decision(c, &err, &current, (i, prev.sat[i]), before.slide[i], n);
+                current = limit_decision(
+                    c,
+                    &err,
+                    &current,
+                    (i, prev.sat[i]),
+                    before.slide[i],
+                    (n, self.nc()),
+                );
             }
         }
         for i in 0..n {
@@ -900,7 +932,7 @@ where
             };
             let mut held = false;
             let mut shared = false;
-            for ch in 0..c.channels {
+            for ch in 0..self.nc() {
                 if c.pushes(i, s, ch, &err) {
                     held = true;
                     for j in 0..n {
@@ -917,9 +949,9 @@ where
             let mut slide = current.slide;
             sat[i] = s;
             slide[i] = true;
-            mode.pi = c.mode_with(&err, sat, slide, n);
+            mode.pi = c.mode_with(&err, sat, slide, n, self.nc());
             let rates = self.evaluate::<false>(mode, t, y, true).slide[i];
-            current = limit_decision(c, &err, &current, (i, s), rates, n);
+            current = limit_decision(c, &err, &current, (i, s), rates, (n, self.nc()));
         }
         mode.pi = current;
         let p = self.evaluate::<false>(mode, t, y, true);
@@ -949,7 +981,7 @@ fn limit_decision<F: Real, const NA: usize, const NC: usize>(
     current: &PiMode<F, NA, NC>,
     (i, s): (usize, i8),
     (d_hold, d_int): (F, F),
-    n: usize,
+    (n, nc): (usize, usize),
 ) -> PiMode<F, NA, NC> {
     let mut sat = current.sat;
     let mut slide = current.slide;
@@ -959,5 +991,5 @@ fn limit_decision<F: Real, const NA: usize, const NC: usize>(
         s
     };
     slide[i] = d_hold < F::ZERO && d_int > F::ZERO;
-    c.mode_with(err, sat, slide, n)
+    c.mode_with(err, sat, slide, n, nc)
 }

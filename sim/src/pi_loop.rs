@@ -46,7 +46,10 @@ pub enum Measured {
 /// `i`'s force: `pinv(force_map)` for the body loop (the least-squares
 /// allocation of the generalised force `[F, tau]`), the identity for the
 /// wheel loop. Like the plant's arrays, `NC` may bound the number of
-/// channels, `channels`; the padding is zero.
+/// channels, `channels` (for a plant that is [`Plant::BOUNDED`]); the padding
+/// is zero. Otherwise `channels` is `NC`.
+///
+/// [`Plant::BOUNDED`]: crate::Plant::BOUNDED
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Controller<F, const NA: usize, const NC: usize> {
     pub measured: Measured,
@@ -102,30 +105,41 @@ impl<F: Real, const NA: usize, const NC: usize> Controller<F, NA, NC> {
     /// The velocity errors `e = w - q` (paper Fig. 4) for the setpoint `w`,
     /// the mobility velocities `eta` and the rim speeds `rim`.
     #[inline(always)]
-    pub fn errors<const K: usize>(&self, w: &[F; NC], eta: &[F; K], rim: &[F; NA]) -> [F; NC] {
+    pub fn errors<const K: usize>(
+        &self,
+        w: &[F; NC],
+        eta: &[F; K],
+        rim: &[F; NA],
+        nc: usize,
+    ) -> [F; NC] {
         let mut err = [F::ZERO; NC];
-        for c in 0..self.channels {
-            let q = match self.measured {
-                Measured::Body => eta[c],
-                Measured::Wheels => rim[c],
-            };
-            err[c] = w[c] - q;
+        match self.measured {
+            Measured::Body => {
+                for c in 0..nc {
+                    err[c] = w[c] - eta[c];
+                }
+            }
+            Measured::Wheels => {
+                for c in 0..nc {
+                    err[c] = w[c] - rim[c];
+                }
+            }
         }
         err
     }
 
     /// The unsaturated wheel commands `alloc (kp e + ki integral)`, for `n`
-    /// wheels.
+    /// wheels and `nc` channels.
     #[inline(always)]
-    pub fn commands(&self, err: &[F; NC], integral: &[F; NC], n: usize) -> [F; NA] {
+    pub fn commands(&self, err: &[F; NC], integral: &[F; NC], n: usize, nc: usize) -> [F; NA] {
         let mut out = [F::ZERO; NC];
-        for c in 0..self.channels {
+        for c in 0..nc {
             out[c] = self.kp[c] * err[c] + self.ki[c] * integral[c];
         }
         let mut commands = [F::ZERO; NA];
         for i in 0..n {
             let mut u = F::ZERO;
-            for c in 0..self.channels {
+            for c in 0..nc {
                 u += self.alloc[i][c] * out[c];
             }
             commands[i] = u;
@@ -150,7 +164,13 @@ impl<F: Real, const NA: usize, const NC: usize> Controller<F, NA, NC> {
     /// The mode the state is in: a wheel is saturated when its command
     /// exceeds the limit strictly; a channel holds when some saturated wheel
     /// it drives would be pushed further by integrating its error.
-    pub fn mode(&self, err: &[F; NC], commands: &[F; NA], n: usize) -> PiMode<F, NA, NC> {
+    pub fn mode(
+        &self,
+        err: &[F; NC],
+        commands: &[F; NA],
+        n: usize,
+        nc: usize,
+    ) -> PiMode<F, NA, NC> {
         let mut sat = [0; NA];
         for i in 0..n {
             let u = commands[i];
@@ -162,7 +182,7 @@ impl<F: Real, const NA: usize, const NC: usize> Controller<F, NA, NC> {
                 0
             };
         }
-        self.mode_with(err, sat, [false; NA], n)
+        self.mode_with(err, sat, [false; NA], n, nc)
     }
 
     /// The mode with the saturation `sat` and the sliding wheels `slide`
@@ -173,11 +193,12 @@ impl<F: Real, const NA: usize, const NC: usize> Controller<F, NA, NC> {
         sat: [i8; NA],
         slide: [bool; NA],
         n: usize,
+        nc: usize,
     ) -> PiMode<F, NA, NC> {
         let mut mode = PiMode::LINEAR;
         mode.sat = sat;
         mode.slide = slide;
-        for c in 0..self.channels {
+        for c in 0..nc {
             for i in 0..n {
                 let push = F::of_sign(sat[i]) * self.alloc[i][c] * self.ki[c];
                 if push != F::ZERO {
@@ -215,11 +236,12 @@ impl<F: Real, const NA: usize, const NC: usize> Controller<F, NA, NC> {
         err: &[F; NC],
         err_rate: &[F; NC],
         mode: &PiMode<F, NA, NC>,
+        nc: usize,
     ) -> (F, F) {
         let s = mode.sat[i];
         let mut d_hold = F::ZERO;
         let mut gain = F::ZERO;
-        for c in 0..self.channels {
+        for c in 0..nc {
             let a = self.alloc[i][c];
             let rate = if mode.hold[c] { F::ZERO } else { err[c] };
             d_hold += a * (self.kp[c] * err_rate[c] + self.ki[c] * rate);
@@ -241,17 +263,17 @@ impl<F: Real, const NA: usize, const NC: usize> Controller<F, NA, NC> {
         err: &[F; NC],
         mode: &PiMode<F, NA, NC>,
         lambda: &[F; NA],
-        n: usize,
+        (n, nc): (usize, usize),
         sliding: bool,
     ) -> [F; NC] {
         let mut rate = [F::ZERO; NC];
-        for c in 0..self.channels {
+        for c in 0..nc {
             rate[c] = if mode.hold[c] { F::ZERO } else { err[c] };
         }
         if sliding {
             for i in 0..n {
                 if mode.slide[i] {
-                    for c in 0..self.channels {
+                    for c in 0..nc {
                         if self.pushes(i, mode.sat[i], c, err) {
                             rate[c] = lambda[i] * err[c];
                         }

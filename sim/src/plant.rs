@@ -19,6 +19,12 @@ use crate::real::Real;
 /// [`Plant::mobility`] and [`Plant::wheels`], padding the arrays with zeros
 /// (the mass matrices with the identity), so that no padded entry moves.
 pub trait Plant<F: Real, const K: usize, const NA: usize> {
+    /// Whether the array sizes are bounds (the sizes come from
+    /// [`Plant::mobility`], [`Plant::wheels`] and the controller's
+    /// `channels`) rather than the sizes themselves, which every loop then
+    /// runs to as a constant.
+    const BOUNDED: bool = false;
+
     /// The number of mobility velocities `k <= K` (`delta_m`).
     #[inline(always)]
     fn mobility(&self) -> usize {

@@ -3,19 +3,24 @@
 use crate::real::Real;
 use crate::state::Reduced;
 
+/// The right-hand side `y' = f(t, y)` an integrator steps.
+pub(crate) trait Rates<F, const K: usize, const NA: usize, const NC: usize> {
+    fn at(&self, t: F, y: &Reduced<F, K, NA, NC>) -> Reduced<F, K, NA, NC>;
+}
+
 /// One RK4 step of size `h` from `(t, y)` for `y' = f(t, y)`.
 #[inline(always)]
 pub(crate) fn rk4_step<F: Real, const K: usize, const NA: usize, const NC: usize>(
-    mut f: impl FnMut(F, &Reduced<F, K, NA, NC>) -> Reduced<F, K, NA, NC>,
+    f: &impl Rates<F, K, NA, NC>,
     t: F,
     y: &Reduced<F, K, NA, NC>,
     h: F,
 ) -> Reduced<F, K, NA, NC> {
     let half = F::of(0.5) * h;
-    let k1 = f(t, y);
-    let k2 = f(t + F::of(0.5) * h, &y.plus(half, &k1));
-    let k3 = f(t + F::of(0.5) * h, &y.plus(half, &k2));
-    let k4 = f(t + h, &y.plus(h, &k3));
+    let k1 = f.at(t, y);
+    let k2 = f.at(t + F::of(0.5) * h, &y.plus(half, &k1));
+    let k3 = f.at(t + F::of(0.5) * h, &y.plus(half, &k2));
+    let k4 = f.at(t + h, &y.plus(h, &k3));
     let sixth = h / F::of(6.0);
     let two = F::of(2.0);
     y.combine(&[k1, k2, k3, k4], |y, [a, b, c, d]| {

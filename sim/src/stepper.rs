@@ -18,7 +18,7 @@ use crate::event::{Event, EventKind};
 use crate::hybrid::{Fired, Mode, Origin, System};
 use crate::plant::Plant;
 use crate::real::Real;
-use crate::rk4::rk4_step;
+use crate::rk4::{rk4_step, Rates};
 use crate::robot::Robot;
 use crate::state::{Full, Reduced, State};
 
@@ -93,6 +93,13 @@ pub struct Observation<F, const K: usize, const NA: usize> {
 #[derive(Clone, Debug)]
 pub struct Stepper<F, P, S, const K: usize, const NA: usize, const NC: usize> {
     system: System<F, P, S, K, NA, NC>,
+    run: Run<F, K, NA, NC>,
+}
+
+/// What a run changes as it steps: the mode, the reduced state, the time,
+/// the switch count and the integrator's state.
+#[derive(Clone, Copy, Debug)]
+struct Run<F, const K: usize, const NA: usize, const NC: usize> {
     mode: Mode<F, K, NA, NC>,
     y: Reduced<F, K, NA, NC>,
     t: F,
@@ -117,34 +124,8 @@ where
         config: Config<F>,
     ) -> Self {
         let system = System::new(robot.plant, robot.friction, robot.controller, drive);
-        let none = [false; NA];
-        let rim = system.rim_speeds(&initial.eta, &none);
-        let mut dir = [F::ZERO; NA];
-        for i in 0..system.n() {
-            dir[i] = rim[i].sign();
-        }
-        let full = Full {
-            pose: initial.pose,
-            eta: initial.eta,
-            theta: [F::ZERO; NA],
-            integral: [F::ZERO; NC],
-        };
-        let origin = Origin {
-            stuck: &none,
-            dir: &dir,
-            y: None,
-            pi: None,
-        };
-        let (mode, y) = system.resolve(F::ZERO, &full, &origin);
-        Stepper {
-            system,
-            mode,
-            y,
-            t: F::ZERO,
-            guard: SwitchGuard::default(),
-            integration: Integration::new(config),
-            locate_events: config.locate_events,
-        }
+        let run = Run::start(&system, initial, config);
+        Stepper { system, run }
     }
 
     /// The robot under `drive` from `state` (its mode included) at time `t`.
@@ -156,58 +137,33 @@ where
         config: Config<F>,
     ) -> Self {
         let system = System::new(robot.plant, robot.friction, robot.controller, drive);
-        let mut mode = system.build_mode(state.stuck, state.slip_direction, state.pi);
-        mode.rim_offset = state.rim_offset;
-        let full = Full {
-            pose: state.pose,
-            eta: state.eta,
-            theta: state.wheel_angle,
-            integral: state.integral,
-        };
-        let y = system.reduce(&mode, &full);
-        Stepper {
-            system,
-            mode,
-            y,
-            t,
-            guard: SwitchGuard::default(),
-            integration: Integration::new(config),
-            locate_events: config.locate_events,
-        }
+        let run = Run::resume(&system, state, t, config);
+        Stepper { system, run }
     }
 
     /// The time in s.
     pub fn time(&self) -> F {
-        self.t
+        self.run.t
     }
 
     /// The state now, mode included.
     pub fn state(&self) -> State<F, K, NA, NC> {
-        let full = self.system.expand(&self.mode, &self.y);
-        State {
-            pose: full.pose,
-            eta: full.eta,
-            wheel_angle: full.theta,
-            integral: full.integral,
-            stuck: self.mode.stuck,
-            slip_direction: self.mode.dir,
-            rim_offset: self.mode.rim_offset,
-            pi: self.mode.pi,
-        }
+        self.run.state(&self.system)
     }
 
     /// What the run shows now.
     pub fn observe(&self) -> Observation<F, K, NA> {
-        let p = self.system.observe(&self.mode, self.t, &self.y);
+        let run = &self.run;
+        let p = self.system.observe(&run.mode, run.t, &run.y);
         Observation {
-            t: self.t,
-            pose: self.y.pose,
+            t: run.t,
+            pose: run.y.pose,
             eta: p.eta,
             rim_speed: p.rim,
             force: p.force,
             friction: p.friction,
-            stuck: self.mode.stuck,
-            wheel_angle: self.y.theta,
+            stuck: run.mode.stuck,
+            wheel_angle: run.y.theta,
             command: p.commands,
         }
     }
@@ -231,6 +187,114 @@ where
         stop: F,
         record: &mut impl FnMut(Event<F>),
     ) -> Result<(), Error<F>> {
+        self.run.advance_to(&self.system, stop, record)
+    }
+}
+
+impl<F: Real, const K: usize, const NA: usize, const NC: usize> Run<F, K, NA, NC> {
+    /// A run of `system` from `initial` at `t = 0`, in the mode it starts in.
+    fn start<P, S>(
+        system: &System<F, P, S, K, NA, NC>,
+        initial: Initial<F, K>,
+        config: Config<F>,
+    ) -> Self
+    where
+        P: Plant<F, K, NA>,
+        S: Forces<F, NA>,
+    {
+        let none = [false; NA];
+        let rim = system.rim_speeds(&initial.eta, &none);
+        let mut dir = [F::ZERO; NA];
+        for i in 0..system.n() {
+            dir[i] = rim[i].sign();
+        }
+        let full = Full {
+            pose: initial.pose,
+            eta: initial.eta,
+            theta: [F::ZERO; NA],
+            integral: [F::ZERO; NC],
+        };
+        let origin = Origin {
+            stuck: &none,
+            dir: &dir,
+            y: None,
+            pi: None,
+        };
+        let (mode, y) = system.resolve(F::ZERO, &full, &origin);
+        Run {
+            mode,
+            y,
+            t: F::ZERO,
+            guard: SwitchGuard::default(),
+            integration: Integration::new(config),
+            locate_events: config.locate_events,
+        }
+    }
+
+    /// A run of `system` from `state` (its mode included) at time `t`.
+    #[inline(always)]
+    fn resume<P, S>(
+        system: &System<F, P, S, K, NA, NC>,
+        state: &State<F, K, NA, NC>,
+        t: F,
+        config: Config<F>,
+    ) -> Self
+    where
+        P: Plant<F, K, NA>,
+        S: Forces<F, NA>,
+    {
+        let mut mode = system.build_mode(state.stuck, state.slip_direction, state.pi);
+        mode.rim_offset = state.rim_offset;
+        let full = Full {
+            pose: state.pose,
+            eta: state.eta,
+            theta: state.wheel_angle,
+            integral: state.integral,
+        };
+        Run {
+            y: system.reduce(&mode, &full),
+            mode,
+            t,
+            guard: SwitchGuard::default(),
+            integration: Integration::new(config),
+            locate_events: config.locate_events,
+        }
+    }
+
+    /// The state now, in full coordinates, mode included.
+    #[inline(always)]
+    fn state<P, S>(&self, system: &System<F, P, S, K, NA, NC>) -> State<F, K, NA, NC>
+    where
+        P: Plant<F, K, NA>,
+        S: Forces<F, NA>,
+    {
+        let full = system.expand(&self.mode, &self.y);
+        State {
+            pose: full.pose,
+            eta: full.eta,
+            wheel_angle: full.theta,
+            integral: full.integral,
+            stuck: self.mode.stuck,
+            slip_direction: self.mode.dir,
+            rim_offset: self.mode.rim_offset,
+            pi: self.mode.pi,
+        }
+    }
+
+    /// Steps to exactly `stop > t` (see `Stepper::advance_to`). Inlined,
+    /// so that a caller whose drive and robot are known where it calls
+    /// (generated code) gets the loop specialised for them.
+    #[inline(always)]
+    fn advance_to<P, S>(
+        &mut self,
+        system: &System<F, P, S, K, NA, NC>,
+        stop: F,
+        record: &mut impl FnMut(Event<F>),
+    ) -> Result<(), Error<F>>
+    where
+        P: Plant<F, K, NA>,
+        S: Forces<F, NA>,
+    {
         let grid = self.integration.grid(self.t, stop);
         let mut grid_index = 1;
         while self.t < stop {
@@ -244,12 +308,12 @@ where
                 None => stop,
             };
             let switch = if self.mode.is_free() {
-                self.advance::<true>(target)?
+                self.advance::<true, P, S>(system, target)?
             } else {
-                self.advance::<false>(target)?
+                self.advance::<false, P, S>(system, target)?
             };
             if switch {
-                self.switch_mode(record)?;
+                self.switch_mode(system, record)?;
             }
         }
         self.t = stop;
@@ -261,45 +325,43 @@ where
     /// there, or one was located inside the step, which then ends at the
     /// event). `FREE` promises a free mode (`Mode::is_free`).
     #[inline(always)]
-    fn advance<const FREE: bool>(&mut self, target: F) -> Result<bool, Error<F>> {
-        let system = &self.system;
+    fn advance<const FREE: bool, P, S>(
+        &mut self,
+        system: &System<F, P, S, K, NA, NC>,
+        target: F,
+    ) -> Result<bool, Error<F>>
+    where
+        P: Plant<F, K, NA>,
+        S: Forces<F, NA>,
+    {
         let mode = &self.mode;
         let t = self.t;
-        if system.events::<FREE>(mode, t, &self.y).negative().any() {
+        if system.events::<FREE>(mode, t, &self.y).any_negative() {
             return Ok(true);
         }
         let (h, y_end) = self
             .integration
-            .step::<FREE, _, _, K, NA, NC>(system, mode, t, &self.y, target)?;
+            .step::<FREE, P, S, K, NA, NC>(system, mode, t, &self.y, target)?;
         let end = if h == target - t { target } else { t + h };
-        let fired = system.events::<FREE>(mode, end, &y_end).negative();
-        if !fired.any() {
+        let events = system.events::<FREE>(mode, end, &y_end);
+        if !events.any_negative() {
             self.t = end;
             self.y = y_end;
             self.integration.accept();
             return Ok(false);
         }
         if self.locate_events {
+            let integrator = self.integration.integrator;
+            let fired = events.negative();
             let tau = locate::<FREE, _, _, _, K, NA, NC>(
-                system,
-                mode,
-                self.integration.integrator,
-                t,
-                &self.y,
-                h,
-                &fired,
+                system, mode, integrator, t, &self.y, h, &fired,
             )?;
             if tau >= h {
                 self.t = end;
                 self.y = y_end;
             } else {
                 self.y = fixed_step::<FREE, _, _, _, K, NA, NC>(
-                    self.integration.integrator,
-                    system,
-                    mode,
-                    t,
-                    &self.y,
-                    tau,
+                    integrator, system, mode, t, &self.y, tau,
                 );
                 self.t = (t + tau).min(end);
             }
@@ -314,19 +376,27 @@ where
 
     /// Re-resolves the mode at the current time, records what changed, and
     /// counts the switch against chattering.
-    fn switch_mode(&mut self, record: &mut impl FnMut(Event<F>)) -> Result<(), Error<F>> {
+    fn switch_mode<P, S>(
+        &mut self,
+        system: &System<F, P, S, K, NA, NC>,
+        record: &mut impl FnMut(Event<F>),
+    ) -> Result<(), Error<F>>
+    where
+        P: Plant<F, K, NA>,
+        S: Forces<F, NA>,
+    {
         let t = self.t;
-        let full = self.system.expand(&self.mode, &self.y);
+        let full = system.expand(&self.mode, &self.y);
         let origin = Origin {
             stuck: &self.mode.stuck,
             dir: &self.mode.dir,
             y: Some(&self.y),
             pi: Some(&self.mode.pi),
         };
-        let (next, reduced) = self.system.resolve(t, &full, &origin);
+        let (next, reduced) = system.resolve(t, &full, &origin);
         let old = &self.mode;
         let mut push = |kind, index| record(Event { t, kind, index });
-        let n = self.system.n();
+        let n = system.n();
         for i in 0..n {
             match (old.stuck[i], next.stuck[i]) {
                 (false, true) => push(EventKind::Stick, i),
@@ -375,6 +445,11 @@ where
 /// the classical RK4 step of the hybrid dynamics, the mode switches inside
 /// it located in time, exactly as a [`Stepper`] with RK4 of step `dt`
 /// advanced by `dt`. On an error `state` is left as it was.
+///
+/// Inlined, so that a caller that calls it once per kind of drive (as
+/// generated code does, one call per `Input` variant) gets each copy
+/// specialised for its drive and robot: every check of them folds away.
+#[inline(always)]
 pub fn step<F, P, S, const K: usize, const NA: usize, const NC: usize>(
     robot: Robot<P, F, NA, NC>,
     state: &mut State<F, K, NA, NC>,
@@ -394,9 +469,10 @@ where
         first_step: dt,
         locate_events: true,
     };
-    let mut stepper = Stepper::resume(robot, drive, state, F::ZERO, config);
-    stepper.advance_to(dt, &mut |_| {})?;
-    *state = stepper.state();
+    let system = System::new(robot.plant, robot.friction, robot.controller, drive);
+    let mut run = Run::resume(&system, state, F::ZERO, config);
+    run.advance_to(&system, dt, &mut |_| {})?;
+    *state = run.state(&system);
     Ok(())
 }
 
@@ -417,7 +493,8 @@ where
         first_step: F::ONE,
         locate_events: true,
     };
-    Stepper::new(robot, drive, initial, config).state()
+    let system = System::new(robot.plant, robot.friction, robot.controller, drive);
+    Run::start(&system, initial, config).state(&system)
 }
 
 /// Counts mode switches to turn chattering into an error.
@@ -457,6 +534,25 @@ fn check_finite<F: Real, const K: usize, const NA: usize, const NC: usize>(
     }
 }
 
+/// The rates of `system` in `mode` (`FREE`: a free mode).
+struct InMode<'a, const FREE: bool, F, P, S, const K: usize, const NA: usize, const NC: usize> {
+    system: &'a System<F, P, S, K, NA, NC>,
+    mode: &'a Mode<F, K, NA, NC>,
+}
+
+impl<const FREE: bool, F, P, S, const K: usize, const NA: usize, const NC: usize>
+    Rates<F, K, NA, NC> for InMode<'_, FREE, F, P, S, K, NA, NC>
+where
+    F: Real,
+    P: Plant<F, K, NA>,
+    S: Forces<F, NA>,
+{
+    #[inline(always)]
+    fn at(&self, t: F, y: &Reduced<F, K, NA, NC>) -> Reduced<F, K, NA, NC> {
+        self.system.derivative::<FREE>(self.mode, t, y)
+    }
+}
+
 /// One step of size `tau` without error control (for event location).
 #[inline(always)]
 fn fixed_step<const FREE: bool, F, P, S, const K: usize, const NA: usize, const NC: usize>(
@@ -472,11 +568,11 @@ where
     P: Plant<F, K, NA>,
     S: Forces<F, NA>,
 {
-    let f = |t: F, y: &Reduced<F, K, NA, NC>| system.derivative::<FREE>(mode, t, y);
+    let f = InMode::<FREE, _, _, _, K, NA, NC> { system, mode };
     match integrator {
-        Integrator::Rk4 { .. } => rk4_step(f, t, y, tau),
+        Integrator::Rk4 { .. } => rk4_step(&f, t, y, tau),
         Integrator::DormandPrince { rtol, atol } => {
-            dopri_step(f, t, y, tau, rtol, atol, system.sizes(mode)).0
+            dopri_step(&f, t, y, tau, rtol, atol, system.sizes(mode)).0
         }
     }
 }
@@ -622,17 +718,17 @@ impl<F: Real> Integration<F> {
         P: Plant<F, K, NA>,
         S: Forces<F, NA>,
     {
-        let f = |t: F, y: &Reduced<F, K, NA, NC>| system.derivative::<FREE>(mode, t, y);
+        let f = InMode::<FREE, _, _, _, K, NA, NC> { system, mode };
         match self.integrator {
             Integrator::Rk4 { .. } => {
                 let h = target - t;
-                Ok((h, rk4_step(f, t, y, h)))
+                Ok((h, rk4_step(&f, t, y, h)))
             }
             Integrator::DormandPrince { rtol, atol } => loop {
                 let remaining = target - t;
                 let clamped = self.h >= remaining * (F::ONE - F::of(1e-9));
                 let h = if clamped { remaining } else { self.h };
-                let (out, err) = dopri_step(f, t, y, h, rtol, atol, system.sizes(mode));
+                let (out, err) = dopri_step(&f, t, y, h, rtol, atol, system.sizes(mode));
                 let factor = if err == F::ZERO {
                     F::of(5.0)
                 } else {

@@ -113,6 +113,8 @@ fn identity() -> [[f64; MOBILITY]; MOBILITY] {
 }
 
 impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS> for Bounded<'_> {
+    const BOUNDED: bool = true;
+
     fn mobility(&self) -> usize {
         self.k
     }
