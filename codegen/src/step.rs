@@ -18,7 +18,7 @@
 use crate::emit::{lower, OpCounts};
 use crate::target::Target;
 use model_dsl::derive::Derivation;
-use model_dsl::dynamics::{derive_dynamics, net_force_symbol};
+use model_dsl::dynamics::{dynamics_of, net_force_symbol};
 use model_dsl::model::{LoopKind, WheelKind};
 use model_dsl::sym::normal::canonical;
 use model_dsl::{Expr, Model, SymMatrix};
@@ -72,13 +72,7 @@ pub fn generate(
     }
     let span = model.name_span;
     let actuated: Vec<String> = model.actuated_wheels().map(|w| w.name.clone()).collect();
-    let dynamics = derive_dynamics(
-        model,
-        &derivation.sigma.matrix,
-        &derivation.sigma.cols,
-        &derivation.rolling_rows.matrix,
-        &actuated,
-    )?;
+    let dynamics = dynamics_of(model, derivation)?;
     let net: Vec<String> = actuated.iter().map(|w| net_force_symbol(w)).collect();
     for (name, what) in dynamics
         .eta

@@ -61,6 +61,20 @@ pub fn net_force_symbol(wheel: &str) -> String {
     format!("F_{wheel}")
 }
 
+/// The dynamics of `model` from its `derivation`: [`derive_dynamics`] over
+/// its `Sigma` and the rolling rows of its actuated wheels, in declaration
+/// order.
+pub fn dynamics_of(model: &Model, derivation: &crate::Derivation) -> syn::Result<Dynamics> {
+    let actuated: Vec<String> = model.actuated_wheels().map(|w| w.name.clone()).collect();
+    derive_dynamics(
+        model,
+        &derivation.sigma.matrix,
+        &derivation.sigma.cols,
+        &derivation.rolling_rows.matrix,
+        &actuated,
+    )
+}
+
 /// Derives the dynamics of `model` over the admissible motions `sigma`
 /// (`3 x k`, constant), whose columns the velocities `eta` (`k` names)
 /// weight. Row `i` of `rolling_rows` (`na x 3`) gives actuated wheel

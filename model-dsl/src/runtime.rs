@@ -4,7 +4,7 @@
 //! file, with no Rust compiled.
 
 use crate::derive::Derivation;
-use crate::dynamics::{derive_dynamics, Dynamics};
+use crate::dynamics::{dynamics_of, Dynamics};
 use crate::model::{LoopKind, Model, WheelKind};
 use crate::sim::evaluated::EvaluatedPlant;
 use crate::sim::{FrictionLaw, PiConfig, SimError};
@@ -63,14 +63,7 @@ impl Runtime {
             .into());
         }
         let derivation = crate::derive(model)?;
-        let actuated: Vec<String> = model.actuated_wheels().map(|w| w.name.clone()).collect();
-        let dynamics = derive_dynamics(
-            model,
-            &derivation.sigma.matrix,
-            &derivation.sigma.cols,
-            &derivation.rolling_rows.matrix,
-            &actuated,
-        )?;
+        let dynamics = dynamics_of(model, &derivation)?;
         let values = model
             .values(overrides)
             .map_err(|e| Error::msg(format!("cannot evaluate the parameters: {e}")))?;

@@ -405,36 +405,28 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Run<F, K, NA, NC
                 _ => {}
             }
         }
-        for i in 0..n {
-            if old.pi.sat[i] != next.pi.sat[i] {
-                let kind = if next.pi.sat[i] == 0 {
-                    EventKind::Desaturate
-                } else {
-                    EventKind::Saturate
-                };
-                push(kind, i);
+        // The controller's switches: what a wheel's or a channel's state
+        // became names the event.
+        fn changes<T: PartialEq + Copy>(
+            old: &[T],
+            new: &[T],
+            on: impl Fn(T) -> bool,
+            (onto, off): (EventKind, EventKind),
+            push: &mut impl FnMut(EventKind, usize),
+        ) {
+            for (i, (&a, &b)) in old.iter().zip(new).enumerate() {
+                if a != b {
+                    push(if on(b) { onto } else { off }, i);
+                }
             }
         }
-        for i in 0..n {
-            if old.pi.slide[i] != next.pi.slide[i] {
-                let kind = if next.pi.slide[i] {
-                    EventKind::Slide
-                } else {
-                    EventKind::EndSlide
-                };
-                push(kind, i);
-            }
-        }
-        for c in 0..NC {
-            if old.pi.hold[c] != next.pi.hold[c] {
-                let kind = if next.pi.hold[c] {
-                    EventKind::Hold
-                } else {
-                    EventKind::Release
-                };
-                push(kind, c);
-            }
-        }
+        let (p, q) = (&old.pi, &next.pi);
+        let kinds = (EventKind::Saturate, EventKind::Desaturate);
+        changes(&p.sat[..n], &q.sat[..n], |s| s != 0, kinds, &mut push);
+        let kinds = (EventKind::Slide, EventKind::EndSlide);
+        changes(&p.slide[..n], &q.slide[..n], |s| s, kinds, &mut push);
+        let kinds = (EventKind::Hold, EventKind::Release);
+        changes(&p.hold, &q.hold, |h| h, kinds, &mut push);
         self.y = reduced;
         self.mode = next;
         self.guard.record(t)
