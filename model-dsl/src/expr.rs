@@ -280,39 +280,10 @@ impl Expr {
         }
     }
 
-    /// The derivative with respect to the symbol `var`, unsimplified.
+    /// The derivative with respect to the symbol `var`, exact and
+    /// unsimplified ([`crate::sym::diff::derivative`]).
     pub fn diff(&self, var: &str) -> Expr {
-        if !self.mentions(var) {
-            return Expr::zero();
-        }
-        match self.kind() {
-            ExprKind::Num(_) | ExprKind::Pi => Expr::zero(),
-            ExprKind::Sym(s) => {
-                if s == var {
-                    Expr::one()
-                } else {
-                    Expr::zero()
-                }
-            }
-            ExprKind::Neg(a) => -a.diff(var),
-            ExprKind::Add(a, b) => a.diff(var) + b.diff(var),
-            ExprKind::Sub(a, b) => a.diff(var) - b.diff(var),
-            ExprKind::Mul(a, b) => a.diff(var) * b.clone() + a.clone() * b.diff(var),
-            ExprKind::Div(a, b) => (a.diff(var) * b.clone() - a.clone() * b.diff(var)) / b.pow(2),
-            ExprKind::Pow(a, n) => Expr::int(i64::from(*n)) * a.pow(n - 1) * a.diff(var),
-            ExprKind::Func(f, a) => {
-                let inner = a.diff(var);
-                let outer = match f {
-                    Func::Sin => a.cos(),
-                    Func::Cos => -a.sin(),
-                    Func::Tan => Expr::one() + a.tan().pow(2),
-                    Func::Sqrt => Expr::one() / (Expr::int(2) * a.sqrt()),
-                    Func::Exp => a.exp(),
-                    Func::Abs => a.clone() / a.abs(),
-                };
-                outer * inner
-            }
-        }
+        crate::sym::diff::derivative(self, var)
     }
 
     /// The number of operations (each `+ - * /`, negation, power and function counts one).

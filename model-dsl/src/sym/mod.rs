@@ -4,8 +4,10 @@
 //!
 //! The pipeline for one expression is [`simplify`]: the normal form first
 //! (exact: `sin(a)^2 + cos(a)^2` and `cos(pi/2)` vanish there), then the
-//! e-graph, whose extraction picks the cheapest equivalent form.
+//! e-graph, whose extraction picks the cheapest equivalent form. [`diff`]
+//! differentiates, and takes Jacobians through the same pipeline.
 
+pub mod diff;
 pub mod egraph;
 pub mod latex;
 pub mod matrix;

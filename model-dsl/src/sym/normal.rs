@@ -171,7 +171,16 @@ fn function(f: Func, arg: &RatFunc, e: &Expr) -> RatFunc {
         Func::Exp => atom(AtomKind::Exp(to_expr(arg))),
         Func::Abs => match arg.as_constant() {
             Some(c) => RatFunc::constant(c.abs()),
-            None => atom(AtomKind::Abs(to_expr(arg))),
+            None => {
+                let square = arg.denom().as_constant().map(|d| {
+                    let u = arg.numer().scale(&d.recip());
+                    u.mul(&u)
+                });
+                atom(AtomKind::Abs {
+                    arg: to_expr(arg),
+                    square,
+                })
+            }
         },
     }
 }
@@ -359,7 +368,7 @@ fn atom_expr(a: &Atom) -> Expr {
         AtomKind::Sin(u) => u.sin(),
         AtomKind::Cos(u) => u.cos(),
         AtomKind::Exp(u) => u.exp(),
-        AtomKind::Abs(u) => u.abs(),
+        AtomKind::Abs { arg, .. } => arg.abs(),
         AtomKind::Root { arg, .. } => arg.sqrt(),
         AtomKind::Opaque(e) => e.clone(),
     }
@@ -528,6 +537,11 @@ mod tests {
     canonical_case!(root_content, (n(4) * s("l")).sqrt() => "2*sqrt(l)");
     canonical_case!(exp_of_zero, (s("x") - s("x")).exp() => "1");
     canonical_case!(abs_of_a_number, n(-3).abs() => "3");
+    canonical_case!(abs_squared, (s("x") + s("y")).abs().pow(2) => "x^2 + 2*x*y + y^2");
+    canonical_case!(
+        sign_squared,
+        (s("x") / s("x").abs()) * (s("x") / s("x").abs()) => "1"
+    );
     canonical_case!(division_by_zero_stays, s("x") / (s("y") - s("y")) => "x/(y - y)");
 
     #[test]

@@ -3,12 +3,12 @@
 //!
 //! An atom is whatever the algebra treats as an independent variable: a
 //! symbol, `pi`, the square root of a square-free integer, or `sin`, `cos`,
-//! `exp`, `abs`, `sqrt` of a canonical argument. Three relations are applied
+//! `exp`, `abs`, `sqrt` of a canonical argument. Four relations are applied
 //! after every product, so that a value has one reduced representative:
 //! `sqrt(n)^2 = n` (arithmetic in Q(sqrt 2, sqrt 3, ...) is canonical),
-//! `sin(u)^2 = 1 - cos(u)^2` (canonical modulo the Pythagorean identity) and
-//! `sqrt(u)^2 = u` for a polynomial `u`. The relations have pairwise coprime
-//! leading monomials, so the reduced form of zero is the zero polynomial and
+//! `sin(u)^2 = 1 - cos(u)^2` (canonical modulo the Pythagorean identity),
+//! `sqrt(u)^2 = u` and `abs(u)^2 = u^2` for a polynomial `u`. The relations
+//! have pairwise coprime leading monomials, so the reduced form of zero is the zero polynomial and
 //! the zero test is exact.
 //!
 //! Greatest common divisors are computed in the free polynomial ring, atoms
@@ -43,8 +43,10 @@ pub enum AtomKind {
     Cos(Expr),
     /// `exp(u)` of a canonical argument, opaque.
     Exp(Expr),
-    /// `abs(u)` of a non-constant canonical argument, opaque.
-    Abs(Expr),
+    /// `abs(u)` of a non-constant canonical argument; `square` is `u^2` when
+    /// `u` is a polynomial, which gives the relation `abs(u)^2 = u^2` (so the
+    /// sign `u/abs(u)` squares to 1).
+    Abs { arg: Expr, square: Option<Poly> },
     /// `sqrt(u)` of a non-constant canonical argument; `square` is `u` when
     /// `u` is a polynomial, which gives the relation `sqrt(u)^2 = u`.
     Root { arg: Expr, square: Option<Poly> },
@@ -70,6 +72,10 @@ impl AtomKind {
                     square: Some(_),
                     ..
                 }
+                | AtomKind::Abs {
+                    square: Some(_),
+                    ..
+                }
         )
     }
 
@@ -81,7 +87,7 @@ impl AtomKind {
                 let cos = Poly::atom(Rc::new(AtomKind::Cos(u.clone())));
                 Some(Poly::one().sub(&cos.mul_raw(&cos)))
             }
-            AtomKind::Root { square, .. } => square.clone(),
+            AtomKind::Root { square, .. } | AtomKind::Abs { square, .. } => square.clone(),
             _ => None,
         }
     }
@@ -380,7 +386,8 @@ impl Poly {
     }
 
     /// Applies the relations `sqrt(n)^2 = n`, `sin(u)^2 = 1 - cos(u)^2`,
-    /// `sqrt(u)^2 = u` until no monomial has a reducible square.
+    /// `sqrt(u)^2 = u`, `abs(u)^2 = u^2` until no monomial has a reducible
+    /// square.
     fn reduced(self) -> Poly {
         if !self.is_reducible() {
             return self;
@@ -950,8 +957,8 @@ impl RatFunc {
         let (ad, r1) = self.num.mul_tracked(&d1);
         let (cb, r2) = other.num.mul_tracked(&b1);
         let num = ad.add(&cb);
-        let den = self.den.mul(&d1);
-        if r1 || r2 || d1 != other.den {
+        let (den, r3) = self.den.mul_tracked(&d1);
+        if r1 || r2 || r3 || d1 != other.den {
             return RatFunc::normalize(num, den);
         }
         RatFunc::coprime(num, den)
@@ -983,9 +990,9 @@ impl RatFunc {
             RatFunc::cancel(&self.num, &other.den).unwrap_or((self.num.clone(), other.den.clone()));
         let (c, b) =
             RatFunc::cancel(&other.num, &self.den).unwrap_or((other.num.clone(), self.den.clone()));
-        let (num, rewritten) = a.mul_tracked(&c);
-        let den = b.mul(&d);
-        if rewritten {
+        let (num, num_rewritten) = a.mul_tracked(&c);
+        let (den, den_rewritten) = b.mul_tracked(&d);
+        if num_rewritten || den_rewritten {
             RatFunc::normalize(num, den)
         } else {
             RatFunc::coprime(num, den)
@@ -1004,9 +1011,17 @@ impl RatFunc {
 
     /// An integer power; `None` for a negative power of zero.
     pub fn pow(&self, n: i32) -> Option<RatFunc> {
-        let p = RatFunc {
-            num: self.num.pow(n.unsigned_abs()),
-            den: self.den.pow(n.unsigned_abs()),
+        let (num, den) = (
+            self.num.pow(n.unsigned_abs()),
+            self.den.pow(n.unsigned_abs()),
+        );
+        // A relation can make numerator and denominator share a factor
+        // (`(x/abs(x))^2 = x^2/x^2`).
+        let related = |p: &Poly| p.atoms().iter().any(|a| a.has_relation());
+        let p = if n.unsigned_abs() > 1 && related(&self.den) {
+            RatFunc::normalize(num, den)
+        } else {
+            RatFunc { num, den }
         };
         if n < 0 {
             p.recip()
