@@ -19,7 +19,7 @@
 //! `v_dot = (F_R + F_L)/m` (eq. 21) and `omega_dot = b (F_R - F_L)/J` (eq. 24).
 
 use crate::expr::Expr;
-use crate::model::Model;
+use crate::model::{Model, WheelKind};
 use crate::sym::normal::{canonical, is_zero};
 use crate::sym::SymMatrix;
 
@@ -52,6 +52,39 @@ pub struct Dynamics {
     /// none. Empty when the model has no `friction` block (no friction, so no
     /// load is needed).
     pub normal_loads: Vec<Expr>,
+}
+
+/// Whether `model` has dynamics: no steered wheel (`delta_s = 0`, so
+/// `Sigma` is constant) and no actuated castor. The error names the wheel.
+pub fn check_supported(model: &Model) -> syn::Result<()> {
+    if let Some(w) = model
+        .wheels
+        .iter()
+        .find(|w| matches!(w.kind, WheelKind::Steered))
+    {
+        return Err(syn::Error::new(
+            w.span,
+            format!(
+                "dynamics for steered robots is not supported yet (wheel `{}` is steered); \
+                 `chassis derive` gives its kinematics",
+                w.name
+            ),
+        ));
+    }
+    if let Some(w) = model
+        .actuated_wheels()
+        .find(|w| matches!(w.kind, WheelKind::Castor { .. }))
+    {
+        return Err(syn::Error::new(
+            w.span,
+            format!(
+                "dynamics with an actuated castor is not supported yet (wheel `{}`); \
+                 mark it `actuated = false`",
+                w.name
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// The symbol of the net force `F_i' = F_i - F_fr,i` on actuated wheel

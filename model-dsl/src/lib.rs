@@ -7,7 +7,9 @@
 //! model ([`derive()`], paper eq. 5-19), its dynamics ([`dynamics`], eq.
 //! 20-24), and a simulator with the paper's friction and internal loop
 //! ([`sim`], eq. 25-29, Fig. 1, 4, 6) running the derived equations on a
-//! flat instruction tape ([`eval`], [`runtime`]).
+//! flat instruction tape ([`eval`], [`runtime`]), and the Jacobians of the
+//! kinematic model, its RK4 step and the dynamics for estimation and control
+//! ([`jacobians`]).
 //!
 //! Derive the paper's kinematic model, eq. (19), from its two wheels:
 //!
@@ -36,6 +38,7 @@ pub mod dynamics;
 pub mod error;
 pub mod eval;
 pub mod expr;
+pub mod jacobians;
 pub mod model;
 pub mod parse;
 pub mod runtime;

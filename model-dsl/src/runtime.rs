@@ -5,7 +5,7 @@
 
 use crate::derive::Derivation;
 use crate::dynamics::{derive_dynamics, Dynamics};
-use crate::model::{LoopKind, Model, WheelKind};
+use crate::model::{LoopKind, Model};
 use crate::sim::evaluated::EvaluatedPlant;
 use crate::sim::{FrictionLaw, PiConfig};
 use crate::Error;
@@ -33,35 +33,7 @@ impl Runtime {
     /// omnidirectional, with any passive castor or spherical wheels); a
     /// steered robot is an error, as is a model without `body`.
     pub fn new(model: &Model, overrides: &BTreeMap<String, f64>) -> Result<Runtime, Error> {
-        if let Some(w) = model
-            .wheels
-            .iter()
-            .find(|w| matches!(w.kind, WheelKind::Steered))
-        {
-            return Err(syn::Error::new(
-                w.span,
-                format!(
-                    "dynamics for steered robots is not supported yet (wheel `{}` is steered); \
-                     `chassis derive` gives its kinematics",
-                    w.name
-                ),
-            )
-            .into());
-        }
-        if let Some(w) = model
-            .actuated_wheels()
-            .find(|w| matches!(w.kind, WheelKind::Castor { .. }))
-        {
-            return Err(syn::Error::new(
-                w.span,
-                format!(
-                    "dynamics with an actuated castor is not supported yet (wheel `{}`); \
-                     mark it `actuated = false`",
-                    w.name
-                ),
-            )
-            .into());
-        }
+        crate::dynamics::check_supported(model)?;
         let derivation = crate::derive(model)?;
         let actuated: Vec<String> = model.actuated_wheels().map(|w| w.name.clone()).collect();
         let dynamics = derive_dynamics(

@@ -14,7 +14,7 @@ use crate::wheel::Constraints;
 const ETA_NAMES: [&str; 3] = ["v", "v_y", "omega"];
 
 /// `R(phi)`, robot-frame to global velocities (eq. 3).
-pub(super) fn rotation() -> SymMatrix {
+pub(crate) fn rotation() -> SymMatrix {
     let phi = Expr::sym("phi");
     let (c, s) = (phi.cos(), phi.sin());
     SymMatrix::from_rows(

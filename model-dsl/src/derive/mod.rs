@@ -12,6 +12,7 @@ mod coordination;
 mod kinematics;
 mod mobility;
 
+pub(crate) use kinematics::rotation;
 pub use mobility::{Mobility, CAMPION_CLASSES};
 
 use crate::expr::Expr;

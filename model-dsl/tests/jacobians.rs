@@ -1,0 +1,127 @@
+//! The linearisations of `model_dsl::jacobians` for the paper's robot, in
+//! the forms a person derives by hand (eq. 19, 21, 24, 28), and for every
+//! shipped model that they exist and have the shapes the conventions give.
+//! The numeric checks against finite differences are `verify`'s.
+
+use model_dsl::jacobians::{kinematic, slipping_mode, DiscreteKinematics};
+use model_dsl::{Expr, Model};
+use std::time::Instant;
+
+fn load(stem: &str) -> (Model, model_dsl::Derivation) {
+    let path = format!("{}/../models/{stem}.chassis", env!("CARGO_MANIFEST_DIR"));
+    let model = model_dsl::parse_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let derivation = model_dsl::derive(&model).unwrap();
+    (model, derivation)
+}
+
+fn entry(m: &model_dsl::SymMatrix, i: usize, j: usize) -> String {
+    m.get(i, j).to_string()
+}
+
+#[test]
+fn paper_kinematic_jacobian_is_the_derivative_of_eq_19() {
+    let (model, d) = load("paper_diff_drive");
+    let k = kinematic(&model, &d).unwrap();
+    assert_eq!(k.inputs, ["theta_right_dot", "theta_left_dot"]);
+    // Only the heading moves the velocity: d x_dot / d phi and d y_dot / d phi.
+    for i in 0..5 {
+        for j in 0..5 {
+            if j != 2 || i > 1 {
+                assert_eq!(entry(&k.a, i, j), "0", "A[{i}][{j}]");
+            }
+        }
+    }
+    assert_eq!(
+        entry(&k.a, 0, 2),
+        "-r*sin(phi)*(theta_left_dot + theta_right_dot)/2"
+    );
+    assert_eq!(
+        entry(&k.a, 1, 2),
+        "r*cos(phi)*(theta_left_dot + theta_right_dot)/2"
+    );
+    assert_eq!(entry(&k.b, 2, 1), "-r/(2*b)");
+}
+
+#[test]
+fn paper_slipping_mode_is_eq_21_24_with_viscous_friction() {
+    let (model, d) = load("paper_diff_drive");
+    let mode = slipping_mode(&model, &d).unwrap().unwrap();
+    let a = &mode.open_loop.a;
+    assert_eq!(mode.open_loop.state, ["x", "y", "phi", "v", "omega"]);
+    assert_eq!(mode.open_loop.inputs, ["F_right", "F_left"]);
+    // mu_s = mu_k: no Stribeck drop, so friction is Coulomb plus viscous and
+    // its slope is mu_v on each wheel: v_dot = (F_R + F_L - 2 mu_v v)/m.
+    assert_eq!(entry(a, 3, 3), "-1/(5*m)");
+    assert_eq!(entry(a, 4, 4), "-b^2/(5*J)");
+    assert_eq!(entry(a, 0, 2), "-v*sin(phi)");
+    assert_eq!(entry(a, 0, 3), "cos(phi)");
+    assert_eq!(entry(&mode.open_loop.b, 4, 0), "b/J");
+    assert_eq!(mode.rim_speeds[0].to_string(), "b*omega + v");
+    let closed = mode.closed_loop.unwrap();
+    assert_eq!(
+        closed.linearisation.state,
+        ["x", "y", "phi", "v", "omega", "int_v", "int_omega"]
+    );
+    assert_eq!(closed.linearisation.inputs, ["v_w", "omega_w"]);
+    assert_eq!(entry(&closed.linearisation.a, 5, 3), "-1");
+}
+
+#[test]
+fn a_stribeck_drop_puts_its_slope_in_the_jacobian() {
+    let (model, d) = load("omni3");
+    let mode = slipping_mode(&model, &d).unwrap().unwrap();
+    let text = mode
+        .open_loop
+        .a
+        .entries()
+        .iter()
+        .map(Expr::to_string)
+        .collect::<Vec<_>>();
+    assert!(text.iter().any(|e| e.contains("exp(")), "{text:?}");
+    assert!(
+        !text
+            .iter()
+            .any(|e| e.contains("abs(") && e.contains("/abs(")),
+        "no sign left: {text:?}"
+    );
+}
+
+#[test]
+fn every_shipped_model_linearises() {
+    let dir = format!("{}/../models", env!("CARGO_MANIFEST_DIR"));
+    let mut stems: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            e.unwrap()
+                .path()
+                .file_stem()
+                .unwrap()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .collect();
+    stems.sort();
+    assert_eq!(stems.len(), 9);
+    for stem in stems {
+        let started = Instant::now();
+        let (model, d) = load(&stem);
+        let k = kinematic(&model, &d).unwrap();
+        let n = d.coordinates.len();
+        assert_eq!((k.a.nrows(), k.a.ncols()), (n, n), "{stem}");
+        assert_eq!((k.b.nrows(), k.b.ncols()), (n, k.inputs.len()), "{stem}");
+        let rk4 = DiscreteKinematics::new(&k, &Expr::sym("h"));
+        assert_eq!(rk4.q_next.len(), n);
+        assert_eq!((rk4.f.nrows(), rk4.g.ncols()), (n, k.inputs.len()));
+        let mode = slipping_mode(&model, &d).unwrap();
+        assert_eq!(mode.is_some(), model.body.is_some(), "{stem}");
+        if let Some(mode) = mode {
+            let nx = 3 + d.sigma.cols.len();
+            assert_eq!(
+                (mode.open_loop.a.nrows(), mode.open_loop.a.ncols()),
+                (nx, nx)
+            );
+            assert_eq!(mode.open_loop.b.ncols(), mode.wheels.len());
+        }
+        eprintln!("{stem}: {:?}", started.elapsed());
+    }
+}
