@@ -1,6 +1,7 @@
-//! The emitted module for one model: its constants, `Params`, and the
+//! The emitted module for one model: its constants, `Params`, the
 //! kinematics functions (paper eq. 13 as a residual, eq. 19, and the forward
-//! and inverse kinematics of `conventions.md`).
+//! and inverse kinematics of `conventions.md`) and their Jacobians
+//! ([`crate::jacobians`]).
 
 use crate::emit::OpCounts;
 use crate::function::{times_vector, Arg, Function};
@@ -167,6 +168,10 @@ pub fn generate(
         },
         &mut items,
     )?;
+
+    let jacobians = crate::jacobians::generate(model, derivation, &params.symbols(), target)?;
+    items.extend(jacobians.items);
+    counts.extend(jacobians.counts);
 
     let step = crate::step::generate(model, derivation, &params.symbols(), target)?;
     let step_allow = step.as_ref().map(|step| {

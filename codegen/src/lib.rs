@@ -10,7 +10,9 @@
 //! products); [`generate::generate`] assembles a model's constants, `Params`
 //! and functions; [`render::render`] formats them under an `@generated`
 //! header with each function's operation counts; [`golden`] keeps the
-//! checked-in copies in `generated/` fresh. For robots with dynamics,
+//! checked-in copies in `generated/` fresh. [`jacobians`] adds the
+//! kinematic and dynamic Jacobians and the RK4 step with its exact
+//! derivatives, for estimation and control. For robots with dynamics,
 //! [`step`] adds the hybrid stick/slip RK4 `step` with its PI loop, the
 //! algorithm of `model_dsl::sim` on fixed-size arrays. The `robot!` macro in
 //! `codegen/macros` is [`expand`] and nothing more.
@@ -19,6 +21,7 @@ pub mod emit;
 pub mod function;
 pub mod generate;
 pub mod golden;
+pub mod jacobians;
 pub mod render;
 pub mod step;
 pub mod target;

@@ -6,6 +6,11 @@
 //   inverse_kinematics: 9 add, 8 mul, 5 div, 0 neg, 1 sin, 1 cos
 //   constraint_residual: 13 add, 20 mul, 0 div, 0 neg, 1 sin, 1 cos
 //   kinematic_model: 8 add, 11 mul, 4 div, 0 neg, 1 sin, 1 cos
+//   kinematic_jacobians: 2 add, 6 mul, 4 div, 2 neg, 1 sin, 1 cos
+//   discrete_kinematics: 25 add, 26 mul, 4 div, 0 neg, 3 sin, 3 cos
+//   discrete_kinematics_jacobians: 38 add, 46 mul, 8 div, 4 neg, 3 sin, 3 cos
+//   dynamics_jacobians: 36 add, 33 mul, 8 div, 2 neg, 1 sin, 1 cos, 4 exp, 4 abs
+//   closed_loop_jacobians: 59 add, 42 mul, 12 div, 2 neg, 1 sin, 1 cos, 4 exp, 8 abs
 //   mass_matrix: 0 add, 0 mul, 0 div, 0 neg
 //   mass_matrix_inverse: 0 add, 0 mul, 2 div, 0 neg
 //   force_map: 0 add, 2 mul, 0 div, 0 neg
@@ -29,6 +34,11 @@
 //! - `inverse_kinematics`: 9 add, 8 mul, 5 div, 0 neg, 1 sin, 1 cos
 //! - `constraint_residual`: 13 add, 20 mul, 0 div, 0 neg, 1 sin, 1 cos
 //! - `kinematic_model`: 8 add, 11 mul, 4 div, 0 neg, 1 sin, 1 cos
+//! - `kinematic_jacobians`: 2 add, 6 mul, 4 div, 2 neg, 1 sin, 1 cos
+//! - `discrete_kinematics`: 25 add, 26 mul, 4 div, 0 neg, 3 sin, 3 cos
+//! - `discrete_kinematics_jacobians`: 38 add, 46 mul, 8 div, 4 neg, 3 sin, 3 cos
+//! - `dynamics_jacobians`: 36 add, 33 mul, 8 div, 2 neg, 1 sin, 1 cos, 4 exp, 4 abs
+//! - `closed_loop_jacobians`: 59 add, 42 mul, 12 div, 2 neg, 1 sin, 1 cos, 4 exp, 8 abs
 //! - `mass_matrix`: 0 add, 0 mul, 0 div, 0 neg
 //! - `mass_matrix_inverse`: 0 add, 0 mul, 2 div, 0 neg
 //! - `force_map`: 0 add, 2 mul, 0 div, 0 neg
@@ -206,6 +216,332 @@ pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
         t6 + t5,
         t4 + t7,
     ]
+}
+
+/// `(A, B)` of the kinematic model `q_dot = f(q, u) = S(q) u` (the paper's eq. 19 generalised): `A = df/dq`, `B = df/du = S(q)`, row-major (`A[i][j] = d q_dot_i / d q_j`, `B[i][j] = d q_dot_i / d u_j`).
+#[must_use]
+pub fn kinematic_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+) -> ([[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = q[2].sin();
+    let t1 = q[2].cos();
+    let t2 = 1.0 / p.r;
+    let t3 = -1.0 / p.r;
+    let t4 = -2.0 * p.a / p.r;
+    let t5 = 2.0 * p.a / p.r;
+    (
+        [
+            [0.0, 0.0, -(u[0] * t0) - u[1] * t1, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, u[0] * t1 - u[1] * t0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        ],
+        [
+            [t1, -t0, 0.0],
+            [t0, t1, 0.0],
+            [0.0, 0.0, 1.0],
+            [t2, t3, t4],
+            [t2, t2, t5],
+            [t2, t2, t4],
+            [t2, t3, t5],
+        ],
+    )
+}
+
+/// `q_next = Phi_h(q, u)`: one classical RK4 step of length `h` (s) of `q_dot = S(q) u` with the inputs `u` held over the step.
+#[must_use]
+pub fn discrete_kinematics(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> [f64; NQ] {
+    let t0 = 0.16666666666666666 * h;
+    let t1 = q[2].cos();
+    let t2 = q[2].sin();
+    let t3 = q[2] + 0.5 * h * u[2];
+    let t4 = t3.cos();
+    let t5 = t3.sin();
+    let t6 = q[2] + h * u[2];
+    let t7 = t6.cos();
+    let t8 = t6.sin();
+    let t9 = 2.0 * p.a * u[2];
+    let t10 = t9 + u[0];
+    [
+        q[0]
+            + t0
+                * (u[0] * t1 - u[1] * t2 + 4.0 * (u[0] * t4 - u[1] * t5)
+                    + (u[0] * t7 - u[1] * t8)),
+        q[1]
+            + t0
+                * (u[0] * t2 + u[1] * t1 + 4.0 * (u[0] * t5 + u[1] * t4)
+                    + (u[0] * t8 + u[1] * t7)),
+        t6,
+        q[3] + h * ((u[0] - (u[1] + t9)) / p.r),
+        q[4] + h * ((t10 + u[1]) / p.r),
+        q[5] + h * ((u[1] + (u[0] - t9)) / p.r),
+        q[6] + h * ((t10 - u[1]) / p.r),
+    ]
+}
+
+/// `(q_next, F, G)`: the RK4 step of `discrete_kinematics` and its exact derivatives `F = dPhi/dq`, `G = dPhi/du` (of the RK4 map itself, by the chain rule through its four stages), row-major: the prediction matrices of an extended Kalman filter or a linearised MPC.
+#[must_use]
+pub fn discrete_kinematics_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> ([f64; NQ], [[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = 0.16666666666666666 * h;
+    let t1 = q[2].cos();
+    let t2 = q[2].sin();
+    let t3 = 0.5 * h;
+    let t4 = q[2] + t3 * u[2];
+    let t5 = t4.cos();
+    let t6 = t4.sin();
+    let t7 = u[0] * t5 - u[1] * t6;
+    let t8 = q[2] + h * u[2];
+    let t9 = t8.cos();
+    let t10 = t8.sin();
+    let t11 = u[0] * t9 - u[1] * t10;
+    let t12 = t0 * (u[0] * t1 - u[1] * t2 + 4.0 * t7 + t11);
+    let t13 = u[0] * t2;
+    let t14 = u[1] * t1;
+    let t15 = u[0] * t6;
+    let t16 = u[1] * t5;
+    let t17 = u[0] * t10;
+    let t18 = u[1] * t9;
+    let t19 = 2.0 * p.a;
+    let t20 = t19 * u[2];
+    let t21 = t20 + u[0];
+    let t22 = -t15 - t16;
+    let t23 = -t17 - t18;
+    let t24 = t0 * (t1 + 4.0 * t5 + t9);
+    let t25 = 4.0 * t6;
+    let t26 = h * (1.0 / p.r);
+    let t27 = h * (-1.0 / p.r);
+    let t28 = h * (-2.0 * p.a / p.r);
+    let t29 = h * (t19 / p.r);
+    (
+        [
+            q[0] + t12,
+            q[1] + t0 * (t13 + t14 + 4.0 * (t15 + t16) + (t17 + t18)),
+            t8,
+            q[3] + h * ((u[0] - (u[1] + t20)) / p.r),
+            q[4] + h * ((t21 + u[1]) / p.r),
+            q[5] + h * ((u[1] + (u[0] - t20)) / p.r),
+            q[6] + h * ((t21 - u[1]) / p.r),
+        ],
+        [
+            [1.0, 0.0, t0 * (-t13 - t14 + 4.0 * t22 + t23), 0.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, t12, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+        ],
+        [
+            [t24, t0 * (-t2 - t25 - t10), t0 * (4.0 * (t22 * t3) + t23 * h)],
+            [t0 * (t2 + t25 + t10), t24, t0 * (4.0 * (t7 * t3) + t11 * h)],
+            [0.0, 0.0, h],
+            [t26, t27, t28],
+            [t26, t26, t29],
+            [t26, t26, t28],
+            [t26, t27, t29],
+        ],
+    )
+}
+
+/// `(A, B)` of `dynamics_jacobians`: `A` is `(3 + K) x (3 + K)`, `B` is `(3 + K) x NA`, row-major.
+pub type DynamicsJacobians = ([[f64; 6]; 6], [[f64; 4]; 6]);
+
+/// `Some((A, B))` of the dynamics in the slipping mode (every actuated wheel slips in the direction of its rim speed): state `x = [x, y, phi, eta]`, input the traction forces `F` (N), `A = dx_dot/dx`, `B = dx_dot/dF`, row-major, with the smooth branch of the friction law (eq. 28 with the sign). `None` where an actuated wheel's rim speed is exactly 0 (with friction): its slipping direction, and so the mode, is undefined there.
+#[must_use]
+pub fn dynamics_jacobians(
+    p: &Params,
+    pose: &[f64; 3],
+    eta: &[f64; 3],
+    _forces: &[f64; NA],
+) -> Option<DynamicsJacobians> {
+    let t0 = -2.0 * p.a;
+    let t1 = t0 * eta[2];
+    let t2 = t1 + eta[0];
+    let t3 = 2.0 * p.a;
+    let t4 = t3 * eta[2] + eta[0];
+    let t5 = pose[2].sin();
+    let t6 = pose[2].cos();
+    let t7 = eta[0] + t1;
+    let t8 = (-20.0 * (t7 - eta[1]).abs()).exp();
+    let t9 = eta[0] + eta[2] * t3;
+    let t10 = (-20.0 * (t9 - eta[1]).abs()).exp();
+    let t11 = (-20.0 * (eta[1] + t7).abs()).exp();
+    let t12 = (-20.0 * (eta[1] + t9).abs()).exp();
+    let t13 = t11 + t12;
+    let t14 = p.g * p.m * (t8 + (t10 + t13));
+    let t15 = (t14 - 8.0) / (20.0 * p.m);
+    let t16 = p.g * (t13 - t8 - t10) * 0.05;
+    let t17 = p.g * p.a;
+    let t18 = t17 * (t12 - t11);
+    let t19 = p.m * t17;
+    let t20 = 10.0 * p.J;
+    let t21 = p.a * p.a;
+    let t22 = 1.0 / p.m;
+    let t23 = -1.0 / p.m;
+    let t24 = t0 / p.J;
+    let t25 = t3 / p.J;
+    if t2 - eta[1] == 0.0 || t4 + eta[1] == 0.0 || t2 + eta[1] == 0.0
+        || t4 - eta[1] == 0.0
+    {
+        return None;
+    }
+    Some((
+        [
+            [0.0, 0.0, -(eta[0] * t5) - eta[1] * t6, t6, -t5, 0.0],
+            [0.0, 0.0, eta[0] * t6 - eta[1] * t5, t5, t6, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+            [0.0, 0.0, 0.0, t15, eta[2] + t16, eta[1] + (t17 * (t10 - t8) + t18) * 0.1],
+            [
+                0.0,
+                0.0,
+                0.0,
+                t16 - eta[2],
+                t15,
+                t18 * 0.1 + (t17 * (t8 - t10) * 0.1 - eta[0]),
+            ],
+            [
+                0.0,
+                0.0,
+                0.0,
+                t19 * (t10 + (t12 - (t11 + t8))) / t20,
+                t19 * (t8 - (t10 + (t11 - t12))) / t20,
+                (t14 * t21 - 8.0 * t21) / (5.0 * p.J),
+            ],
+        ],
+        [
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+            [t22, t22, t22, t22],
+            [t23, t22, t22, t23],
+            [t24, t25, t24, t25],
+        ],
+    ))
+}
+
+/// `(A, B)` of `closed_loop_jacobians`: `A` is `(3 + K + NC) x (3 + K + NC)`, `B` is `(3 + K + NC) x NC`, row-major.
+pub type ClosedLoopJacobians = ([[f64; 9]; 9], [[f64; 3]; 9]);
+
+/// `Some((A, B))` of the closed loop with the internal PI controller, no wheel saturated and every actuated wheel slipping: state `[x, y, phi, eta, integrals]` (the integrals of the channels' errors), input the setpoint, `A = dx_dot/dx`, `B = dx_dot/dw`, row-major. `None` where a wheel's command reaches the force limit or (with friction) a rim speed is exactly 0.
+#[must_use]
+pub fn closed_loop_jacobians(
+    p: &Params,
+    pose: &[f64; 3],
+    eta: &[f64; 3],
+    integrals: &[f64; 3],
+    setpoint: &[f64; 3],
+) -> Option<ClosedLoopJacobians> {
+    let t0 = -2.0 * p.a * eta[2];
+    let t1 = t0 + eta[0];
+    let t2 = 2.0 * p.a;
+    let t3 = t2 * eta[2] + eta[0];
+    let t4 = 250.0 * p.a;
+    let t5 = t4 * integrals[0];
+    let t6 = t4 * integrals[1];
+    let t7 = 50.0 * p.a;
+    let t8 = t7 * eta[0];
+    let t9 = t7 * setpoint[0];
+    let t10 = t7 * eta[1];
+    let t11 = t7 * setpoint[1];
+    let t12 = t5 - t6 - t8 + t9 + t10 - t11;
+    let t13 = 5.0 * integrals[2];
+    let t14 = t5 + t6 - t8 + t9 - t10 + t11;
+    let t15 = pose[2].sin();
+    let t16 = pose[2].cos();
+    let t17 = eta[0] + eta[2] * t2;
+    let t18 = (-20.0 * (t17 - eta[1]).abs()).exp();
+    let t19 = eta[0] + t0;
+    let t20 = (-20.0 * (t19 - eta[1]).abs()).exp();
+    let t21 = (-20.0 * (eta[1] + t19).abs()).exp();
+    let t22 = (-20.0 * (eta[1] + t17).abs()).exp();
+    let t23 = t21 + t22;
+    let t24 = p.g * p.m * (t18 + (t20 + t23));
+    let t25 = (t24 - 4008.0) / (20.0 * p.m);
+    let t26 = p.g * (t23 - t20 - t18) * 0.05;
+    let t27 = p.g * p.a;
+    let t28 = t27 * (t22 - t21);
+    let t29 = 1000.0 / p.m;
+    let t30 = p.m * t27;
+    let t31 = 10.0 * p.J;
+    let t32 = p.a * p.a;
+    let t33 = 200.0 / p.m;
+    if t1 - eta[1] == 0.0 || t3 + eta[1] == 0.0 || t1 + eta[1] == 0.0
+        || t3 - eta[1] == 0.0 || ((t12 - t13 + eta[2] - setpoint[2]) / p.a).abs() >= 20.0
+        || ((t14 + t13 - eta[2] + setpoint[2]) / p.a).abs() >= 20.0
+        || ((t14 - t13 + eta[2] - setpoint[2]) / p.a).abs() >= 20.0
+        || ((t12 + t13 - eta[2] + setpoint[2]) / p.a).abs() >= 20.0
+    {
+        return None;
+    }
+    Some((
+        [
+            [0.0, 0.0, -(eta[0] * t15) - eta[1] * t16, t16, -t15, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, eta[0] * t16 - eta[1] * t15, t15, t16, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+            [
+                0.0,
+                0.0,
+                0.0,
+                t25,
+                eta[2] + t26,
+                eta[1] + (t28 + t27 * (t18 - t20)) * 0.1,
+                t29,
+                0.0,
+                0.0,
+            ],
+            [
+                0.0,
+                0.0,
+                0.0,
+                t26 - eta[2],
+                t25,
+                t28 * 0.1 + (t27 * (t20 - t18) * 0.1 - eta[0]),
+                0.0,
+                t29,
+                0.0,
+            ],
+            [
+                0.0,
+                0.0,
+                0.0,
+                t30 * (t18 + (t22 - (t21 + t20))) / t31,
+                t30 * (t20 - (t18 + (t21 - t22))) / t31,
+                (t24 * t32 - 8.0 * t32 - 40.0) / (5.0 * p.J),
+                0.0,
+                0.0,
+                40.0 / p.J,
+            ],
+            [0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0],
+        ],
+        [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [t33, 0.0, 0.0],
+            [0.0, t33, 0.0],
+            [0.0, 0.0, 8.0 / p.J],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ],
+    ))
 }
 
 /// The number of mobility velocities `eta` (`delta_m`).

@@ -6,6 +6,11 @@
 //   inverse_kinematics: 10 add, 10 mul, 7 div, 0 neg, 1 sin, 1 cos
 //   constraint_residual: 13 add, 16 mul, 0 div, 1 neg, 1 sin, 1 cos
 //   kinematic_model: 10 add, 26 mul, 1 div, 1 neg, 1 sin, 1 cos
+//   kinematic_jacobians: 11 add, 30 mul, 1 div, 2 neg, 1 sin, 1 cos
+//   discrete_kinematics: 26 add, 45 mul, 1 div, 0 neg, 3 sin, 3 cos
+//   discrete_kinematics_jacobians: 80 add, 135 mul, 2 div, 3 neg, 3 sin, 3 cos
+//   dynamics_jacobians: 29 add, 49 mul, 10 div, 6 neg, 1 sin, 1 cos, 3 exp, 3 abs
+//   closed_loop_jacobians: 40 add, 63 mul, 15 div, 5 neg, 1 sin, 1 cos, 3 exp, 6 abs
 //   mass_matrix: 0 add, 0 mul, 0 div, 0 neg
 //   mass_matrix_inverse: 0 add, 0 mul, 2 div, 0 neg
 //   force_map: 0 add, 0 mul, 0 div, 1 neg
@@ -29,6 +34,11 @@
 //! - `inverse_kinematics`: 10 add, 10 mul, 7 div, 0 neg, 1 sin, 1 cos
 //! - `constraint_residual`: 13 add, 16 mul, 0 div, 1 neg, 1 sin, 1 cos
 //! - `kinematic_model`: 10 add, 26 mul, 1 div, 1 neg, 1 sin, 1 cos
+//! - `kinematic_jacobians`: 11 add, 30 mul, 1 div, 2 neg, 1 sin, 1 cos
+//! - `discrete_kinematics`: 26 add, 45 mul, 1 div, 0 neg, 3 sin, 3 cos
+//! - `discrete_kinematics_jacobians`: 80 add, 135 mul, 2 div, 3 neg, 3 sin, 3 cos
+//! - `dynamics_jacobians`: 29 add, 49 mul, 10 div, 6 neg, 1 sin, 1 cos, 3 exp, 3 abs
+//! - `closed_loop_jacobians`: 40 add, 63 mul, 15 div, 5 neg, 1 sin, 1 cos, 3 exp, 6 abs
 //! - `mass_matrix`: 0 add, 0 mul, 0 div, 0 neg
 //! - `mass_matrix_inverse`: 0 add, 0 mul, 2 div, 0 neg
 //! - `force_map`: 0 add, 0 mul, 0 div, 1 neg
@@ -193,6 +203,420 @@ pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
         u[1],
         u[2],
     ]
+}
+
+/// `(A, B)` of the kinematic model `q_dot = f(q, u) = S(q) u` (the paper's eq. 19 generalised): `A = df/dq`, `B = df/du = S(q)`, row-major (`A[i][j] = d q_dot_i / d q_j`, `B[i][j] = d q_dot_i / d u_j`).
+#[must_use]
+pub fn kinematic_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+) -> ([[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = 2.0 * p.r;
+    let t1 = t0 * u[0];
+    let t2 = q[2].cos();
+    let t3 = 1.7320508075688772 * p.r;
+    let t4 = q[2].sin();
+    let t5 = p.r * (u[1] + u[2]);
+    let t6 = 1.7320508075688772 * t2;
+    let t7 = 1.7320508075688772 * t4;
+    let t8 = -(p.r / (3.0 * p.L));
+    (
+        [
+            [
+                0.0,
+                0.0,
+                (t1 * t2 + t3 * (t4 * (u[2] - u[1])) - t2 * t5) * 0.3333333333333333,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                0.0,
+                0.0,
+                (t4 * t1 + t2 * (t3 * (u[1] - u[2])) - t4 * t5) * 0.3333333333333333,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        ],
+        [
+            [
+                t0 * t4 * 0.3333333333333333,
+                p.r * (t6 - t4) * 0.3333333333333333,
+                -(p.r * (t6 + t4) * 0.3333333333333333),
+            ],
+            [
+                -2.0 * p.r * t2 * 0.3333333333333333,
+                p.r * (t2 + t7) * 0.3333333333333333,
+                p.r * (t2 - t7) * 0.3333333333333333,
+            ],
+            [t8, t8, t8],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ],
+    )
+}
+
+/// `q_next = Phi_h(q, u)`: one classical RK4 step of length `h` (s) of `q_dot = S(q) u` with the inputs `u` held over the step.
+#[must_use]
+pub fn discrete_kinematics(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> [f64; NQ] {
+    let t0 = 0.16666666666666666 * h;
+    let t1 = 2.0 * p.r * u[0];
+    let t2 = q[2].sin();
+    let t3 = q[2].cos();
+    let t4 = 1.7320508075688772 * p.r * (u[1] - u[2]);
+    let t5 = u[2] + u[1];
+    let t6 = p.r * t5;
+    let t7 = p.r * ((u[0] + t5) / (3.0 * p.L));
+    let t8 = q[2] - 0.5 * h * t7;
+    let t9 = t8.sin();
+    let t10 = t8.cos();
+    let t11 = q[2] - h * t7;
+    let t12 = t11.sin();
+    let t13 = t11.cos();
+    [
+        q[0]
+            + t0
+                * ((t1 * t2 + t3 * t4 - t2 * t6) * 0.3333333333333333
+                    + 4.0 * ((t1 * t9 + t10 * t4 - t9 * t6) * 0.3333333333333333)
+                    + (t1 * t12 + t13 * t4 - t12 * t6) * 0.3333333333333333),
+        q[1]
+            + t0
+                * ((t2 * t4 + p.r * t3 * t5 - t3 * t1) * 0.3333333333333333
+                    + 4.0 * ((t9 * t4 + p.r * t10 * t5 - t10 * t1) * 0.3333333333333333)
+                    + (t12 * t4 + p.r * t13 * t5 - t13 * t1) * 0.3333333333333333),
+        t11,
+        q[3] + h * u[0],
+        q[4] + h * u[1],
+        q[5] + h * u[2],
+    ]
+}
+
+/// `(q_next, F, G)`: the RK4 step of `discrete_kinematics` and its exact derivatives `F = dPhi/dq`, `G = dPhi/du` (of the RK4 map itself, by the chain rule through its four stages), row-major: the prediction matrices of an extended Kalman filter or a linearised MPC.
+#[must_use]
+pub fn discrete_kinematics_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> ([f64; NQ], [[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = 0.16666666666666666 * h;
+    let t1 = 2.0 * p.r;
+    let t2 = t1 * u[0];
+    let t3 = q[2].sin();
+    let t4 = q[2].cos();
+    let t5 = 1.7320508075688772 * p.r;
+    let t6 = t5 * (u[1] - u[2]);
+    let t7 = t4 * t6;
+    let t8 = u[2] + u[1];
+    let t9 = p.r * t8;
+    let t10 = 0.5 * h;
+    let t11 = 3.0 * p.L;
+    let t12 = p.r * ((u[0] + t8) / t11);
+    let t13 = q[2] - t10 * t12;
+    let t14 = t13.sin();
+    let t15 = t13.cos();
+    let t16 = t15 * t6;
+    let t17 = q[2] - h * t12;
+    let t18 = t17.sin();
+    let t19 = t17.cos();
+    let t20 = t19 * t6;
+    let t21 = u[2] - u[1];
+    let t22 = p.r * (u[1] + u[2]);
+    let t23 = (t2 * t15 + t5 * (t14 * t21) - t15 * t22) * 0.3333333333333333;
+    let t24 = (t2 * t19 + t5 * (t18 * t21) - t19 * t22) * 0.3333333333333333;
+    let t25 = (t14 * t2 + t16 - t14 * t22) * 0.3333333333333333;
+    let t26 = (t18 * t2 + t20 - t18 * t22) * 0.3333333333333333;
+    let t27 = p.r / t11;
+    let t28 = t10 * t27;
+    let t29 = t23 * t28;
+    let t30 = h * t27;
+    let t31 = t24 * t30;
+    let t32 = 1.7320508075688772 * t4;
+    let t33 = 1.7320508075688772 * t15;
+    let t34 = 1.7320508075688772 * t19;
+    let t35 = -2.0 * p.r;
+    let t36 = t25 * t28;
+    let t37 = t26 * t30;
+    let t38 = 1.7320508075688772 * t3;
+    let t39 = 1.7320508075688772 * t14;
+    let t40 = 1.7320508075688772 * t18;
+    let t41 = -t30;
+    (
+        [
+            q[0]
+                + t0
+                    * ((t2 * t3 + t7 - t3 * t9) * 0.3333333333333333
+                        + 4.0 * ((t2 * t14 + t16 - t14 * t9) * 0.3333333333333333)
+                        + (t2 * t18 + t20 - t18 * t9) * 0.3333333333333333),
+            q[1]
+                + t0
+                    * ((t3 * t6 + p.r * t4 * t8 - t4 * t2) * 0.3333333333333333
+                        + 4.0
+                            * ((t14 * t6 + p.r * t15 * t8 - t15 * t2)
+                                * 0.3333333333333333)
+                        + (t18 * t6 + p.r * t19 * t8 - t19 * t2) * 0.3333333333333333),
+            t17,
+            q[3] + h * u[0],
+            q[4] + h * u[1],
+            q[5] + h * u[2],
+        ],
+        [
+            [
+                1.0,
+                0.0,
+                t0
+                    * ((t2 * t4 + t5 * (t3 * t21) - t4 * t22) * 0.3333333333333333
+                        + 4.0 * t23 + t24),
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                0.0,
+                1.0,
+                t0 * ((t3 * t2 + t7 - t3 * t22) * 0.3333333333333333 + 4.0 * t25 + t26),
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+        ],
+        [
+            [
+                t0
+                    * (t1 * t3 * 0.3333333333333333
+                        + 4.0 * (t1 * t14 * 0.3333333333333333 - t29)
+                        + (t1 * t18 * 0.3333333333333333 - t31)),
+                t0
+                    * (p.r * (t32 - t3) * 0.3333333333333333
+                        + 4.0 * (p.r * (t33 - t14) * 0.3333333333333333 - t29)
+                        + (p.r * (t34 - t18) * 0.3333333333333333 - t31)),
+                t0
+                    * (4.0 * (-t29 - p.r * (t33 + t14) * 0.3333333333333333)
+                        - p.r * (t32 + t3) * 0.3333333333333333
+                        + (-t31 - p.r * (t34 + t18) * 0.3333333333333333)),
+            ],
+            [
+                t0
+                    * (t35 * t4 * 0.3333333333333333
+                        + 4.0 * (t35 * t15 * 0.3333333333333333 - t36)
+                        + (t35 * t19 * 0.3333333333333333 - t37)),
+                t0
+                    * (p.r * (t4 + t38) * 0.3333333333333333
+                        + 4.0 * (p.r * (t15 + t39) * 0.3333333333333333 - t36)
+                        + (p.r * (t19 + t40) * 0.3333333333333333 - t37)),
+                t0
+                    * (p.r * (t4 - t38) * 0.3333333333333333
+                        + 4.0 * (p.r * (t15 - t39) * 0.3333333333333333 - t36)
+                        + (p.r * (t19 - t40) * 0.3333333333333333 - t37)),
+            ],
+            [t41, t41, t41],
+            [h, 0.0, 0.0],
+            [0.0, h, 0.0],
+            [0.0, 0.0, h],
+        ],
+    )
+}
+
+/// `(A, B)` of `dynamics_jacobians`: `A` is `(3 + K) x (3 + K)`, `B` is `(3 + K) x NA`, row-major.
+pub type DynamicsJacobians = ([[f64; 6]; 6], [[f64; 3]; 6]);
+
+/// `Some((A, B))` of the dynamics in the slipping mode (every actuated wheel slips in the direction of its rim speed): state `x = [x, y, phi, eta]`, input the traction forces `F` (N), `A = dx_dot/dx`, `B = dx_dot/dF`, row-major, with the smooth branch of the friction law (eq. 28 with the sign). `None` where an actuated wheel's rim speed is exactly 0 (with friction): its slipping direction, and so the mode, is undefined there.
+#[must_use]
+pub fn dynamics_jacobians(
+    p: &Params,
+    pose: &[f64; 3],
+    eta: &[f64; 3],
+    _forces: &[f64; NA],
+) -> Option<DynamicsJacobians> {
+    let t0 = p.L * eta[2];
+    let t1 = -t0;
+    let t2 = 1.7320508075688772 * eta[0] * 0.5;
+    let t3 = eta[1] * 0.5;
+    let t4 = pose[2].sin();
+    let t5 = pose[2].cos();
+    let t6 = eta[0] * 1.7320508075688772;
+    let t7 = (-20.0 * ((eta[1] + t6) * 0.5 - t0).abs()).exp();
+    let t8 = (-20.0 * ((eta[1] - t6) * 0.5 - t0).abs()).exp();
+    let t9 = p.g * (p.m * (t7 + t8));
+    let t10 = p.g * 1.7320508075688772;
+    let t11 = t7 * t10;
+    let t12 = t11 * 0.016666666666666666;
+    let t13 = t8 * t10;
+    let t14 = t13 * 0.016666666666666666;
+    let t15 = (-20.0 * (-eta[1] - t0).abs()).exp();
+    let t16 = p.g * p.L;
+    let t17 = t15 * t16;
+    let t18 = t8 * t16 + t7 * t16;
+    let t19 = 30.0 * p.J;
+    let t20 = p.L * p.L;
+    let t21 = 2.0 * p.m;
+    let t22 = 1.0 / t21;
+    let t23 = -(p.L / p.J);
+    if t1 - eta[1] == 0.0 || t2 - t0 + t3 == 0.0 || t1 - t2 + t3 == 0.0 {
+        return None;
+    }
+    Some((
+        [
+            [0.0, 0.0, -(eta[0] * t4) - eta[1] * t5, t5, -t4, 0.0],
+            [0.0, 0.0, eta[0] * t5 - eta[1] * t4, t4, t5, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+            [
+                0.0,
+                0.0,
+                0.0,
+                (t9 - 3.0) / (20.0 * p.m),
+                t12 + (eta[2] - t14),
+                p.L * t13 * 0.03333333333333333
+                    + (eta[1] - p.L * t11 * 0.03333333333333333),
+            ],
+            [
+                0.0,
+                0.0,
+                0.0,
+                t12 - eta[2] - t14,
+                (t9 + (p.m * (4.0 * p.g) * t15 + -9.0)) / (60.0 * p.m),
+                t17 * 0.06666666666666667 + (-eta[0] - t18 * 0.03333333333333333),
+            ],
+            [
+                0.0,
+                0.0,
+                0.0,
+                (t8 - t7) * (p.m * t16) * (1.7320508075688772 / t19),
+                p.m * (2.0 * t17 - t18) / t19,
+                (2.0 * t20 * (t9 + p.g * (p.m * t15)) - 9.0 * t20) / t19,
+            ],
+        ],
+        [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 1.7320508075688772 / t21, -1.7320508075688772 / t21],
+            [-1.0 / p.m, t22, t22],
+            [t23, t23, t23],
+        ],
+    ))
+}
+
+/// `(A, B)` of `closed_loop_jacobians`: `A` is `(3 + K + NC) x (3 + K + NC)`, `B` is `(3 + K + NC) x NC`, row-major.
+pub type ClosedLoopJacobians = ([[f64; 9]; 9], [[f64; 3]; 9]);
+
+/// `Some((A, B))` of the closed loop with the internal PI controller, no wheel saturated and every actuated wheel slipping: state `[x, y, phi, eta, integrals]` (the integrals of the channels' errors), input the setpoint, `A = dx_dot/dx`, `B = dx_dot/dw`, row-major. `None` where a wheel's command reaches the force limit or (with friction) a rim speed is exactly 0.
+#[must_use]
+pub fn closed_loop_jacobians(
+    p: &Params,
+    pose: &[f64; 3],
+    eta: &[f64; 3],
+    integrals: &[f64; 3],
+    setpoint: &[f64; 3],
+) -> Option<ClosedLoopJacobians> {
+    let t0 = p.L * eta[2];
+    let t1 = -t0;
+    let t2 = 1.7320508075688772 * eta[0] * 0.5;
+    let t3 = eta[1] * 0.5;
+    let t4 = 5.0 * p.L * eta[2];
+    let t5 = 5.0 * eta[1];
+    let t6 = 8.660254037844386 * eta[0] * 0.5;
+    let t7 = t5 * 0.5;
+    let t8 = pose[2].sin();
+    let t9 = pose[2].cos();
+    let t10 = eta[0] * 1.7320508075688772;
+    let t11 = (-20.0 * ((eta[1] + t10) * 0.5 - t0).abs()).exp();
+    let t12 = (-20.0 * ((eta[1] - t10) * 0.5 - t0).abs()).exp();
+    let t13 = p.g * (p.m * (t11 + t12));
+    let t14 = p.g * 1.7320508075688772;
+    let t15 = t11 * t14;
+    let t16 = t15 * 0.016666666666666666;
+    let t17 = t12 * t14;
+    let t18 = t17 * 0.016666666666666666;
+    let t19 = (-20.0 * (-eta[1] - t0).abs()).exp();
+    let t20 = p.g * p.L;
+    let t21 = t19 * t20;
+    let t22 = t12 * t20 + t11 * t20;
+    let t23 = 10.0 / p.m;
+    let t24 = 30.0 * p.J;
+    let t25 = p.L * p.L;
+    let t26 = -20.0 * p.L / p.J;
+    let t27 = 2.0 * p.m;
+    let t28 = 5.0 / t27;
+    let t29 = -5.0 * p.L / p.J;
+    if t1 - eta[1] == 0.0 || t2 - t0 + t3 == 0.0 || t1 - t2 + t3 == 0.0
+        || (t4 + 20.0 * integrals[0] + 5.0 * setpoint[0] + t5).abs() >= 5.0
+        || (t4 - t6 + 20.0 * integrals[1] + 5.0 * setpoint[1] - t7).abs() >= 5.0
+        || (t4 + t6 + 20.0 * integrals[2] + 5.0 * setpoint[2] - t7).abs() >= 5.0
+    {
+        return None;
+    }
+    Some((
+        [
+            [0.0, 0.0, -(eta[0] * t8) - eta[1] * t9, t9, -t8, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, eta[0] * t9 - eta[1] * t8, t8, t9, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+            [
+                0.0,
+                0.0,
+                0.0,
+                (t13 - 153.0) / (20.0 * p.m),
+                t16 + (eta[2] - t18),
+                p.L * t17 * 0.03333333333333333
+                    + (eta[1] - p.L * t15 * 0.03333333333333333),
+                0.0,
+                17.32050807568877 / p.m,
+                -17.32050807568877 / p.m,
+            ],
+            [
+                0.0,
+                0.0,
+                0.0,
+                t16 - eta[2] - t18,
+                (t13 + (p.m * (4.0 * p.g) * t19 + -459.0)) / (60.0 * p.m),
+                t21 * 0.06666666666666667 + (-eta[0] - t22 * 0.03333333333333333),
+                -20.0 / p.m,
+                t23,
+                t23,
+            ],
+            [
+                0.0,
+                0.0,
+                0.0,
+                (t12 - t11) * (p.m * t20) * (1.7320508075688772 / t24),
+                p.m * (2.0 * t21 - t22) / t24,
+                (2.0 * t25 * (t13 + p.g * (p.m * t19)) - 459.0 * t25) / t24,
+                t26,
+                t26,
+                t26,
+            ],
+            [0.0, 0.0, 0.0, 0.0, 1.0, p.L, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, -0.8660254037844386, -0.5, p.L, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.8660254037844386, -0.5, p.L, 0.0, 0.0, 0.0],
+        ],
+        [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 8.660254037844386 / t27, -8.660254037844386 / t27],
+            [-5.0 / p.m, t28, t28],
+            [t29, t29, t29],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ],
+    ))
 }
 
 /// The number of mobility velocities `eta` (`delta_m`).

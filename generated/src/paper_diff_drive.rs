@@ -6,6 +6,11 @@
 //   inverse_kinematics: 3 add, 3 mul, 3 div, 0 neg, 1 sin, 1 cos
 //   constraint_residual: 6 add, 7 mul, 0 div, 0 neg, 1 sin, 1 cos
 //   kinematic_model: 3 add, 11 mul, 1 div, 0 neg, 1 sin, 1 cos
+//   kinematic_jacobians: 1 add, 10 mul, 1 div, 2 neg, 1 sin, 1 cos
+//   discrete_kinematics: 12 add, 30 mul, 1 div, 0 neg, 3 sin, 3 cos
+//   discrete_kinematics_jacobians: 30 add, 64 mul, 2 div, 2 neg, 3 sin, 3 cos
+//   dynamics_jacobians: 2 add, 6 mul, 4 div, 3 neg, 1 sin, 1 cos
+//   closed_loop_jacobians: 11 add, 15 mul, 8 div, 2 neg, 1 sin, 1 cos, 2 abs
 //   mass_matrix: 0 add, 0 mul, 0 div, 0 neg
 //   mass_matrix_inverse: 0 add, 0 mul, 2 div, 0 neg
 //   force_map: 0 add, 0 mul, 0 div, 1 neg
@@ -29,6 +34,11 @@
 //! - `inverse_kinematics`: 3 add, 3 mul, 3 div, 0 neg, 1 sin, 1 cos
 //! - `constraint_residual`: 6 add, 7 mul, 0 div, 0 neg, 1 sin, 1 cos
 //! - `kinematic_model`: 3 add, 11 mul, 1 div, 0 neg, 1 sin, 1 cos
+//! - `kinematic_jacobians`: 1 add, 10 mul, 1 div, 2 neg, 1 sin, 1 cos
+//! - `discrete_kinematics`: 12 add, 30 mul, 1 div, 0 neg, 3 sin, 3 cos
+//! - `discrete_kinematics_jacobians`: 30 add, 64 mul, 2 div, 2 neg, 3 sin, 3 cos
+//! - `dynamics_jacobians`: 2 add, 6 mul, 4 div, 3 neg, 1 sin, 1 cos
+//! - `closed_loop_jacobians`: 11 add, 15 mul, 8 div, 2 neg, 1 sin, 1 cos, 2 abs
 //! - `mass_matrix`: 0 add, 0 mul, 0 div, 0 neg
 //! - `mass_matrix_inverse`: 0 add, 0 mul, 2 div, 0 neg
 //! - `force_map`: 0 add, 0 mul, 0 div, 1 neg
@@ -156,6 +166,222 @@ pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
     let t1 = p.r * q[2].sin() * 0.5;
     let t2 = p.r / (2.0 * p.b);
     [t0 * u[0] + t0 * u[1], t1 * u[0] + t1 * u[1], t2 * u[0] - t2 * u[1], u[0], u[1]]
+}
+
+/// `(A, B)` of the kinematic model `q_dot = f(q, u) = S(q) u` (the paper's eq. 19 generalised): `A = df/dq`, `B = df/du = S(q)`, row-major (`A[i][j] = d q_dot_i / d q_j`, `B[i][j] = d q_dot_i / d u_j`).
+#[must_use]
+pub fn kinematic_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+) -> ([[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = p.r * q[2].sin();
+    let t1 = u[1] + u[0];
+    let t2 = q[2].cos();
+    let t3 = p.r * t2 * 0.5;
+    let t4 = t0 * 0.5;
+    let t5 = p.r / (2.0 * p.b);
+    (
+        [
+            [0.0, 0.0, -(t0 * t1 * 0.5), 0.0, 0.0],
+            [0.0, 0.0, p.r * (t2 * t1) * 0.5, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0],
+        ],
+        [[t3, t3], [t4, t4], [t5, -t5], [1.0, 0.0], [0.0, 1.0]],
+    )
+}
+
+/// `q_next = Phi_h(q, u)`: one classical RK4 step of length `h` (s) of `q_dot = S(q) u` with the inputs `u` held over the step.
+#[must_use]
+pub fn discrete_kinematics(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> [f64; NQ] {
+    let t0 = 0.16666666666666666 * h;
+    let t1 = u[1] + u[0];
+    let t2 = p.r * (u[0] - u[1]) / (2.0 * p.b);
+    let t3 = q[2] + 0.5 * h * t2;
+    let t4 = q[2] + h * t2;
+    [
+        q[0]
+            + t0
+                * (p.r * (q[2].cos() * t1) * 0.5 + 4.0 * (p.r * (t3.cos() * t1) * 0.5)
+                    + p.r * (t4.cos() * t1) * 0.5),
+        q[1]
+            + t0
+                * (p.r * (q[2].sin() * t1) * 0.5 + 4.0 * (p.r * (t3.sin() * t1) * 0.5)
+                    + p.r * (t4.sin() * t1) * 0.5),
+        t4,
+        q[3] + h * u[0],
+        q[4] + h * u[1],
+    ]
+}
+
+/// `(q_next, F, G)`: the RK4 step of `discrete_kinematics` and its exact derivatives `F = dPhi/dq`, `G = dPhi/du` (of the RK4 map itself, by the chain rule through its four stages), row-major: the prediction matrices of an extended Kalman filter or a linearised MPC.
+#[must_use]
+pub fn discrete_kinematics_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> ([f64; NQ], [[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = 0.16666666666666666 * h;
+    let t1 = q[2].cos();
+    let t2 = u[1] + u[0];
+    let t3 = 0.5 * h;
+    let t4 = 2.0 * p.b;
+    let t5 = p.r * (u[0] - u[1]) / t4;
+    let t6 = q[2] + t3 * t5;
+    let t7 = t6.cos();
+    let t8 = p.r * (t7 * t2) * 0.5;
+    let t9 = q[2] + h * t5;
+    let t10 = t9.cos();
+    let t11 = p.r * (t10 * t2) * 0.5;
+    let t12 = t0 * (p.r * (t1 * t2) * 0.5 + 4.0 * t8 + t11);
+    let t13 = q[2].sin();
+    let t14 = t6.sin();
+    let t15 = t9.sin();
+    let t16 = p.r * t13;
+    let t17 = p.r * t14;
+    let t18 = t17 * t2 * 0.5;
+    let t19 = p.r * t15;
+    let t20 = t19 * t2 * 0.5;
+    let t21 = p.r * t1 * 0.5;
+    let t22 = p.r * t7 * 0.5;
+    let t23 = p.r / t4;
+    let t24 = t3 * t23;
+    let t25 = t18 * t24;
+    let t26 = p.r * t10 * 0.5;
+    let t27 = h * t23;
+    let t28 = t20 * t27;
+    let t29 = t16 * 0.5;
+    let t30 = t8 * t24;
+    let t31 = t17 * 0.5;
+    let t32 = t11 * t27;
+    let t33 = t19 * 0.5;
+    (
+        [
+            q[0] + t12,
+            q[1]
+                + t0
+                    * (p.r * (t13 * t2) * 0.5 + 4.0 * (p.r * (t14 * t2) * 0.5)
+                        + p.r * (t15 * t2) * 0.5),
+            t9,
+            q[3] + h * u[0],
+            q[4] + h * u[1],
+        ],
+        [
+            [1.0, 0.0, t0 * (-(t16 * t2 * 0.5) - 4.0 * t18 - t20), 0.0, 0.0],
+            [0.0, 1.0, t12, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0],
+        ],
+        [
+            [
+                t0 * (t21 + 4.0 * (t22 - t25) + (t26 - t28)),
+                t0 * (t21 + 4.0 * (t25 + t22) + (t28 + t26)),
+            ],
+            [
+                t0 * (t29 + 4.0 * (t30 + t31) + (t32 + t33)),
+                t0 * (t29 + 4.0 * (t31 - t30) + (t33 - t32)),
+            ],
+            [t27, -t27],
+            [h, 0.0],
+            [0.0, h],
+        ],
+    )
+}
+
+/// `(A, B)` of `dynamics_jacobians`: `A` is `(3 + K) x (3 + K)`, `B` is `(3 + K) x NA`, row-major.
+pub type DynamicsJacobians = ([[f64; 5]; 5], [[f64; 2]; 5]);
+
+/// `Some((A, B))` of the dynamics in the slipping mode (every actuated wheel slips in the direction of its rim speed): state `x = [x, y, phi, eta]`, input the traction forces `F` (N), `A = dx_dot/dx`, `B = dx_dot/dF`, row-major, with the smooth branch of the friction law (eq. 28 with the sign). `None` where an actuated wheel's rim speed is exactly 0 (with friction): its slipping direction, and so the mode, is undefined there.
+#[must_use]
+pub fn dynamics_jacobians(
+    p: &Params,
+    pose: &[f64; 3],
+    eta: &[f64; 2],
+    _forces: &[f64; NA],
+) -> Option<DynamicsJacobians> {
+    let t0 = p.b * eta[1];
+    let t1 = pose[2].sin();
+    let t2 = pose[2].cos();
+    let t3 = 1.0 / p.m;
+    let t4 = p.b / p.J;
+    if t0 + eta[0] == 0.0 || eta[0] - t0 == 0.0 {
+        return None;
+    }
+    Some((
+        [
+            [0.0, 0.0, -(eta[0] * t1), t2, 0.0],
+            [0.0, 0.0, eta[0] * t2, t1, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0],
+            [0.0, 0.0, 0.0, -1.0 / (5.0 * p.m), 0.0],
+            [0.0, 0.0, 0.0, 0.0, -(p.b * p.b / (5.0 * p.J))],
+        ],
+        [[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [t3, t3], [t4, -t4]],
+    ))
+}
+
+/// `(A, B)` of `closed_loop_jacobians`: `A` is `(3 + K + NC) x (3 + K + NC)`, `B` is `(3 + K + NC) x NC`, row-major.
+pub type ClosedLoopJacobians = ([[f64; 7]; 7], [[f64; 2]; 7]);
+
+/// `Some((A, B))` of the closed loop with the internal PI controller, no wheel saturated and every actuated wheel slipping: state `[x, y, phi, eta, integrals]` (the integrals of the channels' errors), input the setpoint, `A = dx_dot/dx`, `B = dx_dot/dw`, row-major. `None` where a wheel's command reaches the force limit or (with friction) a rim speed is exactly 0.
+#[must_use]
+pub fn closed_loop_jacobians(
+    p: &Params,
+    pose: &[f64; 3],
+    eta: &[f64; 2],
+    integrals: &[f64; 2],
+    setpoint: &[f64; 2],
+) -> Option<ClosedLoopJacobians> {
+    let t0 = p.b * eta[1];
+    let t1 = 1000.0 * p.b;
+    let t2 = 5000.0 * p.b * integrals[0] - t1 * eta[0] + t1 * setpoint[0];
+    let t3 = 5.0 * integrals[1];
+    let t4 = 200.0 * p.b;
+    let t5 = pose[2].sin();
+    let t6 = pose[2].cos();
+    let t7 = 100.0 * p.J;
+    if t0 + eta[0] == 0.0 || eta[0] - t0 == 0.0
+        || ((t2 + t3 - eta[1] + setpoint[1]) / t4).abs() >= 1.0
+        || ((t2 - t3 + eta[1] - setpoint[1]) / t4).abs() >= 1.0
+    {
+        return None;
+    }
+    Some((
+        [
+            [0.0, 0.0, -(eta[0] * t5), t6, 0.0, 0.0, 0.0],
+            [0.0, 0.0, eta[0] * t6, t5, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, -51.0 / (5.0 * p.m), 0.0, 50.0 / p.m, 0.0],
+            [
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                -((20.0 * (p.b * p.b) + 1.0) / t7),
+                0.0,
+                1.0 / (20.0 * p.J),
+            ],
+            [0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0],
+        ],
+        [
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [10.0 / p.m, 0.0],
+            [0.0, 1.0 / t7],
+            [1.0, 0.0],
+            [0.0, 1.0],
+        ],
+    ))
 }
 
 /// The number of mobility velocities `eta` (`delta_m`).

@@ -6,6 +6,11 @@
 //   inverse_kinematics: 10 add, 17 mul, 3 div, 0 neg, 3 sin, 2 cos
 //   constraint_residual: 16 add, 21 mul, 0 div, 1 neg, 2 sin, 3 cos
 //   kinematic_model: 11 add, 26 mul, 5 div, 0 neg, 2 sin, 2 cos
+//   kinematic_jacobians: 11 add, 32 mul, 7 div, 2 neg, 2 sin, 2 cos
+//   discrete_kinematics: 36 add, 73 mul, 9 div, 0 neg, 7 sin, 7 cos
+//   discrete_kinematics_jacobians: 120 add, 212 mul, 34 div, 2 neg, 7 sin, 7 cos
+//   dynamics_jacobians: 2 add, 6 mul, 4 div, 3 neg, 1 sin, 1 cos
+//   closed_loop_jacobians: 11 add, 15 mul, 8 div, 2 neg, 1 sin, 1 cos, 2 abs
 //   mass_matrix: 0 add, 0 mul, 0 div, 0 neg
 //   mass_matrix_inverse: 0 add, 0 mul, 2 div, 0 neg
 //   force_map: 0 add, 0 mul, 0 div, 1 neg
@@ -29,6 +34,11 @@
 //! - `inverse_kinematics`: 10 add, 17 mul, 3 div, 0 neg, 3 sin, 2 cos
 //! - `constraint_residual`: 16 add, 21 mul, 0 div, 1 neg, 2 sin, 3 cos
 //! - `kinematic_model`: 11 add, 26 mul, 5 div, 0 neg, 2 sin, 2 cos
+//! - `kinematic_jacobians`: 11 add, 32 mul, 7 div, 2 neg, 2 sin, 2 cos
+//! - `discrete_kinematics`: 36 add, 73 mul, 9 div, 0 neg, 7 sin, 7 cos
+//! - `discrete_kinematics_jacobians`: 120 add, 212 mul, 34 div, 2 neg, 7 sin, 7 cos
+//! - `dynamics_jacobians`: 2 add, 6 mul, 4 div, 3 neg, 1 sin, 1 cos
+//! - `closed_loop_jacobians`: 11 add, 15 mul, 8 div, 2 neg, 1 sin, 1 cos, 2 abs
 //! - `mass_matrix`: 0 add, 0 mul, 0 div, 0 neg
 //! - `mass_matrix_inverse`: 0 add, 0 mul, 2 div, 0 neg
 //! - `force_map`: 0 add, 0 mul, 0 div, 1 neg
@@ -208,6 +218,403 @@ pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
         -2.0 * (p.r * (t4 + t6)) / p.b * u[0] + -2.0 * (p.r * (t6 - t4)) / p.b * u[1],
         (p.r * (t7 - t8) - p.r) / t2 * u[0] + (p.r + p.r * (t7 + t8)) / t2 * u[1],
     ]
+}
+
+/// `(A, B)` of the kinematic model `q_dot = f(q, u) = S(q) u` (the paper's eq. 19 generalised): `A = df/dq`, `B = df/du = S(q)`, row-major (`A[i][j] = d q_dot_i / d q_j`, `B[i][j] = d q_dot_i / d u_j`).
+#[must_use]
+pub fn kinematic_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+) -> ([[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = p.r * q[2].sin();
+    let t1 = u[1] + u[0];
+    let t2 = q[2].cos();
+    let t3 = 25.0 * p.b;
+    let t4 = p.r * t3;
+    let t5 = q[6].cos();
+    let t6 = q[6].sin();
+    let t7 = p.r * t2 * 0.5;
+    let t8 = t0 * 0.5;
+    let t9 = 2.0 * p.b;
+    let t10 = p.r / t9;
+    let t11 = t3 * t6;
+    let t12 = t5 * (100.0 * p.b);
+    let t13 = 4.0 * t6;
+    (
+        [
+            [0.0, 0.0, -(t0 * t1 * 0.5), 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, p.r * (t2 * t1) * 0.5, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                -2.0 * (t4 * (t5 * t1) + t6 * (p.r * (u[1] - u[0]))) / p.b,
+            ],
+            [
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                -2.0 * (t4 * (t6 * t1) + p.r * t5 * (u[0] - u[1])) / p.b,
+            ],
+        ],
+        [
+            [t7, t7],
+            [t8, t8],
+            [t10, -t10],
+            [1.0, 0.0],
+            [0.0, 1.0],
+            [-2.0 * (p.r * (t5 + t11)) / p.b, -2.0 * (p.r * (t11 - t5)) / p.b],
+            [(p.r * (t12 - t13) - p.r) / t9, (p.r + p.r * (t12 + t13)) / t9],
+        ],
+    )
+}
+
+/// `q_next = Phi_h(q, u)`: one classical RK4 step of length `h` (s) of `q_dot = S(q) u` with the inputs `u` held over the step.
+#[must_use]
+pub fn discrete_kinematics(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> [f64; NQ] {
+    let t0 = 0.16666666666666666 * h;
+    let t1 = u[1] + u[0];
+    let t2 = 0.5 * h;
+    let t3 = p.r * (u[0] - u[1]);
+    let t4 = 2.0 * p.b;
+    let t5 = t3 / t4;
+    let t6 = q[2] + t2 * t5;
+    let t7 = q[2] + h * t5;
+    let t8 = p.r * (25.0 * p.b);
+    let t9 = q[6].sin();
+    let t10 = q[6].cos();
+    let t11 = p.r * (u[1] - u[0]);
+    let t12 = p.r * (100.0 * p.b);
+    let t13 = 4.0 * t11;
+    let t14 = (t11 + (t12 * (t10 * t1) + t9 * t13)) / t4;
+    let t15 = q[6] + t2 * t14;
+    let t16 = t15.sin();
+    let t17 = t15.cos();
+    let t18 = (t11 + (t12 * (t17 * t1) + t16 * t13)) / t4;
+    let t19 = q[6] + t2 * t18;
+    let t20 = t19.sin();
+    let t21 = t19.cos();
+    let t22 = (t11 + (t12 * (t21 * t1) + t20 * t13)) / t4;
+    let t23 = q[6] + h * t22;
+    let t24 = t23.sin();
+    let t25 = t23.cos();
+    [
+        q[0]
+            + t0
+                * (p.r * (q[2].cos() * t1) * 0.5 + 4.0 * (p.r * (t6.cos() * t1) * 0.5)
+                    + p.r * (t7.cos() * t1) * 0.5),
+        q[1]
+            + t0
+                * (p.r * (q[2].sin() * t1) * 0.5 + 4.0 * (p.r * (t6.sin() * t1) * 0.5)
+                    + p.r * (t7.sin() * t1) * 0.5),
+        t7,
+        q[3] + h * u[0],
+        q[4] + h * u[1],
+        q[5]
+            + t0
+                * (-2.0 * (t8 * (t9 * t1) + t3 * t10) / p.b
+                    + 2.0 * (-2.0 * (t8 * (t16 * t1) + t3 * t17) / p.b)
+                    + 2.0 * (-2.0 * (t8 * (t20 * t1) + t3 * t21) / p.b)
+                    + -2.0 * (t8 * (t24 * t1) + t3 * t25) / p.b),
+        q[6]
+            + t0
+                * (t14 + 2.0 * t18 + 2.0 * t22
+                    + (t11 + (t12 * (t25 * t1) + t24 * t13)) / t4),
+    ]
+}
+
+/// `(q_next, F, G)`: the RK4 step of `discrete_kinematics` and its exact derivatives `F = dPhi/dq`, `G = dPhi/du` (of the RK4 map itself, by the chain rule through its four stages), row-major: the prediction matrices of an extended Kalman filter or a linearised MPC.
+#[must_use]
+pub fn discrete_kinematics_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> ([f64; NQ], [[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = 0.16666666666666666 * h;
+    let t1 = q[2].cos();
+    let t2 = u[1] + u[0];
+    let t3 = 0.5 * h;
+    let t4 = u[0] - u[1];
+    let t5 = p.r * t4;
+    let t6 = 2.0 * p.b;
+    let t7 = t5 / t6;
+    let t8 = q[2] + t3 * t7;
+    let t9 = t8.cos();
+    let t10 = p.r * (t9 * t2) * 0.5;
+    let t11 = q[2] + h * t7;
+    let t12 = t11.cos();
+    let t13 = p.r * (t12 * t2) * 0.5;
+    let t14 = t0 * (p.r * (t1 * t2) * 0.5 + 4.0 * t10 + t13);
+    let t15 = q[2].sin();
+    let t16 = t8.sin();
+    let t17 = t11.sin();
+    let t18 = 25.0 * p.b;
+    let t19 = p.r * t18;
+    let t20 = q[6].sin();
+    let t21 = t19 * (t20 * t2);
+    let t22 = q[6].cos();
+    let t23 = p.r * (u[1] - u[0]);
+    let t24 = 100.0 * p.b;
+    let t25 = p.r * t24;
+    let t26 = t22 * t2;
+    let t27 = 4.0 * t23;
+    let t28 = (t23 + (t25 * t26 + t20 * t27)) / t6;
+    let t29 = q[6] + t3 * t28;
+    let t30 = t29.sin();
+    let t31 = t19 * (t30 * t2);
+    let t32 = t29.cos();
+    let t33 = t32 * t2;
+    let t34 = (t23 + (t25 * t33 + t30 * t27)) / t6;
+    let t35 = q[6] + t3 * t34;
+    let t36 = t35.sin();
+    let t37 = t19 * (t36 * t2);
+    let t38 = t35.cos();
+    let t39 = t38 * t2;
+    let t40 = (t23 + (t25 * t39 + t36 * t27)) / t6;
+    let t41 = q[6] + h * t40;
+    let t42 = t41.sin();
+    let t43 = t19 * (t42 * t2);
+    let t44 = t41.cos();
+    let t45 = t44 * t2;
+    let t46 = p.r * t15;
+    let t47 = p.r * t16;
+    let t48 = t47 * t2 * 0.5;
+    let t49 = p.r * t17;
+    let t50 = t49 * t2 * 0.5;
+    let t51 = -2.0 * (t19 * t33 + t30 * t23) / p.b;
+    let t52 = -2.0 * (t21 + p.r * t22 * t4) / p.b;
+    let t53 = 1.0 + t3 * t52;
+    let t54 = -2.0 * (t19 * t39 + t36 * t23) / p.b;
+    let t55 = -2.0 * (t31 + p.r * t32 * t4) / p.b;
+    let t56 = t55 * t53;
+    let t57 = 1.0 + t3 * t56;
+    let t58 = -2.0 * (t19 * t45 + t42 * t23) / p.b;
+    let t59 = -2.0 * (t37 + p.r * t38 * t4) / p.b;
+    let t60 = t59 * t57;
+    let t61 = 1.0 + h * t60;
+    let t62 = -2.0 * (t43 + p.r * t44 * t4) / p.b;
+    let t63 = p.r * t1 * 0.5;
+    let t64 = p.r * t9 * 0.5;
+    let t65 = p.r / t6;
+    let t66 = t3 * t65;
+    let t67 = t48 * t66;
+    let t68 = p.r * t12 * 0.5;
+    let t69 = h * t65;
+    let t70 = t50 * t69;
+    let t71 = t46 * 0.5;
+    let t72 = t10 * t66;
+    let t73 = t47 * 0.5;
+    let t74 = t13 * t69;
+    let t75 = t49 * 0.5;
+    let t76 = t18 * t20;
+    let t77 = t22 * t24;
+    let t78 = 4.0 * t20;
+    let t79 = (p.r * (t77 - t78) - p.r) / t6;
+    let t80 = t3 * t79;
+    let t81 = t18 * t30;
+    let t82 = t32 * t24;
+    let t83 = 4.0 * t30;
+    let t84 = t55 * t80 + (p.r * (t82 - t83) - p.r) / t6;
+    let t85 = t3 * t84;
+    let t86 = t18 * t36;
+    let t87 = t38 * t24;
+    let t88 = 4.0 * t36;
+    let t89 = t59 * t85 + (p.r * (t87 - t88) - p.r) / t6;
+    let t90 = h * t89;
+    let t91 = t18 * t42;
+    let t92 = (p.r + p.r * (t77 + t78)) / t6;
+    let t93 = t3 * t92;
+    let t94 = t55 * t93 + (p.r + p.r * (t82 + t83)) / t6;
+    let t95 = t3 * t94;
+    let t96 = t59 * t95 + (p.r + p.r * (t87 + t88)) / t6;
+    let t97 = h * t96;
+    let t98 = t44 * t24;
+    let t99 = 4.0 * t42;
+    (
+        [
+            q[0] + t14,
+            q[1]
+                + t0
+                    * (p.r * (t15 * t2) * 0.5 + 4.0 * (p.r * (t16 * t2) * 0.5)
+                        + p.r * (t17 * t2) * 0.5),
+            t11,
+            q[3] + h * u[0],
+            q[4] + h * u[1],
+            q[5]
+                + t0
+                    * (-2.0 * (t21 + t5 * t22) / p.b
+                        + 2.0 * (-2.0 * (t31 + t5 * t32) / p.b)
+                        + 2.0 * (-2.0 * (t37 + t5 * t38) / p.b)
+                        + -2.0 * (t43 + t5 * t44) / p.b),
+            q[6]
+                + t0
+                    * (t28 + 2.0 * t34 + 2.0 * t40
+                        + (t23 + (t25 * t45 + t42 * t27)) / t6),
+        ],
+        [
+            [1.0, 0.0, t0 * (-(t46 * t2 * 0.5) - 4.0 * t48 - t50), 0.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, t14, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+            [
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                1.0,
+                t0
+                    * (-2.0 * (t19 * t26 + t20 * t23) / p.b + 2.0 * (t51 * t53)
+                        + 2.0 * (t54 * t57) + t58 * t61),
+            ],
+            [
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                1.0 + t0 * (t52 + 2.0 * t56 + 2.0 * t60 + t62 * t61),
+            ],
+        ],
+        [
+            [
+                t0 * (t63 + 4.0 * (t64 - t67) + (t68 - t70)),
+                t0 * (t63 + 4.0 * (t67 + t64) + (t70 + t68)),
+            ],
+            [
+                t0 * (t71 + 4.0 * (t72 + t73) + (t74 + t75)),
+                t0 * (t71 + 4.0 * (t73 - t72) + (t75 - t74)),
+            ],
+            [t69, -t69],
+            [h, 0.0],
+            [0.0, h],
+            [
+                t0
+                    * (-2.0 * (p.r * (t22 + t76)) / p.b
+                        + 2.0 * (t51 * t80 + -2.0 * (p.r * (t32 + t81)) / p.b)
+                        + 2.0 * (t54 * t85 + -2.0 * (p.r * (t38 + t86)) / p.b)
+                        + (t58 * t90 + -2.0 * (p.r * (t44 + t91)) / p.b)),
+                t0
+                    * (-2.0 * (p.r * (t76 - t22)) / p.b
+                        + 2.0 * (t51 * t93 + -2.0 * (p.r * (t81 - t32)) / p.b)
+                        + 2.0 * (t54 * t95 + -2.0 * (p.r * (t86 - t38)) / p.b)
+                        + (t58 * t97 + -2.0 * (p.r * (t91 - t44)) / p.b)),
+            ],
+            [
+                t0
+                    * (t79 + 2.0 * t84 + 2.0 * t89
+                        + (t62 * t90 + (p.r * (t98 - t99) - p.r) / t6)),
+                t0
+                    * (t92 + 2.0 * t94 + 2.0 * t96
+                        + (t62 * t97 + (p.r + p.r * (t98 + t99)) / t6)),
+            ],
+        ],
+    )
+}
+
+/// `(A, B)` of `dynamics_jacobians`: `A` is `(3 + K) x (3 + K)`, `B` is `(3 + K) x NA`, row-major.
+pub type DynamicsJacobians = ([[f64; 5]; 5], [[f64; 2]; 5]);
+
+/// `Some((A, B))` of the dynamics in the slipping mode (every actuated wheel slips in the direction of its rim speed): state `x = [x, y, phi, eta]`, input the traction forces `F` (N), `A = dx_dot/dx`, `B = dx_dot/dF`, row-major, with the smooth branch of the friction law (eq. 28 with the sign). `None` where an actuated wheel's rim speed is exactly 0 (with friction): its slipping direction, and so the mode, is undefined there.
+#[must_use]
+pub fn dynamics_jacobians(
+    p: &Params,
+    pose: &[f64; 3],
+    eta: &[f64; 2],
+    _forces: &[f64; NA],
+) -> Option<DynamicsJacobians> {
+    let t0 = p.b * eta[1];
+    let t1 = pose[2].sin();
+    let t2 = pose[2].cos();
+    let t3 = 1.0 / p.m;
+    let t4 = p.b / p.J;
+    if t0 + eta[0] == 0.0 || eta[0] - t0 == 0.0 {
+        return None;
+    }
+    Some((
+        [
+            [0.0, 0.0, -(eta[0] * t1), t2, 0.0],
+            [0.0, 0.0, eta[0] * t2, t1, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0],
+            [0.0, 0.0, 0.0, -1.0 / (5.0 * p.m), 0.0],
+            [0.0, 0.0, 0.0, 0.0, -(p.b * p.b / (5.0 * p.J))],
+        ],
+        [[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [t3, t3], [t4, -t4]],
+    ))
+}
+
+/// `(A, B)` of `closed_loop_jacobians`: `A` is `(3 + K + NC) x (3 + K + NC)`, `B` is `(3 + K + NC) x NC`, row-major.
+pub type ClosedLoopJacobians = ([[f64; 7]; 7], [[f64; 2]; 7]);
+
+/// `Some((A, B))` of the closed loop with the internal PI controller, no wheel saturated and every actuated wheel slipping: state `[x, y, phi, eta, integrals]` (the integrals of the channels' errors), input the setpoint, `A = dx_dot/dx`, `B = dx_dot/dw`, row-major. `None` where a wheel's command reaches the force limit or (with friction) a rim speed is exactly 0.
+#[must_use]
+pub fn closed_loop_jacobians(
+    p: &Params,
+    pose: &[f64; 3],
+    eta: &[f64; 2],
+    integrals: &[f64; 2],
+    setpoint: &[f64; 2],
+) -> Option<ClosedLoopJacobians> {
+    let t0 = p.b * eta[1];
+    let t1 = 1000.0 * p.b;
+    let t2 = 5000.0 * p.b * integrals[0] - t1 * eta[0] + t1 * setpoint[0];
+    let t3 = 5.0 * integrals[1];
+    let t4 = 200.0 * p.b;
+    let t5 = pose[2].sin();
+    let t6 = pose[2].cos();
+    let t7 = 100.0 * p.J;
+    if t0 + eta[0] == 0.0 || eta[0] - t0 == 0.0
+        || ((t2 + t3 - eta[1] + setpoint[1]) / t4).abs() >= 1.0
+        || ((t2 - t3 + eta[1] - setpoint[1]) / t4).abs() >= 1.0
+    {
+        return None;
+    }
+    Some((
+        [
+            [0.0, 0.0, -(eta[0] * t5), t6, 0.0, 0.0, 0.0],
+            [0.0, 0.0, eta[0] * t6, t5, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, -51.0 / (5.0 * p.m), 0.0, 50.0 / p.m, 0.0],
+            [
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                -((20.0 * (p.b * p.b) + 1.0) / t7),
+                0.0,
+                1.0 / (20.0 * p.J),
+            ],
+            [0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0],
+        ],
+        [
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [10.0 / p.m, 0.0],
+            [0.0, 1.0 / t7],
+            [1.0, 0.0],
+            [0.0, 1.0],
+        ],
+    ))
 }
 
 /// The number of mobility velocities `eta` (`delta_m`).

@@ -6,6 +6,9 @@
 //   inverse_kinematics: 3 add, 3 mul, 3 div, 0 neg, 1 sin, 1 cos
 //   constraint_residual: 10 add, 9 mul, 0 div, 0 neg, 1 sin, 1 cos
 //   kinematic_model: 0 add, 3 mul, 1 div, 0 neg, 1 sin, 1 cos
+//   kinematic_jacobians: 0 add, 2 mul, 1 div, 1 neg, 1 sin, 1 cos
+//   discrete_kinematics: 6 add, 5 mul, 1 div, 0 neg, 1 sin, 1 cos
+//   discrete_kinematics_jacobians: 6 add, 8 mul, 2 div, 1 neg, 1 sin, 1 cos
 
 //! Kinematics of the robot `SkidSteer4`
 //! (mobility class (1,0), coordinates `x, y, phi, theta_front_left, theta_front_right, theta_rear_left, theta_rear_right`).
@@ -18,6 +21,9 @@
 //! - `inverse_kinematics`: 3 add, 3 mul, 3 div, 0 neg, 1 sin, 1 cos
 //! - `constraint_residual`: 10 add, 9 mul, 0 div, 0 neg, 1 sin, 1 cos
 //! - `kinematic_model`: 0 add, 3 mul, 1 div, 0 neg, 1 sin, 1 cos
+//! - `kinematic_jacobians`: 0 add, 2 mul, 1 div, 1 neg, 1 sin, 1 cos
+//! - `discrete_kinematics`: 6 add, 5 mul, 1 div, 0 neg, 1 sin, 1 cos
+//! - `discrete_kinematics_jacobians`: 6 add, 8 mul, 2 div, 1 neg, 1 sin, 1 cos
 //!
 //! No `step`: the model has no `body` block, so this module has kinematics only.
 
@@ -153,4 +159,77 @@ pub fn constraint_residual(p: &Params, q: &[f64; NQ], q_dot: &[f64; NQ]) -> [f64
 pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
     let t0 = 1.0 / p.r * u[0];
     [q[2].cos() * u[0], q[2].sin() * u[0], 0.0, t0, t0, t0, t0]
+}
+
+/// `(A, B)` of the kinematic model `q_dot = f(q, u) = S(q) u` (the paper's eq. 19 generalised): `A = df/dq`, `B = df/du = S(q)`, row-major (`A[i][j] = d q_dot_i / d q_j`, `B[i][j] = d q_dot_i / d u_j`).
+#[must_use]
+pub fn kinematic_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+) -> ([[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = q[2].sin();
+    let t1 = q[2].cos();
+    let t2 = 1.0 / p.r;
+    (
+        [
+            [0.0, 0.0, -(u[0] * t0), 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, u[0] * t1, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        ],
+        [[t1], [t0], [0.0], [t2], [t2], [t2], [t2]],
+    )
+}
+
+/// `q_next = Phi_h(q, u)`: one classical RK4 step of length `h` (s) of `q_dot = S(q) u` with the inputs `u` held over the step.
+#[must_use]
+pub fn discrete_kinematics(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> [f64; NQ] {
+    let t0 = h * (u[0] / p.r);
+    [
+        q[0] + h * (u[0] * q[2].cos()),
+        q[1] + h * (u[0] * q[2].sin()),
+        q[2],
+        q[3] + t0,
+        q[4] + t0,
+        q[5] + t0,
+        q[6] + t0,
+    ]
+}
+
+/// `(q_next, F, G)`: the RK4 step of `discrete_kinematics` and its exact derivatives `F = dPhi/dq`, `G = dPhi/du` (of the RK4 map itself, by the chain rule through its four stages), row-major: the prediction matrices of an extended Kalman filter or a linearised MPC.
+#[must_use]
+pub fn discrete_kinematics_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> ([f64; NQ], [[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = q[2].cos();
+    let t1 = h * (u[0] * t0);
+    let t2 = q[2].sin();
+    let t3 = h * (u[0] * t2);
+    let t4 = h * (u[0] / p.r);
+    let t5 = h * (1.0 / p.r);
+    (
+        [q[0] + t1, q[1] + t3, q[2], q[3] + t4, q[4] + t4, q[5] + t4, q[6] + t4],
+        [
+            [1.0, 0.0, -t3, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, t1, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+        ],
+        [[h * t0], [h * t2], [0.0], [t5], [t5], [t5], [t5]],
+    )
 }

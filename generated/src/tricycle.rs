@@ -5,6 +5,9 @@
 //   inverse_kinematics: 7 add, 9 mul, 6 div, 0 neg, 3 sin, 2 cos
 //   constraint_residual: 13 add, 18 mul, 0 div, 0 neg, 3 sin, 3 cos
 //   kinematic_model: 2 add, 10 mul, 3 div, 4 neg, 2 sin, 2 cos
+//   kinematic_jacobians: 4 add, 17 mul, 5 div, 9 neg, 2 sin, 2 cos
+//   discrete_kinematics: 29 add, 47 mul, 7 div, 3 neg, 7 sin, 7 cos
+//   discrete_kinematics_jacobians: 88 add, 159 mul, 20 div, 17 neg, 7 sin, 7 cos
 
 //! Kinematics of the robot `Tricycle`
 //! (mobility class (1,1), coordinates `x, y, phi, theta_front, theta_right, theta_left, beta_front`).
@@ -16,6 +19,9 @@
 //! - `inverse_kinematics`: 7 add, 9 mul, 6 div, 0 neg, 3 sin, 2 cos
 //! - `constraint_residual`: 13 add, 18 mul, 0 div, 0 neg, 3 sin, 3 cos
 //! - `kinematic_model`: 2 add, 10 mul, 3 div, 4 neg, 2 sin, 2 cos
+//! - `kinematic_jacobians`: 4 add, 17 mul, 5 div, 9 neg, 2 sin, 2 cos
+//! - `discrete_kinematics`: 29 add, 47 mul, 7 div, 3 neg, 7 sin, 7 cos
+//! - `discrete_kinematics_jacobians`: 88 add, 159 mul, 20 div, 17 neg, 7 sin, 7 cos
 //!
 //! No `step`: wheel `front` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
 //!
@@ -147,4 +153,274 @@ pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
         -((t0 + t2) / p.r * u[0]),
         u[1],
     ]
+}
+
+/// `(A, B)` of the kinematic model `q_dot = f(q, u) = S(q) u` (the paper's eq. 19 generalised): `A = df/dq`, `B = df/du = S(q)`, row-major (`A[i][j] = d q_dot_i / d q_j`, `B[i][j] = d q_dot_i / d u_j`).
+#[must_use]
+pub fn kinematic_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+) -> ([[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = p.L * u[0];
+    let t1 = q[6].sin();
+    let t2 = t0 * t1;
+    let t3 = q[2].sin();
+    let t4 = q[6].cos();
+    let t5 = q[2].cos();
+    let t6 = p.b * t1;
+    let t7 = p.L * t4;
+    let t8 = p.L * t1;
+    let t9 = p.b * t4;
+    (
+        [
+            [0.0, 0.0, t2 * t3, 0.0, 0.0, 0.0, -(t0 * t4 * t5)],
+            [0.0, 0.0, -(t2 * t5), 0.0, 0.0, 0.0, -(t0 * t3 * t4)],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -(u[0] * t1)],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -(u[0] * (t6 + t7) / p.r)],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, u[0] * (t6 - t7) / p.r],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        ],
+        [
+            [-(t8 * t5), 0.0],
+            [-(t8 * t3), 0.0],
+            [t4, 0.0],
+            [-(p.L / p.r), 0.0],
+            [(t9 - t8) / p.r, 0.0],
+            [-((t8 + t9) / p.r), 0.0],
+            [0.0, 1.0],
+        ],
+    )
+}
+
+/// `q_next = Phi_h(q, u)`: one classical RK4 step of length `h` (s) of `q_dot = S(q) u` with the inputs `u` held over the step.
+#[must_use]
+pub fn discrete_kinematics(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> [f64; NQ] {
+    let t0 = 0.16666666666666666 * h;
+    let t1 = p.L * u[0];
+    let t2 = q[6].sin();
+    let t3 = t1 * t2;
+    let t4 = 0.5 * h;
+    let t5 = q[6] + t4 * u[1];
+    let t6 = t5.sin();
+    let t7 = t1 * t6;
+    let t8 = q[6].cos();
+    let t9 = u[0] * t8;
+    let t10 = q[2] + t4 * t9;
+    let t11 = t5.cos();
+    let t12 = u[0] * t11;
+    let t13 = q[2] + t4 * t12;
+    let t14 = q[6] + h * u[1];
+    let t15 = t14.sin();
+    let t16 = t1 * t15;
+    let t17 = q[2] + h * t12;
+    let t18 = t14.cos();
+    let t19 = p.b * t8;
+    let t20 = p.L * t2;
+    let t21 = p.b * t11;
+    let t22 = p.L * t6;
+    let t23 = p.b * t18;
+    let t24 = p.L * t15;
+    [
+        q[0]
+            + t0
+                * (-(t3 * q[2].cos()) - 2.0 * (t7 * t10.cos()) - 2.0 * (t7 * t13.cos())
+                    - t16 * t17.cos()),
+        q[1]
+            + t0
+                * (-(t3 * q[2].sin()) - 2.0 * (t7 * t10.sin()) - 2.0 * (t7 * t13.sin())
+                    - t16 * t17.sin()),
+        q[2] + t0 * (t9 + 4.0 * t12 + u[0] * t18),
+        q[3] - h * (t1 / p.r),
+        q[4]
+            + t0
+                * (u[0] * (t19 - t20) / p.r + 4.0 * (u[0] * (t21 - t22) / p.r)
+                    + u[0] * (t23 - t24) / p.r),
+        q[5]
+            + t0
+                * (-(u[0] * (t19 + t20) / p.r) - 4.0 * (u[0] * (t21 + t22) / p.r)
+                    - u[0] * (t23 + t24) / p.r),
+        t14,
+    ]
+}
+
+/// `(q_next, F, G)`: the RK4 step of `discrete_kinematics` and its exact derivatives `F = dPhi/dq`, `G = dPhi/du` (of the RK4 map itself, by the chain rule through its four stages), row-major: the prediction matrices of an extended Kalman filter or a linearised MPC.
+#[must_use]
+pub fn discrete_kinematics_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> ([f64; NQ], [[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = 0.16666666666666666 * h;
+    let t1 = p.L * u[0];
+    let t2 = q[6].sin();
+    let t3 = t1 * t2;
+    let t4 = q[2].cos();
+    let t5 = 0.5 * h;
+    let t6 = q[6] + t5 * u[1];
+    let t7 = t6.sin();
+    let t8 = t1 * t7;
+    let t9 = q[6].cos();
+    let t10 = u[0] * t9;
+    let t11 = q[2] + t5 * t10;
+    let t12 = t11.cos();
+    let t13 = t8 * t12;
+    let t14 = t6.cos();
+    let t15 = u[0] * t14;
+    let t16 = q[2] + t5 * t15;
+    let t17 = t16.cos();
+    let t18 = t8 * t17;
+    let t19 = q[6] + h * u[1];
+    let t20 = t19.sin();
+    let t21 = t1 * t20;
+    let t22 = q[2] + h * t15;
+    let t23 = t22.cos();
+    let t24 = t21 * t23;
+    let t25 = t0 * (-(t3 * t4) - 2.0 * t13 - 2.0 * t18 - t24);
+    let t26 = q[2].sin();
+    let t27 = t3 * t26;
+    let t28 = t11.sin();
+    let t29 = t8 * t28;
+    let t30 = 2.0 * t29;
+    let t31 = t16.sin();
+    let t32 = t8 * t31;
+    let t33 = 2.0 * t32;
+    let t34 = t22.sin();
+    let t35 = t21 * t34;
+    let t36 = t19.cos();
+    let t37 = p.b * t9;
+    let t38 = p.L * t2;
+    let t39 = t37 - t38;
+    let t40 = p.b * t14;
+    let t41 = p.L * t7;
+    let t42 = t40 - t41;
+    let t43 = p.b * t36;
+    let t44 = p.L * t20;
+    let t45 = t43 - t44;
+    let t46 = u[0] * t2;
+    let t47 = t5 * t46;
+    let t48 = t1 * t14;
+    let t49 = t48 * t12;
+    let t50 = u[0] * t7;
+    let t51 = t5 * t50;
+    let t52 = t48 * t17;
+    let t53 = h * t50;
+    let t54 = t1 * t36 * t23;
+    let t55 = t1 * t28 * t14;
+    let t56 = t1 * t31 * t14;
+    let t57 = t1 * t34 * t36;
+    let t58 = u[0] * t20;
+    let t59 = p.b * t2;
+    let t60 = p.L * t9;
+    let t61 = p.b * t7;
+    let t62 = p.L * t14;
+    let t63 = u[0] * (t61 + t62) / p.r;
+    let t64 = p.b * t20;
+    let t65 = p.L * t36;
+    let t66 = u[0] * (t64 + t65) / p.r;
+    let t67 = u[0] * (t61 - t62) / p.r;
+    let t68 = u[0] * (t64 - t65) / p.r;
+    let t69 = t5 * t9;
+    let t70 = t5 * t14;
+    let t71 = h * t14;
+    let t72 = t50 * t5;
+    let t73 = t5 * t72;
+    let t74 = h * t72;
+    (
+        [
+            q[0] + t25,
+            q[1] + t0 * (-t27 - t30 - t33 - t35),
+            q[2] + t0 * (t10 + 4.0 * t15 + u[0] * t36),
+            q[3] - h * (t1 / p.r),
+            q[4] + t0 * (u[0] * t39 / p.r + 4.0 * (u[0] * t42 / p.r) + u[0] * t45 / p.r),
+            q[5]
+                + t0
+                    * (-(u[0] * (t37 + t38) / p.r) - 4.0 * (u[0] * (t40 + t41) / p.r)
+                        - u[0] * (t43 + t44) / p.r),
+            t19,
+        ],
+        [
+            [
+                1.0,
+                0.0,
+                t0 * (t27 + t30 + t33 + t35),
+                0.0,
+                0.0,
+                0.0,
+                t0
+                    * (2.0 * (-(t29 * t47) - t49) - t1 * t9 * t4
+                        + 2.0 * (-(t32 * t51) - t52) + (-(t35 * t53) - t54)),
+            ],
+            [
+                0.0,
+                1.0,
+                t25,
+                0.0,
+                0.0,
+                0.0,
+                t0
+                    * (2.0 * (t13 * t47 - t55) - t1 * t26 * t9 + 2.0 * (t18 * t51 - t56)
+                        + (t24 * t53 - t57)),
+            ],
+            [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, t0 * (-t46 - 4.0 * t50 - t58)],
+            [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+            [
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                1.0,
+                0.0,
+                t0 * (-(u[0] * (t59 + t60) / p.r) - 4.0 * t63 - t66),
+            ],
+            [
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                1.0,
+                t0 * (u[0] * (t59 - t60) / p.r + 4.0 * t67 + t68),
+            ],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+        ],
+        [
+            [
+                t0
+                    * (2.0 * (t29 * t69 - t41 * t12) - t38 * t4
+                        + 2.0 * (t32 * t70 - t41 * t17) + (t35 * t71 - t44 * t23)),
+                t0
+                    * (2.0 * (-(t32 * t73) - t52 * t5) - 2.0 * (t49 * t5)
+                        + (-(t35 * t74) - t54 * h)),
+            ],
+            [
+                t0
+                    * (2.0 * (-(t13 * t69) - t41 * t28) - t38 * t26
+                        + 2.0 * (-(t18 * t70) - t41 * t31) + (-(t24 * t71) - t44 * t34)),
+                t0
+                    * (2.0 * (t18 * t73 - t56 * t5) - 2.0 * (t55 * t5)
+                        + (t24 * t74 - t57 * h)),
+            ],
+            [t0 * (t9 + 4.0 * t14 + t36), t0 * (-(4.0 * t72) - t58 * h)],
+            [-(h * (p.L / p.r)), 0.0],
+            [
+                t0 * (t39 / p.r + 4.0 * (t42 / p.r) + t45 / p.r),
+                t0 * (-(4.0 * (t63 * t5)) - t66 * h),
+            ],
+            [
+                t0
+                    * (-((t38 + t37) / p.r) - 4.0 * ((t41 + t40) / p.r)
+                        - (t44 + t43) / p.r),
+                t0 * (4.0 * (t67 * t5) + t68 * h),
+            ],
+            [0.0, h],
+        ],
+    )
 }

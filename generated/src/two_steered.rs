@@ -5,6 +5,9 @@
 //   inverse_kinematics: 7 add, 10 mul, 6 div, 0 neg, 4 sin, 4 cos
 //   constraint_residual: 15 add, 24 mul, 0 div, 1 neg, 4 sin, 5 cos
 //   kinematic_model: 4 add, 19 mul, 2 div, 0 neg, 4 sin, 3 cos
+//   kinematic_jacobians: 15 add, 51 mul, 4 div, 1 neg, 5 sin, 4 cos
+//   discrete_kinematics: 38 add, 71 mul, 6 div, 0 neg, 10 sin, 10 cos
+//   discrete_kinematics_jacobians: 169 add, 325 mul, 18 div, 2 neg, 16 sin, 13 cos
 
 //! Kinematics of the robot `TwoSteered`
 //! (mobility class (1,2), coordinates `x, y, phi, theta_front, theta_rear, beta_front, beta_rear`).
@@ -16,6 +19,9 @@
 //! - `inverse_kinematics`: 7 add, 10 mul, 6 div, 0 neg, 4 sin, 4 cos
 //! - `constraint_residual`: 15 add, 24 mul, 0 div, 1 neg, 4 sin, 5 cos
 //! - `kinematic_model`: 4 add, 19 mul, 2 div, 0 neg, 4 sin, 3 cos
+//! - `kinematic_jacobians`: 15 add, 51 mul, 4 div, 1 neg, 5 sin, 4 cos
+//! - `discrete_kinematics`: 38 add, 71 mul, 6 div, 0 neg, 10 sin, 10 cos
+//! - `discrete_kinematics_jacobians`: 169 add, 325 mul, 18 div, 2 neg, 16 sin, 13 cos
 //!
 //! No `step`: wheel `front` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
 //!
@@ -137,4 +143,378 @@ pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
         u[1],
         u[2],
     ]
+}
+
+/// `(A, B)` of the kinematic model `q_dot = f(q, u) = S(q) u` (the paper's eq. 19 generalised): `A = df/dq`, `B = df/du = S(q)`, row-major (`A[i][j] = d q_dot_i / d q_j`, `B[i][j] = d q_dot_i / d u_j`).
+#[must_use]
+pub fn kinematic_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+) -> ([[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = -2.0 * p.a;
+    let t1 = t0 * u[0];
+    let t2 = q[5].sin();
+    let t3 = q[6].sin();
+    let t4 = q[2].sin();
+    let t5 = q[2].cos();
+    let t6 = p.a * u[0];
+    let t7 = q[5].cos();
+    let t8 = 2.0 * p.a;
+    let t9 = t3 * t8;
+    let t10 = q[6].cos();
+    let t11 = p.a * t4;
+    let t12 = t2 * t6;
+    let t13 = t12 * (t3 * t4);
+    let t14 = t2 * t8;
+    let t15 = u[0] * (t5 * t14 + t7 * t11);
+    let t16 = t5 * (t6 * (t2 * t3 - t7 * t10));
+    let t17 = u[0] * (q[6] - q[5]).cos();
+    let t18 = t8 * t2 * t3;
+    let t19 = t2 * t10 + t3 * t7;
+    (
+        [
+            [
+                0.0,
+                0.0,
+                t1 * t2 * t3 * t4 + t5 * (t6 * (q[6] + q[5]).sin()),
+                0.0,
+                0.0,
+                t7 * (u[0] * (t5 * t9 + t10 * t11)) - t13,
+                t10 * t15 - t13,
+            ],
+            [
+                0.0,
+                0.0,
+                t4 * (t12 * t10) + t3 * t15,
+                0.0,
+                0.0,
+                u[0] * (t4 * t7 * t9) + t16,
+                u[0] * (t4 * t10 * t14) + t16,
+            ],
+            [0.0, 0.0, 0.0, 0.0, 0.0, t17, -t17],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, t8 * u[0] * t10 / p.r],
+            [0.0, 0.0, 0.0, 0.0, 0.0, t1 * t7 / p.r, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        ],
+        [
+            [t18 * t5 + t11 * t19, 0.0, 0.0],
+            [t18 * t4 - p.a * t5 * t19, 0.0, 0.0],
+            [(q[5] - q[6]).sin(), 0.0, 0.0],
+            [t8 * t3 / p.r, 0.0, 0.0],
+            [t0 * t2 / p.r, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ],
+    )
+}
+
+/// `q_next = Phi_h(q, u)`: one classical RK4 step of length `h` (s) of `q_dot = S(q) u` with the inputs `u` held over the step.
+#[must_use]
+pub fn discrete_kinematics(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> [f64; NQ] {
+    let t0 = 0.16666666666666666 * h;
+    let t1 = 2.0 * p.a * u[0];
+    let t2 = q[5].sin();
+    let t3 = q[6].sin();
+    let t4 = t1 * t2 * t3;
+    let t5 = q[2].cos();
+    let t6 = p.a * u[0];
+    let t7 = q[2].sin();
+    let t8 = t3 * q[5].cos();
+    let t9 = t2 * q[6].cos();
+    let t10 = t8 + t9;
+    let t11 = 0.5 * h;
+    let t12 = q[5] + t11 * u[1];
+    let t13 = t12.sin();
+    let t14 = q[6] + t11 * u[2];
+    let t15 = t14.sin();
+    let t16 = t1 * t13 * t15;
+    let t17 = u[0] * (t9 - t8);
+    let t18 = q[2] + t11 * t17;
+    let t19 = t18.cos();
+    let t20 = t18.sin();
+    let t21 = t15 * t12.cos();
+    let t22 = t13 * t14.cos();
+    let t23 = t21 + t22;
+    let t24 = u[0] * (t22 - t21);
+    let t25 = q[2] + t11 * t24;
+    let t26 = t25.cos();
+    let t27 = t25.sin();
+    let t28 = q[5] + h * u[1];
+    let t29 = t28.sin();
+    let t30 = q[6] + h * u[2];
+    let t31 = t30.sin();
+    let t32 = t1 * t29 * t31;
+    let t33 = q[2] + h * t24;
+    let t34 = t33.cos();
+    let t35 = t33.sin();
+    let t36 = t31 * t28.cos();
+    let t37 = t29 * t30.cos();
+    let t38 = t36 + t37;
+    let t39 = -2.0 * p.a * u[0];
+    [
+        q[0]
+            + t0
+                * (t4 * t5 + t6 * t7 * t10 + 2.0 * (t16 * t19 + t6 * t20 * t23)
+                    + 2.0 * (t16 * t26 + t6 * t27 * t23) + (t32 * t34 + t6 * t35 * t38)),
+        q[1]
+            + t0
+                * (t4 * t7 - t5 * t6 * t10 + 2.0 * (t16 * t20 - t19 * t6 * t23)
+                    + 2.0 * (t16 * t27 - t26 * t6 * t23) + (t32 * t35 - t34 * t6 * t38)),
+        q[2] + t0 * (t17 + 4.0 * t24 + u[0] * (t37 - t36)),
+        q[3] + t0 * (t1 * t3 / p.r + 4.0 * (t1 * t15 / p.r) + t1 * t31 / p.r),
+        q[4] + t0 * (t39 * t2 / p.r + 4.0 * (t39 * t13 / p.r) + t39 * t29 / p.r),
+        t28,
+        t30,
+    ]
+}
+
+/// `(q_next, F, G)`: the RK4 step of `discrete_kinematics` and its exact derivatives `F = dPhi/dq`, `G = dPhi/du` (of the RK4 map itself, by the chain rule through its four stages), row-major: the prediction matrices of an extended Kalman filter or a linearised MPC.
+#[must_use]
+pub fn discrete_kinematics_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> ([f64; NQ], [[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = 0.16666666666666666 * h;
+    let t1 = 2.0 * p.a;
+    let t2 = t1 * u[0];
+    let t3 = q[5].sin();
+    let t4 = q[6].sin();
+    let t5 = t2 * t3 * t4;
+    let t6 = q[2].cos();
+    let t7 = p.a * u[0];
+    let t8 = q[2].sin();
+    let t9 = q[5].cos();
+    let t10 = t4 * t9;
+    let t11 = q[6].cos();
+    let t12 = t3 * t11;
+    let t13 = t10 + t12;
+    let t14 = 0.5 * h;
+    let t15 = q[5] + t14 * u[1];
+    let t16 = t15.sin();
+    let t17 = q[6] + t14 * u[2];
+    let t18 = t17.sin();
+    let t19 = t2 * t16 * t18;
+    let t20 = u[0] * (t12 - t10);
+    let t21 = q[2] + t14 * t20;
+    let t22 = t21.cos();
+    let t23 = t21.sin();
+    let t24 = t15.cos();
+    let t25 = t18 * t24;
+    let t26 = t17.cos();
+    let t27 = t16 * t26;
+    let t28 = t25 + t27;
+    let t29 = u[0] * (t27 - t25);
+    let t30 = q[2] + t14 * t29;
+    let t31 = t30.cos();
+    let t32 = t30.sin();
+    let t33 = q[5] + h * u[1];
+    let t34 = t33.sin();
+    let t35 = q[6] + h * u[2];
+    let t36 = t35.sin();
+    let t37 = t2 * t34 * t36;
+    let t38 = q[2] + h * t29;
+    let t39 = t38.cos();
+    let t40 = t38.sin();
+    let t41 = t33.cos();
+    let t42 = t36 * t41;
+    let t43 = t35.cos();
+    let t44 = t34 * t43;
+    let t45 = t42 + t44;
+    let t46 = -2.0 * p.a;
+    let t47 = t46 * u[0];
+    let t48 = t47 * t3;
+    let t49 = t47 * t16;
+    let t50 = t47 * t34;
+    let t51 = t49 * t18;
+    let t52 = t7 * (t17 + t15).sin();
+    let t53 = t51 * t23 + t22 * t52;
+    let t54 = t51 * t32 + t31 * t52;
+    let t55 = t50 * t36 * t40 + t39 * (t7 * (t35 + t33).sin());
+    let t56 = t4 * t1;
+    let t57 = p.a * t8;
+    let t58 = t3 * t7;
+    let t59 = t58 * (t4 * t8);
+    let t60 = u[0] * (q[6] - q[5]).cos();
+    let t61 = t14 * t60;
+    let t62 = t53 * t61;
+    let t63 = t18 * t1;
+    let t64 = p.a * t23;
+    let t65 = t16 * t7;
+    let t66 = t65 * (t18 * t23);
+    let t67 = t24 * (u[0] * (t22 * t63 + t26 * t64)) - t66;
+    let t68 = u[0] * (t17 - t15).cos();
+    let t69 = t14 * t68;
+    let t70 = t54 * t69;
+    let t71 = p.a * t32;
+    let t72 = t65 * (t18 * t32);
+    let t73 = t24 * (u[0] * (t31 * t63 + t26 * t71)) - t72;
+    let t74 = h * t68;
+    let t75 = t55 * t74;
+    let t76 = t36 * t1;
+    let t77 = p.a * t40;
+    let t78 = t34 * t7;
+    let t79 = t78 * (t36 * t40);
+    let t80 = t41 * (u[0] * (t39 * t76 + t43 * t77)) - t79;
+    let t81 = t3 * t1;
+    let t82 = u[0] * (t6 * t81 + t9 * t57);
+    let t83 = t16 * t1;
+    let t84 = u[0] * (t22 * t83 + t24 * t64);
+    let t85 = t26 * t84 - t66;
+    let t86 = u[0] * (t31 * t83 + t24 * t71);
+    let t87 = t26 * t86 - t72;
+    let t88 = t34 * t1;
+    let t89 = u[0] * (t39 * t88 + t41 * t77);
+    let t90 = t43 * t89 - t79;
+    let t91 = t65 * t26;
+    let t92 = t23 * t91 + t18 * t84;
+    let t93 = t32 * t91 + t18 * t86;
+    let t94 = t40 * (t78 * t43) + t36 * t89;
+    let t95 = t6 * (t7 * (t3 * t4 - t9 * t11));
+    let t96 = t92 * t61;
+    let t97 = t7 * (t16 * t18 - t24 * t26);
+    let t98 = t22 * t97;
+    let t99 = u[0] * (t23 * t24 * t63) + t98;
+    let t100 = t93 * t69;
+    let t101 = t31 * t97;
+    let t102 = u[0] * (t32 * t24 * t63) + t101;
+    let t103 = t94 * t74;
+    let t104 = t39 * (t7 * (t34 * t36 - t41 * t43));
+    let t105 = u[0] * (t40 * t41 * t76) + t104;
+    let t106 = u[0] * (t23 * t26 * t83) + t98;
+    let t107 = u[0] * (t32 * t26 * t83) + t101;
+    let t108 = u[0] * (t40 * t43 * t88) + t104;
+    let t109 = 4.0 * t68;
+    let t110 = u[0] * (t35 - t33).cos();
+    let t111 = t2 * t26 / p.r;
+    let t112 = t2 * t43 / p.r;
+    let t113 = t47 * t24 / p.r;
+    let t114 = t47 * t41 / p.r;
+    let t115 = t1 * t3 * t4;
+    let t116 = t12 + t10;
+    let t117 = (q[5] - q[6]).sin();
+    let t118 = t14 * t117;
+    let t119 = t1 * t16 * t18;
+    let t120 = t27 + t25;
+    let t121 = (t15 - t17).sin();
+    let t122 = t14 * t121;
+    let t123 = h * t121;
+    let t124 = t1 * t34 * t36;
+    let t125 = t44 + t42;
+    let t126 = t68 * t14;
+    let t127 = t14 * t126;
+    let t128 = t54 * t127;
+    let t129 = h * t126;
+    let t130 = t55 * t129;
+    let t131 = t93 * t127;
+    let t132 = t94 * t129;
+    let t133 = 4.0 * t126;
+    let t134 = t110 * h;
+    (
+        [
+            q[0]
+                + t0
+                    * (t5 * t6 + t7 * t8 * t13 + 2.0 * (t19 * t22 + t7 * t23 * t28)
+                        + 2.0 * (t19 * t31 + t7 * t32 * t28)
+                        + (t37 * t39 + t7 * t40 * t45)),
+            q[1]
+                + t0
+                    * (t5 * t8 - t6 * t7 * t13 + 2.0 * (t19 * t23 - t22 * t7 * t28)
+                        + 2.0 * (t19 * t32 - t31 * t7 * t28)
+                        + (t37 * t40 - t39 * t7 * t45)),
+            q[2] + t0 * (t20 + 4.0 * t29 + u[0] * (t44 - t42)),
+            q[3] + t0 * (t2 * t4 / p.r + 4.0 * (t2 * t18 / p.r) + t2 * t36 / p.r),
+            q[4] + t0 * (t48 / p.r + 4.0 * (t49 / p.r) + t50 / p.r),
+            t33,
+            t35,
+        ],
+        [
+            [
+                1.0,
+                0.0,
+                t0
+                    * (t48 * t4 * t8 + t6 * (t7 * (q[6] + q[5]).sin()) + 2.0 * t53
+                        + 2.0 * t54 + t55),
+                0.0,
+                0.0,
+                t0
+                    * (t9 * (u[0] * (t6 * t56 + t11 * t57)) - t59 + 2.0 * (t62 + t67)
+                        + 2.0 * (t70 + t73) + (t75 + t80)),
+                t0
+                    * (t11 * t82 - t59 + 2.0 * (t85 - t62) + 2.0 * (t87 - t70)
+                        + (t90 - t75)),
+            ],
+            [
+                0.0,
+                1.0,
+                t0 * (t8 * (t58 * t11) + t4 * t82 + 2.0 * t92 + 2.0 * t93 + t94),
+                0.0,
+                0.0,
+                t0
+                    * (u[0] * (t8 * t9 * t56) + t95 + 2.0 * (t96 + t99)
+                        + 2.0 * (t100 + t102) + (t103 + t105)),
+                t0
+                    * (u[0] * (t8 * t11 * t81) + t95 + 2.0 * (t106 - t96)
+                        + 2.0 * (t107 - t100) + (t108 - t103)),
+            ],
+            [
+                0.0,
+                0.0,
+                1.0,
+                0.0,
+                0.0,
+                t0 * (t60 + t109 + t110),
+                t0 * (-t60 - t109 - t110),
+            ],
+            [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, t0 * (t2 * t11 / p.r + 4.0 * t111 + t112)],
+            [0.0, 0.0, 0.0, 0.0, 1.0, t0 * (t47 * t9 / p.r + 4.0 * t113 + t114), 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+        ],
+        [
+            [
+                t0
+                    * (t115 * t6 + t57 * t116
+                        + 2.0 * (t53 * t118 + (t119 * t22 + t64 * t120))
+                        + 2.0 * (t54 * t122 + (t119 * t31 + t71 * t120))
+                        + (t55 * t123 + (t124 * t39 + t77 * t125))),
+                t0 * (2.0 * (t67 * t14) + 2.0 * (t128 + t73 * t14) + (t130 + t80 * h)),
+                t0 * (2.0 * (t85 * t14) + 2.0 * (t87 * t14 - t128) + (t90 * h - t130)),
+            ],
+            [
+                t0
+                    * (t115 * t8 - p.a * t6 * t116
+                        + 2.0 * (t92 * t118 + (t119 * t23 - p.a * t22 * t120))
+                        + 2.0 * (t93 * t122 + (t119 * t32 - p.a * t31 * t120))
+                        + (t94 * t123 + (t124 * t40 - p.a * t39 * t125))),
+                t0 * (2.0 * (t99 * t14) + 2.0 * (t131 + t102 * t14) + (t132 + t105 * h)),
+                t0 * (2.0 * (t106 * t14) + 2.0 * (t107 * t14 - t131) + (t108 * h - t132)),
+            ],
+            [
+                t0 * (t117 + 4.0 * t121 + (t33 - t35).sin()),
+                t0 * (t133 + t134),
+                t0 * (-t133 - t134),
+            ],
+            [
+                t0 * (t1 * t4 / p.r + 4.0 * (t1 * t18 / p.r) + t1 * t36 / p.r),
+                0.0,
+                t0 * (4.0 * (t111 * t14) + t112 * h),
+            ],
+            [
+                t0 * (t46 * t3 / p.r + 4.0 * (t46 * t16 / p.r) + t46 * t34 / p.r),
+                t0 * (4.0 * (t113 * t14) + t114 * h),
+                0.0,
+            ],
+            [0.0, h, 0.0],
+            [0.0, 0.0, h],
+        ],
+    )
 }

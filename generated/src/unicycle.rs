@@ -5,6 +5,9 @@
 //   inverse_kinematics: 1 add, 2 mul, 2 div, 0 neg, 1 sin, 1 cos
 //   constraint_residual: 3 add, 5 mul, 0 div, 0 neg, 1 sin, 1 cos
 //   kinematic_model: 0 add, 3 mul, 1 div, 0 neg, 1 sin, 1 cos
+//   kinematic_jacobians: 0 add, 2 mul, 1 div, 1 neg, 1 sin, 1 cos
+//   discrete_kinematics: 9 add, 15 mul, 1 div, 0 neg, 3 sin, 3 cos
+//   discrete_kinematics_jacobians: 17 add, 29 mul, 2 div, 2 neg, 3 sin, 3 cos
 
 //! Kinematics of the robot `Unicycle`
 //! (mobility class (2,0), coordinates `x, y, phi, theta_wheel`).
@@ -16,6 +19,9 @@
 //! - `inverse_kinematics`: 1 add, 2 mul, 2 div, 0 neg, 1 sin, 1 cos
 //! - `constraint_residual`: 3 add, 5 mul, 0 div, 0 neg, 1 sin, 1 cos
 //! - `kinematic_model`: 0 add, 3 mul, 1 div, 0 neg, 1 sin, 1 cos
+//! - `kinematic_jacobians`: 0 add, 2 mul, 1 div, 1 neg, 1 sin, 1 cos
+//! - `discrete_kinematics`: 9 add, 15 mul, 1 div, 0 neg, 3 sin, 3 cos
+//! - `discrete_kinematics_jacobians`: 17 add, 29 mul, 2 div, 2 neg, 3 sin, 3 cos
 //!
 //! No `step`: the model has no `body` block, so this module has kinematics only.
 //!
@@ -84,4 +90,85 @@ pub fn constraint_residual(p: &Params, q: &[f64; NQ], q_dot: &[f64; NQ]) -> [f64
 #[must_use]
 pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
     [q[2].cos() * u[0], q[2].sin() * u[0], u[1], 1.0 / p.r * u[0]]
+}
+
+/// `(A, B)` of the kinematic model `q_dot = f(q, u) = S(q) u` (the paper's eq. 19 generalised): `A = df/dq`, `B = df/du = S(q)`, row-major (`A[i][j] = d q_dot_i / d q_j`, `B[i][j] = d q_dot_i / d u_j`).
+#[must_use]
+pub fn kinematic_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+) -> ([[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = q[2].sin();
+    let t1 = q[2].cos();
+    (
+        [
+            [0.0, 0.0, -(u[0] * t0), 0.0],
+            [0.0, 0.0, u[0] * t1, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+        ],
+        [[t1, 0.0], [t0, 0.0], [0.0, 1.0], [1.0 / p.r, 0.0]],
+    )
+}
+
+/// `q_next = Phi_h(q, u)`: one classical RK4 step of length `h` (s) of `q_dot = S(q) u` with the inputs `u` held over the step.
+#[must_use]
+pub fn discrete_kinematics(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> [f64; NQ] {
+    let t0 = 0.16666666666666666 * h;
+    let t1 = q[2] + 0.5 * h * u[1];
+    let t2 = q[2] + h * u[1];
+    [
+        q[0] + t0 * (u[0] * q[2].cos() + 4.0 * (u[0] * t1.cos()) + u[0] * t2.cos()),
+        q[1] + t0 * (u[0] * q[2].sin() + 4.0 * (u[0] * t1.sin()) + u[0] * t2.sin()),
+        t2,
+        q[3] + h * (u[0] / p.r),
+    ]
+}
+
+/// `(q_next, F, G)`: the RK4 step of `discrete_kinematics` and its exact derivatives `F = dPhi/dq`, `G = dPhi/du` (of the RK4 map itself, by the chain rule through its four stages), row-major: the prediction matrices of an extended Kalman filter or a linearised MPC.
+#[must_use]
+pub fn discrete_kinematics_jacobians(
+    p: &Params,
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    h: f64,
+) -> ([f64; NQ], [[f64; NQ]; NQ], [[f64; NU]; NQ]) {
+    let t0 = 0.16666666666666666 * h;
+    let t1 = q[2].cos();
+    let t2 = 0.5 * h;
+    let t3 = q[2] + t2 * u[1];
+    let t4 = t3.cos();
+    let t5 = u[0] * t4;
+    let t6 = q[2] + h * u[1];
+    let t7 = t6.cos();
+    let t8 = u[0] * t7;
+    let t9 = t0 * (u[0] * t1 + 4.0 * t5 + t8);
+    let t10 = q[2].sin();
+    let t11 = u[0] * t10;
+    let t12 = t3.sin();
+    let t13 = u[0] * t12;
+    let t14 = 4.0 * t13;
+    let t15 = t6.sin();
+    let t16 = u[0] * t15;
+    (
+        [q[0] + t9, q[1] + t0 * (t11 + t14 + t16), t6, q[3] + h * (u[0] / p.r)],
+        [
+            [1.0, 0.0, t0 * (-t11 - t14 - t16), 0.0],
+            [0.0, 1.0, t9, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ],
+        [
+            [t0 * (t1 + 4.0 * t4 + t7), t0 * (-(4.0 * (t13 * t2)) - t16 * h)],
+            [t0 * (t10 + 4.0 * t12 + t15), t0 * (4.0 * (t5 * t2) + t8 * h)],
+            [0.0, h],
+            [h * (1.0 / p.r), 0.0],
+        ],
+    )
 }

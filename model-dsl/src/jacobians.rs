@@ -116,14 +116,7 @@ impl DiscreteKinematics {
         let weighted = |pick: &dyn Fn(&Stage) -> Vec<Expr>| -> Vec<Expr> {
             let parts: Vec<Vec<Expr>> = slopes.iter().map(pick).collect();
             (0..parts[0].len())
-                .map(|i| {
-                    let combination = [1, 2, 2, 1]
-                        .iter()
-                        .zip(&parts)
-                        .map(|(&w, p)| mul(&Expr::int(w), &p[i]))
-                        .fold(Expr::zero(), |acc, t| add(&acc, &t));
-                    mul(&sixth_h, &combination)
-                })
+                .map(|i| increment(parts.iter().map(|p| &p[i]), h, &sixth_h))
                 .collect()
         };
         let increment = weighted(&|s| s.at.clone());
@@ -134,6 +127,33 @@ impl DiscreteKinematics {
             f: sum(&SymMatrix::identity(n), &SymMatrix::new(n, n, df)),
             g: SymMatrix::new(n, model.inputs.len(), dg),
         }
+    }
+}
+
+/// `h/6 (k_1 + 2 k_2 + 2 k_3 + k_4)` with equal slopes taken together: a
+/// rate that does not depend on the state is the same in every stage, and
+/// its increment is `h k`.
+fn increment<'e>(slopes: impl Iterator<Item = &'e Expr>, h: &Expr, sixth_h: &Expr) -> Expr {
+    let mut groups: Vec<(i64, &Expr)> = Vec::new();
+    for (w, k) in [1, 2, 2, 1].into_iter().zip(slopes) {
+        if k.is_zero_literal() {
+            continue;
+        }
+        match groups.iter_mut().find(|(_, g)| *g == k) {
+            Some((total, _)) => *total += w,
+            None => groups.push((w, k)),
+        }
+    }
+    match groups.as_slice() {
+        [] => Expr::zero(),
+        [(w, k)] => mul(&mul(&Expr::frac(*w, 6), h), k),
+        _ => mul(
+            sixth_h,
+            &groups
+                .iter()
+                .map(|(w, k)| mul(&Expr::int(*w), k))
+                .fold(Expr::zero(), |acc, t| add(&acc, &t)),
+        ),
     }
 }
 
