@@ -7,13 +7,16 @@
 
 use crate::catalogue::{reference_for, Reference};
 use crate::checks::{
-    constraint_consistency, deterministic_codegen, deterministic_derivation, dynamics_matches,
-    forward_inverse_roundtrip, forward_kinematics_matches, friction_dissipates,
-    inverse_kinematics_matches, kinematic_model_matches, matches_reference_constraints,
-    paper_implementations_agree, paper_params, residual_along_trajectory, shipped_step_agreement,
-    CheckResult, KINEMATIC_TOLERANCE,
+    constraint_consistency, deterministic_codegen, deterministic_derivation, discrete_matches,
+    dynamics_match, dynamics_matches, forward_inverse_roundtrip, forward_kinematics_matches,
+    friction_dissipates, generated_dynamics_jacobians, generated_kinematic_jacobians,
+    inverse_kinematics_matches, kinematic_model_matches, linearisation_matches,
+    matches_reference_constraints, paper_implementations_agree, paper_params,
+    residual_along_trajectory, shipped_step_agreement, velocity_motion_model_matches, CheckResult,
+    DIFFERENCE_TOLERANCE, KINEMATIC_TOLERANCE,
 };
 use crate::points::{configurations, Rng, Values};
+use model_dsl::jacobians;
 use model_dsl::model::LoopKind;
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{simulate, Drive, InitialState, InitialVelocity, Plant, Scenario, SimConfig};
@@ -82,9 +85,19 @@ pub fn check_source(origin: &str, source: &str) -> Vec<CheckResult> {
         }
     };
     let mut results = check_model(&model, &derivation);
+    let mut rng = Rng::new(SEED);
+    if let Ok(values) = model.values(&BTreeMap::new()) {
+        results.extend(generated_kinematic_jacobians(
+            source,
+            &derivation,
+            &values,
+            &mut rng,
+        ));
+    }
     if model.body.is_some() {
         if let Ok(runtime) = Runtime::new(&model, &BTreeMap::new()) {
             results.extend(shipped_step_agreement(source, &runtime));
+            results.extend(generated_dynamics_jacobians(source, &runtime, &mut rng));
         }
     }
     results.push(deterministic_derivation(source));
@@ -127,6 +140,7 @@ pub fn check_model(model: &Model, derivation: &Derivation) -> Vec<CheckResult> {
             derivation, &values, &points, &mut rng, reference,
         ));
     }
+    results.extend(jacobian_checks(model, derivation, &values, &points));
     if model.body.is_some() {
         match Runtime::new(model, &BTreeMap::new()) {
             Ok(runtime) => {
@@ -140,6 +154,66 @@ pub fn check_model(model: &Model, derivation: &Derivation) -> Vec<CheckResult> {
                 name,
                 0.0,
                 format!("the model has a body but no runtime: {}", e.message()),
+            )),
+        }
+    }
+    results
+}
+
+/// The derivation's Jacobians (`model_dsl::jacobians`) against central
+/// differences: the kinematic `A`, `B` of the rates `S(q) u`, the RK4 step's
+/// `F`, `G`, for the paper's robot against Thrun et al.'s velocity motion
+/// model, and where the model has dynamics the slipping mode's and the
+/// closed loop's against the simulator's plant. Inputs are random in
+/// `[-5, 5)` at the configurations `points`.
+pub fn jacobian_checks(
+    model: &Model,
+    derivation: &Derivation,
+    values: &Values,
+    points: &[Vec<f64>],
+) -> Vec<CheckResult> {
+    let name = &derivation.robot;
+    let mut rng = Rng::new(SEED);
+    let kinematic = match jacobians::kinematic(model, derivation) {
+        Ok(k) => k,
+        Err(e) => {
+            return vec![CheckResult::failed(
+                "jacobian/kinematic",
+                name,
+                DIFFERENCE_TOLERANCE,
+                e.to_string(),
+            )]
+        }
+    };
+    let mut configurations = points.iter();
+    let m = kinematic.inputs.len();
+    let mut draw = || {
+        let q = configurations.next()?;
+        let u = rng.vector(m).into_iter().map(|x| 5.0 * x);
+        Some(q.iter().copied().chain(u).collect())
+    };
+    let mut results = vec![linearisation_matches(
+        "jacobian/kinematic",
+        name,
+        &kinematic,
+        values,
+        &mut draw,
+    )];
+    results.push(discrete_matches(name, &kinematic, values, points, &mut rng));
+    if name == PAPER_ROBOT {
+        results.push(velocity_motion_model_matches(
+            name, &kinematic, values, &mut rng,
+        ));
+    }
+    if let Ok(runtime) = Runtime::new(model, &BTreeMap::new()) {
+        match jacobians::slipping_mode(model, derivation) {
+            Ok(Some(mode)) => results.extend(dynamics_match(&runtime, &mode, &mut rng)),
+            Ok(None) => {}
+            Err(e) => results.push(CheckResult::failed(
+                "jacobian/slipping-mode",
+                name,
+                DIFFERENCE_TOLERANCE,
+                e.to_string(),
             )),
         }
     }

@@ -9,6 +9,8 @@
 
 mod agreement;
 mod determinism;
+mod generated_jacobians;
+mod jacobians;
 mod kinematics;
 mod reference;
 mod shipped;
@@ -20,6 +22,13 @@ pub use agreement::{
     REFERENCE_TOLERANCE,
 };
 pub use determinism::{deterministic_codegen, deterministic_derivation};
+pub use generated_jacobians::{generated_dynamics_jacobians, generated_kinematic_jacobians};
+pub use jacobians::{
+    central_differences, closed_loop_rates, discrete_matches, dynamics_match,
+    linearisation_matches, rk4_step, slipping_rates, velocity_motion_model_matches,
+    DIFFERENCE_STEP, DIFFERENCE_TOLERANCE, JACOBIAN_POINTS, MOTION_MODEL_STEP,
+    MOTION_MODEL_TOLERANCE, STEP,
+};
 pub use kinematics::{constraint_consistency, forward_inverse_roundtrip};
 pub use reference::{
     dynamics_matches, forward_kinematics_matches, inverse_kinematics_matches,

@@ -97,7 +97,7 @@ impl Run {
 
 /// Whether `source` is the model `models/<stem>.chassis` that emitted
 /// `checked_in` (the robot's name first, then the whole emission).
-fn emitted_from(source: &str, robot: &str, stem: &str, checked_in: &str) -> bool {
+pub(crate) fn emitted_from(source: &str, robot: &str, stem: &str, checked_in: &str) -> bool {
     if !checked_in.contains(&format!("from the model `{robot}`;")) {
         return false;
     }

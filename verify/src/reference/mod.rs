@@ -8,3 +8,4 @@ pub mod paper_diff_drive;
 pub mod paper_step;
 pub mod tricycle;
 pub mod unicycle;
+pub mod velocity_motion_model;

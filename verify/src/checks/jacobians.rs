@@ -1,0 +1,526 @@
+//! The Jacobians of `model_dsl::jacobians` and of the emitted code against
+//! central finite differences, at seeded random points.
+//!
+//! Every derivative is compared with `(f(x + d e_j) - f(x - d e_j)) / (2 d)`,
+//! `d = DIFFERENCE_STEP * max(1, |x_j|)`: its truncation error is
+//! `d^2/6 |f'''|` (about `1e-13` here) and its rounding error about
+//! `1e-16 |f| / d` (`1e-10`), so [`DIFFERENCE_TOLERANCE`], relative to the
+//! largest entry of the matrix (at least 1), leaves three orders of margin
+//! while any wrong term (a sign, a missing factor) is off by its own size.
+//!
+//! The functions differentiated are independent of the Jacobians where that
+//! can be had: the symbolic right-hand sides on a tape for the derivation's
+//! matrices, the generated functions themselves for the generated ones, and
+//! for the dynamics the simulator's numeric plant and friction law
+//! ([`slipping_rates`], [`closed_loop_rates`]), which share no code with the
+//! symbolic differentiation.
+
+use super::kinematics::show;
+use super::{CheckResult, Worst};
+use crate::points::{Rng, Values};
+use model_dsl::eval::Tape;
+use model_dsl::jacobians::{DiscreteKinematics, Linearisation, SlippingMode};
+use model_dsl::model::LoopKind;
+use model_dsl::runtime::Runtime;
+use model_dsl::sim::Plant;
+use model_dsl::{Expr, SymMatrix};
+use nalgebra::{DMatrix, DVector};
+
+/// The relative step of the central differences.
+pub const DIFFERENCE_STEP: f64 = 1e-6;
+/// The tolerance of a Jacobian against central differences, relative to the
+/// largest entry of the expected matrix (at least 1); see the module docs.
+pub const DIFFERENCE_TOLERANCE: f64 = 1e-6;
+/// The RK4 step of the discrete checks [s]: long enough that `F` and `G`
+/// differ from `I + h A` and `h B` well beyond the tolerance.
+pub const STEP: f64 = 0.05;
+/// Random points per Jacobian check.
+pub const JACOBIAN_POINTS: usize = 50;
+
+/// The symbol the checks give the RK4 step (no model can declare it).
+const STEP_SYMBOL: &str = "h[step]";
+
+/// The Jacobian of `f` at `x` by central differences, `f(x).len() x x.len()`.
+pub fn central_differences(f: &dyn Fn(&[f64]) -> Vec<f64>, x: &[f64]) -> DMatrix<f64> {
+    let columns: Vec<Vec<f64>> = (0..x.len())
+        .map(|j| {
+            let d = DIFFERENCE_STEP * x[j].abs().max(1.0);
+            let at = |s: f64| {
+                let mut y = x.to_vec();
+                y[j] += s;
+                f(&y)
+            };
+            let (plus, minus) = (at(d), at(-d));
+            plus.iter()
+                .zip(&minus)
+                .map(|(p, m)| (p - m) / (2.0 * d))
+                .collect()
+        })
+        .collect();
+    let rows = columns.first().map_or(0, Vec::len);
+    DMatrix::from_fn(rows, x.len(), |i, j| columns[j][i])
+}
+
+/// `A` and `B` of `l` against central differences of its rates (a tape over
+/// state and inputs, parameters folded), at the points `state ++ inputs`
+/// that `draw` gives (`None` skips one).
+pub fn linearisation_matches(
+    check: &str,
+    model: &str,
+    l: &Linearisation,
+    values: &Values,
+    draw: &mut dyn FnMut() -> Option<Vec<f64>>,
+) -> CheckResult {
+    let names: Vec<String> = l.state.iter().chain(&l.inputs).cloned().collect();
+    let compiled = Tape::compile_with_constants(&l.rates, &names, values);
+    let (Some(exact), Ok(rates)) = (evaluator(l, values), compiled) else {
+        return CheckResult::failed(
+            check,
+            model,
+            DIFFERENCE_TOLERANCE,
+            "the rates or the Jacobians do not evaluate",
+        );
+    };
+    let mut worst = Worst::new(DIFFERENCE_TOLERANCE);
+    let mut compared = 0;
+    for _ in 0..JACOBIAN_POINTS {
+        let Some(point) = draw() else { continue };
+        let fd = central_differences(&|x| rates.eval_vec(x), &point);
+        worst.compare_matrices(&exact(&point), &fd, 1.0, |i, j| {
+            format!("d {}_dot / d {} at {}", l.state[i], names[j], show(&point))
+        });
+        compared += 1;
+    }
+    if compared == 0 {
+        return CheckResult::failed(check, model, DIFFERENCE_TOLERANCE, "no point to check");
+    }
+    worst.result(
+        check,
+        model,
+        &format!("[A B] against central differences of the rates at {compared} points"),
+    )
+}
+
+/// `F` and `G` of the RK4 step of `kinematic` against central differences of
+/// its `q_next`, and `q_next` against a numeric RK4 step of the rates, at the
+/// configurations `points` with random inputs in `[-5, 5)`, step [`STEP`].
+pub fn discrete_matches(
+    model: &str,
+    kinematic: &Linearisation,
+    values: &Values,
+    points: &[Vec<f64>],
+    rng: &mut Rng,
+) -> CheckResult {
+    const CHECK: &str = "jacobian/discrete-rk4";
+    let rk4 = DiscreteKinematics::new(kinematic, &Expr::sym(STEP_SYMBOL));
+    let names: Vec<String> = kinematic
+        .state
+        .iter()
+        .chain(&kinematic.inputs)
+        .cloned()
+        .collect();
+    let mut with_step = names.clone();
+    with_step.push(STEP_SYMBOL.to_string());
+    let fg = SymMatrix::hstack(&rk4.f, &rk4.g);
+    let compile =
+        |outputs: &[Expr], inputs: &[String]| Tape::compile_with_constants(outputs, inputs, values);
+    let (Ok(step), Ok(jacobian), Ok(rates)) = (
+        compile(&rk4.q_next, &with_step),
+        compile(fg.entries(), &with_step),
+        compile(&kinematic.rates, &names),
+    ) else {
+        return CheckResult::failed(
+            CHECK,
+            model,
+            DIFFERENCE_TOLERANCE,
+            "the RK4 step does not evaluate",
+        );
+    };
+    let n = kinematic.state.len();
+    let mut worst = Worst::new(DIFFERENCE_TOLERANCE);
+    for q in points.iter().take(JACOBIAN_POINTS) {
+        let u: Vec<f64> = rng
+            .vector(kinematic.inputs.len())
+            .iter()
+            .map(|x| 5.0 * x)
+            .collect();
+        let point: Vec<f64> = q.iter().chain(&u).copied().collect();
+        let stepped = |x: &[f64]| step.eval_vec(&[x, &[STEP]].concat());
+        let by_hand = rk4_step(&|x| rates.eval_vec(&[x, &u].concat()), q, STEP);
+        worst.compare_vectors(
+            &DVector::from_vec(stepped(&point)),
+            &DVector::from_vec(by_hand),
+            1.0,
+            |i| {
+                format!(
+                    "q_next `{}` against a numeric RK4 step at {}",
+                    kinematic.state[i],
+                    show(q)
+                )
+            },
+        );
+        let exact = DMatrix::from_row_slice(
+            n,
+            fg.ncols(),
+            &jacobian.eval_vec(&[&point[..], &[STEP]].concat()),
+        );
+        worst.compare_matrices(
+            &exact,
+            &central_differences(&stepped, &point),
+            1.0,
+            |i, j| {
+                format!(
+                    "d q_next_{} / d {} at {}",
+                    kinematic.state[i],
+                    names[j],
+                    show(&point)
+                )
+            },
+        );
+    }
+    worst.result(
+        CHECK,
+        model,
+        &format!(
+            "q_next is a classical RK4 step (h = {STEP} s) and [F G] its central differences, at {} points",
+            points.len().min(JACOBIAN_POINTS)
+        ),
+    )
+}
+
+/// One classical RK4 step of `x_dot = f(x)`, written out.
+pub fn rk4_step(f: &dyn Fn(&[f64]) -> Vec<f64>, x: &[f64], h: f64) -> Vec<f64> {
+    let shifted =
+        |k: &[f64], c: f64| -> Vec<f64> { x.iter().zip(k).map(|(a, b)| a + c * b).collect() };
+    let k1 = f(x);
+    let k2 = f(&shifted(&k1, h / 2.0));
+    let k3 = f(&shifted(&k2, h / 2.0));
+    let k4 = f(&shifted(&k3, h));
+    (0..x.len())
+        .map(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+        .collect()
+}
+
+/// `[x_dot, y_dot, phi_dot, eta_dot]` of the simulator's plant with every
+/// wheel slipping, at `state = [x, y, phi, eta]` and traction `forces`:
+/// `R(phi) Sigma eta` and `M^-1 (force_map (F - F_fr(v)) - bias(eta))`,
+/// `v = force_map^T eta`, `F_fr` the simulator's friction law.
+pub fn slipping_rates(runtime: &Runtime, state: &[f64], forces: &[f64]) -> Vec<f64> {
+    let plant = &runtime.plant;
+    let eta = &state[3..];
+    let body = plant.body_velocity(eta);
+    let (s, c) = state[2].sin_cos();
+    let mut out = vec![
+        c * body[0] - s * body[1],
+        s * body[0] + c * body[1],
+        body[2],
+    ];
+    let b = plant.force_map();
+    let rim = b.transpose() * DVector::from_column_slice(eta);
+    let net = DVector::from_iterator(
+        forces.len(),
+        forces.iter().enumerate().map(|(i, f)| {
+            f - runtime
+                .friction
+                .as_ref()
+                .map_or(0.0, |laws| laws[i].sliding(rim[i]))
+        }),
+    );
+    let mut bias = vec![0.0; eta.len()];
+    plant.bias(eta, &mut bias);
+    let rhs = &b * net - DVector::from_vec(bias);
+    let accel = plant
+        .mass_matrix()
+        .lu()
+        .solve(&rhs)
+        .unwrap_or_else(|| DVector::from_element(eta.len(), f64::NAN));
+    out.extend(accel.iter());
+    out
+}
+
+/// The closed loop's rates at `state = [x, y, phi, eta, integrals]` and
+/// `setpoint`, no wheel saturated: the errors `w - y` (`y` the mobility
+/// velocities or the rim speeds), the commands `alloc (kp e + ki integral)`
+/// with `alloc = pinv(force_map)` or the identity, into [`slipping_rates`],
+/// and the integrals' rates `e`. `None` without a controller.
+pub fn closed_loop_rates(runtime: &Runtime, state: &[f64], setpoint: &[f64]) -> Option<Vec<f64>> {
+    let c = runtime.controller.as_ref()?;
+    let k = runtime.eta().len();
+    let eta = DVector::from_column_slice(&state[3..3 + k]);
+    let b = runtime.plant.force_map();
+    let (measured, alloc) = match c.loop_kind {
+        LoopKind::Body => (eta.clone(), b.clone().pseudo_inverse(1e-12).ok()?),
+        LoopKind::Wheels => (
+            b.transpose() * &eta,
+            DMatrix::identity(b.ncols(), b.ncols()),
+        ),
+    };
+    let gain = |g: &[f64], i: usize| if g.len() == 1 { g[0] } else { g[i] };
+    let errors: Vec<f64> = setpoint
+        .iter()
+        .zip(measured.iter())
+        .map(|(w, y)| w - y)
+        .collect();
+    let outputs = DVector::from_iterator(
+        errors.len(),
+        errors
+            .iter()
+            .enumerate()
+            .map(|(i, e)| gain(&c.kp, i) * e + gain(&c.ki, i) * state[3 + k + i]),
+    );
+    let commands = alloc * outputs;
+    let mut out = slipping_rates(runtime, &state[..3 + k], commands.as_slice());
+    out.extend(errors);
+    Some(out)
+}
+
+/// The slipping mode's `A`, `B` against central differences of
+/// [`slipping_rates`] (`jacobian/slipping-mode`), and the closed loop's
+/// against [`closed_loop_rates`] (`jacobian/closed-loop`), at random states
+/// whose rim speeds are at least `0.05` from 0 and, closed loop, whose
+/// commands are inside the force limit.
+pub fn dynamics_match(runtime: &Runtime, mode: &SlippingMode, rng: &mut Rng) -> Vec<CheckResult> {
+    let name = &runtime.derivation.robot;
+    let env = |l: &Linearisation| evaluator(l, &runtime.values);
+    let mut results = Vec::new();
+    let open = &mode.open_loop;
+    let k = runtime.eta().len();
+    let na = mode.wheels.len();
+    let Some(open_eval) = env(open) else {
+        return vec![CheckResult::failed(
+            "jacobian/slipping-mode",
+            name,
+            DIFFERENCE_TOLERANCE,
+            "the Jacobians do not evaluate",
+        )];
+    };
+    let mut worst = Worst::new(DIFFERENCE_TOLERANCE);
+    let mut compared = 0;
+    for _ in 0..JACOBIAN_POINTS {
+        let state = random_state(rng, k);
+        if !slipping(runtime, &state[3..]) {
+            continue;
+        }
+        let forces = rng.vector(na);
+        let point: Vec<f64> = state.iter().chain(&forces).copied().collect();
+        let exact = open_eval(&point);
+        let f = |x: &[f64]| slipping_rates(runtime, &x[..3 + k], &x[3 + k..]);
+        worst.compare_matrices(&exact, &central_differences(&f, &point), 1.0, |i, j| {
+            format!(
+                "d {}_dot / d {} at {}",
+                open.state[i],
+                open.state
+                    .iter()
+                    .chain(&open.inputs)
+                    .nth(j)
+                    .map_or("?", |s| s.as_str()),
+                show(&point)
+            )
+        });
+        compared += 1;
+    }
+    results.push(worst.result(
+        "jacobian/slipping-mode",
+        name,
+        &format!("[A B] against central differences of the simulator's plant and friction law at {compared} points"),
+    ));
+    if let Some(closed) = &mode.closed_loop {
+        let l = &closed.linearisation;
+        let Some(eval) = env(l) else {
+            results.push(CheckResult::failed(
+                "jacobian/closed-loop",
+                name,
+                DIFFERENCE_TOLERANCE,
+                "the Jacobians do not evaluate",
+            ));
+            return results;
+        };
+        let nc = l.inputs.len();
+        let limit = runtime
+            .controller
+            .as_ref()
+            .map_or(f64::INFINITY, |c| c.force_limit);
+        let commands = Tape::compile_with_constants(
+            &closed.commands,
+            &l.state.iter().chain(&l.inputs).cloned().collect::<Vec<_>>(),
+            &runtime.values,
+        );
+        let mut worst = Worst::new(DIFFERENCE_TOLERANCE);
+        let mut compared = 0;
+        for _ in 0..10 * JACOBIAN_POINTS {
+            if compared == JACOBIAN_POINTS {
+                break;
+            }
+            let mut state = random_state(rng, k);
+            state.extend(rng.vector(nc).iter().map(|x| 0.01 * x));
+            let setpoint = rng.vector(nc);
+            let point: Vec<f64> = state.iter().chain(&setpoint).copied().collect();
+            let inside = commands
+                .as_ref()
+                .is_ok_and(|t| t.eval_vec(&point).iter().all(|u| u.abs() < limit));
+            if !inside || !slipping(runtime, &state[3..3 + k]) {
+                continue;
+            }
+            let f = |x: &[f64]| {
+                closed_loop_rates(runtime, &x[..3 + k + nc], &x[3 + k + nc..]).unwrap_or_default()
+            };
+            worst.compare_matrices(
+                &eval(&point),
+                &central_differences(&f, &point),
+                1.0,
+                |i, j| {
+                    format!(
+                        "d {}_dot / d {} at {}",
+                        l.state[i],
+                        l.state
+                            .iter()
+                            .chain(&l.inputs)
+                            .nth(j)
+                            .map_or("?", |s| s.as_str()),
+                        show(&point)
+                    )
+                },
+            );
+            compared += 1;
+        }
+        results.push(worst.result(
+            "jacobian/closed-loop",
+            name,
+            &format!("[A B] of the PI loop against central differences of the simulator's plant at {compared} unsaturated points"),
+        ));
+    }
+    results
+}
+
+/// A random `[x, y, phi, eta]`: positions and velocities in `[-1, 1)`,
+/// the heading in `[-pi, pi)`.
+fn random_state(rng: &mut Rng, k: usize) -> Vec<f64> {
+    let mut state = vec![
+        rng.uniform(-1.0, 1.0),
+        rng.uniform(-1.0, 1.0),
+        rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
+    ];
+    state.extend(rng.vector(k));
+    state
+}
+
+/// Whether every rim speed at `eta` is at least `0.05` m/s from 0, so that
+/// the central differences stay on one smooth branch of the friction law.
+pub(crate) fn slipping(runtime: &Runtime, eta: &[f64]) -> bool {
+    let rim = runtime.plant.force_map().transpose() * DVector::from_column_slice(eta);
+    rim.iter().all(|v| v.abs() >= 0.05)
+}
+
+/// `[A B]` of `l` at a point `state ++ inputs`, parameters folded.
+fn evaluator(l: &Linearisation, values: &Values) -> Option<impl Fn(&[f64]) -> DMatrix<f64>> {
+    let names: Vec<String> = l.state.iter().chain(&l.inputs).cloned().collect();
+    let ab = SymMatrix::hstack(&l.a, &l.b);
+    let tape = Tape::compile_with_constants(ab.entries(), &names, values).ok()?;
+    let (rows, cols) = (ab.nrows(), ab.ncols());
+    Some(move |x: &[f64]| DMatrix::from_row_slice(rows, cols, &tape.eval_vec(x)))
+}
+
+/// The step of the velocity-motion-model comparison [s].
+pub const MOTION_MODEL_STEP: f64 = 0.01;
+/// The tolerance against Thrun et al.'s exact arc: one RK4 step of the
+/// unicycle at constant `(v, omega)` is Simpson's rule on the arc (its
+/// heading is exact at every stage), off by `(omega h)^4 / 2880` relative,
+/// below `1e-9` for `|omega| <= 4 rad/s` and `h = 0.01 s`; relative to the
+/// largest entry of `[F - I, G]`.
+pub const MOTION_MODEL_TOLERANCE: f64 = 1e-7;
+
+/// The derived RK4 step's `F`, `G` of the paper's robot against the velocity
+/// motion model's `G_t`, `V_t` of Thrun et al. ([`velocity_motion_model`]),
+/// at random poses and wheel speeds in `[-10, 10)` rad/s with `|omega| >=
+/// 0.1` rad/s (the model divides by `omega`), `h =` [`MOTION_MODEL_STEP`].
+///
+/// [`velocity_motion_model`]: crate::reference::velocity_motion_model
+pub fn velocity_motion_model_matches(
+    model: &str,
+    kinematic: &Linearisation,
+    values: &Values,
+    rng: &mut Rng,
+) -> CheckResult {
+    use crate::reference::{paper_diff_drive, velocity_motion_model as thrun};
+    use nalgebra::{Vector2, Vector5};
+    const CHECK: &str = "reference-jacobian/velocity-motion-model";
+    let (Some(&r), Some(&b)) = (values.get("r"), values.get("b")) else {
+        return CheckResult::failed(
+            CHECK,
+            model,
+            MOTION_MODEL_TOLERANCE,
+            "the model has no `r` or `b`",
+        );
+    };
+    let p = paper_diff_drive::Params {
+        r,
+        b,
+        ..paper_diff_drive::Params::default()
+    };
+    let rk4 = DiscreteKinematics::new(kinematic, &Expr::sym(STEP_SYMBOL));
+    let mut names: Vec<String> = kinematic
+        .state
+        .iter()
+        .chain(&kinematic.inputs)
+        .cloned()
+        .collect();
+    names.push(STEP_SYMBOL.to_string());
+    let fg = SymMatrix::hstack(&rk4.f, &rk4.g);
+    let (Ok(tape), 5, 2) = (
+        Tape::compile_with_constants(fg.entries(), &names, values),
+        kinematic.state.len(),
+        kinematic.inputs.len(),
+    ) else {
+        return CheckResult::failed(
+            CHECK,
+            model,
+            MOTION_MODEL_TOLERANCE,
+            "the derived step is not the paper's 5 coordinates and 2 wheel speeds",
+        );
+    };
+    let mut worst = Worst::new(MOTION_MODEL_TOLERANCE);
+    let mut compared = 0;
+    while compared < JACOBIAN_POINTS {
+        let q = Vector5::new(
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-3.0, 3.0),
+            0.0,
+            0.0,
+        );
+        let u = Vector2::new(rng.uniform(-10.0, 10.0), rng.uniform(-10.0, 10.0));
+        if (thrun::controls_by_wheel_speeds(&p) * u)[1].abs() < 0.1 {
+            continue;
+        }
+        let point: Vec<f64> = q
+            .iter()
+            .chain(u.iter())
+            .copied()
+            .chain([MOTION_MODEL_STEP])
+            .collect();
+        let derived = DMatrix::from_row_slice(5, 7, &tape.eval_vec(&point));
+        let (_, f, g) = thrun::discrete_kinematics_jacobians(&p, &q, &u, MOTION_MODEL_STEP);
+        let mut expected = DMatrix::zeros(5, 7);
+        expected
+            .view_mut((0, 0), (5, 5))
+            .copy_from(&(f - nalgebra::Matrix5::identity()));
+        expected.view_mut((0, 5), (5, 2)).copy_from(&g);
+        let mut actual = derived;
+        for i in 0..5 {
+            actual[(i, i)] -= 1.0;
+        }
+        worst.compare_matrices(&actual, &expected, f64::MIN_POSITIVE, |i, j| {
+            format!(
+                "[F - I, G] entry ({i}, {j}) at q = {}, u = {}",
+                show(q.as_slice()),
+                show(u.as_slice())
+            )
+        });
+        compared += 1;
+    }
+    worst.result(
+        CHECK,
+        model,
+        &format!("[F - I, G] of the derived RK4 step against Thrun et al.'s G_t, V_t (h = {MOTION_MODEL_STEP} s) at {compared} points"),
+    )
+}
