@@ -24,6 +24,10 @@ pub enum Command {
         /// Print one JSON object instead of the human-readable report.
         #[arg(long)]
         json: bool,
+        /// Add the Jacobians for estimation and control (kinematic, and the
+        /// slipping-mode dynamics); `--at` then also names their inputs.
+        #[arg(long)]
+        jacobians: bool,
     },
     /// Simulate the dynamics with friction and the internal loop; writes a CSV.
     Simulate(crate::simulate::SimulateArgs),
@@ -71,7 +75,12 @@ pub enum Command {
 /// `verify`, which prints its table before reporting failed checks.
 pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
     let report = match cli.command {
-        Command::Derive { file, at, json } => crate::derive::run(&file, &at, json)?,
+        Command::Derive {
+            file,
+            at,
+            json,
+            jacobians,
+        } => crate::derive::run(&file, &at, crate::derive::Extras { json, jacobians })?,
         Command::Simulate(args) => crate::simulate::run(&args)?,
         Command::Paper { out } => crate::paper::run(&out)?,
         Command::Codegen {

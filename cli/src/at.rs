@@ -40,10 +40,13 @@ pub fn parse_number(text: &str) -> Result<f64, String> {
 }
 
 /// Every value a derived matrix needs: the parameters (with overrides), the
-/// pose and the steering angles (0 unless overridden). Unknown names are errors.
+/// pose and the steering angles (0 unless overridden). Unknown names are
+/// errors; `also_known` are names the caller takes itself (the inputs of
+/// `--jacobians`), listed in that error.
 pub fn evaluation_point(
     model: &Model,
     overrides: &BTreeMap<String, f64>,
+    also_known: &[String],
 ) -> Result<BTreeMap<String, f64>, String> {
     let mut known: Vec<String> = model.params.iter().map(|p| p.name.clone()).collect();
     let states: Vec<String> = ["x", "y", "phi"]
@@ -58,10 +61,12 @@ pub fn evaluation_point(
         )
         .collect();
     known.extend(states.iter().cloned());
+    known.extend(also_known.iter().cloned());
     for name in overrides.keys() {
         if !known.contains(name) {
+            let inputs = if also_known.is_empty() { "" } else { ", input" };
             return Err(format!(
-                "error: `--at {name}=..`: `{name}` is not a parameter, pose coordinate or steering angle of `{}`; known names: {}",
+                "error: `--at {name}=..`: `{name}` is not a parameter, pose coordinate{inputs} or steering angle of `{}`; known names: {}",
                 model.name,
                 known.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ")
             ));

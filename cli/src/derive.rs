@@ -6,11 +6,20 @@ use serde_json::{json, Map, Value};
 use std::collections::BTreeMap;
 use std::path::Path;
 
+/// What `chassis derive` prints besides the derivation.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Extras {
+    /// `--json`: one JSON object instead of the report for a person.
+    pub json: bool,
+    /// `--jacobians`: the linearisations too.
+    pub jacobians: bool,
+}
+
 /// The report for stdout, or the message for stderr.
-pub fn run(path: &Path, at_args: &[String], as_json: bool) -> Result<String, String> {
+pub fn run(path: &Path, at_args: &[String], extras: Extras) -> Result<String, String> {
     let src = std::fs::read_to_string(path)
         .map_err(|e| format!("error: cannot read `{}`: {e}", path.display()))?;
-    report(&src, &path.display().to_string(), at_args, as_json)
+    report(&src, &path.display().to_string(), at_args, extras)
 }
 
 /// The report for the model text `src`; `origin` names it in error messages.
@@ -18,24 +27,49 @@ pub fn report(
     src: &str,
     origin: &str,
     at_args: &[String],
-    as_json: bool,
+    extras: Extras,
 ) -> Result<String, String> {
     let model = model_dsl::parse_str(src).map_err(|e| e.render(origin))?;
-    let overrides = at::parse_assignments(at_args, "--at")?;
-    let values = at::evaluation_point(&model, &overrides)?;
+    let mut overrides = at::parse_assignments(at_args, "--at")?;
     let derivation =
         model_dsl::derive(&model).map_err(|e| model_dsl::Error::from(e).render(origin))?;
+    let jacobians = extras
+        .jacobians
+        .then(|| crate::jacobians::Jacobians::new(&model, &derivation, origin))
+        .transpose()?;
+    let inputs: Vec<String> = jacobians.as_ref().map(|j| j.names()).unwrap_or_default();
+    let named_inputs: BTreeMap<String, f64> = inputs
+        .iter()
+        .filter_map(|n| overrides.remove_entry(n))
+        .collect();
+    let mut values = at::evaluation_point(&model, &overrides, &inputs)?;
+    for name in &inputs {
+        values.insert(name.clone(), named_inputs.get(name).copied().unwrap_or(0.0));
+    }
     for warning in coordination_warnings(&derivation, &values) {
         eprintln!("warning: {warning}");
     }
     let numeric = Numeric::new(&derivation, &values)?;
-    Ok(if as_json {
-        let mut text = serde_json::to_string_pretty(&to_json(&derivation, &values, &numeric))
-            .map_err(|e| format!("error: {e}"))?;
+    let linearised = jacobians.map(|j| j.report(&values)).transpose()?;
+    if let Some((_, _, notes)) = &linearised {
+        for note in notes {
+            eprintln!("note: {note}");
+        }
+    }
+    Ok(if extras.json {
+        let mut object = to_json(&derivation, &values, &numeric);
+        if let (Value::Object(map), Some((json, _, _))) = (&mut object, linearised) {
+            map.insert("jacobians".into(), json);
+        }
+        let mut text = serde_json::to_string_pretty(&object).map_err(|e| format!("error: {e}"))?;
         text.push('\n');
         text
     } else {
-        human(&derivation, &values, &numeric)
+        let mut text = human(&derivation, &values, &numeric);
+        if let Some((_, jacobians, _)) = linearised {
+            text.push_str(&jacobians);
+        }
+        text
     })
 }
 

@@ -6,6 +6,7 @@ mod at;
 mod codegen;
 mod derive;
 mod experiment;
+mod jacobians;
 mod paper;
 mod plot;
 mod simulate;

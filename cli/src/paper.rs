@@ -14,7 +14,12 @@ pub fn run(dir: &Path) -> Result<String, String> {
         "chassis paper: the seed paper's differential-drive robot, derived, simulated, \
          generated and verified\n\n",
     );
-    out.push_str(&crate::derive::report(PAPER_MODEL, ORIGIN, &[], false)?);
+    out.push_str(&crate::derive::report(
+        PAPER_MODEL,
+        ORIGIN,
+        &[],
+        Default::default(),
+    )?);
 
     let mut files: Vec<PathBuf> = Vec::new();
     for e in [Experiment::OpenLoop, Experiment::ClosedLoop] {

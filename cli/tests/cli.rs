@@ -412,3 +412,149 @@ fn codegen_reproduces_the_checked_in_file() {
     assert!(code.contains("libm::"));
     assert!(!code.contains("f64"));
 }
+
+/// The numeric matrix `field` (`"A"` or `"B"`) of `jacobians.<part>`.
+fn jacobian_numeric(v: &serde_json::Value, part: &str, field: &str) -> Vec<Vec<f64>> {
+    v["jacobians"][part][field]["numeric"]
+        .as_array()
+        .unwrap_or_else(|| panic!("no jacobians.{part}.{field}.numeric in {v}"))
+        .iter()
+        .map(|row| {
+            row.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn derive_jacobians_json_has_the_contract_fields() {
+    let v = json(&chassis(&[
+        "derive",
+        "models/paper_diff_drive.chassis",
+        "--json",
+        "--jacobians",
+        "--at",
+        "phi=0.5,theta_right_dot=10,theta_left_dot=4,v=0.3,omega=0.5,F_right=0.2",
+    ]));
+    let k = &v["jacobians"]["kinematic"];
+    assert_eq!(k["state"], serde_json::json!(v["coordinates"]));
+    assert_eq!(k["inputs"], v["kinematic_model"]["inputs"]);
+    assert_eq!(k["B"]["symbolic"], v["kinematic_model"]["symbolic"]);
+    // d x_dot / d phi = -r/2 sin(phi) (omega_R + omega_L), the only heading term.
+    let a = jacobian_numeric(&v, "kinematic", "A");
+    assert!(
+        (a[0][2] + 0.01 * 0.5f64.sin() * 14.0).abs() < 1e-12,
+        "{a:?}"
+    );
+    assert!(
+        (a[1][2] - 0.01 * 0.5f64.cos() * 14.0).abs() < 1e-12,
+        "{a:?}"
+    );
+    let d = &v["jacobians"]["dynamics"];
+    assert_eq!(
+        d["state"],
+        serde_json::json!(["x", "y", "phi", "v", "omega"])
+    );
+    assert_eq!(d["inputs"], serde_json::json!(["F_right", "F_left"]));
+    let a = jacobian_numeric(&v, "dynamics", "A");
+    // Viscous friction on both wheels: d v_dot / d v = -2 mu_v / m.
+    assert!((a[3][3] + 2.0 * 0.1 / 0.5).abs() < 1e-12, "{a:?}");
+    assert!((a[0][2] + 0.3 * 0.5f64.sin()).abs() < 1e-12, "{a:?}");
+    let b = jacobian_numeric(&v, "dynamics", "B");
+    assert!((b[4][0] - 0.05 / 5e-4).abs() < 1e-9, "{b:?}");
+    for (name, value) in [("theta_right_dot", 10.0), ("v", 0.3), ("F_left", 0.0)] {
+        assert_eq!(v["at"][name], serde_json::json!(value), "at.{name}");
+    }
+    // Every symbolic entry reads back to its numeric value.
+    let symbolic = d["A"]["symbolic"].as_array().unwrap();
+    let values = v["at"].as_object().unwrap();
+    let numeric = jacobian_numeric(&v, "dynamics", "A");
+    for (i, row) in symbolic.iter().enumerate() {
+        for (j, text) in row.as_array().unwrap().iter().enumerate() {
+            let e = model_dsl::parse_expr(text.as_str().unwrap()).unwrap();
+            let x = e.eval(&|s| values.get(s).and_then(|x| x.as_f64())).unwrap();
+            assert!(
+                (x - numeric[i][j]).abs() <= 1e-12 * (1.0 + x.abs()),
+                "{text}"
+            );
+        }
+    }
+}
+
+#[test]
+fn derive_jacobians_at_rest_leaves_the_dynamics_out_with_a_note() {
+    let o = chassis(&[
+        "derive",
+        "models/paper_diff_drive.chassis",
+        "--json",
+        "--jacobians",
+    ]);
+    let v = json(&o);
+    assert!(v["jacobians"]["kinematic"]["A"]["numeric"].is_array());
+    assert!(
+        v["jacobians"].get("dynamics").is_none(),
+        "{}",
+        v["jacobians"]
+    );
+    assert!(
+        stderr(&o).contains("wheel `right` has rim speed 0"),
+        "{}",
+        stderr(&o)
+    );
+    // The same for a person, and at a point where only the left wheel stops
+    // (v = b omega): the note names it.
+    let o = chassis(&[
+        "derive",
+        "models/paper_diff_drive.chassis",
+        "--jacobians",
+        "--at",
+        "v=0.1,omega=2",
+    ]);
+    assert!(o.status.success());
+    assert!(stdout(&o).contains("A = d(S(q) u)/dq"), "{}", stdout(&o));
+    assert!(!stdout(&o).contains("slipping mode"), "{}", stdout(&o));
+    assert!(
+        stderr(&o).contains("wheel `left` has rim speed 0"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn derive_jacobians_of_a_robot_without_dynamics_are_kinematic_only() {
+    let o = chassis(&["derive", "models/car.chassis", "--json", "--jacobians"]);
+    let v = json(&o);
+    let parts: Vec<&String> = v["jacobians"].as_object().unwrap().keys().collect();
+    assert_eq!(parts, ["kinematic"]);
+    assert_eq!(stderr(&o), "");
+}
+
+#[test]
+fn derive_jacobians_bad_at_input_is_an_error() {
+    let bad = |at: &str, expected: &str| {
+        let o = chassis(&[
+            "derive",
+            "models/paper_diff_drive.chassis",
+            "--jacobians",
+            "--at",
+            at,
+        ]);
+        assert_error(&o, expected);
+    };
+    bad("v=fast", "error: `--at v=fast`: `fast` is not a number");
+    bad(
+        "theta_right_dot",
+        "error: `--at theta_right_dot`: expected `NAME=VALUE`",
+    );
+    bad("v=1,v=2", "error: `--at` names `v` twice");
+    bad(
+        "F_rear=1",
+        "`F_rear` is not a parameter, pose coordinate, input or steering angle",
+    );
+    // Without `--jacobians` the velocities are not names of the point.
+    let o = chassis(&["derive", "models/paper_diff_drive.chassis", "--at", "v=1"]);
+    assert_error(&o, "`v` is not a parameter");
+}
