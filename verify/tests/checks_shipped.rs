@@ -65,11 +65,16 @@ fn each_model_gets_the_checks_that_apply_to_it() {
     assert!(!checks_of("Tricycle").contains(&"forward-inverse-roundtrip"));
     // Only the paper's robot has reference dynamics.
     assert!(checks_of("PaperDiffDrive").contains(&"reference-dynamics"));
-    // Models without a reference get the consistency and both determinism checks.
+    // Models without a reference get the consistency, the Jacobian and both
+    // determinism checks.
     assert_eq!(
         checks_of("Car"),
         [
             "constraint-consistency",
+            "jacobian/kinematic",
+            "jacobian/discrete-rk4",
+            "jacobian/generated-kinematic",
+            "jacobian/generated-discrete",
             "deterministic-derivation",
             "deterministic-codegen"
         ]
