@@ -20,6 +20,7 @@
 
 use crate::expr::Expr;
 use crate::model::{Model, WheelKind};
+use crate::sym::build::{div, mul, neg, sub};
 use crate::sym::normal::{canonical, is_zero};
 use crate::sym::SymMatrix;
 
@@ -272,47 +273,4 @@ fn solve_spd(a: &SymMatrix, mut rhs: Vec<Expr>) -> Result<Vec<Expr>, String> {
         x[i] = canonical(&div(&s, &u[i][i]));
     }
     Ok(x)
-}
-
-/// `a * b`, skipping literal zeros and ones so that the derived trees stay
-/// the size a person would write them.
-fn mul(a: &Expr, b: &Expr) -> Expr {
-    if a.is_zero_literal() || b.is_zero_literal() {
-        Expr::zero()
-    } else if a.is_one_literal() {
-        b.clone()
-    } else if b.is_one_literal() {
-        a.clone()
-    } else {
-        a * b
-    }
-}
-
-/// `a - b`, skipping literal zeros.
-fn sub(a: &Expr, b: &Expr) -> Expr {
-    if b.is_zero_literal() {
-        a.clone()
-    } else if a.is_zero_literal() {
-        neg(b)
-    } else {
-        a - b
-    }
-}
-
-/// `-a`, keeping a literal zero.
-fn neg(a: &Expr) -> Expr {
-    if a.is_zero_literal() {
-        Expr::zero()
-    } else {
-        -a
-    }
-}
-
-/// `a / b`, skipping a literal zero numerator and a literal one denominator.
-fn div(a: &Expr, b: &Expr) -> Expr {
-    if a.is_zero_literal() || b.is_one_literal() {
-        a.clone()
-    } else {
-        a / b
-    }
 }

@@ -26,6 +26,7 @@ use crate::derive::{rotation, Derivation};
 use crate::dynamics::{self, Dynamics};
 use crate::expr::{Expr, ExprKind};
 use crate::model::{LoopKind, Model};
+use crate::sym::build::{add, mul};
 use crate::sym::diff::{jacobian, sgn};
 use crate::sym::normal::canonical;
 use crate::sym::{polish_all, SymMatrix};
@@ -520,30 +521,6 @@ impl<'a> Substitution<'a> {
         };
         self.memo.insert(e.as_ptr(), out.clone());
         out
-    }
-}
-
-/// `a + b`, skipping literal zeros.
-fn add(a: &Expr, b: &Expr) -> Expr {
-    if a.is_zero_literal() {
-        b.clone()
-    } else if b.is_zero_literal() {
-        a.clone()
-    } else {
-        a + b
-    }
-}
-
-/// `a * b`, skipping literal zeros and ones.
-fn mul(a: &Expr, b: &Expr) -> Expr {
-    if a.is_zero_literal() || b.is_zero_literal() {
-        Expr::zero()
-    } else if a.is_one_literal() {
-        b.clone()
-    } else if b.is_one_literal() {
-        a.clone()
-    } else {
-        a * b
     }
 }
 

@@ -17,6 +17,7 @@
 //! ([`super::polish_all`]), the pipeline `derive` uses for its matrices; the
 //! normal form knows `abs(u)^2 = u^2`, so `sgn(v)^2` cancels to `1`.
 
+use super::build::{add, div, mul, neg};
 use super::normal::canonical;
 use super::SymMatrix;
 use crate::expr::{Expr, ExprKind, Func};
@@ -122,46 +123,6 @@ impl Differentiator<'_> {
                 mul(&outer, &da)
             }
         }
-    }
-}
-
-fn add(a: &Expr, b: &Expr) -> Expr {
-    if a.is_zero_literal() {
-        b.clone()
-    } else if b.is_zero_literal() {
-        a.clone()
-    } else if let ExprKind::Neg(x) = b.kind() {
-        a - x
-    } else {
-        a + b
-    }
-}
-
-fn neg(a: &Expr) -> Expr {
-    match a.kind() {
-        _ if a.is_zero_literal() => a.clone(),
-        ExprKind::Neg(x) => x.clone(),
-        _ => -a,
-    }
-}
-
-fn mul(a: &Expr, b: &Expr) -> Expr {
-    if a.is_zero_literal() || b.is_zero_literal() {
-        Expr::zero()
-    } else if a.is_one_literal() {
-        b.clone()
-    } else if b.is_one_literal() {
-        a.clone()
-    } else {
-        a * b
-    }
-}
-
-fn div(a: &Expr, b: &Expr) -> Expr {
-    if a.is_zero_literal() || b.is_one_literal() {
-        a.clone()
-    } else {
-        a / b
     }
 }
 

@@ -7,6 +7,7 @@
 //! e-graph, whose extraction picks the cheapest equivalent form. [`diff`]
 //! differentiates, and takes Jacobians through the same pipeline.
 
+pub(crate) mod build;
 pub mod diff;
 pub mod egraph;
 pub mod latex;
