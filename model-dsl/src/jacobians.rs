@@ -17,6 +17,32 @@
 //!   closed loop with no wheel saturated: state `[x, y, phi, eta, int_<c>]`
 //!   (the integrals of the channels' errors), inputs the setpoints `<c>_w`.
 //!
+//! The paper's robot turns its velocity with its heading, and nothing else
+//! enters `A` (eq. 19 differentiated by `phi`):
+//!
+//! ```
+//! use model_dsl::jacobians::{kinematic, DiscreteKinematics};
+//! let model = model_dsl::parse_str(
+//!     "robot PaperDiffDrive {
+//!         params { r = 0.02, b = 0.05 }
+//!         wheels {
+//!             right: fixed { alpha = -pi/2, beta = pi, l = b, radius = r },
+//!             left:  fixed { alpha = pi/2,  beta = 0,  l = b, radius = r },
+//!         }
+//!     }",
+//! )?;
+//! let k = kinematic(&model, &model_dsl::derive(&model)?)?;
+//! assert_eq!(
+//!     k.a.get(0, 2).to_string(),
+//!     "-r*sin(phi)*(theta_left_dot + theta_right_dot)/2"
+//! );
+//! // One RK4 step of length h: F is the identity where nothing turns.
+//! let step = DiscreteKinematics::new(&k, &model_dsl::Expr::sym("h"));
+//! assert_eq!(step.f.get(2, 2).to_string(), "1");
+//! assert_eq!(step.q_next[2].to_string(), "phi + h*r*(theta_right_dot - theta_left_dot)/(2*b)");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! The entries of `A` and `B` are derivatives from [`crate::sym::diff`],
 //! simplified like every derived matrix (the normal form, then the e-graph).
 //! The RK4 map is not simplified further: its stages are compositions of

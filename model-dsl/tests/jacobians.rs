@@ -125,3 +125,59 @@ fn every_shipped_model_linearises() {
         eprintln!("{stem}: {:?}", started.elapsed());
     }
 }
+
+fn paper_source() -> String {
+    let path = format!(
+        "{}/../models/paper_diff_drive.chassis",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    std::fs::read_to_string(path).unwrap()
+}
+
+#[test]
+fn without_friction_the_slipping_mode_holds_at_rest_too() {
+    let src: String = paper_source()
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("friction"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let model = model_dsl::parse_str(&src).unwrap();
+    let d = model_dsl::derive(&model).unwrap();
+    let mode = slipping_mode(&model, &d).unwrap().unwrap();
+    assert!(!mode.friction);
+    let at_rest = |s: &str| Some(if s == "b" { 0.05 } else { 0.0 });
+    assert_eq!(mode.stopped_wheel(&at_rest), Ok(None));
+    // No friction, no damping: d v_dot / d v = 0.
+    assert_eq!(mode.open_loop.a.get(3, 3).to_string(), "0");
+}
+
+#[test]
+fn with_friction_a_stopped_wheel_is_named() {
+    let (model, d) = load("paper_diff_drive");
+    let mode = slipping_mode(&model, &d).unwrap().unwrap();
+    let env = |v: f64, omega: f64| {
+        move |s: &str| match s {
+            "v" => Some(v),
+            "omega" => Some(omega),
+            "b" => Some(0.05),
+            _ => None,
+        }
+    };
+    assert_eq!(mode.stopped_wheel(&env(0.1, 2.0)), Ok(Some("left")));
+    assert_eq!(mode.stopped_wheel(&env(-0.1, 2.0)), Ok(Some("right")));
+    assert_eq!(mode.stopped_wheel(&env(0.1, 1.0)), Ok(None));
+}
+
+#[test]
+fn a_parameter_named_like_a_setpoint_is_an_error_at_the_parameter() {
+    let src = paper_source().replace("g = 9.81,", "g = 9.81, v_w = 1,");
+    let model = model_dsl::parse_str(&src).unwrap();
+    let d = model_dsl::derive(&model).unwrap();
+    let err = slipping_mode(&model, &d).unwrap_err();
+    let rendered = model_dsl::Error::from(err).render("paper.chassis");
+    assert!(
+        rendered.contains("parameter `v_w` has the name of a setpoint of the linearisation"),
+        "{rendered}"
+    );
+    assert!(rendered.contains("paper.chassis:"), "{rendered}");
+}
