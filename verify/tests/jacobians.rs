@@ -134,3 +134,33 @@ fn the_generated_step_follows_the_velocity_motion_model() {
     assert!((f[(0, 2)] + (arc[1] - q[1])).abs() < 1e-12);
     assert!((f[(1, 2)] - (arc[0] - q[0])).abs() < 1e-12);
 }
+
+/// The slipping mode's Jacobian without the Stribeck slope (what a
+/// derivation that dropped `d sgn(v) / d v` or `|v|'` would give) fails the
+/// check against the simulator's plant on a robot with a Stribeck drop.
+#[test]
+fn a_friction_slope_left_out_fails_the_plant_check() {
+    let src = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/omni3.chassis"),
+    )
+    .unwrap();
+    let model = model_dsl::parse_str(&src).unwrap();
+    let derivation = model_dsl::derive(&model).unwrap();
+    let runtime = model_dsl::runtime::Runtime::new(&model, &Default::default()).unwrap();
+    let mut mode = model_dsl::jacobians::slipping_mode(&model, &derivation)
+        .unwrap()
+        .unwrap();
+    let mut rng = verify::points::Rng::new(7);
+    let right = verify::checks::dynamics_match(&runtime, &mode, &mut rng);
+    assert!(right.iter().all(|r| r.passed), "{right:#?}");
+    // d v_dot / d v with friction's slope replaced by the viscous one alone.
+    let viscous = model_dsl::parse_expr("-3*(1/10)/(2*m)").unwrap();
+    mode.open_loop.a.set(3, 3, viscous);
+    let wrong = verify::checks::dynamics_match(&runtime, &mode, &mut rng);
+    assert!(!wrong[0].passed, "{:?}", wrong[0]);
+    assert!(
+        wrong[0].detail.contains("d v_dot / d v"),
+        "{}",
+        wrong[0].detail
+    );
+}

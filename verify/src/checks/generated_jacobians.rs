@@ -8,7 +8,7 @@
 //! was emitted from.
 
 use super::jacobians::{
-    central_differences, closed_loop_rates, slipping, slipping_rates, DIFFERENCE_TOLERANCE,
+    against_plant, central_differences, closed_loop_rates, slipping_rates, DIFFERENCE_TOLERANCE,
     JACOBIAN_POINTS, STEP,
 };
 use super::kinematics::show;
@@ -118,64 +118,6 @@ kinematic_checks! {
     "unicycle" => unicycle,
 }
 
-/// A generated `[A B]` (`jacobian(x)` at the point `x = state ++ input`)
-/// against central differences of `rates` at random slipping states
-/// `[pose, eta, extra]` with `extra` random in `[-0.01, 0.01)` (closed-loop
-/// integrals) and inputs in `[-1, 1)`. A `None` at a slipping state fails,
-/// unless `optional` (a closed loop's command may saturate there).
-#[allow(clippy::too_many_arguments)]
-fn against_plant(
-    (check, what): (&str, &str),
-    runtime: &Runtime,
-    rng: &mut Rng,
-    (k, extra, inputs): (usize, usize, usize),
-    optional: bool,
-    jacobian: &dyn Fn(&[f64]) -> Option<DMatrix<f64>>,
-    rates: &dyn Fn(&[f64]) -> Vec<f64>,
-) -> CheckResult {
-    let robot = &runtime.derivation.robot;
-    let mut worst = Worst::new(DIFFERENCE_TOLERANCE);
-    let mut compared = 0;
-    for _ in 0..10 * JACOBIAN_POINTS {
-        if compared == JACOBIAN_POINTS {
-            break;
-        }
-        let mut x = vec![
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-3.0, 3.0),
-        ];
-        x.extend(rng.vector(k));
-        if !slipping(runtime, &x[3..]) {
-            continue;
-        }
-        x.extend(rng.vector(extra).iter().map(|v| 0.01 * v));
-        x.extend(rng.vector(inputs));
-        match jacobian(&x) {
-            Some(exact) => {
-                worst.compare_matrices(&exact, &central_differences(rates, &x), 1.0, |i, j| {
-                    format!("entry ({i}, {j}) at {}", show(&x))
-                });
-                compared += 1;
-            }
-            None if optional => {}
-            None => {
-                return CheckResult::failed(
-                    check,
-                    robot,
-                    DIFFERENCE_TOLERANCE,
-                    format!("None at the slipping state {}", show(&x)),
-                )
-            }
-        }
-    }
-    worst.result(
-        check,
-        robot,
-        &format!("{what} at {compared} slipping states"),
-    )
-}
-
 macro_rules! dynamics_checks {
     (open: [$($stem:literal => $module:ident),* $(,)?], closed: [$($cstem:literal => $cmodule:ident),* $(,)?]) => {
         /// `jacobian/generated-dynamics` and, with a controller,
@@ -196,6 +138,7 @@ macro_rules! dynamics_checks {
                         runtime,
                         rng,
                         (k, 0, m::NA),
+                        &[],
                         false,
                         &|x| {
                             let (pose, eta, forces) = (std::array::from_fn(|i| x[i]), std::array::from_fn(|i| x[3 + i]), std::array::from_fn(|i| x[3 + m::K + i]));
@@ -216,6 +159,7 @@ macro_rules! dynamics_checks {
                         runtime,
                         rng,
                         (k, nc, nc),
+                        &[],
                         true,
                         &|x| {
                             let pose = std::array::from_fn(|i| x[i]);

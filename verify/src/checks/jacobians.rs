@@ -276,120 +276,115 @@ pub fn closed_loop_rates(runtime: &Runtime, state: &[f64], setpoint: &[f64]) -> 
 
 /// The slipping mode's `A`, `B` against central differences of
 /// [`slipping_rates`] (`jacobian/slipping-mode`), and the closed loop's
-/// against [`closed_loop_rates`] (`jacobian/closed-loop`), at random states
-/// whose rim speeds are at least `0.05` from 0 and, closed loop, whose
-/// commands are inside the force limit.
+/// against [`closed_loop_rates`] (`jacobian/closed-loop`) where its commands
+/// are inside the force limit, at random states ([`against_plant`]).
 pub fn dynamics_match(runtime: &Runtime, mode: &SlippingMode, rng: &mut Rng) -> Vec<CheckResult> {
     let name = &runtime.derivation.robot;
-    let env = |l: &Linearisation| evaluator(l, &runtime.values);
-    let mut results = Vec::new();
-    let open = &mode.open_loop;
+    let values = &runtime.values;
     let k = runtime.eta().len();
-    let na = mode.wheels.len();
-    let Some(open_eval) = env(open) else {
-        return vec![CheckResult::failed(
-            "jacobian/slipping-mode",
+    let unevaluated = |check: &str| {
+        CheckResult::failed(
+            check,
             name,
             DIFFERENCE_TOLERANCE,
             "the Jacobians do not evaluate",
-        )];
+        )
     };
-    let mut worst = Worst::new(DIFFERENCE_TOLERANCE);
-    let mut compared = 0;
-    for _ in 0..JACOBIAN_POINTS {
-        let state = random_state(rng, k);
-        if !slipping(runtime, &state[3..]) {
-            continue;
-        }
-        let forces = rng.vector(na);
-        let point: Vec<f64> = state.iter().chain(&forces).copied().collect();
-        let exact = open_eval(&point);
-        let f = |x: &[f64]| slipping_rates(runtime, &x[..3 + k], &x[3 + k..]);
-        worst.compare_matrices(&exact, &central_differences(&f, &point), 1.0, |i, j| {
-            format!(
-                "d {}_dot / d {} at {}",
-                open.state[i],
-                open.state
-                    .iter()
-                    .chain(&open.inputs)
-                    .nth(j)
-                    .map_or("?", |s| s.as_str()),
-                show(&point)
-            )
-        });
-        compared += 1;
-    }
-    results.push(worst.result(
-        "jacobian/slipping-mode",
-        name,
-        &format!("[A B] against central differences of the simulator's plant and friction law at {compared} points"),
-    ));
+    let open = &mode.open_loop;
+    let names =
+        |l: &Linearisation| -> Vec<String> { l.state.iter().chain(&l.inputs).cloned().collect() };
+    let mut results = vec![match evaluator(open, values) {
+        None => unevaluated("jacobian/slipping-mode"),
+        Some(exact) => against_plant(
+            (
+                "jacobian/slipping-mode",
+                "[A B] against central differences of the simulator's plant and friction law",
+            ),
+            runtime,
+            rng,
+            (k, 0, mode.wheels.len()),
+            &names(open),
+            false,
+            &|x| Some(exact(x)),
+            &|x| slipping_rates(runtime, &x[..3 + k], &x[3 + k..]),
+        ),
+    }];
     if let Some(closed) = &mode.closed_loop {
         let l = &closed.linearisation;
-        let Some(eval) = env(l) else {
-            results.push(CheckResult::failed(
-                "jacobian/closed-loop",
-                name,
-                DIFFERENCE_TOLERANCE,
-                "the Jacobians do not evaluate",
-            ));
-            return results;
-        };
         let nc = l.inputs.len();
         let limit = runtime
             .controller
             .as_ref()
             .map_or(f64::INFINITY, |c| c.force_limit);
-        let commands = Tape::compile_with_constants(
-            &closed.commands,
-            &l.state.iter().chain(&l.inputs).cloned().collect::<Vec<_>>(),
-            &runtime.values,
-        );
-        let mut worst = Worst::new(DIFFERENCE_TOLERANCE);
-        let mut compared = 0;
-        for _ in 0..10 * JACOBIAN_POINTS {
-            if compared == JACOBIAN_POINTS {
-                break;
-            }
-            let mut state = random_state(rng, k);
-            state.extend(rng.vector(nc).iter().map(|x| 0.01 * x));
-            let setpoint = rng.vector(nc);
-            let point: Vec<f64> = state.iter().chain(&setpoint).copied().collect();
-            let inside = commands
-                .as_ref()
-                .is_ok_and(|t| t.eval_vec(&point).iter().all(|u| u.abs() < limit));
-            if !inside || !slipping(runtime, &state[3..3 + k]) {
-                continue;
-            }
-            let f = |x: &[f64]| {
-                closed_loop_rates(runtime, &x[..3 + k + nc], &x[3 + k + nc..]).unwrap_or_default()
-            };
-            worst.compare_matrices(
-                &eval(&point),
-                &central_differences(&f, &point),
-                1.0,
-                |i, j| {
-                    format!(
-                        "d {}_dot / d {} at {}",
-                        l.state[i],
-                        l.state
-                            .iter()
-                            .chain(&l.inputs)
-                            .nth(j)
-                            .map_or("?", |s| s.as_str()),
-                        show(&point)
-                    )
-                },
-            );
-            compared += 1;
-        }
-        results.push(worst.result(
-            "jacobian/closed-loop",
-            name,
-            &format!("[A B] of the PI loop against central differences of the simulator's plant at {compared} unsaturated points"),
-        ));
+        let commands = Tape::compile_with_constants(&closed.commands, &names(l), values);
+        results.push(match (evaluator(l, values), commands) {
+            (Some(exact), Ok(commands)) => against_plant(
+                ("jacobian/closed-loop", "[A B] of the PI loop against central differences of the simulator's closed loop"),
+                runtime,
+                rng,
+                (k, nc, nc),
+                &names(l),
+                true,
+                &|x| commands.eval_vec(x).iter().all(|u| u.abs() < limit).then(|| exact(x)),
+                &|x| closed_loop_rates(runtime, &x[..3 + k + nc], &x[3 + k + nc..]).unwrap_or_default(),
+            ),
+            _ => unevaluated("jacobian/closed-loop"),
+        });
     }
     results
+}
+
+/// `[A B]` (`jacobian(x)` at the point `x = state ++ inputs`, `None` where
+/// its mode does not hold) against central differences of `rates`, at up to
+/// [`JACOBIAN_POINTS`] random slipping states `[pose, eta, extra]`: pose and
+/// `eta` as [`random_state`] draws them, rim speeds at least `0.05` from 0,
+/// `extra` (closed-loop integrals) in `[-0.01, 0.01)`, inputs in `[-1, 1)`.
+/// A `None` at a slipping state fails unless `optional` (a closed loop's
+/// command may saturate there). `names` label the columns (indices if empty).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn against_plant(
+    (check, what): (&str, &str),
+    runtime: &Runtime,
+    rng: &mut Rng,
+    (k, extra, inputs): (usize, usize, usize),
+    names: &[String],
+    optional: bool,
+    jacobian: &dyn Fn(&[f64]) -> Option<DMatrix<f64>>,
+    rates: &dyn Fn(&[f64]) -> Vec<f64>,
+) -> CheckResult {
+    let robot = &runtime.derivation.robot;
+    let label = |i: usize| names.get(i).cloned().unwrap_or_else(|| format!("x[{i}]"));
+    let mut worst = Worst::new(DIFFERENCE_TOLERANCE);
+    let mut compared = 0;
+    for _ in 0..10 * JACOBIAN_POINTS {
+        if compared == JACOBIAN_POINTS {
+            break;
+        }
+        let mut x = random_state(rng, k);
+        if !slipping(runtime, &x[3..]) {
+            continue;
+        }
+        x.extend(rng.vector(extra).iter().map(|v| 0.01 * v));
+        x.extend(rng.vector(inputs));
+        match jacobian(&x) {
+            Some(exact) => {
+                worst.compare_matrices(&exact, &central_differences(rates, &x), 1.0, |i, j| {
+                    format!("d {}_dot / d {} at {}", label(i), label(j), show(&x))
+                });
+                compared += 1;
+            }
+            None if optional => {}
+            None => {
+                let detail = format!("no Jacobian at the slipping state {}", show(&x));
+                return CheckResult::failed(check, robot, DIFFERENCE_TOLERANCE, detail);
+            }
+        }
+    }
+    worst.result(
+        check,
+        robot,
+        &format!("{what} at {compared} slipping states"),
+    )
 }
 
 /// A random `[x, y, phi, eta]`: positions and velocities in `[-1, 1)`,
@@ -406,7 +401,7 @@ fn random_state(rng: &mut Rng, k: usize) -> Vec<f64> {
 
 /// Whether every rim speed at `eta` is at least `0.05` m/s from 0, so that
 /// the central differences stay on one smooth branch of the friction law.
-pub(crate) fn slipping(runtime: &Runtime, eta: &[f64]) -> bool {
+fn slipping(runtime: &Runtime, eta: &[f64]) -> bool {
     let rim = runtime.plant.force_map().transpose() * DVector::from_column_slice(eta);
     rim.iter().all(|v| v.abs() >= 0.05)
 }
