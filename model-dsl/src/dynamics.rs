@@ -19,7 +19,8 @@
 //! `v_dot = (F_R + F_L)/m` (eq. 21) and `omega_dot = b (F_R - F_L)/J` (eq. 24).
 
 use crate::expr::Expr;
-use crate::model::Model;
+use crate::model::{Model, WheelKind};
+use crate::sym::build::{div, mul, neg, sub};
 use crate::sym::normal::{canonical, is_zero};
 use crate::sym::SymMatrix;
 
@@ -52,6 +53,39 @@ pub struct Dynamics {
     /// none. Empty when the model has no `friction` block (no friction, so no
     /// load is needed).
     pub normal_loads: Vec<Expr>,
+}
+
+/// Whether `model` has dynamics: no steered wheel (`delta_s = 0`, so
+/// `Sigma` is constant) and no actuated castor. The error names the wheel.
+pub fn check_supported(model: &Model) -> syn::Result<()> {
+    if let Some(w) = model
+        .wheels
+        .iter()
+        .find(|w| matches!(w.kind, WheelKind::Steered))
+    {
+        return Err(syn::Error::new(
+            w.span,
+            format!(
+                "dynamics for steered robots is not supported yet (wheel `{}` is steered); \
+                 `chassis derive` gives its kinematics",
+                w.name
+            ),
+        ));
+    }
+    if let Some(w) = model
+        .actuated_wheels()
+        .find(|w| matches!(w.kind, WheelKind::Castor { .. }))
+    {
+        return Err(syn::Error::new(
+            w.span,
+            format!(
+                "dynamics with an actuated castor is not supported yet (wheel `{}`); \
+                 mark it `actuated = false`",
+                w.name
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// The symbol of the net force `F_i' = F_i - F_fr,i` on actuated wheel
@@ -253,47 +287,4 @@ fn solve_spd(a: &SymMatrix, mut rhs: Vec<Expr>) -> Result<Vec<Expr>, String> {
         x[i] = canonical(&div(&s, &u[i][i]));
     }
     Ok(x)
-}
-
-/// `a * b`, skipping literal zeros and ones so that the derived trees stay
-/// the size a person would write them.
-fn mul(a: &Expr, b: &Expr) -> Expr {
-    if a.is_zero_literal() || b.is_zero_literal() {
-        Expr::zero()
-    } else if a.is_one_literal() {
-        b.clone()
-    } else if b.is_one_literal() {
-        a.clone()
-    } else {
-        a * b
-    }
-}
-
-/// `a - b`, skipping literal zeros.
-fn sub(a: &Expr, b: &Expr) -> Expr {
-    if b.is_zero_literal() {
-        a.clone()
-    } else if a.is_zero_literal() {
-        neg(b)
-    } else {
-        a - b
-    }
-}
-
-/// `-a`, keeping a literal zero.
-fn neg(a: &Expr) -> Expr {
-    if a.is_zero_literal() {
-        Expr::zero()
-    } else {
-        -a
-    }
-}
-
-/// `a / b`, skipping a literal zero numerator and a literal one denominator.
-fn div(a: &Expr, b: &Expr) -> Expr {
-    if a.is_zero_literal() || b.is_one_literal() {
-        a.clone()
-    } else {
-        a / b
-    }
 }
