@@ -181,6 +181,7 @@ fn open_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
         drive: Drive::OpenLoop(knots.clone()),
         friction: runtime.friction.clone(),
         initial: InitialState::default(),
+        angles: Default::default(),
     };
     let without = Scenario {
         friction: None,
@@ -304,6 +305,7 @@ fn closed_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
         },
         friction,
         initial: InitialState::default(),
+        angles: Default::default(),
     };
     let kinematic = Scenario {
         drive: Drive::Kinematic {
@@ -311,6 +313,7 @@ fn closed_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
         },
         friction: None,
         initial: InitialState::default(),
+        angles: Default::default(),
     };
     let ideal = run_one(runtime, &kinematic, CLOSED_LOOP_DURATION)?;
     let free = run_one(runtime, &closed(None), CLOSED_LOOP_DURATION)?;

@@ -152,6 +152,7 @@ pub fn plan(args: &SimulateArgs, runtime: &Runtime) -> Result<(Scenario, SimConf
         drive,
         friction,
         initial: initial_state(&args.initial, runtime)?,
+        angles: Default::default(),
     };
     let integrator = match args.integrator {
         IntegratorName::Rk4 => Integrator::Rk4 { step },

@@ -297,7 +297,7 @@ fn simulate_rejects_bad_input_with_a_message_and_no_file() {
     }
     assert_error(
         &chassis(&["simulate", "models/tricycle.chassis", "--out", o]),
-        "dynamics for steered robots is not supported yet",
+        "model `Tricycle` has no `body` block",
     );
     assert_error(
         &chassis(&["simulate", "models/unicycle.chassis", "--out", o]),

@@ -12,14 +12,17 @@
 //! friction coefficients and normal loads, the PI gains, the force limit
 //! and the allocation `pinv(force_map)`.
 //!
-//! Only robots with dynamics get a step: no steered wheel (`delta_s = 0`), no
-//! actuated castor, and a `body` block, the robots `Runtime::new` accepts.
+//! A steered robot's functions take its angles (and the bias and the
+//! accelerations its steering rates): its `Sigma`, mass matrix and force
+//! map turn with them. Every robot with a `body` block and no actuated
+//! castor gets a step, the robots `Runtime::new` accepts.
 
 use crate::emit::{lower, OpCounts};
 use crate::target::Target;
 use model_dsl::derive::Derivation;
+use model_dsl::dynamics::AngleKind;
 use model_dsl::dynamics::{dynamics_of, net_force_symbol};
-use model_dsl::model::{LoopKind, WheelKind};
+use model_dsl::model::LoopKind;
 use model_dsl::sym::normal::canonical;
 use model_dsl::{Expr, Model, SymMatrix};
 use proc_macro2::{Literal, Span, TokenStream};
@@ -31,26 +34,8 @@ pub const CRATE: &str = "chassis_sim";
 
 /// Why a model gets no `step`, for the module's doc; `None` when it gets one.
 pub fn missing_dynamics(model: &Model) -> Option<String> {
-    if let Some(w) = model
-        .wheels
-        .iter()
-        .find(|w| matches!(w.kind, WheelKind::Steered))
-    {
-        return Some(format!(
-            "wheel `{}` is steered: dynamics exist only for robots without steered wheels, \
-             so this module has kinematics only",
-            w.name
-        ));
-    }
-    if let Some(w) = model
-        .actuated_wheels()
-        .find(|w| matches!(w.kind, WheelKind::Castor { .. }))
-    {
-        return Some(format!(
-            "wheel `{}` is an actuated castor, which the dynamics do not cover, so this \
-             module has kinematics only",
-            w.name
-        ));
+    if let Err(e) = model_dsl::dynamics::check_supported(model) {
+        return Some(format!("{e}, so this module has kinematics only"));
     }
     if model.body.is_none() {
         return Some("the model has no `body` block, so this module has kinematics only".into());
@@ -96,14 +81,22 @@ pub fn generate(
     };
     let k = dynamics.eta.len();
     let na = actuated.len();
+    let nb = dynamics.angles.len();
+    let steered = dynamics.steered;
     let f = target.float_type();
     let k_lit = Literal::usize_unsuffixed(k);
+    let nb_lit = Literal::usize_unsuffixed(nb);
     let eta_names = &dynamics.eta;
+    let angle_names = &dynamics.angles;
     parts.items.extend(quote! {
         /// The number of mobility velocities `eta` (`delta_m`).
         pub const K: usize = #k_lit;
         /// The mobility velocities, in order (`Sigma`'s columns).
         pub const ETA_NAMES: [&str; K] = [#(#eta_names),*];
+        /// The number of angle states: steered and castor wheels.
+        pub const NB: usize = #nb_lit;
+        /// The angle states, in order (`State::angles`).
+        pub const ANGLE_NAMES: [&str; NB] = [#(#angle_names),*];
     });
     let eta = Vector {
         name: "eta",
@@ -115,13 +108,40 @@ pub fn generate(
         len: quote!(NA),
         symbols: &net,
     };
+    let angles = Vector {
+        name: "angles",
+        len: quote!(NB),
+        symbols: &dynamics.angles,
+    };
+    let steering = Vector {
+        name: "steering",
+        len: quote!(NB),
+        symbols: &dynamics.angle_rate_names,
+    };
+    // A steered robot's functions take the angles, and the bias and the
+    // accelerations its steering rates too.
+    let at: Vec<&Vector> = if steered { vec![&angles] } else { vec![] };
+    fn with<'v, 'a>(
+        first: &[&'v Vector<'a>],
+        rest: (&'v Vector<'a>, &'v Vector<'a>),
+        (steered, moving): (bool, bool),
+    ) -> Vec<&'v Vector<'a>> {
+        let mut v: Vec<&Vector> = first.to_vec();
+        if steered {
+            v.push(rest.0);
+            if moving {
+                v.push(rest.1);
+            }
+        }
+        v
+    }
 
     let kk = Shape::Matrix(k, quote!([[#f; K]; K]));
     parts.function(
         "mass_matrix",
         " `Sigma^T diag(m, m, J) Sigma`: the mass matrix of the dynamics in `eta` \
          (the paper's eq. 21, 24 generalised).",
-        &[],
+        &at,
         dynamics.mass_matrix.entries(),
         kk.clone(),
     )?;
@@ -135,7 +155,7 @@ pub fn generate(
     parts.function(
         "mass_matrix_inverse",
         " The inverse of `mass_matrix`, exact in the parameters.",
-        &[],
+        &at,
         inverse.entries(),
         kk,
     )?;
@@ -143,15 +163,16 @@ pub fn generate(
         "force_map",
         " `Sigma^T [d_1 .. d_na]`: the generalised force of a unit traction force on \
          each actuated wheel; its transpose maps `eta` to the rim speeds.",
-        &[],
+        &at,
         dynamics.force_map.entries(),
         Shape::Matrix(na, quote!([[#f; NA]; K])),
     )?;
     parts.function(
         "bias",
-        " The velocity terms `Sigma^T (omega x m v)` at `eta`: \
+        " The velocity terms `Sigma^T (omega x m v)` at `eta` (and for a steered robot \
+         `Sigma^T M (dSigma/dbeta_s zeta) eta`): \
          `mass_matrix eta_dot + bias = force_map (F - F_fr)`.",
-        &[&eta],
+        &with(&[&eta], (&angles, &steering), (steered, true)),
         &dynamics.bias,
         Shape::Vector(quote!([#f; K])),
     )?;
@@ -159,7 +180,7 @@ pub fn generate(
     parts.function(
         "body_velocity",
         " The robot-frame velocity `[x_dot_L, y_dot_L, phi_dot] = Sigma eta`.",
-        &[&eta],
+        &with(&[&eta], (&angles, &steering), (steered, false)),
         dynamics.sigma.mul(&eta_col).entries(),
         Shape::Vector(quote!([#f; 3])),
     )?;
@@ -174,7 +195,7 @@ pub fn generate(
     parts.function(
         "rim_speeds",
         " Each actuated wheel's rim speed `force_map^T eta` in m/s.",
-        &[&eta],
+        &with(&[&eta], (&angles, &steering), (steered, false)),
         &rims,
         Shape::Vector(quote!([#f; NA])),
     )?;
@@ -182,10 +203,61 @@ pub fn generate(
         "acceleration",
         " `eta_dot = mass_matrix^-1 (force_map net - bias)` for the net wheel forces \
          `net = F - F_fr` in N (the paper's eq. 21, 24 generalised), with no wheel stuck.",
-        &[&eta, &forces],
+        &with(&[&eta, &forces], (&angles, &steering), (steered, true)),
         &dynamics.acceleration,
         Shape::Vector(quote!([#f; K])),
     )?;
+    if nb > 0 {
+        parts.function(
+            "angle_rates",
+            " The angles' rates: a steered wheel's its steering rate, a coordinated one's \
+             from its condition, a castor's from its sliding row at `eta`.",
+            &[&eta, &angles, &steering],
+            &dynamics.angle_rates,
+            Shape::Vector(quote!([#f; NB])),
+        )?;
+    }
+    let coordinated = dynamics.angle_kinds.contains(&AngleKind::Coordinated);
+    if coordinated {
+        let mut entries: Vec<Expr> = dynamics
+            .coordination
+            .iter()
+            .map(|(g, _)| g.clone())
+            .collect();
+        entries.extend(dynamics.coordination.iter().map(|(_, slope)| slope.clone()));
+        parts.function(
+            "coordination",
+            " Per angle, a coordinated wheel's coordination condition (0 on it) and the \
+             condition's derivative by its angle; `0` and `1` for the other angles.",
+            &[&angles],
+            &entries,
+            Shape::Matrix(nb, quote!([[#f; NB]; 2])),
+        )?;
+        parts.function(
+            "coordination_start",
+            " Where a coordinated wheel's search for the root of its condition starts: \
+             its plane parallel to the first independent steered wheel's.",
+            &[&angles],
+            &dynamics.coordination_start,
+            Shape::Vector(quote!([#f; NB])),
+        )?;
+    }
+    let speed = match (&dynamics.forward_speed, steered) {
+        (Some((s, ds)), true) => {
+            let mut entries = vec![s.clone()];
+            entries.extend(ds.iter().cloned());
+            parts.function(
+                "forward_speed",
+                " `[s, ds/dbeta..]` with `x_dot_L = s eta_1`: the forward speed of the \
+                 reference point per unit `eta_1`, and its derivatives by the angles.",
+                &[&angles],
+                &entries,
+                Shape::Vector(quote!([#f; 1 + NB])),
+            )?;
+            true
+        }
+        _ => false,
+    };
     let radii: Vec<Expr> = model.actuated_wheels().map(|w| w.radius.clone()).collect();
     parts.function(
         "wheel_radii",
@@ -227,14 +299,19 @@ pub fn generate(
                 n if n == channels => Some(g.to_vec()),
                 _ => None,
             };
-            let alloc = if body_loop {
-                dynamics.force_map.pinv()
+            // A steered robot's body loop allocates by the least squares of
+            // its force map at its angles, which the stepping crate works
+            // out; its allocation is not a constant.
+            let alloc = if body_loop && steered {
+                Some(None)
+            } else if body_loop {
+                dynamics.force_map.pinv().map(Some)
             } else {
-                Some(SymMatrix::identity(na))
+                Some(Some(SymMatrix::identity(na)))
             };
             match (gains(&c.kp), gains(&c.ki), alloc) {
                 (Some(kp), Some(ki), Some(alloc)) => {
-                    parts.controller(channels, kp, ki, &c.force_limit, &alloc)?;
+                    parts.controller(channels, kp, ki, &c.force_limit, alloc.as_ref())?;
                     Some(body_loop)
                 }
                 (kp, _, alloc) => {
@@ -262,7 +339,24 @@ pub fn generate(
     let Parts {
         mut items, counts, ..
     } = parts;
-    items.extend(stepping(target, model.friction.is_some(), controller));
+    let independent: Vec<usize> = dynamics
+        .angle_kinds
+        .iter()
+        .enumerate()
+        .filter(|(_, kind)| **kind == AngleKind::Steered)
+        .map(|(i, _)| i)
+        .collect();
+    let features = Features {
+        friction: model.friction.is_some(),
+        controller,
+        steered,
+        angles: nb,
+        coordinated,
+        speed,
+        independent: &independent,
+        names: &dynamics.angles,
+    };
+    items.extend(stepping(target, &features));
     Ok(Some(Step {
         items,
         counts,
@@ -279,18 +373,37 @@ pub struct Step {
     pub notes: Vec<String>,
 }
 
+/// What the emitted step must handle for one robot.
+struct Features<'a> {
+    friction: bool,
+    /// `Some(true)` for a loop on the body velocities `eta`, `Some(false)`
+    /// on the rim speeds.
+    controller: Option<bool>,
+    /// The matrices move with the angles.
+    steered: bool,
+    /// The number of angle states.
+    angles: usize,
+    coordinated: bool,
+    /// The plant has `forward_speed`.
+    speed: bool,
+    /// The slots of the independent steered wheels among the angles.
+    independent: &'a [usize],
+    /// The angle states' names.
+    names: &'a [String],
+}
+
 /// The plant's implementation of `chassis_sim::Plant`, the robot, `State`,
-/// `Input`, `initial_state` and `step`. `controller` is `Some(true)` for a
-/// loop on the body velocities `eta`, `Some(false)` on the rim speeds.
-fn stepping(target: Target, friction: bool, controller: Option<bool>) -> TokenStream {
+/// `Input`, `initial_state` and `step`.
+fn stepping(target: Target, features: &Features) -> TokenStream {
     let f = target.float_type();
     let sim = format_ident!("{CRATE}");
+    let controller = features.controller;
     let nc = if controller.is_some() {
         quote!(NC)
     } else {
         quote!(0)
     };
-    let friction_laws = if friction {
+    let friction_laws = if features.friction {
         quote! {{
             let [mu_k, mu_s, mu_v, c_s] = friction_coefficients(p);
             Some(normal_loads(p).map(|normal| #sim::FrictionLaw { mu_k, mu_s, mu_v, c_s, normal }))
@@ -306,6 +419,11 @@ fn stepping(target: Target, friction: bool, controller: Option<bool>) -> TokenSt
             } else {
                 quote!(#sim::Measured::Wheels)
             };
+            let alloc = if body && features.steered {
+                quote!([[0.0; NC]; NA])
+            } else {
+                quote!(allocation(p))
+            };
             quote! {{
                 let [kp, ki] = pi_gains(p);
                 Some(#sim::Controller {
@@ -314,56 +432,282 @@ fn stepping(target: Target, friction: bool, controller: Option<bool>) -> TokenSt
                     kp,
                     ki,
                     limit: force_limit(p),
-                    alloc: allocation(p),
+                    alloc: #alloc,
                 })
             }}
         }
     };
-    let setpoint_variant = controller.is_some().then(|| {
-        quote! {
-            /// Closed loop: the PI loop tracks this constant setpoint (the
-            /// mobility velocities `eta` for `loop = body`, the rim speeds in
-            /// m/s for `loop = wheels`).
-            Setpoint([#f; NC]),
+    let kinds = features.names.iter().enumerate().map(|(i, _)| {
+        if features.independent.contains(&i) {
+            quote!(#sim::AngleKind::Steered)
+        } else if features.coordinated && !features.independent.contains(&i) && features.steered {
+            quote!(#sim::AngleKind::Coordinated)
+        } else {
+            quote!(#sim::AngleKind::Castor)
         }
     });
-    let setpoint_arm = controller
-        .is_some()
-        .then(|| quote!(Input::Setpoint(w) => #sim::Drive::Setpoint(w),));
+    let (a, s) = if features.steered {
+        (quote!(, angles), quote!(, angles, steering))
+    } else {
+        (quote!(), quote!())
+    };
+    let (angles_arg, steering_arg) = if features.steered {
+        (quote!(angles), quote!(steering))
+    } else {
+        (quote!(_angles), quote!(_steering))
+    };
+    let angle_rates = if features.angles > 0 {
+        quote!(angle_rates(self.0, eta, angles, steering))
+    } else {
+        quote!([])
+    };
+    let (rates_angles, rates_steering) = if features.angles > 0 {
+        (quote!(angles), quote!(steering))
+    } else {
+        (quote!(_angles), quote!(_steering))
+    };
+    let steered_const = features.steered.then(|| {
+        quote!(
+            const STEERED: bool = true;
+        )
+    });
+    let coordination = features.coordinated.then(|| {
+        quote! {
+            fn coordination(&self, angles: &[#f; NB]) -> ([#f; NB], [#f; NB]) {
+                let [g, slope] = coordination(self.0, angles);
+                (g, slope)
+            }
+        }
+    });
+    let speed = features.speed.then(|| {
+        quote! {
+            fn forward_speed(&self, angles: &[#f; NB]) -> Option<(#f, [#f; NB])> {
+                let s = forward_speed(self.0, angles);
+                Some((s[0], core::array::from_fn(|i| s[1 + i])))
+            }
+        }
+    });
+    let ns = features.independent.len();
+    let ns_lit = Literal::usize_unsuffixed(ns);
+    let steering_names: Vec<&String> = features
+        .independent
+        .iter()
+        .map(|&i| &features.names[i])
+        .collect();
+    // The steered robot's `Input` carries its independent steering angles
+    // at the step's start and end.
+    let steering_items = features.steered.then(|| {
+        quote! {
+            /// The number of independent steered wheels.
+            pub const NS: usize = #ns_lit;
+            /// The independent steering angles, in `Steering` order.
+            pub const STEERING: [&str; NS] = [#(#steering_names),*];
+
+            /// The independent steering angles (rad, `STEERING` order) at a
+            /// step's start and end, linear in between: steering is a
+            /// prescribed input.
+            #[derive(Clone, Copy, Debug, PartialEq)]
+            pub struct Steering {
+                pub start: [#f; NS],
+                pub end: [#f; NS],
+            }
+        }
+    });
+    let steering_field = features.steered.then(|| {
+        quote! {
+            /// The steering over the step.
+            steering: Steering,
+        }
+    });
+    let setpoint_variant = controller.is_some().then(|| {
+        if features.steered {
+            quote! {
+                /// Closed loop: the PI loop tracks this constant setpoint (the
+                /// mobility velocities `eta` for `loop = body`, the rim speeds in
+                /// m/s for `loop = wheels`).
+                Setpoint {
+                    setpoint: [#f; NC],
+                    /// The steering over the step.
+                    steering: Steering,
+                },
+            }
+        } else {
+            quote! {
+                /// Closed loop: the PI loop tracks this constant setpoint (the
+                /// mobility velocities `eta` for `loop = body`, the rim speeds in
+                /// m/s for `loop = wheels`).
+                Setpoint([#f; NC]),
+            }
+        }
+    });
+    let slots: Vec<Literal> = features
+        .independent
+        .iter()
+        .map(|&i| Literal::usize_unsuffixed(i))
+        .collect();
+    let js: Vec<Literal> = (0..ns).map(Literal::usize_unsuffixed).collect();
+    // Each variant builds its whole drive, so that a call for one variant
+    // knows the drive's kind where it is inlined.
+    let (inputs_ty, drive_body, input_methods) = if features.steered {
+        let setpoint_arm = controller.is_some().then(|| {
+            quote! {
+                Input::Setpoint { setpoint, .. } => #sim::Drive {
+                    inputs: #sim::SteeredRamp {
+                        forces: #sim::Ramp { start: [0.0; NA], end: [0.0; NA], duration: dt },
+                        steering: rates,
+                    },
+                    control: #sim::Control::Setpoint(setpoint),
+                },
+            }
+        });
+        let setpoint_steering = controller
+            .is_some()
+            .then(|| quote!(Input::Setpoint { steering, .. } => steering,));
+        (
+            quote!(#sim::SteeredRamp<#f, NA, NB>),
+            quote! {
+                let steering = self.steering();
+                let mut rates = [0.0; NB];
+                #(rates[#slots] = (steering.end[#js] - steering.start[#js]) / dt;)*
+                match *self {
+                    Input::Forces { start, end, .. } => #sim::Drive {
+                        inputs: #sim::SteeredRamp {
+                            forces: #sim::Ramp { start, end, duration: dt },
+                            steering: rates,
+                        },
+                        control: #sim::Control::Open,
+                    },
+                    #setpoint_arm
+                }
+            },
+            quote! {
+                /// The steering over the step.
+                #[must_use]
+                pub fn steering(&self) -> Steering {
+                    match *self {
+                        Input::Forces { steering, .. } => steering,
+                        #setpoint_steering
+                    }
+                }
+            },
+        )
+    } else {
+        let setpoint_arm = controller.is_some().then(|| {
+            quote! {
+                Input::Setpoint(w) => #sim::Drive {
+                    inputs: #sim::Ramp { start: [0.0; NA], end: [0.0; NA], duration: dt },
+                    control: #sim::Control::Setpoint(w),
+                },
+            }
+        });
+        (
+            quote!(#sim::Ramp<#f, NA>),
+            quote! {
+                match *self {
+                    Input::Forces { start, end } => #sim::Drive {
+                        inputs: #sim::Ramp { start, end, duration: dt },
+                        control: #sim::Control::Open,
+                    },
+                    #setpoint_arm
+                }
+            },
+            quote!(),
+        )
+    };
+    let (forces_pattern, setpoint_pattern) = if features.steered {
+        (quote!(Input::Forces { .. }), quote!(Input::Setpoint { .. }))
+    } else {
+        (quote!(Input::Forces { .. }), quote!(Input::Setpoint(_)))
+    };
+    let state = if features.steered {
+        quote!(&mut next)
+    } else {
+        quote!(s)
+    };
     let setpoint_step = controller
         .is_some()
-        .then(|| quote!(Input::Setpoint(_) => #sim::step(robot(p), s, input.drive(dt), dt),));
+        .then(|| quote!(#setpoint_pattern => #sim::step(robot(p), #state, input.drive(dt), dt),));
+    // The independent angles start where the input says, and a coordinated
+    // wheel's search for its root where its plane parallels the first one.
+    let start_angles = features.steered.then(|| {
+        quote! {
+            let steering = input.steering();
+            #(next.angles[#slots] = steering.start[#js];)*
+        }
+    });
+    let calls = quote! {
+        match input {
+            #forces_pattern => #sim::step(robot(p), #state, input.drive(dt), dt),
+            #setpoint_step
+        }
+    };
+    // A steered robot's step starts its independent angles where the input
+    // says, on a copy that replaces the state only if the step succeeds.
+    let stepped = if features.steered {
+        quote! {
+            let mut next = *s;
+            #start_angles
+            #calls?;
+            *s = next;
+            Ok(())
+        }
+    } else {
+        calls
+    };
+    let initial_angles = if features.steered {
+        let coordinate = features
+            .coordinated
+            .then(|| quote!(let angles = coordination_start(p, &angles);));
+        quote! {
+            let mut angles = [0.0; NB];
+            let steering = input.steering();
+            #(angles[#slots] = steering.start[#js];)*
+            #coordinate
+        }
+    } else {
+        quote!(let angles = [0.0; NB];)
+    };
     quote! {
         /// The dynamics at the parameters as the stepping algorithm
         /// (`chassis_sim`) reads them: the functions above.
         #[derive(Clone, Copy, Debug)]
         pub struct Dynamics<'a>(pub &'a Params);
 
-        impl #sim::Plant<#f, K, NA> for Dynamics<'_> {
-            fn mass_matrix(&self) -> [[#f; K]; K] {
-                mass_matrix(self.0)
+        impl #sim::Plant<#f, K, NA, NB> for Dynamics<'_> {
+            #steered_const
+            fn angle_kinds(&self) -> [#sim::AngleKind; NB] {
+                [#(#kinds),*]
             }
-            fn mass_matrix_inverse(&self) -> [[#f; K]; K] {
-                mass_matrix_inverse(self.0)
+            fn mass_matrix(&self, #angles_arg: &[#f; NB]) -> [[#f; K]; K] {
+                mass_matrix(self.0 #a)
             }
-            fn force_map(&self) -> [[#f; NA]; K] {
-                force_map(self.0)
+            fn mass_matrix_inverse(&self, #angles_arg: &[#f; NB]) -> [[#f; K]; K] {
+                mass_matrix_inverse(self.0 #a)
+            }
+            fn force_map(&self, #angles_arg: &[#f; NB]) -> [[#f; NA]; K] {
+                force_map(self.0 #a)
             }
             fn wheel_radii(&self) -> [#f; NA] {
                 wheel_radii(self.0)
             }
-            fn bias(&self, eta: &[#f; K]) -> [#f; K] {
-                bias(self.0, eta)
+            fn bias(&self, eta: &[#f; K], #angles_arg: &[#f; NB], #steering_arg: &[#f; NB]) -> [#f; K] {
+                bias(self.0, eta #s)
             }
-            fn body_velocity(&self, eta: &[#f; K]) -> [#f; 3] {
-                body_velocity(self.0, eta)
+            fn body_velocity(&self, eta: &[#f; K], #angles_arg: &[#f; NB]) -> [#f; 3] {
+                body_velocity(self.0, eta #a)
             }
-            fn rim_speeds(&self, eta: &[#f; K]) -> [#f; NA] {
-                rim_speeds(self.0, eta)
+            fn rim_speeds(&self, eta: &[#f; K], #angles_arg: &[#f; NB]) -> [#f; NA] {
+                rim_speeds(self.0, eta #a)
             }
-            fn acceleration(&self, eta: &[#f; K], net: &[#f; NA]) -> [#f; K] {
-                acceleration(self.0, eta, net)
+            fn acceleration(&self, eta: &[#f; K], net: &[#f; NA], #angles_arg: &[#f; NB], #steering_arg: &[#f; NB]) -> [#f; K] {
+                acceleration(self.0, eta, net #s)
             }
+            fn angle_rates(&self, eta: &[#f; K], #rates_angles: &[#f; NB], #rates_steering: &[#f; NB]) -> [#f; NB] {
+                let _ = eta;
+                #angle_rates
+            }
+            #coordination
+            #speed
         }
 
         /// The robot `step` runs at the parameters `p`: its dynamics, its
@@ -378,10 +722,12 @@ fn stepping(target: Target, friction: bool, controller: Option<bool>) -> TokenSt
         }
 
         /// The robot between steps: pose `[x, y, phi]`, `eta` (`ETA_NAMES`),
-        /// rolling angles (`ACTUATED_WHEELS`), the controller's integrals, and
-        /// the hybrid mode (stuck wheels, sliding directions, the PI loop's
-        /// saturation and holds). `initial_state` makes the first one.
-        pub type State = #sim::State<#f, K, NA, #nc>;
+        /// rolling angles (`ACTUATED_WHEELS`), the controller's integrals, the
+        /// angles (`ANGLE_NAMES`), and the hybrid mode (stuck wheels, sliding
+        /// directions, the PI loop's state). `initial_state` makes the first.
+        pub type State = #sim::State<#f, K, NA, #nc, NB>;
+
+        #steering_items
 
         /// What drives the robot during one step.
         #[derive(Clone, Copy, Debug, PartialEq)]
@@ -395,6 +741,7 @@ fn stepping(target: Target, friction: bool, controller: Option<bool>) -> TokenSt
                 start: [#f; NA],
                 /// Forces at the end of the step.
                 end: [#f; NA],
+                #steering_field
             },
             #setpoint_variant
         }
@@ -402,12 +749,11 @@ fn stepping(target: Target, friction: bool, controller: Option<bool>) -> TokenSt
         impl Input {
             /// The stepping algorithm's drive over a step of `dt` seconds.
             #[must_use]
-            pub fn drive(&self, dt: #f) -> #sim::Drive<#sim::Ramp<#f, NA>, #f, K, #nc> {
-                match *self {
-                    Input::Forces { start, end } => #sim::Drive::Forces(#sim::Ramp { start, end, duration: dt }),
-                    #setpoint_arm
-                }
+            pub fn drive(&self, dt: #f) -> #sim::Drive<#inputs_ty, #f, K, #nc> {
+                #drive_body
             }
+
+            #input_methods
         }
 
         /// The state at `pose` moving with the mobility velocities `eta`, the
@@ -416,7 +762,8 @@ fn stepping(target: Target, friction: bool, controller: Option<bool>) -> TokenSt
         /// at rest sticks unless holding it needs more than static friction.
         #[must_use]
         pub fn initial_state(p: &Params, pose: [#f; 3], eta: [#f; K], input: &Input) -> State {
-            #sim::initial_state(robot(p), input.drive(1.0), #sim::Initial { pose, eta })
+            #initial_angles
+            #sim::initial_state(robot(p), input.drive(1.0), #sim::Initial { pose, eta, angles })
         }
 
         /// Advances `s` by `dt` seconds under `input`: one classical RK4 step
@@ -428,11 +775,7 @@ fn stepping(target: Target, friction: bool, controller: Option<bool>) -> TokenSt
         /// algorithm from its own site, so that each copy is specialised for
         /// its drive.
         pub fn step(p: &Params, s: &mut State, input: &Input, dt: #f) -> Result<(), #sim::Error<#f>> {
-            // One call per kind of input, each specialised for its drive.
-            match input {
-                Input::Forces { .. } => #sim::step(robot(p), s, input.drive(dt), dt),
-                #setpoint_step
-            }
+            #stepped
         }
     }
 }
@@ -469,7 +812,7 @@ impl Parts<'_> {
         kp: Vec<Expr>,
         ki: Vec<Expr>,
         force_limit: &Expr,
-        alloc: &SymMatrix,
+        alloc: Option<&SymMatrix>,
     ) -> syn::Result<()> {
         let f = self.target.float_type();
         let nc = Literal::usize_unsuffixed(channels);
@@ -494,15 +837,19 @@ impl Parts<'_> {
             std::slice::from_ref(force_limit),
             Shape::Scalar(quote!(#f)),
         )?;
-        self.function(
-            "allocation",
-            " A channel output's share of each wheel's force: `pinv(force_map)` for \
-             `loop = body` (least-squares allocation of the generalised force), the \
-             identity for `loop = wheels`.",
-            &[],
-            alloc.entries(),
-            Shape::Matrix(channels, quote!([[#f; NC]; NA])),
-        )
+        match alloc {
+            Some(alloc) => self.function(
+                "allocation",
+                " A channel output's share of each wheel's force: `pinv(force_map)` for \
+                 `loop = body` (least-squares allocation of the generalised force), the \
+                 identity for `loop = wheels`.",
+                &[],
+                alloc.entries(),
+                Shape::Matrix(channels, quote!([[#f; NC]; NA])),
+            ),
+            // A steered robot's allocation moves with its angles.
+            None => Ok(()),
+        }
     }
 
     /// Emits `pub fn name(p: &Params, <vectors>) -> shape` computing

@@ -10,6 +10,18 @@ const PAPER: &str = include_str!("../../models/paper_diff_drive.chassis");
 const CAR: &str = include_str!("../../models/car.chassis");
 const MECANUM: &str = include_str!("../../models/mecanum4.chassis");
 const OMNI: &str = include_str!("../../models/omni3.chassis");
+/// A tricycle driven by its steered front wheel.
+const TRICYCLE_WITH_BODY: &str = "robot Trike {
+    params { r = 0.05, b = 0.1, L = 0.3, m = 1.5, J = 0.02, g = 9.81 }
+    wheels {
+        front: steered { alpha = 0, l = L, radius = r },
+        right: fixed { alpha = -pi/2, beta = pi, l = b, radius = r, actuated = false },
+        left: fixed { alpha = pi/2, beta = 0, l = b, radius = r, actuated = false },
+    }
+    body { mass = m, inertia = J }
+    friction { mu_k = 0.05, mu_s = 0.08, mu_v = 0.1, c_s = 20, normal = m * g / 2 }
+    controller { loop = body, kp = 3, ki = 15, force_limit = 3 }
+}";
 
 fn emit(src: &str, float: Float, math: Math) -> String {
     let options = Options {
@@ -38,8 +50,8 @@ fn the_paper_robot_has_the_step_surface() {
     for item in [
         "pub fn step(\n    p: &Params,\n    s: &mut State,\n    input: &Input,\n    dt: f64,\n) -> Result<(), chassis_sim::Error<f64>> {",
         "pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -> State",
-        "pub type State = chassis_sim::State<f64, K, NA, NC>;",
-        "impl chassis_sim::Plant<f64, K, NA> for Dynamics<'_> {",
+        "pub type State = chassis_sim::State<f64, K, NA, NC, NB>;",
+        "impl chassis_sim::Plant<f64, K, NA, NB> for Dynamics<'_> {",
         "pub fn robot(p: &Params) -> chassis_sim::Robot<Dynamics<'_>, f64, NA, NC> {",
         "pub enum Input {",
         "Setpoint([f64; NC]),",
@@ -112,14 +124,39 @@ fn a_wheel_loop_allocates_by_the_identity() {
 }
 
 #[test]
-fn a_steered_robot_has_kinematics_only_and_says_why() {
-    let code = std_f64(CAR);
+fn a_robot_without_body_has_kinematics_only_and_says_why() {
+    let code = std_f64(&CAR.replace("body {", "// body {"));
     assert!(!code.contains("pub fn step("));
-    assert!(!code.contains("pub struct State"));
+    assert!(!code.contains("pub type State"));
     assert!(code.contains(
-        "//! No `step`: wheel `front_right` is steered: dynamics exist only for robots without \
-         steered wheels, so this module has kinematics only."
+        "//! No `step`: the model has no `body` block, so this module has kinematics only."
     ));
+}
+
+/// A steered robot's functions take its angles, its bias and accelerations
+/// the steering rates too, and its `Input` carries the independent
+/// steering angles at the step's start and end.
+#[test]
+fn a_steered_robot_steps_with_its_angles() {
+    let src = TRICYCLE_WITH_BODY;
+    let code = std_f64(src);
+    for item in [
+        "pub const NB: usize = 1;",
+        "pub const NS: usize = 1;",
+        "pub const STEERING: [&str; NS] = [\"beta_front\"];",
+        "pub struct Steering {",
+        "const STEERED: bool = true;",
+        "Setpoint {\n        setpoint: [f64; NC],",
+    ] {
+        assert!(code.contains(item), "missing `{item}` in\n{code}");
+    }
+    assert!(function(&code, "mass_matrix")
+        .starts_with("pub fn mass_matrix(p: &Params, angles: &[f64; NB])"));
+    let bias = function(&code, "bias");
+    assert!(bias.contains("steering: &[f64; NB]"), "{bias}");
+    // The rate term of the moving basis: `Sigma^T M (dSigma/dbeta zeta) eta`.
+    assert!(bias.contains("steering[0]"), "{bias}");
+    assert!(function(&code, "angle_rates").contains("steering[0]"));
 }
 
 #[test]
@@ -147,7 +184,7 @@ fn gains_that_fit_no_channel_count_leave_open_loop_only() {
 fn f32_emits_f32_throughout() {
     let code = emit(PAPER, Float::F32, Math::Std);
     assert!(code.contains("    dt: f32,\n) -> Result<(), chassis_sim::Error<f32>> {"));
-    assert!(code.contains("impl chassis_sim::Plant<f32, K, NA> for Dynamics<'_> {"));
+    assert!(code.contains("impl chassis_sim::Plant<f32, K, NA, NB> for Dynamics<'_> {"));
     assert!(!code.contains("f64"), "f64 in\n{code}");
 }
 

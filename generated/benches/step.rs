@@ -89,6 +89,7 @@ fn paper_closed_loop(c: &mut Criterion) {
             pose: start.pose,
             velocity: InitialVelocity::Eta(start.eta.to_vec()),
         },
+        angles: Default::default(),
     };
     let config = SimConfig {
         duration: DT,

@@ -23,7 +23,7 @@
 //! - `discrete_kinematics`: 91 add, 166 mul, 15 div, 1 neg, 11 sin, 15 cos
 //! - `discrete_kinematics_jacobians`: 437 add, 810 mul, 52 div, 4 neg, 15 sin, 15 cos
 //!
-//! No `step`: wheel `front_right` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
+//! No `step`: the model has no `body` block, so this module has kinematics only.
 //!
 //! No `forward_kinematics`: the robot is steered or its actuated wheels do not determine its motion.
 

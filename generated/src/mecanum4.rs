@@ -556,6 +556,12 @@ pub const K: usize = 3;
 /// The mobility velocities, in order (`Sigma`'s columns).
 pub const ETA_NAMES: [&str; K] = ["v", "v_y", "omega"];
 
+/// The number of angle states: steered and castor wheels.
+pub const NB: usize = 0;
+
+/// The angle states, in order (`State::angles`).
+pub const ANGLE_NAMES: [&str; NB] = [];
+
 /// `Sigma^T diag(m, m, J) Sigma`: the mass matrix of the dynamics in `eta` (the paper's eq. 21, 24 generalised).
 #[must_use]
 pub fn mass_matrix(p: &Params) -> [[f64; K]; K] {
@@ -577,7 +583,7 @@ pub fn force_map(p: &Params) -> [[f64; NA]; K] {
     [[1.0, 1.0, 1.0, 1.0], [-1.0, 1.0, 1.0, -1.0], [t0, t1, t0, t1]]
 }
 
-/// The velocity terms `Sigma^T (omega x m v)` at `eta`: `mass_matrix eta_dot + bias = force_map (F - F_fr)`.
+/// The velocity terms `Sigma^T (omega x m v)` at `eta` (and for a steered robot `Sigma^T M (dSigma/dbeta_s zeta) eta`): `mass_matrix eta_dot + bias = force_map (F - F_fr)`.
 #[must_use]
 pub fn bias(p: &Params, eta: &[f64; K]) -> [f64; K] {
     let t0 = p.m * eta[2];
@@ -658,30 +664,53 @@ pub fn allocation(p: &Params) -> [[f64; NC]; NA] {
 #[derive(Clone, Copy, Debug)]
 pub struct Dynamics<'a>(pub &'a Params);
 
-impl chassis_sim::Plant<f64, K, NA> for Dynamics<'_> {
-    fn mass_matrix(&self) -> [[f64; K]; K] {
+impl chassis_sim::Plant<f64, K, NA, NB> for Dynamics<'_> {
+    fn angle_kinds(&self) -> [chassis_sim::AngleKind; NB] {
+        []
+    }
+    fn mass_matrix(&self, _angles: &[f64; NB]) -> [[f64; K]; K] {
         mass_matrix(self.0)
     }
-    fn mass_matrix_inverse(&self) -> [[f64; K]; K] {
+    fn mass_matrix_inverse(&self, _angles: &[f64; NB]) -> [[f64; K]; K] {
         mass_matrix_inverse(self.0)
     }
-    fn force_map(&self) -> [[f64; NA]; K] {
+    fn force_map(&self, _angles: &[f64; NB]) -> [[f64; NA]; K] {
         force_map(self.0)
     }
     fn wheel_radii(&self) -> [f64; NA] {
         wheel_radii(self.0)
     }
-    fn bias(&self, eta: &[f64; K]) -> [f64; K] {
+    fn bias(
+        &self,
+        eta: &[f64; K],
+        _angles: &[f64; NB],
+        _steering: &[f64; NB],
+    ) -> [f64; K] {
         bias(self.0, eta)
     }
-    fn body_velocity(&self, eta: &[f64; K]) -> [f64; 3] {
+    fn body_velocity(&self, eta: &[f64; K], _angles: &[f64; NB]) -> [f64; 3] {
         body_velocity(self.0, eta)
     }
-    fn rim_speeds(&self, eta: &[f64; K]) -> [f64; NA] {
+    fn rim_speeds(&self, eta: &[f64; K], _angles: &[f64; NB]) -> [f64; NA] {
         rim_speeds(self.0, eta)
     }
-    fn acceleration(&self, eta: &[f64; K], net: &[f64; NA]) -> [f64; K] {
+    fn acceleration(
+        &self,
+        eta: &[f64; K],
+        net: &[f64; NA],
+        _angles: &[f64; NB],
+        _steering: &[f64; NB],
+    ) -> [f64; K] {
         acceleration(self.0, eta, net)
+    }
+    fn angle_rates(
+        &self,
+        eta: &[f64; K],
+        _angles: &[f64; NB],
+        _steering: &[f64; NB],
+    ) -> [f64; NB] {
+        let _ = eta;
+        []
     }
 }
 
@@ -719,10 +748,10 @@ pub fn robot(p: &Params) -> chassis_sim::Robot<Dynamics<'_>, f64, NA, NC> {
 }
 
 /// The robot between steps: pose `[x, y, phi]`, `eta` (`ETA_NAMES`),
-/// rolling angles (`ACTUATED_WHEELS`), the controller's integrals, and
-/// the hybrid mode (stuck wheels, sliding directions, the PI loop's
-/// saturation and holds). `initial_state` makes the first one.
-pub type State = chassis_sim::State<f64, K, NA, NC>;
+/// rolling angles (`ACTUATED_WHEELS`), the controller's integrals, the
+/// angles (`ANGLE_NAMES`), and the hybrid mode (stuck wheels, sliding
+/// directions, the PI loop's state). `initial_state` makes the first.
+pub type State = chassis_sim::State<f64, K, NA, NC, NB>;
 
 /// What drives the robot during one step.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -752,13 +781,25 @@ impl Input {
     ) -> chassis_sim::Drive<chassis_sim::Ramp<f64, NA>, f64, K, NC> {
         match *self {
             Input::Forces { start, end } => {
-                chassis_sim::Drive::Forces(chassis_sim::Ramp {
-                    start,
-                    end,
-                    duration: dt,
-                })
+                chassis_sim::Drive {
+                    inputs: chassis_sim::Ramp {
+                        start,
+                        end,
+                        duration: dt,
+                    },
+                    control: chassis_sim::Control::Open,
+                }
             }
-            Input::Setpoint(w) => chassis_sim::Drive::Setpoint(w),
+            Input::Setpoint(w) => {
+                chassis_sim::Drive {
+                    inputs: chassis_sim::Ramp {
+                        start: [0.0; NA],
+                        end: [0.0; NA],
+                        duration: dt,
+                    },
+                    control: chassis_sim::Control::Setpoint(w),
+                }
+            }
         }
     }
 }
@@ -769,10 +810,15 @@ impl Input {
 /// at rest sticks unless holding it needs more than static friction.
 #[must_use]
 pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -> State {
+    let angles = [0.0; NB];
     chassis_sim::initial_state(
         robot(p),
         input.drive(1.0),
-        chassis_sim::Initial { pose, eta },
+        chassis_sim::Initial {
+            pose,
+            eta,
+            angles,
+        },
     )
 }
 

@@ -23,7 +23,7 @@
 //! - `discrete_kinematics`: 29 add, 47 mul, 7 div, 3 neg, 7 sin, 7 cos
 //! - `discrete_kinematics_jacobians`: 88 add, 159 mul, 20 div, 17 neg, 7 sin, 7 cos
 //!
-//! No `step`: wheel `front` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
+//! No `step`: the model has no `body` block, so this module has kinematics only.
 //!
 //! No `forward_kinematics`: the robot is steered or its actuated wheels do not determine its motion.
 

@@ -23,7 +23,7 @@
 //! - `discrete_kinematics`: 38 add, 71 mul, 6 div, 0 neg, 10 sin, 10 cos
 //! - `discrete_kinematics_jacobians`: 169 add, 325 mul, 18 div, 2 neg, 16 sin, 13 cos
 //!
-//! No `step`: wheel `front` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
+//! No `step`: the model has no `body` block, so this module has kinematics only.
 //!
 //! No `forward_kinematics`: the robot is steered or its actuated wheels do not determine its motion.
 

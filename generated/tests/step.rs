@@ -24,6 +24,7 @@ fn evaluator(runtime: &Runtime, drive: Drive, duration: f64) -> Trajectory {
         drive,
         friction: runtime.friction.clone(),
         initial: InitialState::default(),
+        angles: Default::default(),
     };
     let config = SimConfig {
         duration,

@@ -1,6 +1,6 @@
-//! The symbolic dynamics of a robot with constant admissible motions
-//! (`delta_s = 0`): Newton-Euler of the rigid body projected on the admissible
-//! velocities (Kane's method), paper eq. (20)-(24) generalised.
+//! The symbolic dynamics of a robot: Newton-Euler of the rigid body
+//! projected on the admissible velocities (Kane's method), paper eq.
+//! (20)-(24) generalised, for robots with steered and castor wheels too.
 //!
 //! With the robot-frame velocity `xi_dot_L = Sigma eta` and the body's
 //! reference point at its centre of mass, Newton-Euler in the robot frame
@@ -17,12 +17,24 @@
 //! For the paper's differential drive (`Sigma = [[1,0],[0,0],[0,1]]`,
 //! `eta = [v, omega]`, `d_R = [1, 0, b]`, `d_L = [1, 0, -b]`) this is exactly
 //! `v_dot = (F_R + F_L)/m` (eq. 21) and `omega_dot = b (F_R - F_L)/J` (eq. 24).
+//!
+//! A steered robot's `Sigma(beta_s)` turns with its independent steering
+//! angles, so `xi_ddot_L = Sigma eta_dot + (dSigma/dbeta_s zeta) eta` with the
+//! steering rates `zeta = beta_s_dot` (conventions.md, "Dynamics of steered
+//! and castor robots"): the bias gains `Sigma^T M (dSigma/dbeta_s zeta) eta`,
+//! and the wheels' rolling directions `d_i(beta)` turn with their angles.
+//! Steering is a prescribed input; a coordinated wheel's angle follows from
+//! its condition, `beta_k_dot = -(dg/dbeta_s zeta) / (dg/dbeta_k)`; a castor's
+//! is a passive state driven by its sliding row,
+//! `beta_c_dot = -(row_c . Sigma eta) / d`.
 
 use crate::expr::Expr;
 use crate::model::{Model, WheelKind};
-use crate::sym::build::{div, mul, neg, sub};
+use crate::sym::build::{add, div, mul, neg, sub};
+use crate::sym::diff::derivative;
 use crate::sym::normal::{canonical, is_zero};
 use crate::sym::SymMatrix;
+pub use chassis_sim::AngleKind;
 
 /// A robot's dynamics in its mobility coordinates `eta`.
 ///
@@ -53,25 +65,36 @@ pub struct Dynamics {
     /// none. Empty when the model has no `friction` block (no friction, so no
     /// load is needed).
     pub normal_loads: Vec<Expr>,
+    /// The angle states: `beta_<w>` of every steered and castor wheel, in
+    /// declaration order (the derivation's coordinates' order).
+    pub angles: Vec<String>,
+    pub angle_kinds: Vec<AngleKind>,
+    /// Per angle, the symbol of its rate `beta_<w>_dot`: the steering rates
+    /// of the independent wheels are the inputs `bias` and `acceleration`
+    /// read.
+    pub angle_rate_names: Vec<String>,
+    /// Per angle, its rate in `eta`, the angles and the steering rates: a
+    /// steered wheel's own symbol, a coordinated wheel's from its
+    /// condition, a castor's from its sliding row.
+    pub angle_rates: Vec<Expr>,
+    /// Per angle: a coordinated wheel's condition and the condition's
+    /// derivative by its angle; `0, 1` for the others.
+    pub coordination: Vec<(Expr, Expr)>,
+    /// Per angle: where a coordinated wheel's search for the root of its
+    /// condition starts, its plane parallel to the first independent steered
+    /// wheel's; the angle itself for the others.
+    pub coordination_start: Vec<Expr>,
+    /// Whether `Sigma` or an actuated wheel's rolling direction depends on
+    /// the angles: the matrices move with the steering.
+    pub steered: bool,
+    /// One mobility velocity: `s` with `x_dot_L = s eta_1`, the forward
+    /// speed of the reference point, and its derivative by each angle.
+    pub forward_speed: Option<(Expr, Vec<Expr>)>,
 }
 
-/// Whether `model` has dynamics: no steered wheel (`delta_s = 0`, so
-/// `Sigma` is constant) and no actuated castor. The error names the wheel.
+/// Whether `model`'s dynamics are covered: every wheel set but an actuated
+/// castor. The error names the wheel.
 pub fn check_supported(model: &Model) -> syn::Result<()> {
-    if let Some(w) = model
-        .wheels
-        .iter()
-        .find(|w| matches!(w.kind, WheelKind::Steered))
-    {
-        return Err(syn::Error::new(
-            w.span,
-            format!(
-                "dynamics for steered robots is not supported yet (wheel `{}` is steered); \
-                 `chassis derive` gives its kinematics",
-                w.name
-            ),
-        ));
-    }
     if let Some(w) = model
         .actuated_wheels()
         .find(|w| matches!(w.kind, WheelKind::Castor { .. }))
@@ -95,18 +118,129 @@ pub fn net_force_symbol(wheel: &str) -> String {
     format!("F_{wheel}")
 }
 
-/// The dynamics of `model` from its `derivation`: [`derive_dynamics`] over
-/// its `Sigma` and the rolling rows of its actuated wheels, in declaration
-/// order.
+/// The dynamics of `model` from its `derivation`: over its `Sigma` and the
+/// rolling rows of its actuated wheels, in declaration order, with its angle
+/// states (steered and castor wheels) and, for a steered robot, the rate
+/// term of its moving basis.
 pub fn dynamics_of(model: &Model, derivation: &crate::Derivation) -> syn::Result<Dynamics> {
+    check_supported(model)?;
     let actuated: Vec<String> = model.actuated_wheels().map(|w| w.name.clone()).collect();
-    derive_dynamics(
+    let sigma = &derivation.sigma.matrix;
+    let eta = &derivation.sigma.cols;
+    let angles: Vec<String> = model
+        .wheels
+        .iter()
+        .filter(|w| w.kind.has_beta_state())
+        .map(|w| w.beta_state())
+        .collect();
+    let rate_name = |beta: &str| format!("{beta}_dot");
+    let kind_of = |beta: &String| {
+        if derivation.coordinated_steering.contains(beta) {
+            AngleKind::Coordinated
+        } else if derivation.independent_steering.contains(beta) {
+            AngleKind::Steered
+        } else {
+            AngleKind::Castor
+        }
+    };
+    let angle_kinds: Vec<AngleKind> = angles.iter().map(kind_of).collect();
+    let steering: Vec<(String, Expr)> = derivation
+        .independent_steering
+        .iter()
+        .map(|b| (b.clone(), Expr::sym(rate_name(b))))
+        .collect();
+    // A coordinated wheel's rate from its condition `g(beta_s, beta_k) = 0`.
+    let mut coordination = Vec::new();
+    let mut rates: Vec<(String, Expr)> = steering.clone();
+    for (beta, g) in derivation
+        .coordinated_steering
+        .iter()
+        .zip(&derivation.steering_coordination)
+    {
+        let slope = canonical(&derivative(g, beta));
+        let push = steering.iter().fold(Expr::zero(), |acc, (b, zeta)| {
+            add(&acc, &mul(&derivative(g, b), zeta))
+        });
+        rates.push((beta.clone(), canonical(&div(&neg(&push), &slope))));
+        coordination.push((beta.clone(), canonical(g), slope));
+    }
+    let mut dynamics = derive_moving(
         model,
-        &derivation.sigma.matrix,
-        &derivation.sigma.cols,
+        sigma,
+        eta,
         &derivation.rolling_rows.matrix,
         &actuated,
-    )
+        &rates,
+    )?;
+    let eta_col = SymMatrix::new(eta.len(), 1, eta.iter().map(Expr::sym).collect());
+    let velocity = sigma.mul(&eta_col);
+    let first_steered = derivation
+        .independent_steering
+        .first()
+        .and_then(|b| model.wheels.iter().find(|w| &w.beta_state() == b));
+    for (beta, kind) in angles.iter().zip(&angle_kinds) {
+        let wheel = model
+            .wheels
+            .iter()
+            .find(|w| &w.beta_state() == beta)
+            .expect("an angle state is a wheel's");
+        let (rate, condition, start) = match kind {
+            AngleKind::Steered => (Expr::sym(rate_name(beta)), None, Expr::sym(beta)),
+            AngleKind::Coordinated => {
+                let rate = rates
+                    .iter()
+                    .find(|(b, _)| b == beta)
+                    .map(|(_, r)| r.clone());
+                let (_, g, slope) = coordination
+                    .iter()
+                    .find(|(b, _, _)| b == beta)
+                    .expect("a coordinated angle has a condition");
+                let start = match first_steered {
+                    Some(s) => canonical(&sub(
+                        &add(&model.inline_params(&s.alpha), &s.beta()),
+                        &model.inline_params(&wheel.alpha),
+                    )),
+                    None => Expr::sym(beta),
+                };
+                (
+                    rate.expect("a coordinated angle has a rate"),
+                    Some((g.clone(), slope.clone())),
+                    start,
+                )
+            }
+            AngleKind::Castor => {
+                let c = crate::wheel::constraints(model, wheel);
+                let sliding = c.sliding.expect("a castor has a sliding row");
+                let d = sliding
+                    .steering_rate
+                    .expect("a castor's sliding row has its offset");
+                let along = (0..3).fold(Expr::zero(), |acc, i| {
+                    add(&acc, &mul(&sliding.row[i], velocity.get(i, 0)))
+                });
+                (canonical(&div(&neg(&along), &d)), None, Expr::sym(beta))
+            }
+        };
+        dynamics.angle_rates.push(rate);
+        dynamics
+            .coordination
+            .push(condition.unwrap_or((Expr::zero(), Expr::one())));
+        dynamics.coordination_start.push(start);
+    }
+    let moves = |e: &Expr| angles.iter().any(|b| e.mentions(b));
+    dynamics.steered =
+        sigma.entries().iter().any(moves) || dynamics.force_map.entries().iter().any(moves);
+    dynamics.angle_rate_names = angles.iter().map(|b| rate_name(b)).collect();
+    dynamics.angle_kinds = angle_kinds;
+    if eta.len() == 1 {
+        let s = canonical(sigma.get(0, 0));
+        let ds = angles
+            .iter()
+            .map(|b| canonical(&derivative(&s, b)))
+            .collect();
+        dynamics.forward_speed = Some((s, ds));
+    }
+    dynamics.angles = angles;
+    Ok(dynamics)
 }
 
 /// Derives the dynamics of `model` over the admissible motions `sigma`
@@ -124,6 +258,20 @@ pub fn derive_dynamics(
     eta: &[String],
     rolling_rows: &SymMatrix,
     actuated: &[String],
+) -> syn::Result<Dynamics> {
+    derive_moving(model, sigma, eta, rolling_rows, actuated, &[])
+}
+
+/// [`derive_dynamics`] with `Sigma` moving: each `(angle, rate)` of `rates`
+/// is an angle `Sigma` may depend on and its rate, which the bias's term
+/// `Sigma^T M (dSigma/dt) eta` reads.
+fn derive_moving(
+    model: &Model,
+    sigma: &SymMatrix,
+    eta: &[String],
+    rolling_rows: &SymMatrix,
+    actuated: &[String],
+    rates: &[(String, Expr)],
 ) -> syn::Result<Dynamics> {
     let err = |message: String| syn::Error::new(model.name_span, message);
     let body = model.body.as_ref().ok_or_else(|| {
@@ -184,8 +332,14 @@ pub fn derive_dynamics(
         1,
         vec![neg(&mul(&m_omega, vy)), mul(&m_omega, vx), Expr::zero()],
     );
+    let sigma_rate = sigma.map(|e| {
+        rates.iter().fold(Expr::zero(), |acc, (beta, rate)| {
+            add(&acc, &mul(&derivative(e, beta), rate))
+        })
+    });
+    let turning = inertia.mul(&sigma_rate.mul(&eta_col));
     let bias: Vec<Expr> = sigma_t
-        .mul(&coriolis)
+        .mul(&coriolis.add(&turning))
         .entries()
         .iter()
         .map(canonical)
@@ -218,6 +372,14 @@ pub fn derive_dynamics(
         bias,
         acceleration,
         normal_loads,
+        angles: Vec::new(),
+        angle_kinds: Vec::new(),
+        angle_rate_names: Vec::new(),
+        angle_rates: Vec::new(),
+        coordination: Vec::new(),
+        coordination_start: Vec::new(),
+        steered: false,
+        forward_speed: None,
     })
 }
 

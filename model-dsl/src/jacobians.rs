@@ -267,7 +267,11 @@ impl SlippingMode {
 /// or `None` when it has no dynamics (no `body` block, a steered wheel, an
 /// actuated castor).
 pub fn slipping_mode(model: &Model, derivation: &Derivation) -> syn::Result<Option<SlippingMode>> {
-    if model.body.is_none() || dynamics::check_supported(model).is_err() {
+    let steered = model
+        .wheels
+        .iter()
+        .any(|w| matches!(w.kind, crate::model::WheelKind::Steered));
+    if model.body.is_none() || steered || dynamics::check_supported(model).is_err() {
         return Ok(None);
     }
     let wheels: Vec<String> = model.actuated_wheels().map(|w| w.name.clone()).collect();

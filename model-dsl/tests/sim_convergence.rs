@@ -18,6 +18,7 @@ fn open_loop(friction: bool) -> Scenario {
         drive: Drive::OpenLoop(vec![wheel(0.5), wheel(0.45)]),
         friction: friction.then(|| vec![law, law]),
         initial: InitialState::default(),
+        angles: Default::default(),
     }
 }
 

@@ -15,6 +15,7 @@ fn coast() -> Scenario {
         drive: Drive::OpenLoop(vec![Vec::new(), Vec::new()]),
         friction: None,
         initial: InitialState::default(),
+        angles: Default::default(),
     }
 }
 

@@ -33,6 +33,7 @@ fn run(drive: Drive, friction: bool, velocity: InitialVelocity, config: &SimConf
             pose: [0.0; 3],
             velocity,
         },
+        angles: Default::default(),
     };
     simulate(&paper_robot(), &scenario, config).expect("simulation runs")
 }
@@ -262,6 +263,7 @@ fn omni_bias_keeps_the_world_velocity() {
             pose: [0.0; 3],
             velocity: InitialVelocity::Eta(vec![vx, 0.0, omega]),
         },
+        angles: Default::default(),
     };
     let traj = simulate(&plant, &scenario, &tight(3.0, 0.1)).unwrap();
     for s in &traj.samples {
@@ -295,6 +297,7 @@ fn omni_coast_down_stops_for_good() {
                 pose: [0.0; 3],
                 velocity: InitialVelocity::Eta(vec![0.3, -0.2, 1.0]),
             },
+            angles: Default::default(),
         };
         let traj = simulate(&plant, &scenario, &tight(3.0, 0.01)).unwrap();
         let last = traj.samples.last().unwrap();
@@ -543,6 +546,7 @@ fn stribeck_friction_holds_at_rest_but_not_in_motion() {
             pose: [0.0; 3],
             velocity,
         },
+        angles: Default::default(),
     };
     let config = tight(40.0, 0.5);
     let rest = simulate(&paper_robot(), &scenario(InitialVelocity::Rest), &config).unwrap();

@@ -75,15 +75,21 @@ fn weighted<F: Real>(w: &[f64], k: &[F; 7], count: usize) -> F {
 /// entries the mode integrates (`sizes`, in the order pose, `z`, rolling
 /// angles, integrals); a step is acceptable when it is `<= 1`.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn dopri_step<F: Real, const K: usize, const NA: usize, const NC: usize>(
-    f: &impl Rates<F, K, NA, NC>,
+pub(crate) fn dopri_step<
+    F: Real,
+    const K: usize,
+    const NA: usize,
+    const NC: usize,
+    const NB: usize,
+>(
+    f: &impl Rates<F, K, NA, NC, NB>,
     t: F,
-    y: &Reduced<F, K, NA, NC>,
+    y: &Reduced<F, K, NA, NC, NB>,
     h: F,
     rtol: F,
     atol: F,
     sizes: Sizes,
-) -> (Reduced<F, K, NA, NC>, F) {
+) -> (Reduced<F, K, NA, NC, NB>, F) {
     let mut k = [Reduced::ZERO; 7];
     for s in 0..7 {
         let tmp = y.combine(&k, |y, ks| y + h * weighted(&A[s], &ks, s));

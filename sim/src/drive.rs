@@ -1,15 +1,27 @@
-//! What drives the robot during a stretch of steps.
+//! What drives the robot during a stretch of steps: the inputs given in
+//! time (open-loop forces, steering) and the control that closes the loop.
 
 use crate::real::Real;
 
-/// Open-loop traction forces as a function of time.
-pub trait Forces<F, const NA: usize> {
-    /// Each actuated wheel's traction force in N at time `t` (s).
-    fn at(&self, t: F) -> [F; NA];
+/// The inputs given in time.
+pub trait Inputs<F: Real, const NA: usize, const NB: usize> {
+    /// Each actuated wheel's traction force in N at time `t` (s); read in
+    /// open loop only.
+    fn forces(&self, t: F) -> [F; NA];
+
+    /// The steering rates (rad/s) of the independent steered wheels at `t`,
+    /// in their slots of the angle states ([`Plant::angle_kinds`]), 0 in
+    /// every other slot. Steering is a prescribed kinematic input.
+    ///
+    /// [`Plant::angle_kinds`]: crate::Plant::angle_kinds
+    fn steering(&self, _t: F) -> [F; NB] {
+        [F::ZERO; NB]
+    }
 }
 
 /// Forces linear in time from `start` at `t = 0` to `end` at `t = duration`:
-/// one step of a piecewise-linear input whose knots fall on step ends.
+/// one step of a piecewise-linear input whose knots fall on step ends; no
+/// steering.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ramp<F, const NA: usize> {
     pub start: [F; NA],
@@ -17,7 +29,7 @@ pub struct Ramp<F, const NA: usize> {
     pub duration: F,
 }
 
-impl<F: Real, const NA: usize> Forces<F, NA> for Ramp<F, NA> {
+impl<F: Real, const NA: usize> Ramp<F, NA> {
     #[inline(always)]
     fn at(&self, t: F) -> [F; NA] {
         let mut force = [F::ZERO; NA];
@@ -28,17 +40,56 @@ impl<F: Real, const NA: usize> Forces<F, NA> for Ramp<F, NA> {
     }
 }
 
-/// What drives the robot: open-loop forces `S`, the internal PI loop with a
-/// setpoint, or the ideal kinematic model.
+impl<F: Real, const NA: usize, const NB: usize> Inputs<F, NA, NB> for Ramp<F, NA> {
+    #[inline(always)]
+    fn forces(&self, t: F) -> [F; NA] {
+        self.at(t)
+    }
+}
+
+/// A [`Ramp`] of the forces with the independent steering angles linear
+/// over the step too: their rates are constant.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Drive<S, F, const K: usize, const NC: usize> {
-    /// Traction forces given in time; the integrators hold.
-    Forces(S),
+pub struct SteeredRamp<F, const NA: usize, const NB: usize> {
+    pub forces: Ramp<F, NA>,
+    /// The steering rates in the independent steered wheels' slots.
+    pub steering: [F; NB],
+}
+
+impl<F: Real, const NA: usize, const NB: usize> Inputs<F, NA, NB> for SteeredRamp<F, NA, NB> {
+    #[inline(always)]
+    fn forces(&self, t: F) -> [F; NA] {
+        self.forces.at(t)
+    }
+
+    #[inline(always)]
+    fn steering(&self, _t: F) -> [F; NB] {
+        self.steering
+    }
+}
+
+/// What closes the loop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Control<F, const K: usize, const NC: usize> {
+    /// Open loop: the inputs' traction forces; the integrators hold.
+    Open,
     /// The internal PI loop tracking a constant setpoint: the mobility
     /// velocities `eta` for a body loop, the rim speeds (m/s) of the actuated
     /// wheels for a wheel loop.
     Setpoint([F; NC]),
+    /// The body loop of a robot with one mobility velocity tracking the
+    /// forward speed (m/s) of the reference point: the setpoint of `eta` is
+    /// this speed converted through `Sigma` at each instant
+    /// ([`Plant::forward_speed`](crate::Plant::forward_speed)).
+    Speed(F),
     /// The ideal kinematic model: `eta` is these velocities, no forces, no
     /// friction.
     Kinematic([F; K]),
+}
+
+/// What drives the robot: the inputs given in time and the control.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Drive<S, F, const K: usize, const NC: usize> {
+    pub inputs: S,
+    pub control: Control<F, K, NC>,
 }

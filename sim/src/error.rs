@@ -20,6 +20,10 @@ pub enum Error<F = f64> {
     EventNotFinite { t: F },
     /// Dormand-Prince's step size underflowed.
     StepUnderflow { t: F },
+    /// A coordinated steered wheel's condition has no root near its angle
+    /// (`angle`: its slot among the angle states): Newton's method did not
+    /// converge.
+    Coordination { angle: usize, t: F },
 }
 
 impl<F: fmt::Display> fmt::Display for Error<F> {
@@ -44,6 +48,11 @@ impl<F: fmt::Display> fmt::Display for Error<F> {
                 write!(f, "an event function is not finite at t = {t} s")
             }
             Error::StepUnderflow { t } => write!(f, "the step size underflowed at t = {t} s"),
+            Error::Coordination { angle, t } => write!(
+                f,
+                "the coordination condition of angle {angle} has no root near its angle at t = {t} s"
+            ),
+
         }
     }
 }

@@ -38,6 +38,20 @@
 //! with zero net excitation needs zero force and stays put, so modes do not
 //! chatter.
 //!
+//! # Steered robots
+//!
+//! A steered robot's `Sigma(beta_s)`, mass matrix and force map change with
+//! its angles, so the matrices of a mode with a stuck wheel are worked out
+//! at the angles of each evaluation. Its free modes take the plant's
+//! straight-line accelerations, whose bias carries the moving basis' rate
+//! term. With one mobility velocity, as for every car, tricycle and
+//! bicycle, a stuck set holds the robot still (`eta = 0` exactly), however
+//! it steers. A stuck set that leaves a steered robot partly free (two
+//! mobility velocities, one of them stopped) has a reduced basis that turns
+//! with the steering; its basis is worked out at each evaluation's angles
+//! and its rate left out, which is exact only while the steering stands
+//! still.
+//!
 //! A mode switch decides on the state its event was found on: when the
 //! stuck set does not change, the reduced state is kept as it is, and the
 //! new mode's event offsets are measured on the very state it starts from.
@@ -56,27 +70,44 @@
 //! instant, cover every stick/slip combination of any number of wheels
 //! (one wheel pivoting about the other included), and the located events
 //! keep the integration error of the smooth pieces.
-
-use crate::drive::{Drive, Forces};
+use crate::drive::{Control, Drive, Inputs};
+use crate::error::Error;
 use crate::friction::{self, FrictionLaw};
 use crate::linalg::{dot, invert, orthonormal_basis};
-use crate::pi_loop::{Controller, Measured, PiMode};
-use crate::plant::Plant;
+use crate::pi_loop::{held_rates, saturation_value, Controller, Loop, Measured, PiMode};
+use crate::plant::{AngleKind, Plant};
 use crate::real::Real;
 use crate::state::{Full, Reduced, Sizes};
 
 /// The robot with its friction, its controller and its drive, and the
-/// constant matrices of its dynamics read once.
+/// constant matrices of its dynamics read once (a steered robot's at its
+/// angles when they are needed).
 #[derive(Clone, Debug)]
-pub(crate) struct System<F, P, S, const K: usize, const NA: usize, const NC: usize> {
+pub(crate) struct System<F, P, S, const K: usize, const NA: usize, const NC: usize, const NB: usize>
+{
     pub plant: P,
     mass: [[F; K]; K],
     mass_inv: [[F; K]; K],
     map: [[F; NA]; K],
     radius: [F; NA],
+    kinds: [AngleKind; NB],
     friction: Option<[friction::Forces<F>; NA]>,
     controller: Option<Controller<F, NA, NC>>,
     pub drive: Drive<S, F, K, NC>,
+}
+
+/// The matrices of a mode's reduced dynamics.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Reduction<F, const K: usize, const NA: usize> {
+    /// `N_S` (`k x m`, the first `m` columns), orthonormal.
+    basis: [[F; K]; K],
+    pub m: usize,
+    /// `(N^T M N)^-1 N^T` (`m x k`).
+    reduced: [[F; K]; K],
+    /// `pinv(C_S M^-1 C_S^T) C_S M^-1` (`ns x k`).
+    hold_map: [[F; K]; NA],
+    /// The rank of the stuck rows `C_S`.
+    rank: usize,
 }
 
 /// One mode: stuck set, sliding directions, controller state, and the
@@ -96,15 +127,9 @@ pub(crate) struct Mode<F, const K: usize, const NA: usize, const NC: usize> {
     /// The stuck wheels, `ns` of them.
     stuck_idx: [usize; NA],
     pub ns: usize,
-    /// `N_S` (`k x m`, the first `m` columns), orthonormal.
-    basis: [[F; K]; K],
-    pub m: usize,
-    /// `(N^T M N)^-1 N^T` (`m x k`).
-    reduced: [[F; K]; K],
-    /// `pinv(C_S M^-1 C_S^T) C_S M^-1` (`ns x k`).
-    hold_map: [[F; K]; NA],
-    /// The rank of the stuck rows `C_S`.
-    rank: usize,
+    /// At the angles the mode began at; a steered robot's are worked out
+    /// again at each evaluation's angles.
+    pub reduction: Reduction<F, K, NA>,
 }
 
 impl<F: Real, const K: usize, const NA: usize, const NC: usize> Mode<F, K, NA, NC> {
@@ -119,10 +144,10 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Mode<F, K, NA, N
 /// The mode a switch comes from: its stuck set, its sliding directions,
 /// the reduced state in it and its controller mode (no state and no
 /// controller mode at the start of a run).
-pub(crate) struct Origin<'a, F, const K: usize, const NA: usize, const NC: usize> {
+pub(crate) struct Origin<'a, F, const K: usize, const NA: usize, const NC: usize, const NB: usize> {
     pub stuck: &'a [bool; NA],
     pub dir: &'a [F; NA],
-    pub y: Option<&'a Reduced<F, K, NA, NC>>,
+    pub y: Option<&'a Reduced<F, K, NA, NC, NB>>,
     pub pi: Option<&'a PiMode<F, NA, NC>>,
 }
 
@@ -139,11 +164,13 @@ pub(crate) struct Point<F, const K: usize, const NA: usize, const NC: usize> {
     /// force `B (F - F_fr)_free - bias`.
     general: [F; K],
     /// Per wheel sliding along its limit: `(d_hold, d_int)` of
-    /// `Controller::slide_rates`.
+    /// `Loop::slide_rates`.
     slide: [(F, F); NA],
     /// Per wheel: the fraction of their errors its held channels integrate
     /// while it slides.
     lambda: [F; NA],
+    /// Closed loop: the force limit.
+    limit: F,
 }
 
 /// The event functions of a mode, each `>= 0` inside it; `+inf` where a
@@ -220,11 +247,15 @@ pub(crate) struct Fired<const NA: usize, const NC: usize> {
     slide_end: [bool; NA],
 }
 
-impl<F, P, S, const K: usize, const NA: usize, const NC: usize> System<F, P, S, K, NA, NC>
+/// Newton iterations the coordination of a steered wheel may take.
+const COORDINATION_ITERATIONS: usize = 32;
+
+impl<F, P, S, const K: usize, const NA: usize, const NC: usize, const NB: usize>
+    System<F, P, S, K, NA, NC, NB>
 where
     F: Real,
-    P: Plant<F, K, NA>,
-    S: Forces<F, NA>,
+    P: Plant<F, K, NA, NB>,
+    S: Inputs<F, NA, NB>,
 {
     /// The system of `plant` with `friction` (one law per wheel, or none),
     /// `controller`, driven by `drive`. The kinematic drive ignores the
@@ -237,15 +268,17 @@ where
         controller: Option<Controller<F, NA, NC>>,
         drive: Drive<S, F, K, NC>,
     ) -> Self {
-        let friction = match drive {
-            Drive::Kinematic(_) => None,
+        let friction = match drive.control {
+            Control::Kinematic(_) => None,
             _ => friction.map(|laws| laws.map(|law| law.forces())),
         };
+        let rest = [F::ZERO; NB];
         System {
-            mass: plant.mass_matrix(),
-            mass_inv: plant.mass_matrix_inverse(),
-            map: plant.force_map(),
+            mass: plant.mass_matrix(&rest),
+            mass_inv: plant.mass_matrix_inverse(&rest),
+            map: plant.force_map(&rest),
             radius: plant.wheel_radii(),
+            kinds: plant.angle_kinds(),
             plant,
             friction,
             controller,
@@ -272,38 +305,92 @@ where
         }
     }
 
-    /// The controller and its setpoint, in closed loop.
     #[inline(always)]
-    fn closed(&self) -> Option<(&Controller<F, NA, NC>, &[F; NC])> {
-        match (&self.drive, &self.controller) {
-            (Drive::Setpoint(w), Some(c)) => Some((c, w)),
-            _ => None,
+    fn steered(&self) -> bool {
+        P::STEERED && self.plant.steered()
+    }
+
+    /// The force map at `angles`.
+    #[inline(always)]
+    fn map_at(&self, angles: &[F; NB]) -> [[F; NA]; K] {
+        if self.steered() {
+            self.plant.force_map(angles)
+        } else {
+            self.map
         }
+    }
+
+    /// A steered robot's body loop allocation at `angles` (the least
+    /// squares of its force map there); `None` where the controller's own
+    /// is constant.
+    #[inline(always)]
+    fn moving_alloc(&self, angles: &[F; NB]) -> Option<[[F; NC]; NA]> {
+        let c = self.controller.as_ref()?;
+        (self.steered() && c.measured == Measured::Body)
+            .then(|| least_squares(&self.plant.force_map(angles), self.k(), self.n()))
+    }
+
+    /// The closed loop at `angles`: the controller with its allocation
+    /// there (`moving`, from [`System::moving_alloc`]), its setpoint and the
+    /// setpoint's rate (a speed setpoint's conversion to `eta` changes with
+    /// the angles, at `steering`).
+    #[inline(always)]
+    fn closed<'s>(
+        &'s self,
+        moving: Option<&'s [[F; NC]; NA]>,
+        angles: &[F; NB],
+        steering: &[F; NB],
+    ) -> Option<(Loop<'s, F, NA, NC>, [F; NC], [F; NC])> {
+        let c = self.controller.as_ref()?;
+        let (w, w_rate) = match self.drive.control {
+            Control::Setpoint(w) => (w, [F::ZERO; NC]),
+            Control::Speed(v) => {
+                let (s, ds) = self.plant.forward_speed(angles)?;
+                let mut w = [F::ZERO; NC];
+                let mut w_rate = [F::ZERO; NC];
+                w[0] = v / s;
+                // `Sigma` moves with the independent steering angles alone.
+                w_rate[0] = -w[0] * dot(&ds, steering, NB) / s;
+                (w, w_rate)
+            }
+            _ => return None,
+        };
+        let pi = Loop {
+            c,
+            alloc: moving.unwrap_or(&c.alloc),
+            n: self.n(),
+            nc: self.nc(),
+        };
+        Some((pi, w, w_rate))
+    }
+
+    #[inline(always)]
+    fn closed_loop(&self) -> bool {
+        self.controller.is_some()
+            && matches!(self.drive.control, Control::Setpoint(_) | Control::Speed(_))
     }
 
     #[inline(always)]
     fn kinematic(&self) -> bool {
-        matches!(self.drive, Drive::Kinematic(_))
+        matches!(self.drive.control, Control::Kinematic(_))
     }
 
     /// How many entries of a reduced state `mode` integrates.
     #[inline(always)]
     pub fn sizes(&self, mode: &Mode<F, K, NA, NC>) -> Sizes {
         Sizes {
-            m: mode.m,
+            m: mode.reduction.m,
             n: self.n(),
-            channels: if self.closed().is_some() {
-                self.nc()
-            } else {
-                0
-            },
+            angles: self.plant.angles(),
+            channels: if self.closed_loop() { self.nc() } else { 0 },
         }
     }
 
-    /// The rim speeds `force_map^T eta`, exactly 0 for the `stuck` wheels.
+    /// The rim speeds `force_map^T eta` at `angles`, exactly 0 for the
+    /// `stuck` wheels.
     #[inline(always)]
-    pub fn rim_speeds(&self, eta: &[F; K], stuck: &[bool; NA]) -> [F; NA] {
-        let mut rim = self.plant.rim_speeds(eta);
+    pub fn rim_speeds(&self, eta: &[F; K], angles: &[F; NB], stuck: &[bool; NA]) -> [F; NA] {
+        let mut rim = self.plant.rim_speeds(eta, angles);
         for i in 0..self.n() {
             if stuck[i] {
                 rim[i] = F::ZERO;
@@ -316,24 +403,26 @@ where
     pub fn reduce(
         &self,
         mode: &Mode<F, K, NA, NC>,
-        full: &Full<F, K, NA, NC>,
-    ) -> Reduced<F, K, NA, NC> {
+        full: &Full<F, K, NA, NC, NB>,
+    ) -> Reduced<F, K, NA, NC, NB> {
         let mut y = Reduced::ZERO;
         y.pose = full.pose;
+        let r = &mode.reduction;
         if self.kinematic() {
         } else if mode.ns == 0 {
             y.z = full.eta;
         } else {
             let k = self.k();
-            for c in 0..mode.m {
+            for c in 0..r.m {
                 let mut z = -F::ZERO;
-                for r in 0..k {
-                    z += mode.basis[r][c] * full.eta[r];
+                for row in 0..k {
+                    z += r.basis[row][c] * full.eta[row];
                 }
                 y.z[c] = z;
             }
         }
         y.theta = full.theta;
+        y.angles = full.angles;
         y.integral = full.integral;
         y
     }
@@ -342,12 +431,13 @@ where
     pub fn expand(
         &self,
         mode: &Mode<F, K, NA, NC>,
-        y: &Reduced<F, K, NA, NC>,
-    ) -> Full<F, K, NA, NC> {
+        y: &Reduced<F, K, NA, NC, NB>,
+    ) -> Full<F, K, NA, NC, NB> {
         Full {
             pose: y.pose,
-            eta: self.eta_of::<false>(mode, y),
+            eta: self.eta_of::<false>(mode, &mode.reduction, y),
             theta: y.theta,
+            angles: y.angles,
             integral: y.integral,
         }
     }
@@ -359,33 +449,34 @@ where
     fn eta_of<const FREE: bool>(
         &self,
         mode: &Mode<F, K, NA, NC>,
-        y: &Reduced<F, K, NA, NC>,
+        r: &Reduction<F, K, NA>,
+        y: &Reduced<F, K, NA, NC, NB>,
     ) -> [F; K] {
-        if let Drive::Kinematic(w) = &self.drive {
+        if let Control::Kinematic(w) = &self.drive.control {
             return *w;
         }
         if FREE || mode.ns == 0 {
             return y.z;
         }
         let mut eta = [F::ZERO; K];
-        for (r, e) in eta.iter_mut().enumerate().take(self.k()) {
+        for (row, e) in eta.iter_mut().enumerate().take(self.k()) {
             let mut s = -F::ZERO;
-            for c in 0..mode.m {
-                s += mode.basis[r][c] * y.z[c];
+            for c in 0..r.m {
+                s += r.basis[row][c] * y.z[c];
             }
             *e = s + F::ZERO;
         }
         eta
     }
 
-    /// Builds the mode's matrices for the stuck set and directions.
+    /// Builds the mode for the stuck set and directions at `angles`.
     pub fn build_mode(
         &self,
         stuck: [bool; NA],
         dir: [F; NA],
         pi: PiMode<F, NA, NC>,
+        angles: &[F; NB],
     ) -> Mode<F, K, NA, NC> {
-        let (k, n) = (self.k(), self.n());
         let mut mode = Mode {
             stuck,
             dir,
@@ -393,41 +484,78 @@ where
             pi,
             stuck_idx: [0; NA],
             ns: 0,
-            basis: [[F::ZERO; K]; K],
+            reduction: self.free_reduction(),
+        };
+        for i in 0..self.n() {
+            if stuck[i] {
+                mode.stuck_idx[mode.ns] = i;
+                mode.ns += 1;
+            }
+        }
+        if self.kinematic() {
+            mode.reduction.m = 0;
+        } else if mode.ns > 0 {
+            mode.reduction = self.reduction(&mode, angles);
+        }
+        mode
+    }
+
+    /// The reduction of a mode without stuck wheels: `N = I`.
+    #[inline(always)]
+    fn free_reduction(&self) -> Reduction<F, K, NA> {
+        let k = self.k();
+        let mut basis = [[F::ZERO; K]; K];
+        for (r, row) in basis.iter_mut().enumerate().take(k) {
+            row[r] = F::ONE;
+        }
+        Reduction {
+            basis,
             m: k,
             reduced: self.mass_inv,
             hold_map: [[F::ZERO; K]; NA],
             rank: 0,
+        }
+    }
+
+    /// The reduction of `mode`'s stuck set at `angles` (at the constant
+    /// matrices unless the robot is steered).
+    fn reduction(&self, mode: &Mode<F, K, NA, NC>, angles: &[F; NB]) -> Reduction<F, K, NA> {
+        let (k, n) = (self.k(), self.n());
+        let (mass, mass_inv, map) = if self.steered() {
+            (
+                self.plant.mass_matrix(angles),
+                self.plant.mass_matrix_inverse(angles),
+                self.plant.force_map(angles),
+            )
+        } else {
+            (self.mass, self.mass_inv, self.map)
         };
-        if self.kinematic() {
-            mode.m = 0;
-            return mode;
+        if mode.ns == 0 {
+            let mut r = self.free_reduction();
+            r.reduced = mass_inv;
+            return r;
         }
         let mut rows = [[F::ZERO; K]; NA];
-        for i in 0..n {
-            if stuck[i] {
-                mode.stuck_idx[mode.ns] = i;
-                for r in 0..k {
-                    rows[mode.ns][r] = self.map[r][i];
-                }
-                mode.ns += 1;
-            }
-        }
-        if mode.ns == 0 {
+        for (s, &i) in mode.stuck_idx.iter().enumerate().take(mode.ns) {
             for r in 0..k {
-                mode.basis[r][r] = F::ONE;
+                rows[s][r] = map[r][i];
             }
-            return mode;
         }
+        let mut red = Reduction {
+            basis: [[F::ZERO; K]; K],
+            m: 0,
+            reduced: [[F::ZERO; K]; K],
+            hold_map: [[F::ZERO; K]; NA],
+            rank: 0,
+        };
         // `q[..rank]` spans the stuck rows, `q[rank..]` their null space.
         let (q, rank) = orthonormal_basis(&rows, mode.ns, k, if k > n { k } else { n });
         let m = k - rank;
-        mode.m = m;
-        mode.rank = rank;
-        mode.reduced = [[F::ZERO; K]; K];
+        red.m = m;
+        red.rank = rank;
         for j in 0..m {
             for r in 0..k {
-                mode.basis[r][j] = q[rank + j][r];
+                red.basis[r][j] = q[rank + j][r];
             }
         }
         if m > 0 {
@@ -438,7 +566,7 @@ where
                     for r in 0..k {
                         let mut mb = F::ZERO;
                         for c in 0..k {
-                            mb += self.mass[r][c] * q[rank + j][c];
+                            mb += mass[r][c] * q[rank + j][c];
                         }
                         s += q[rank + i][r] * mb;
                     }
@@ -452,7 +580,7 @@ where
                     for j in 0..m {
                         s += inv[i][j] * q[rank + j][r];
                     }
-                    mode.reduced[i][r] = s;
+                    red.reduced[i][r] = s;
                 }
             }
         }
@@ -477,7 +605,7 @@ where
             for col in 0..k {
                 let mut s = F::ZERO;
                 for r in 0..k {
-                    s += q[i][r] * self.mass_inv[r][col];
+                    s += q[i][r] * mass_inv[r][col];
                 }
                 qw[i][col] = s;
             }
@@ -510,10 +638,20 @@ where
                 for j in 0..rank {
                     v += l[s][j] * right[j][col];
                 }
-                mode.hold_map[s][col] = v;
+                red.hold_map[s][col] = v;
             }
         }
-        mode
+        red
+    }
+
+    /// The steering rates at `t`.
+    #[inline(always)]
+    fn steering(&self, t: F) -> [F; NB] {
+        if NB == 0 {
+            [F::ZERO; NB]
+        } else {
+            self.drive.inputs.steering(t)
+        }
     }
 
     /// The mode at `(t, y)`. `FREE` promises a mode without stuck wheels
@@ -526,16 +664,38 @@ where
         &self,
         mode: &Mode<F, K, NA, NC>,
         t: F,
-        y: &Reduced<F, K, NA, NC>,
+        y: &Reduced<F, K, NA, NC, NB>,
+        forces: bool,
+    ) -> Point<F, K, NA, NC> {
+        let steering = self.steering(t);
+        let moved;
+        let reduction = if !FREE && self.steered() && mode.ns > 0 {
+            moved = self.reduction(mode, &y.angles);
+            &moved
+        } else {
+            &mode.reduction
+        };
+        self.evaluate_in::<FREE>(mode, reduction, t, y, &steering, forces)
+    }
+
+    #[inline(always)]
+    fn evaluate_in<const FREE: bool>(
+        &self,
+        mode: &Mode<F, K, NA, NC>,
+        r: &Reduction<F, K, NA>,
+        t: F,
+        y: &Reduced<F, K, NA, NC, NB>,
+        steering: &[F; NB],
         forces: bool,
     ) -> Point<F, K, NA, NC> {
         let n = self.n();
+        let angles = &y.angles;
         let stuck = if FREE { [false; NA] } else { mode.stuck };
-        let eta = self.eta_of::<FREE>(mode, y);
+        let eta = self.eta_of::<FREE>(mode, r, y);
         let rim = if FREE {
-            self.plant.rim_speeds(&eta)
+            self.plant.rim_speeds(&eta, angles)
         } else {
-            self.rim_speeds(&eta, &stuck)
+            self.rim_speeds(&eta, angles, &stuck)
         };
         let mut p = Point {
             eta,
@@ -547,26 +707,28 @@ where
             general: [F::ZERO; K],
             slide: [(F::ZERO, F::ZERO); NA],
             lambda: [F::ZERO; NA],
+            limit: F::INFINITY,
         };
-        match &self.drive {
-            Drive::Forces(source) => {
+        match self.drive.control {
+            Control::Open => {
                 if !forces {
                     return p;
                 }
-                p.force = source.at(t);
+                p.force = self.drive.inputs.forces(t);
             }
-            Drive::Setpoint(w) => {
-                if let Some(c) = &self.controller {
-                    let nc = self.nc();
-                    p.err = c.errors(w, &p.eta, &p.rim, nc);
-                    p.commands = c.commands(&p.err, &y.integral, n, nc);
+            Control::Setpoint(_) | Control::Speed(_) => {
+                let moving = self.moving_alloc(angles);
+                if let Some((pi, w, _)) = self.closed(moving.as_ref(), angles, steering) {
+                    p.err = pi.errors(&w, &p.eta, &p.rim);
+                    p.commands = pi.commands(&p.err, &y.integral);
+                    p.limit = pi.c.limit;
                     if !forces {
                         return p;
                     }
-                    p.force = c.forces(&p.commands, &mode.pi, n);
+                    p.force = pi.forces(&p.commands, &mode.pi);
                 }
             }
-            Drive::Kinematic(_) => return p,
+            Control::Kinematic(_) => return p,
         }
         if !forces {
             return p;
@@ -583,18 +745,19 @@ where
             net[i] = p.force[i] - p.friction[i];
         }
         if FREE {
-            p.general = self.plant.acceleration(&p.eta, &net);
+            p.general = self.plant.acceleration(&p.eta, &net, angles, steering);
             return p;
         }
         let k = self.k();
-        let bias = self.plant.bias(&p.eta);
+        let map = self.map_at(angles);
+        let bias = self.plant.bias(&p.eta, angles, steering);
         for r in 0..k {
             p.general[r] = -bias[r];
         }
         for i in 0..n {
             if !stuck[i] {
                 for r in 0..k {
-                    p.general[r] += self.map[r][i] * net[i];
+                    p.general[r] += map[r][i] * net[i];
                 }
             }
         }
@@ -603,25 +766,25 @@ where
             // wheel's own traction passes into its friction exactly (a
             // wheel pushed below breakaway is held by exactly the push).
             // Redundant ones: the least-squares share of the whole.
-            let independent = mode.rank == mode.ns;
+            let independent = r.rank == mode.ns;
             let mut with_stuck = p.general;
             if !independent {
                 for &i in mode.stuck_idx.iter().take(mode.ns) {
-                    for r in 0..k {
-                        with_stuck[r] += self.map[r][i] * p.force[i];
+                    for row in 0..k {
+                        with_stuck[row] += map[row][i] * p.force[i];
                     }
                 }
             }
             for s in 0..mode.ns {
                 let i = mode.stuck_idx[s];
                 let mut v = -F::ZERO;
-                for r in 0..k {
-                    v += mode.hold_map[s][r] * with_stuck[r];
+                for row in 0..k {
+                    v += r.hold_map[s][row] * with_stuck[row];
                 }
                 p.friction[i] = if independent { p.force[i] + v } else { v };
             }
         }
-        self.sliding(mode, &mut p);
+        self.sliding(mode, r, y, steering, &mut p);
         p
     }
 
@@ -629,58 +792,68 @@ where
     #[inline(always)]
     fn z_rates<const FREE: bool>(
         &self,
-        mode: &Mode<F, K, NA, NC>,
+        r: &Reduction<F, K, NA>,
         p: &Point<F, K, NA, NC>,
     ) -> [F; K] {
         if FREE {
             return p.general;
         }
         let mut z_dot = [F::ZERO; K];
-        for (j, rate) in z_dot.iter_mut().enumerate().take(mode.m) {
+        for (j, rate) in z_dot.iter_mut().enumerate().take(r.m) {
             let mut s = -F::ZERO;
-            for r in 0..self.k() {
-                s += mode.reduced[j][r] * p.general[r];
+            for row in 0..self.k() {
+                s += r.reduced[j][row] * p.general[row];
             }
             *rate = s;
         }
         z_dot
     }
 
-    /// The sliding wheels' rates (`Controller::slide_rates`) and
-    /// integration fractions into `p`, from the generalised force already
-    /// in it.
-    fn sliding(&self, mode: &Mode<F, K, NA, NC>, p: &mut Point<F, K, NA, NC>) {
-        let Some((c, _)) = self.closed() else {
-            return;
-        };
+    /// The sliding wheels' rates (`Loop::slide_rates`) and integration
+    /// fractions into `p`, from the generalised force already in it.
+    fn sliding(
+        &self,
+        mode: &Mode<F, K, NA, NC>,
+        r: &Reduction<F, K, NA>,
+        y: &Reduced<F, K, NA, NC, NB>,
+        steering: &[F; NB],
+        p: &mut Point<F, K, NA, NC>,
+    ) {
         if !mode.pi.slides() {
             return;
         }
+        let moving = self.moving_alloc(&y.angles);
+        let Some((pi, _, w_rate)) = self.closed(moving.as_ref(), &y.angles, steering) else {
+            return;
+        };
         let k = self.k();
-        let z_dot = self.z_rates::<false>(mode, p);
+        let z_dot = self.z_rates::<false>(r, p);
         let mut eta_dot = [F::ZERO; K];
-        for (r, e) in eta_dot.iter_mut().enumerate().take(k) {
+        for (row, e) in eta_dot.iter_mut().enumerate().take(k) {
             let mut s = -F::ZERO;
-            for j in 0..mode.m {
-                s += mode.basis[r][j] * z_dot[j];
+            for j in 0..r.m {
+                s += r.basis[row][j] * z_dot[j];
             }
             *e = s;
         }
-        // The setpoint is constant: the errors change as the measurements do.
-        let mut err_rate = [F::ZERO; NC];
-        match c.measured {
-            Measured::Body => err_rate[..k].copy_from_slice(&eta_dot[..k]),
+        // The errors change as the setpoint and the measurements do (a
+        // steered robot's rolling directions turn too, which a wheel loop's
+        // rates leave out).
+        let mut measured_rate = [F::ZERO; NC];
+        match pi.c.measured {
+            Measured::Body => measured_rate[..k].copy_from_slice(&eta_dot[..k]),
             Measured::Wheels => {
-                let rim_rate = self.rim_speeds(&eta_dot, &mode.stuck);
-                err_rate[..self.n()].copy_from_slice(&rim_rate[..self.n()]);
+                let rim_rate = self.rim_speeds(&eta_dot, &y.angles, &mode.stuck);
+                measured_rate[..self.n()].copy_from_slice(&rim_rate[..self.n()]);
             }
         }
-        for e in err_rate.iter_mut() {
-            *e = -*e;
+        let mut err_rate = [F::ZERO; NC];
+        for c in 0..NC {
+            err_rate[c] = w_rate[c] - measured_rate[c];
         }
         for i in 0..self.n() {
             let (d_hold, d_int) = if mode.pi.slide[i] {
-                c.slide_rates(i, &p.err, &err_rate, &mode.pi, self.nc())
+                pi.slide_rates(i, &p.err, &err_rate, &mode.pi)
             } else {
                 (F::ZERO, F::ZERO)
             };
@@ -694,28 +867,47 @@ where
     }
 
     /// `y'` in `mode` at `(t, y)`: the pose rate from `Sigma eta`, the
-    /// reduced dynamics, the rolling rates and the integrators.
+    /// reduced dynamics, the rolling rates, the angles' rates and the
+    /// integrators.
     #[inline(always)]
     pub fn derivative<const FREE: bool>(
         &self,
         mode: &Mode<F, K, NA, NC>,
         t: F,
-        y: &Reduced<F, K, NA, NC>,
-    ) -> Reduced<F, K, NA, NC> {
-        let p = self.evaluate::<FREE>(mode, t, y, true);
+        y: &Reduced<F, K, NA, NC, NB>,
+    ) -> Reduced<F, K, NA, NC, NB> {
+        let steering = self.steering(t);
+        let moved;
+        let reduction = if !FREE && self.steered() && mode.ns > 0 {
+            moved = self.reduction(mode, &y.angles);
+            &moved
+        } else {
+            &mode.reduction
+        };
+        let p = self.evaluate_in::<FREE>(mode, reduction, t, y, &steering, true);
         let mut rate = Reduced::ZERO;
-        let [vx, vy, w] = self.plant.body_velocity(&p.eta);
+        let [vx, vy, w] = self.plant.body_velocity(&p.eta, &y.angles);
         let (sin, cos) = y.pose[2].sin_cos();
         rate.pose = [cos * vx - sin * vy, sin * vx + cos * vy, w];
         if !self.kinematic() {
-            rate.z = self.z_rates::<FREE>(mode, &p);
+            rate.z = self.z_rates::<FREE>(reduction, &p);
         }
         for i in 0..self.n() {
             rate.theta[i] = p.rim[i] / self.radius[i];
         }
-        if let Some((c, _)) = self.closed() {
-            rate.integral =
-                c.integral_rates(&p.err, &mode.pi, &p.lambda, (self.n(), self.nc()), !FREE);
+        if NB > 0 {
+            rate.angles = self.plant.angle_rates(&p.eta, &y.angles, &steering);
+        }
+        if self.closed_loop() {
+            rate.integral = if FREE {
+                held_rates(&p.err, &mode.pi, self.nc())
+            } else {
+                let moving = self.moving_alloc(&y.angles);
+                match self.closed(moving.as_ref(), &y.angles, &steering) {
+                    Some((pi, _, _)) => pi.integral_rates(&p.err, &mode.pi, &p.lambda),
+                    None => held_rates(&p.err, &mode.pi, self.nc()),
+                }
+            };
         }
         rate
     }
@@ -726,7 +918,7 @@ where
         &self,
         mode: &Mode<F, K, NA, NC>,
         t: F,
-        y: &Reduced<F, K, NA, NC>,
+        y: &Reduced<F, K, NA, NC, NB>,
     ) -> Events<F, NA, NC> {
         let mut out = Events::NONE;
         if self.kinematic() {
@@ -744,12 +936,12 @@ where
                 };
             }
         }
-        if let Some((c, _)) = self.closed() {
+        if self.closed_loop() {
             for i in 0..n {
                 let v = if !FREE && mode.pi.slide[i] {
                     -p.slide[i].0
                 } else {
-                    c.saturation_value(p.commands[i], mode.pi.sat[i])
+                    saturation_value(p.limit, p.commands[i], mode.pi.sat[i])
                 };
                 out.limit[i] = v - mode.pi.sat_offset[i];
             }
@@ -772,9 +964,52 @@ where
         &self,
         mode: &Mode<F, K, NA, NC>,
         t: F,
-        y: &Reduced<F, K, NA, NC>,
+        y: &Reduced<F, K, NA, NC, NB>,
     ) -> Point<F, K, NA, NC> {
         self.evaluate::<false>(mode, t, y, true)
+    }
+
+    /// The coordinated wheels' angles in `angles` moved onto their
+    /// coordination conditions by Newton's method from where they are: the
+    /// root nearest the angle they had.
+    #[inline(always)]
+    pub fn coordinate(&self, angles: &mut [F; NB], t: F) -> Result<(), Error<F>> {
+        if NB == 0 || !self.kinds.contains(&AngleKind::Coordinated) {
+            return Ok(());
+        }
+        self.newton(angles, t)
+    }
+
+    /// [`System::coordinate`]'s iterations.
+    fn newton(&self, angles: &mut [F; NB], t: F) -> Result<(), Error<F>> {
+        for _ in 0..COORDINATION_ITERATIONS {
+            let (g, slope) = self.plant.coordination(angles);
+            let mut done = true;
+            for (i, kind) in self.kinds.iter().enumerate().take(self.plant.angles()) {
+                if *kind != AngleKind::Coordinated {
+                    continue;
+                }
+                let step = g[i] / slope[i];
+                if !step.is_finite() {
+                    return Err(Error::Coordination { angle: i, t });
+                }
+                angles[i] -= step;
+                if step.abs() > F::of(4.0) * F::EPSILON * (F::ONE + angles[i].abs()) {
+                    done = false;
+                }
+            }
+            if done {
+                return Ok(());
+            }
+        }
+        Err(Error::Coordination {
+            angle: self
+                .kinds
+                .iter()
+                .position(|k| *k == AngleKind::Coordinated)
+                .unwrap_or(0),
+            t,
+        })
     }
 
     /// The mode the state `full` is in at time `t`, coming from `from` (see
@@ -783,19 +1018,23 @@ where
     pub fn resolve(
         &self,
         t: F,
-        full: &Full<F, K, NA, NC>,
-        from: &Origin<F, K, NA, NC>,
-    ) -> (Mode<F, K, NA, NC>, Reduced<F, K, NA, NC>) {
-        let n = self.n();
+        full: &Full<F, K, NA, NC, NB>,
+        from: &Origin<F, K, NA, NC, NB>,
+    ) -> (Mode<F, K, NA, NC>, Reduced<F, K, NA, NC, NB>) {
+        let angles = &full.angles;
+        let steering = self.steering(t);
         let mut pi_mode = PiMode::LINEAR;
-        if let Some((c, w)) = self.closed() {
-            let rim = self.rim_speeds(&full.eta, from.stuck);
-            let nc = self.nc();
-            let err = c.errors(w, &full.eta, &rim, nc);
-            pi_mode = c.mode(&err, &c.commands(&err, &full.integral, n, nc), n, nc);
+        let moving = self.moving_alloc(angles);
+        let closed = self
+            .closed(moving.as_ref(), angles, &steering)
+            .filter(|_| self.closed_loop());
+        if let Some((pi, w, _)) = &closed {
+            let rim = self.rim_speeds(&full.eta, angles, from.stuck);
+            let err = pi.errors(w, &full.eta, &rim);
+            pi_mode = pi.mode(&err, &pi.commands(&err, &full.integral));
         }
         let Some(laws) = &self.friction else {
-            let mut mode = self.build_mode([false; NA], [F::ZERO; NA], pi_mode);
+            let mut mode = self.build_mode([false; NA], [F::ZERO; NA], pi_mode, angles);
             let y = match from.y {
                 Some(y) => *y,
                 None => self.reduce(&mode, full),
@@ -804,10 +1043,10 @@ where
             return (mode, y);
         };
         let mut settled = self.settle_friction(laws, t, full, from, pi_mode);
-        if let Some((c, _)) = self.closed() {
+        if let Some((pi, _, _)) = &closed {
             for _pass in 0..2 {
                 let point = &settled.2;
-                let next = c.mode(&point.err, &point.commands, n, self.nc());
+                let next = pi.mode(&point.err, &point.commands);
                 if next == pi_mode {
                     break;
                 }
@@ -827,16 +1066,17 @@ where
         &self,
         laws: &[friction::Forces<F>; NA],
         t: F,
-        full: &Full<F, K, NA, NC>,
-        from: &Origin<F, K, NA, NC>,
+        full: &Full<F, K, NA, NC, NB>,
+        from: &Origin<F, K, NA, NC, NB>,
         pi_mode: PiMode<F, NA, NC>,
     ) -> (
         Mode<F, K, NA, NC>,
-        Reduced<F, K, NA, NC>,
+        Reduced<F, K, NA, NC, NB>,
         Point<F, K, NA, NC>,
     ) {
         let n = self.n();
-        let rim = self.rim_speeds(&full.eta, from.stuck);
+        let angles = &full.angles;
+        let rim = self.rim_speeds(&full.eta, angles, from.stuck);
         let mut set = [false; NA];
         let mut dirs = [F::ZERO; NA];
         for i in 0..n {
@@ -852,7 +1092,7 @@ where
             Some(y) if mode.stuck == *from.stuck => *y,
             _ => self.reduce(mode, full),
         };
-        let mut mode = self.build_mode(set, dirs, pi_mode);
+        let mut mode = self.build_mode(set, dirs, pi_mode, angles);
         let mut y = reduce_from(&mode);
         let mut point = self.evaluate::<false>(&mode, t, &y, true);
         // Each pass frees one wheel, so `n` passes settle every set.
@@ -871,7 +1111,7 @@ where
             let Some((i, _)) = worst else { break };
             set[i] = false;
             dirs[i] = point.friction[i].signum();
-            mode = self.build_mode(set, dirs, pi_mode);
+            mode = self.build_mode(set, dirs, pi_mode, angles);
             y = reduce_from(&mode);
             point = self.evaluate::<false>(&mode, t, &y, true);
         }
@@ -885,23 +1125,30 @@ where
 
     /// The controller part of `resolve` for the wheels on their force
     /// limit: those that were sliding along it, or whose saturation just
-    /// switched. The rates of `Controller::slide_rates` decide, not the
-    /// command itself, which sits on the limit to rounding: with the
-    /// channels held the command stays beyond it (saturated), with them
-    /// integrating it comes back inside (linear), or neither, and the wheel
-    /// slides along the limit. A wheel that was sliding is decided on the
-    /// rates of the mode it slid in, the values its events saw. A wheel
-    /// slides only when no other saturated wheel holds a channel it holds,
-    /// so that each held channel has one integration fraction. Then the
-    /// offsets of the controller's wheel events are measured on `y`.
+    /// switched. The rates of `Loop::slide_rates` decide, not the command
+    /// itself, which sits on the limit to rounding: with the channels held
+    /// the command stays beyond it (saturated), with them integrating it
+    /// comes back inside (linear), or neither, and the wheel slides along
+    /// the limit. A wheel that was sliding is decided on the rates of the
+    /// mode it slid in, the values its events saw. A wheel slides only when
+    /// no other saturated wheel holds a channel it holds, so that each held
+    /// channel has one integration fraction. Then the offsets of the
+    /// controller's wheel events are measured on `y`.
     fn settle_limits(
         &self,
         t: F,
         mode: &mut Mode<F, K, NA, NC>,
-        y: &Reduced<F, K, NA, NC>,
-        from: &Origin<F, K, NA, NC>,
+        y: &Reduced<F, K, NA, NC, NB>,
+        from: &Origin<F, K, NA, NC, NB>,
     ) {
-        let (Some((c, _)), Some(prev)) = (self.closed(), from.pi) else {
+        let Some(prev) = from.pi else {
+            return;
+        };
+        if !self.closed_loop() {
+            return;
+        }
+        let moving = self.moving_alloc(&y.angles);
+        let Some((pi, _, _)) = self.closed(moving.as_ref(), &y.angles, &self.steering(t)) else {
             return;
         };
         let n = self.n();
@@ -911,14 +1158,7 @@ where
         let err = before.err;
         for i in 0..n {
             if prev.slide[i] {
-                current = limit_decision(
-                    c,
-                    &err,
-                    &current,
-                    (i, prev.sat[i]),
-                    before.slide[i],
-                    (n, self.nc()),
-                );
+                current = limit_decision(&pi, &err, &current, (i, prev.sat[i]), before.slide[i]);
             }
         }
         for i in 0..n {
@@ -932,11 +1172,11 @@ where
             };
             let mut held = false;
             let mut shared = false;
-            for ch in 0..self.nc() {
-                if c.pushes(i, s, ch, &err) {
+            for ch in 0..pi.nc {
+                if pi.pushes(i, s, ch, &err) {
                     held = true;
                     for j in 0..n {
-                        if j != i && current.sat[j] != 0 && c.pushes(j, current.sat[j], ch, &err) {
+                        if j != i && current.sat[j] != 0 && pi.pushes(j, current.sat[j], ch, &err) {
                             shared = true;
                         }
                     }
@@ -949,9 +1189,9 @@ where
             let mut slide = current.slide;
             sat[i] = s;
             slide[i] = true;
-            mode.pi = c.mode_with(&err, sat, slide, n, self.nc());
+            mode.pi = pi.mode_with(&err, sat, slide);
             let rates = self.evaluate::<false>(mode, t, y, true).slide[i];
-            current = limit_decision(c, &err, &current, (i, s), rates, (n, self.nc()));
+            current = limit_decision(&pi, &err, &current, (i, s), rates);
         }
         mode.pi = current;
         let p = self.evaluate::<false>(mode, t, y, true);
@@ -959,7 +1199,7 @@ where
             let v = if current.slide[i] {
                 -p.slide[i].0
             } else {
-                c.saturation_value(p.commands[i], current.sat[i])
+                saturation_value(pi.c.limit, p.commands[i], current.sat[i])
             };
             current.sat_offset[i] = v.min(F::ZERO);
             current.slide_offset[i] = if current.slide[i] {
@@ -972,16 +1212,46 @@ where
     }
 }
 
+/// `B^T (B B^T)^-1` for the `k x n` force map `B` of full row rank: the
+/// least-squares allocation of a generalised force to the wheels.
+fn least_squares<F: Real, const K: usize, const NA: usize, const NC: usize>(
+    map: &[[F; NA]; K],
+    k: usize,
+    n: usize,
+) -> [[F; NC]; NA] {
+    let mut gram = [[F::ZERO; K]; K];
+    for i in 0..k {
+        for j in 0..k {
+            let mut s = F::ZERO;
+            for w in 0..n {
+                s += map[i][w] * map[j][w];
+            }
+            gram[i][j] = s;
+        }
+    }
+    let inv = invert(&gram, k);
+    let mut alloc = [[F::ZERO; NC]; NA];
+    for w in 0..n {
+        for c in 0..k.min(NC) {
+            let mut s = F::ZERO;
+            for j in 0..k {
+                s += map[j][w] * inv[j][c];
+            }
+            alloc[w][c] = s;
+        }
+    }
+    alloc
+}
+
 /// `current` with wheel `i` on its limit at `s` decided by its rates:
 /// saturated when holding keeps it beyond the limit (`d_hold >= 0`), linear
 /// when integrating brings it inside (`d_int <= 0`), sliding otherwise.
 fn limit_decision<F: Real, const NA: usize, const NC: usize>(
-    c: &Controller<F, NA, NC>,
+    pi: &Loop<'_, F, NA, NC>,
     err: &[F; NC],
     current: &PiMode<F, NA, NC>,
     (i, s): (usize, i8),
     (d_hold, d_int): (F, F),
-    (n, nc): (usize, usize),
 ) -> PiMode<F, NA, NC> {
     let mut sat = current.sat;
     let mut slide = current.slide;
@@ -991,5 +1261,5 @@ fn limit_decision<F: Real, const NA: usize, const NC: usize>(
         s
     };
     slide[i] = d_hold < F::ZERO && d_int > F::ZERO;
-    c.mode_with(err, sat, slide, n, nc)
+    pi.mode_with(err, sat, slide)
 }

@@ -16,7 +16,8 @@
 //! and indexes nothing by data, and it is generic over the float type
 //! ([`Real`]: `f64`, `f32`) and over the robot ([`Plant`]), whose sizes are
 //! const generics: `K` mobility velocities, `NA` actuated wheels, `NC`
-//! controller channels. With the default `std` feature its float functions
+//! controller channels, `NB` angle states (steered wheels' prescribed or
+//! coordinated angles, castors' passive ones). With the default `std` feature its float functions
 //! are `std`'s; without it, `libm`'s.
 //!
 //! The paper's differential drive (eq. 21, 24: `m v_dot = F_R + F_L`,
@@ -26,52 +27,56 @@
 //! push it sticks at once.
 //!
 //! ```
-//! use chassis_sim::{Config, Drive, FrictionLaw, Initial, Integrator, Plant, Ramp, Robot, Stepper};
+//! use chassis_sim::{AngleKind, Config, Control, Drive, FrictionLaw, Initial, Integrator, Plant,
+//!                   Ramp, Robot, Stepper};
 //!
 //! struct DiffDrive { m: f64, j: f64, b: f64, r: f64 }
 //!
-//! impl Plant<f64, 2, 2> for DiffDrive {
-//!     fn mass_matrix(&self) -> [[f64; 2]; 2] { [[self.m, 0.0], [0.0, self.j]] }
-//!     fn mass_matrix_inverse(&self) -> [[f64; 2]; 2] { [[1.0 / self.m, 0.0], [0.0, 1.0 / self.j]] }
-//!     fn force_map(&self) -> [[f64; 2]; 2] { [[1.0, 1.0], [self.b, -self.b]] }
+//! // No steered wheel and no castor: no angle states (`NB = 0`).
+//! impl Plant<f64, 2, 2, 0> for DiffDrive {
+//!     fn angle_kinds(&self) -> [AngleKind; 0] { [] }
+//!     fn mass_matrix(&self, _: &[f64; 0]) -> [[f64; 2]; 2] { [[self.m, 0.0], [0.0, self.j]] }
+//!     fn mass_matrix_inverse(&self, _: &[f64; 0]) -> [[f64; 2]; 2] {
+//!         [[1.0 / self.m, 0.0], [0.0, 1.0 / self.j]]
+//!     }
+//!     fn force_map(&self, _: &[f64; 0]) -> [[f64; 2]; 2] { [[1.0, 1.0], [self.b, -self.b]] }
 //!     fn wheel_radii(&self) -> [f64; 2] { [self.r; 2] }
-//!     fn bias(&self, _eta: &[f64; 2]) -> [f64; 2] { [0.0; 2] }
-//!     fn body_velocity(&self, eta: &[f64; 2]) -> [f64; 3] { [eta[0], 0.0, eta[1]] }
-//!     fn rim_speeds(&self, eta: &[f64; 2]) -> [f64; 2] {
+//!     fn bias(&self, _: &[f64; 2], _: &[f64; 0], _: &[f64; 0]) -> [f64; 2] { [0.0; 2] }
+//!     fn body_velocity(&self, eta: &[f64; 2], _: &[f64; 0]) -> [f64; 3] { [eta[0], 0.0, eta[1]] }
+//!     fn rim_speeds(&self, eta: &[f64; 2], _: &[f64; 0]) -> [f64; 2] {
 //!         [eta[0] + self.b * eta[1], eta[0] - self.b * eta[1]]
 //!     }
-//!     fn acceleration(&self, _eta: &[f64; 2], net: &[f64; 2]) -> [f64; 2] {
+//!     fn acceleration(&self, _: &[f64; 2], net: &[f64; 2], _: &[f64; 0], _: &[f64; 0]) -> [f64; 2] {
 //!         [(net[0] + net[1]) / self.m, self.b * (net[0] - net[1]) / self.j]
 //!     }
+//!     fn angle_rates(&self, _: &[f64; 2], _: &[f64; 0], _: &[f64; 0]) -> [f64; 0] { [] }
 //! }
 //!
 //! let law = FrictionLaw { mu_k: 0.05, mu_s: 0.05, mu_v: 0.1, c_s: 20.0, normal: 0.5 * 9.81 };
-//! let robot = Robot {
-//!     plant: DiffDrive { m: 0.5, j: 5e-4, b: 0.05, r: 0.02 },
-//!     friction: Some([law; 2]),
-//!     controller: None::<chassis_sim::Controller<f64, 2, 0>>,
+//! let robot = |push: f64| {
+//!     let plant = DiffDrive { m: 0.5, j: 5e-4, b: 0.05, r: 0.02 };
+//!     let robot = Robot::<_, f64, 2, 0> { plant, friction: Some([law; 2]), controller: None };
+//!     let forces = Ramp { start: [push; 2], end: [push; 2], duration: 1.0 };
+//!     (robot, Drive { inputs: forces, control: Control::Open })
 //! };
-//! let push = Ramp { start: [0.3; 2], end: [0.3; 2], duration: 1.0 };
 //! let config = Config { integrator: Integrator::Rk4 { step: 1e-3 }, first_step: 1e-3, locate_events: true };
-//! let at_rest = Initial { pose: [0.0; 3], eta: [0.0; 2] };
+//! let at_rest = Initial { pose: [0.0; 3], eta: [0.0; 2], angles: [] };
 //!
-//! let mut run = Stepper::new(robot, Drive::Forces(push), at_rest, config);
+//! let (pushed, drive) = robot(0.3);
+//! let mut run = Stepper::new(pushed, drive, at_rest, config);
 //! assert!(!run.observe().stuck[0], "0.3 N is more than F_s = 0.245 N: it breaks away at once");
 //! let mut events = Vec::new();
 //! run.advance_to(1.0, &mut |e| events.push(e))?;
-//! let v = run.observe().eta[0];
 //! // eq. (21) with eq. (28): m v_dot = 2 (0.3 - F_k - mu_v v), so
 //! // v(t) = v_inf (1 - exp(-2 mu_v t / m)) with v_inf = (0.3 - F_k) / mu_v.
 //! let v_inf = (0.3 - law.f_k()) / law.mu_v;
+//! let v = run.observe().eta[0];
 //! assert!((v - v_inf * (1.0 - (-2.0 * law.mu_v / 0.5_f64).exp())).abs() < 1e-9);
 //! assert!(events.is_empty(), "it never stops");
 //!
-//! let stopped = Stepper::new(robot_at_rest(), Drive::Forces(Ramp { start: [0.0; 2], end: [0.0; 2], duration: 1.0 }), at_rest, config);
+//! let (held, drive) = robot(0.0);
+//! let stopped = Stepper::new(held, drive, at_rest, config);
 //! assert!(stopped.observe().stuck.iter().all(|&s| s), "no force: static friction holds both wheels");
-//! # fn robot_at_rest() -> Robot<DiffDrive, f64, 2, 0> {
-//! #     let law = FrictionLaw { mu_k: 0.05, mu_s: 0.05, mu_v: 0.1, c_s: 20.0, normal: 0.5 * 9.81 };
-//! #     Robot { plant: DiffDrive { m: 0.5, j: 5e-4, b: 0.05, r: 0.02 }, friction: Some([law; 2]), controller: None }
-//! # }
 //! # Ok::<(), chassis_sim::Error>(())
 //! ```
 
@@ -97,12 +102,12 @@ pub mod robot;
 pub mod state;
 pub mod stepper;
 
-pub use drive::{Drive, Forces, Ramp};
+pub use drive::{Control, Drive, Inputs, Ramp, SteeredRamp};
 pub use error::Error;
 pub use event::{Event, EventKind};
 pub use friction::{FrictionError, FrictionLaw};
 pub use pi_loop::{Controller, Measured, PiMode};
-pub use plant::Plant;
+pub use plant::{AngleKind, Plant};
 pub use real::Real;
 pub use robot::Robot;
 pub use state::State;

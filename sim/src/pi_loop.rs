@@ -12,7 +12,7 @@
 //! **Sliding along the limit.** A saturated wheel can sit where neither
 //! choice is consistent: with its channels held its command falls back
 //! inside the limit, and with them integrating it climbs straight back over
-//! (`d_hold < 0 < d_int`, [`Controller::slide_rates`]). Switching between
+//! (`d_hold < 0 < d_int`, the rates of `Loop::slide_rates`). Switching between
 //! the two would chatter at one instant. The exact (Filippov) solution is a
 //! third state of the wheel: its force is the limit, its command stays on
 //! the limit, and the channels it holds integrate the fraction
@@ -45,7 +45,9 @@ pub enum Measured {
 /// wheel's traction force. `alloc[i][c]` is channel `c`'s share of wheel
 /// `i`'s force: `pinv(force_map)` for the body loop (the least-squares
 /// allocation of the generalised force `[F, tau]`), the identity for the
-/// wheel loop. Like the plant's arrays, `NC` may bound the number of
+/// wheel loop; a steered robot's body loop allocates by the least squares
+/// of its force map at its angles instead. Like the plant's arrays, `NC`
+/// may bound the number of
 /// channels, `channels` (for a plant that is [`Plant::BOUNDED`]); the padding
 /// is zero. Otherwise `channels` is `NC`.
 ///
@@ -101,19 +103,26 @@ impl<F: Real, const NA: usize, const NC: usize> PiMode<F, NA, NC> {
     }
 }
 
-impl<F: Real, const NA: usize, const NC: usize> Controller<F, NA, NC> {
+/// The controller at one evaluation: its allocation there (a steered
+/// robot's changes with its angles) and the sizes.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Loop<'a, F, const NA: usize, const NC: usize> {
+    pub c: &'a Controller<F, NA, NC>,
+    /// A channel output's share of each wheel's force here.
+    pub alloc: &'a [[F; NC]; NA],
+    /// Wheels and channels.
+    pub n: usize,
+    pub nc: usize,
+}
+
+impl<F: Real, const NA: usize, const NC: usize> Loop<'_, F, NA, NC> {
     /// The velocity errors `e = w - q` (paper Fig. 4) for the setpoint `w`,
     /// the mobility velocities `eta` and the rim speeds `rim`.
     #[inline(always)]
-    pub fn errors<const K: usize>(
-        &self,
-        w: &[F; NC],
-        eta: &[F; K],
-        rim: &[F; NA],
-        nc: usize,
-    ) -> [F; NC] {
+    pub fn errors<const K: usize>(&self, w: &[F; NC], eta: &[F; K], rim: &[F; NA]) -> [F; NC] {
+        let nc = self.nc;
         let mut err = [F::ZERO; NC];
-        match self.measured {
+        match self.c.measured {
             Measured::Body => {
                 for c in 0..nc {
                     err[c] = w[c] - eta[c];
@@ -128,13 +137,13 @@ impl<F: Real, const NA: usize, const NC: usize> Controller<F, NA, NC> {
         err
     }
 
-    /// The unsaturated wheel commands `alloc (kp e + ki integral)`, for `n`
-    /// wheels and `nc` channels.
+    /// The unsaturated wheel commands `alloc (kp e + ki integral)`.
     #[inline(always)]
-    pub fn commands(&self, err: &[F; NC], integral: &[F; NC], n: usize, nc: usize) -> [F; NA] {
+    pub fn commands(&self, err: &[F; NC], integral: &[F; NC]) -> [F; NA] {
+        let (n, nc) = (self.n, self.nc);
         let mut out = [F::ZERO; NC];
         for c in 0..nc {
-            out[c] = self.kp[c] * err[c] + self.ki[c] * integral[c];
+            out[c] = self.c.kp[c] * err[c] + self.c.ki[c] * integral[c];
         }
         let mut commands = [F::ZERO; NA];
         for i in 0..n {
@@ -149,13 +158,13 @@ impl<F: Real, const NA: usize, const NC: usize> Controller<F, NA, NC> {
 
     /// The traction forces the mode's saturation gives the commands.
     #[inline(always)]
-    pub fn forces(&self, commands: &[F; NA], mode: &PiMode<F, NA, NC>, n: usize) -> [F; NA] {
+    pub fn forces(&self, commands: &[F; NA], mode: &PiMode<F, NA, NC>) -> [F; NA] {
         let mut force = [F::ZERO; NA];
-        for i in 0..n {
+        for i in 0..self.n {
             force[i] = if mode.sat[i] == 0 {
                 commands[i]
             } else {
-                F::of_sign(mode.sat[i]) * self.limit
+                F::of_sign(mode.sat[i]) * self.c.limit
             };
         }
         force
@@ -164,43 +173,31 @@ impl<F: Real, const NA: usize, const NC: usize> Controller<F, NA, NC> {
     /// The mode the state is in: a wheel is saturated when its command
     /// exceeds the limit strictly; a channel holds when some saturated wheel
     /// it drives would be pushed further by integrating its error.
-    pub fn mode(
-        &self,
-        err: &[F; NC],
-        commands: &[F; NA],
-        n: usize,
-        nc: usize,
-    ) -> PiMode<F, NA, NC> {
+    pub fn mode(&self, err: &[F; NC], commands: &[F; NA]) -> PiMode<F, NA, NC> {
+        let limit = self.c.limit;
         let mut sat = [0; NA];
-        for i in 0..n {
+        for i in 0..self.n {
             let u = commands[i];
-            sat[i] = if u > self.limit {
+            sat[i] = if u > limit {
                 1
-            } else if u < -self.limit {
+            } else if u < -limit {
                 -1
             } else {
                 0
             };
         }
-        self.mode_with(err, sat, [false; NA], n, nc)
+        self.mode_with(err, sat, [false; NA])
     }
 
     /// The mode with the saturation `sat` and the sliding wheels `slide`
     /// given, the holds and error signs from them and `err`.
-    pub fn mode_with(
-        &self,
-        err: &[F; NC],
-        sat: [i8; NA],
-        slide: [bool; NA],
-        n: usize,
-        nc: usize,
-    ) -> PiMode<F, NA, NC> {
+    pub fn mode_with(&self, err: &[F; NC], sat: [i8; NA], slide: [bool; NA]) -> PiMode<F, NA, NC> {
         let mut mode = PiMode::LINEAR;
         mode.sat = sat;
         mode.slide = slide;
-        for c in 0..nc {
-            for i in 0..n {
-                let push = F::of_sign(sat[i]) * self.alloc[i][c] * self.ki[c];
+        for c in 0..self.nc {
+            for i in 0..self.n {
+                let push = F::of_sign(sat[i]) * self.alloc[i][c] * self.c.ki[c];
                 if push != F::ZERO {
                     // A zero error arms the event for the error leaving zero
                     // in the direction that would hold the integrator.
@@ -222,7 +219,7 @@ impl<F: Real, const NA: usize, const NC: usize> Controller<F, NA, NC> {
     /// at `s`, further into saturation (the hold rule of `mode_with`).
     #[inline(always)]
     pub fn pushes(&self, i: usize, s: i8, c: usize, err: &[F; NC]) -> bool {
-        F::of_sign(s) * self.alloc[i][c] * self.ki[c] * err[c] > F::ZERO
+        F::of_sign(s) * self.alloc[i][c] * self.c.ki[c] * err[c] > F::ZERO
     }
 
     /// For wheel `i` of `mode`, saturated at `s`: `(d_hold, d_int)`, the
@@ -236,17 +233,16 @@ impl<F: Real, const NA: usize, const NC: usize> Controller<F, NA, NC> {
         err: &[F; NC],
         err_rate: &[F; NC],
         mode: &PiMode<F, NA, NC>,
-        nc: usize,
     ) -> (F, F) {
         let s = mode.sat[i];
         let mut d_hold = F::ZERO;
         let mut gain = F::ZERO;
-        for c in 0..nc {
+        for c in 0..self.nc {
             let a = self.alloc[i][c];
             let rate = if mode.hold[c] { F::ZERO } else { err[c] };
-            d_hold += a * (self.kp[c] * err_rate[c] + self.ki[c] * rate);
+            d_hold += a * (self.c.kp[c] * err_rate[c] + self.c.ki[c] * rate);
             if self.pushes(i, s, c, err) {
-                gain += a * self.ki[c] * err[c];
+                gain += a * self.c.ki[c] * err[c];
             }
         }
         let s = F::of_sign(s);
@@ -257,42 +253,49 @@ impl<F: Real, const NA: usize, const NC: usize> Controller<F, NA, NC> {
     /// by a sliding wheel `i` integrates `lambda[i]` of it (Filippov's
     /// combination of holding and integrating that keeps the wheel's command
     /// on the limit).
-    #[inline(always)]
     pub fn integral_rates(
         &self,
         err: &[F; NC],
         mode: &PiMode<F, NA, NC>,
         lambda: &[F; NA],
-        (n, nc): (usize, usize),
-        sliding: bool,
     ) -> [F; NC] {
-        let mut rate = [F::ZERO; NC];
-        for c in 0..nc {
-            rate[c] = if mode.hold[c] { F::ZERO } else { err[c] };
-        }
-        if sliding {
-            for i in 0..n {
-                if mode.slide[i] {
-                    for c in 0..nc {
-                        if self.pushes(i, mode.sat[i], c, err) {
-                            rate[c] = lambda[i] * err[c];
-                        }
+        let mut rate = held_rates(err, mode, self.nc);
+        for i in 0..self.n {
+            if mode.slide[i] {
+                for c in 0..self.nc {
+                    if self.pushes(i, mode.sat[i], c, err) {
+                        rate[c] = lambda[i] * err[c];
                     }
                 }
             }
         }
         rate
     }
+}
 
-    /// The saturation switch's distance of wheel `i` without the mode's
-    /// offset: `limit^2 - u^2` while linear, `s u - limit` while saturated
-    /// at `s`.
-    #[inline(always)]
-    pub fn saturation_value(&self, u: F, s: i8) -> F {
-        if s == 0 {
-            self.limit * self.limit - u * u
-        } else {
-            F::of_sign(s) * u - self.limit
-        }
+/// The integrators' rates with no wheel sliding along its limit: the error,
+/// or 0 while holding (conditional integration).
+#[inline(always)]
+pub(crate) fn held_rates<F: Real, const NA: usize, const NC: usize>(
+    err: &[F; NC],
+    mode: &PiMode<F, NA, NC>,
+    nc: usize,
+) -> [F; NC] {
+    let mut rate = [F::ZERO; NC];
+    for c in 0..nc {
+        rate[c] = if mode.hold[c] { F::ZERO } else { err[c] };
+    }
+    rate
+}
+
+/// The saturation switch's distance of a wheel with command `u` without the
+/// mode's offset: `limit^2 - u^2` while linear, `s u - limit` while
+/// saturated at `s`.
+#[inline(always)]
+pub(crate) fn saturation_value<F: Real>(limit: F, u: F, s: i8) -> F {
+    if s == 0 {
+        limit * limit - u * u
+    } else {
+        F::of_sign(s) * u - limit
     }
 }

@@ -1,29 +1,52 @@
 //! What the algorithm needs of a robot: its dynamics in its mobility
-//! coordinates (paper eq. 21, 24, generalised).
+//! coordinates (paper eq. 21, 24, generalised to steered robots).
 
 use crate::real::Real;
 
+/// What an angle state is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AngleKind {
+    /// An independent steered wheel: its angle follows the prescribed
+    /// steering.
+    Steered,
+    /// A steered wheel coordinated with the independent ones: its angle is
+    /// the root of its coordination condition nearest its previous angle.
+    Coordinated,
+    /// A castor: its angle is a passive state driven by its sliding row.
+    Castor,
+}
+
 /// The numeric rigid-body dynamics of a robot projected on its admissible
-/// motions, `mass_matrix eta_dot + bias(eta) = force_map (F - F_fr)`, in the
-/// `K` mobility velocities `eta` with `NA` actuated wheels.
+/// motions, `mass_matrix eta_dot + bias = force_map (F - F_fr)`, in the `K`
+/// mobility velocities `eta` with `NA` actuated wheels and `NB` angle
+/// states (the steering angles of steered wheels and the castors' angles,
+/// in declaration order).
 ///
 /// The rim speeds of the actuated wheels are `force_map^T eta` (by virtual
 /// work, the map that gives a wheel force its generalised force is the
-/// transpose of the one that gives the wheel its rim speed). The constant
-/// matrices are read once per run (per `step` of generated code); the
-/// velocity terms at every evaluation.
+/// transpose of the one that gives the wheel its rim speed). A robot
+/// without steered wheels has constant matrices (its angles are castors'),
+/// read once per run; a [`steered`](Plant::steered) one has them read at
+/// the angles wherever a mode with a stuck wheel needs them, and a bias
+/// with the rate term `Sigma^T M (dSigma/dbeta_s zeta) eta` of the moving
+/// basis (conventions.md, "Dynamics of steered and castor robots").
 ///
-/// `K` and `NA` are the sizes of the arrays. A plant whose sizes are known
-/// at compile time (generated code) makes them its exact sizes; one whose
-/// sizes come at run time makes them bounds and returns its sizes from
-/// [`Plant::mobility`] and [`Plant::wheels`], padding the arrays with zeros
-/// (the mass matrices with the identity), so that no padded entry moves.
-pub trait Plant<F: Real, const K: usize, const NA: usize> {
+/// `K`, `NA` and `NB` are the sizes of the arrays. A plant whose sizes are
+/// known at compile time (generated code) makes them its exact sizes; one
+/// whose sizes come at run time makes them bounds ([`Plant::BOUNDED`]) and
+/// returns its sizes from [`Plant::mobility`], [`Plant::wheels`] and
+/// [`Plant::angles`], padding the arrays with zeros (the mass matrices with
+/// the identity), so that no padded entry moves.
+pub trait Plant<F: Real, const K: usize, const NA: usize, const NB: usize> {
     /// Whether the array sizes are bounds (the sizes come from
-    /// [`Plant::mobility`], [`Plant::wheels`] and the controller's
-    /// `channels`) rather than the sizes themselves, which every loop then
-    /// runs to as a constant.
+    /// [`Plant::mobility`], [`Plant::wheels`], [`Plant::angles`] and the
+    /// controller's `channels`) rather than the sizes themselves, which
+    /// every loop then runs to as a constant.
     const BOUNDED: bool = false;
+
+    /// Whether the dynamics may depend on the angles: a robot with steered
+    /// wheels. [`Plant::steered`] says whether this one does.
+    const STEERED: bool = false;
 
     /// The number of mobility velocities `k <= K` (`delta_m`).
     #[inline(always)]
@@ -37,32 +60,76 @@ pub trait Plant<F: Real, const K: usize, const NA: usize> {
         NA
     }
 
-    /// `Sigma^T M Sigma`: constant, symmetric positive definite.
-    fn mass_matrix(&self) -> [[F; K]; K];
+    /// The number of angle states `<= NB`.
+    #[inline(always)]
+    fn angles(&self) -> usize {
+        NB
+    }
+
+    /// Whether this robot's dynamics depend on its angles.
+    #[inline(always)]
+    fn steered(&self) -> bool {
+        Self::STEERED
+    }
+
+    /// What each angle state is.
+    fn angle_kinds(&self) -> [AngleKind; NB];
+
+    /// `Sigma^T M Sigma` at the angles: symmetric positive definite.
+    fn mass_matrix(&self, angles: &[F; NB]) -> [[F; K]; K];
 
     /// The inverse of [`Plant::mass_matrix`].
-    fn mass_matrix_inverse(&self) -> [[F; K]; K];
+    fn mass_matrix_inverse(&self, angles: &[F; NB]) -> [[F; K]; K];
 
-    /// `Sigma^T [d_1 .. d_n]`: the generalised force of a unit traction
-    /// force on each actuated wheel, row `r` for `eta_r`; constant.
-    fn force_map(&self) -> [[F; NA]; K];
+    /// `Sigma^T [d_1 .. d_n]` at the angles: the generalised force of a
+    /// unit traction force on each actuated wheel, row `r` for `eta_r`.
+    fn force_map(&self, angles: &[F; NB]) -> [[F; NA]; K];
 
     /// Each actuated wheel's radius: its rolling rate is its rim speed over
     /// it.
     fn wheel_radii(&self) -> [F; NA];
 
-    /// The velocity terms `Sigma^T (omega x m v)` at `eta`.
-    fn bias(&self, eta: &[F; K]) -> [F; K];
+    /// The velocity terms at `eta`, the angles and the steering rates
+    /// `steering` (in the independent wheels' slots): `Sigma^T (omega x m
+    /// v)`, and for a steered robot `Sigma^T M (dSigma/dbeta_s zeta) eta`.
+    fn bias(&self, eta: &[F; K], angles: &[F; NB], steering: &[F; NB]) -> [F; K];
 
     /// The robot-frame velocity `[x_dot_L, y_dot_L, phi_dot] = Sigma eta`.
-    fn body_velocity(&self, eta: &[F; K]) -> [F; 3];
+    fn body_velocity(&self, eta: &[F; K], angles: &[F; NB]) -> [F; 3];
 
     /// The rim speeds `force_map^T eta`.
-    fn rim_speeds(&self, eta: &[F; K]) -> [F; NA];
+    fn rim_speeds(&self, eta: &[F; K], angles: &[F; NB]) -> [F; NA];
 
     /// The accelerations with no wheel stuck,
-    /// `mass_matrix^-1 (force_map net - bias(eta))`, for the net wheel
-    /// forces `net = F - F_fr`: the hot path of a step, which a plant with
-    /// closed forms writes out straight-line.
-    fn acceleration(&self, eta: &[F; K], net: &[F; NA]) -> [F; K];
+    /// `mass_matrix^-1 (force_map net - bias)`, for the net wheel forces
+    /// `net = F - F_fr`: the hot path of a step, which a plant with closed
+    /// forms writes out straight-line.
+    fn acceleration(
+        &self,
+        eta: &[F; K],
+        net: &[F; NA],
+        angles: &[F; NB],
+        steering: &[F; NB],
+    ) -> [F; K];
+
+    /// The angles' rates: a steered wheel's is its steering rate, a
+    /// coordinated one's follows from its condition, a castor's from its
+    /// sliding row at `eta`.
+    fn angle_rates(&self, eta: &[F; K], angles: &[F; NB], steering: &[F; NB]) -> [F; NB];
+
+    /// Per coordinated wheel, its coordination condition at the angles and
+    /// the condition's derivative by its own angle (0 in the other slots):
+    /// Newton's method on these keeps it on the condition.
+    #[inline(always)]
+    fn coordination(&self, _angles: &[F; NB]) -> ([F; NB], [F; NB]) {
+        ([F::ZERO; NB], [F::ZERO; NB])
+    }
+
+    /// A robot with one mobility velocity: `s(beta)` with `v = s eta_1` the
+    /// forward speed of the reference point, and its derivatives by the
+    /// angles. `None` when the robot has no such speed.
+    #[inline(always)]
+    fn forward_speed(&self, _angles: &[F; NB]) -> Option<(F, [F; NB])> {
+        None
+    }
 }

@@ -4,18 +4,24 @@ use crate::real::Real;
 use crate::state::Reduced;
 
 /// The right-hand side `y' = f(t, y)` an integrator steps.
-pub(crate) trait Rates<F, const K: usize, const NA: usize, const NC: usize> {
-    fn at(&self, t: F, y: &Reduced<F, K, NA, NC>) -> Reduced<F, K, NA, NC>;
+pub(crate) trait Rates<F, const K: usize, const NA: usize, const NC: usize, const NB: usize> {
+    fn at(&self, t: F, y: &Reduced<F, K, NA, NC, NB>) -> Reduced<F, K, NA, NC, NB>;
 }
 
 /// One RK4 step of size `h` from `(t, y)` for `y' = f(t, y)`.
 #[inline(always)]
-pub(crate) fn rk4_step<F: Real, const K: usize, const NA: usize, const NC: usize>(
-    f: &impl Rates<F, K, NA, NC>,
+pub(crate) fn rk4_step<
+    F: Real,
+    const K: usize,
+    const NA: usize,
+    const NC: usize,
+    const NB: usize,
+>(
+    f: &impl Rates<F, K, NA, NC, NB>,
     t: F,
-    y: &Reduced<F, K, NA, NC>,
+    y: &Reduced<F, K, NA, NC, NB>,
     h: F,
-) -> Reduced<F, K, NA, NC> {
+) -> Reduced<F, K, NA, NC, NB> {
     let half = F::of(0.5) * h;
     let k1 = f.at(t, y);
     let k2 = f.at(t + F::of(0.5) * h, &y.plus(half, &k1));

@@ -11,7 +11,7 @@ use crate::real::Real;
 /// [`initial_state`](crate::initial_state) or a [`Stepper`](crate::Stepper),
 /// which resolve the mode.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct State<F, const K: usize, const NA: usize, const NC: usize> {
+pub struct State<F, const K: usize, const NA: usize, const NC: usize, const NB: usize> {
     /// `[x, y, phi]` in m, m, rad.
     pub pose: [F; 3],
     /// The mobility velocities (for the paper `[v, omega]`).
@@ -21,6 +21,9 @@ pub struct State<F, const K: usize, const NA: usize, const NC: usize> {
     pub wheel_angle: [F; NA],
     /// The integrals of the controller channels' errors.
     pub integral: [F; NC],
+    /// The steered wheels' and the castors' angles in rad, in declaration
+    /// order (`beta_<wheel>`).
+    pub angles: [F; NB],
     /// Whether static friction holds the wheel's rim speed at exactly 0.
     pub stuck: [bool; NA],
     /// A slipping wheel's sliding direction `+-1` (friction acts against
@@ -37,24 +40,27 @@ pub struct State<F, const K: usize, const NA: usize, const NC: usize> {
 
 /// The state in full coordinates.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Full<F, const K: usize, const NA: usize, const NC: usize> {
+pub(crate) struct Full<F, const K: usize, const NA: usize, const NC: usize, const NB: usize> {
     pub pose: [F; 3],
     pub eta: [F; K],
     pub theta: [F; NA],
+    pub angles: [F; NB],
     pub integral: [F; NC],
 }
 
 /// The integrated vector of a mode: `z` (`eta = N_S z`, the first `m`
-/// entries used), the pose, the rolling angles and the integrals. `z` comes
+/// entries used), the pose, the rolling angles, the steering and castor
+/// angles and the integrals. `z` comes
 /// first so that the stage updates hand it on whole: a load straddling two
 /// stores would stall (no store-to-load forwarding), and it is the hottest
 /// load. Unused entries stay 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
-pub(crate) struct Reduced<F, const K: usize, const NA: usize, const NC: usize> {
+pub(crate) struct Reduced<F, const K: usize, const NA: usize, const NC: usize, const NB: usize> {
     pub z: [F; K],
     pub pose: [F; 3],
     pub theta: [F; NA],
+    pub angles: [F; NB],
     pub integral: [F; NC],
 }
 
@@ -63,14 +69,18 @@ pub(crate) struct Reduced<F, const K: usize, const NA: usize, const NC: usize> {
 pub(crate) struct Sizes {
     pub m: usize,
     pub n: usize,
+    pub angles: usize,
     pub channels: usize,
 }
 
-impl<F: Real, const K: usize, const NA: usize, const NC: usize> Reduced<F, K, NA, NC> {
-    pub const ZERO: Reduced<F, K, NA, NC> = Reduced {
+impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
+    Reduced<F, K, NA, NC, NB>
+{
+    pub const ZERO: Reduced<F, K, NA, NC, NB> = Reduced {
         z: [F::ZERO; K],
         pose: [F::ZERO; 3],
         theta: [F::ZERO; NA],
+        angles: [F::ZERO; NB],
         integral: [F::ZERO; NC],
     };
 
@@ -95,6 +105,9 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Reduced<F, K, NA
         for i in 0..NA {
             out.theta[i] = f(self.theta[i], stages.map(|s| s.theta[i]));
         }
+        for i in 0..NB {
+            out.angles[i] = f(self.angles[i], stages.map(|s| s.angles[i]));
+        }
         for i in 0..NC {
             out.integral[i] = f(self.integral[i], stages.map(|s| s.integral[i]));
         }
@@ -113,12 +126,16 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Reduced<F, K, NA
         for (o, &k) in self.theta.iter_mut().zip(&other.theta) {
             f(o, k);
         }
+        for (o, &k) in self.angles.iter_mut().zip(&other.angles) {
+            f(o, k);
+        }
         for (o, &k) in self.integral.iter_mut().zip(&other.integral) {
             f(o, k);
         }
     }
 
-    /// The integrated entries in the order `[pose, z, theta, integral]`,
+    /// The integrated entries in the order `[pose, z, theta, angles,
+    /// integral]`,
     /// each with `f(value, index)`: the order sums over the state take.
     #[inline(always)]
     pub fn active(&self, sizes: Sizes, mut f: impl FnMut(F, Part, usize)) {
@@ -130,6 +147,9 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Reduced<F, K, NA
         }
         for (i, &v) in self.theta.iter().enumerate().take(sizes.n) {
             f(v, Part::Theta, i);
+        }
+        for (i, &v) in self.angles.iter().enumerate().take(sizes.angles) {
+            f(v, Part::Angle, i);
         }
         for (i, &v) in self.integral.iter().enumerate().take(sizes.channels) {
             f(v, Part::Integral, i);
@@ -143,6 +163,7 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Reduced<F, K, NA
             Part::Pose => self.pose[i],
             Part::Z => self.z[i],
             Part::Theta => self.theta[i],
+            Part::Angle => self.angles[i],
             Part::Integral => self.integral[i],
         }
     }
@@ -154,6 +175,7 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Reduced<F, K, NA
         self.z.iter().for_each(|&v| check(v));
         self.pose.iter().for_each(|&v| check(v));
         self.theta.iter().for_each(|&v| check(v));
+        self.angles.iter().for_each(|&v| check(v));
         self.integral.iter().for_each(|&v| check(v));
         finite
     }
@@ -165,5 +187,6 @@ pub(crate) enum Part {
     Pose,
     Z,
     Theta,
+    Angle,
     Integral,
 }

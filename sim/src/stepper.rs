@@ -12,7 +12,7 @@
 //! force limit (the common one) runs code specialised for it.
 
 use crate::dopri::dopri_step;
-use crate::drive::{Drive, Forces};
+use crate::drive::{Drive, Inputs};
 use crate::error::Error;
 use crate::event::{Event, EventKind};
 use crate::hybrid::{Fired, Mode, Origin, System};
@@ -54,18 +54,20 @@ pub struct Config<F = f64> {
     pub locate_events: bool,
 }
 
-/// The start of a run: the pose and the mobility velocities; the rolling
-/// angles and the integrals start at 0.
+/// The start of a run: the pose, the mobility velocities and the angle
+/// states (a coordinated wheel's is where its search for the root of its
+/// condition starts); the rolling angles and the integrals start at 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Initial<F, const K: usize> {
+pub struct Initial<F, const K: usize, const NB: usize> {
     pub pose: [F; 3],
     pub eta: [F; K],
+    pub angles: [F; NB],
 }
 
 /// What a run shows at one instant. Per-wheel arrays follow the plant's
 /// actuated wheels (the first [`Plant::wheels`] entries).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Observation<F, const K: usize, const NA: usize> {
+pub struct Observation<F, const K: usize, const NA: usize, const NB: usize> {
     /// Time in s.
     pub t: F,
     /// `[x, y, phi]` in m, m, rad.
@@ -83,6 +85,8 @@ pub struct Observation<F, const K: usize, const NA: usize> {
     pub stuck: [bool; NA],
     /// Rolling angles in rad.
     pub wheel_angle: [F; NA],
+    /// The steered wheels' and castors' angles in rad.
+    pub angles: [F; NB],
     /// Closed loop: each wheel's command in N before saturation; 0 in open
     /// loop.
     pub command: [F; NA],
@@ -91,36 +95,39 @@ pub struct Observation<F, const K: usize, const NA: usize> {
 /// A run of the hybrid dynamics held between steps: the robot, its drive,
 /// its mode, the reduced state and the time.
 #[derive(Clone, Debug)]
-pub struct Stepper<F, P, S, const K: usize, const NA: usize, const NC: usize> {
-    system: System<F, P, S, K, NA, NC>,
-    run: Run<F, K, NA, NC>,
+pub struct Stepper<F, P, S, const K: usize, const NA: usize, const NC: usize, const NB: usize> {
+    system: System<F, P, S, K, NA, NC, NB>,
+    run: Run<F, K, NA, NC, NB>,
 }
 
 /// What a run changes as it steps: the mode, the reduced state, the time,
 /// the switch count and the integrator's state.
 #[derive(Clone, Copy, Debug)]
-struct Run<F, const K: usize, const NA: usize, const NC: usize> {
+struct Run<F, const K: usize, const NA: usize, const NC: usize, const NB: usize> {
     mode: Mode<F, K, NA, NC>,
-    y: Reduced<F, K, NA, NC>,
+    y: Reduced<F, K, NA, NC, NB>,
     t: F,
     guard: SwitchGuard<F>,
     integration: Integration<F>,
     locate_events: bool,
 }
 
-impl<F, P, S, const K: usize, const NA: usize, const NC: usize> Stepper<F, P, S, K, NA, NC>
+impl<F, P, S, const K: usize, const NA: usize, const NC: usize, const NB: usize>
+    Stepper<F, P, S, K, NA, NC, NB>
 where
     F: Real,
-    P: Plant<F, K, NA>,
-    S: Forces<F, NA>,
+    P: Plant<F, K, NA, NB>,
+    S: Inputs<F, NA, NB>,
 {
     /// The robot under `drive` from `initial` at `t = 0`, in the mode it
     /// starts in: a wheel at rest sticks unless holding it needs more than
-    /// static friction.
+    /// static friction; a coordinated wheel starts at the root of its
+    /// condition nearest its initial angle (where there is none, it stays
+    /// at its initial angle, and the first step reports that).
     pub fn new(
         robot: Robot<P, F, NA, NC>,
         drive: Drive<S, F, K, NC>,
-        initial: Initial<F, K>,
+        initial: Initial<F, K, NB>,
         config: Config<F>,
     ) -> Self {
         let system = System::new(robot.plant, robot.friction, robot.controller, drive);
@@ -132,7 +139,7 @@ where
     pub fn resume(
         robot: Robot<P, F, NA, NC>,
         drive: Drive<S, F, K, NC>,
-        state: &State<F, K, NA, NC>,
+        state: &State<F, K, NA, NC, NB>,
         t: F,
         config: Config<F>,
     ) -> Self {
@@ -147,12 +154,12 @@ where
     }
 
     /// The state now, mode included.
-    pub fn state(&self) -> State<F, K, NA, NC> {
+    pub fn state(&self) -> State<F, K, NA, NC, NB> {
         self.run.state(&self.system)
     }
 
     /// What the run shows now.
-    pub fn observe(&self) -> Observation<F, K, NA> {
+    pub fn observe(&self) -> Observation<F, K, NA, NB> {
         let run = &self.run;
         let p = self.system.observe(&run.mode, run.t, &run.y);
         Observation {
@@ -164,15 +171,17 @@ where
             friction: p.friction,
             stuck: run.mode.stuck,
             wheel_angle: run.y.theta,
+            angles: run.y.angles,
             command: p.commands,
         }
     }
 
-    /// The drive from now on (a new setpoint, the forces of the next
-    /// stretch). The mode is not resolved here: if the new drive makes an
-    /// event function negative, the next advance switches first.
-    pub fn set_drive(&mut self, drive: Drive<S, F, K, NC>) {
-        self.system.drive = drive;
+    /// The drive, to change from now on (a new setpoint, the steering of
+    /// the next stretch). The mode is not resolved here: if the changed
+    /// drive makes an event function negative, the next advance switches
+    /// first.
+    pub fn drive_mut(&mut self) -> &mut Drive<S, F, K, NC> {
+        &mut self.system.drive
     }
 
     /// The robot's plant.
@@ -191,19 +200,25 @@ where
     }
 }
 
-impl<F: Real, const K: usize, const NA: usize, const NC: usize> Run<F, K, NA, NC> {
+impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
+    Run<F, K, NA, NC, NB>
+{
     /// A run of `system` from `initial` at `t = 0`, in the mode it starts in.
     fn start<P, S>(
-        system: &System<F, P, S, K, NA, NC>,
-        initial: Initial<F, K>,
+        system: &System<F, P, S, K, NA, NC, NB>,
+        initial: Initial<F, K, NB>,
         config: Config<F>,
     ) -> Self
     where
-        P: Plant<F, K, NA>,
-        S: Forces<F, NA>,
+        P: Plant<F, K, NA, NB>,
+        S: Inputs<F, NA, NB>,
     {
+        let mut angles = initial.angles;
+        if system.coordinate(&mut angles, F::ZERO).is_err() {
+            angles = initial.angles;
+        }
         let none = [false; NA];
-        let rim = system.rim_speeds(&initial.eta, &none);
+        let rim = system.rim_speeds(&initial.eta, &angles, &none);
         let mut dir = [F::ZERO; NA];
         for i in 0..system.n() {
             dir[i] = rim[i].sign();
@@ -212,6 +227,7 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Run<F, K, NA, NC
             pose: initial.pose,
             eta: initial.eta,
             theta: [F::ZERO; NA],
+            angles,
             integral: [F::ZERO; NC],
         };
         let origin = Origin {
@@ -234,21 +250,23 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Run<F, K, NA, NC
     /// A run of `system` from `state` (its mode included) at time `t`.
     #[inline(always)]
     fn resume<P, S>(
-        system: &System<F, P, S, K, NA, NC>,
-        state: &State<F, K, NA, NC>,
+        system: &System<F, P, S, K, NA, NC, NB>,
+        state: &State<F, K, NA, NC, NB>,
         t: F,
         config: Config<F>,
     ) -> Self
     where
-        P: Plant<F, K, NA>,
-        S: Forces<F, NA>,
+        P: Plant<F, K, NA, NB>,
+        S: Inputs<F, NA, NB>,
     {
-        let mut mode = system.build_mode(state.stuck, state.slip_direction, state.pi);
+        let mut mode =
+            system.build_mode(state.stuck, state.slip_direction, state.pi, &state.angles);
         mode.rim_offset = state.rim_offset;
         let full = Full {
             pose: state.pose,
             eta: state.eta,
             theta: state.wheel_angle,
+            angles: state.angles,
             integral: state.integral,
         };
         Run {
@@ -263,10 +281,10 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Run<F, K, NA, NC
 
     /// The state now, in full coordinates, mode included.
     #[inline(always)]
-    fn state<P, S>(&self, system: &System<F, P, S, K, NA, NC>) -> State<F, K, NA, NC>
+    fn state<P, S>(&self, system: &System<F, P, S, K, NA, NC, NB>) -> State<F, K, NA, NC, NB>
     where
-        P: Plant<F, K, NA>,
-        S: Forces<F, NA>,
+        P: Plant<F, K, NA, NB>,
+        S: Inputs<F, NA, NB>,
     {
         let full = system.expand(&self.mode, &self.y);
         State {
@@ -274,6 +292,7 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Run<F, K, NA, NC
             eta: full.eta,
             wheel_angle: full.theta,
             integral: full.integral,
+            angles: full.angles,
             stuck: self.mode.stuck,
             slip_direction: self.mode.dir,
             rim_offset: self.mode.rim_offset,
@@ -287,13 +306,13 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Run<F, K, NA, NC
     #[inline(always)]
     fn advance_to<P, S>(
         &mut self,
-        system: &System<F, P, S, K, NA, NC>,
+        system: &System<F, P, S, K, NA, NC, NB>,
         stop: F,
         record: &mut impl FnMut(Event<F>),
     ) -> Result<(), Error<F>>
     where
-        P: Plant<F, K, NA>,
-        S: Forces<F, NA>,
+        P: Plant<F, K, NA, NB>,
+        S: Inputs<F, NA, NB>,
     {
         let grid = self.integration.grid(self.t, stop);
         let mut grid_index = 1;
@@ -310,7 +329,7 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Run<F, K, NA, NC
             let switch = if self.mode.is_free() {
                 self.advance::<true, P, S>(system, target)?
             } else {
-                self.advance::<false, P, S>(system, target)?
+                self.advance_held(system, target)?
             };
             if switch {
                 self.switch_mode(system, record)?;
@@ -320,6 +339,22 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Run<F, K, NA, NC
         check_finite(&self.y, self.t)
     }
 
+    /// [`Run::advance`] in a mode with stuck wheels or a wheel sliding
+    /// along its force limit: kept out of line, so that the free mode's loop
+    /// around it stays small.
+    #[inline(never)]
+    fn advance_held<P, S>(
+        &mut self,
+        system: &System<F, P, S, K, NA, NC, NB>,
+        target: F,
+    ) -> Result<bool, Error<F>>
+    where
+        P: Plant<F, K, NA, NB>,
+        S: Inputs<F, NA, NB>,
+    {
+        self.advance::<false, P, S>(system, target)
+    }
+
     /// Steps from `t` in the mode towards `target`: `true` when the mode
     /// must switch at the new `t` first (an event function is negative
     /// there, or one was located inside the step, which then ends at the
@@ -327,22 +362,23 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Run<F, K, NA, NC
     #[inline(always)]
     fn advance<const FREE: bool, P, S>(
         &mut self,
-        system: &System<F, P, S, K, NA, NC>,
+        system: &System<F, P, S, K, NA, NC, NB>,
         target: F,
     ) -> Result<bool, Error<F>>
     where
-        P: Plant<F, K, NA>,
-        S: Forces<F, NA>,
+        P: Plant<F, K, NA, NB>,
+        S: Inputs<F, NA, NB>,
     {
         let mode = &self.mode;
         let t = self.t;
         if system.events::<FREE>(mode, t, &self.y).any_negative() {
             return Ok(true);
         }
-        let (h, y_end) = self
+        let (h, mut y_end) = self
             .integration
-            .step::<FREE, P, S, K, NA, NC>(system, mode, t, &self.y, target)?;
+            .step::<FREE, P, S, K, NA, NC, NB>(system, mode, t, &self.y, target)?;
         let end = if h == target - t { target } else { t + h };
+        system.coordinate(&mut y_end.angles, end)?;
         let events = system.events::<FREE>(mode, end, &y_end);
         if !events.any_negative() {
             self.t = end;
@@ -353,17 +389,18 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Run<F, K, NA, NC
         if self.locate_events {
             let integrator = self.integration.integrator;
             let fired = events.negative();
-            let tau = locate::<FREE, _, _, _, K, NA, NC>(
+            let tau = locate::<FREE, _, _, _, K, NA, NC, NB>(
                 system, mode, integrator, t, &self.y, h, &fired,
             )?;
             if tau >= h {
                 self.t = end;
                 self.y = y_end;
             } else {
-                self.y = fixed_step::<FREE, _, _, _, K, NA, NC>(
+                self.y = fixed_step::<FREE, _, _, _, K, NA, NC, NB>(
                     integrator, system, mode, t, &self.y, tau,
                 );
                 self.t = (t + tau).min(end);
+                system.coordinate(&mut self.y.angles, self.t)?;
             }
         } else {
             self.t = end;
@@ -378,12 +415,12 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Run<F, K, NA, NC
     /// counts the switch against chattering.
     fn switch_mode<P, S>(
         &mut self,
-        system: &System<F, P, S, K, NA, NC>,
+        system: &System<F, P, S, K, NA, NC, NB>,
         record: &mut impl FnMut(Event<F>),
     ) -> Result<(), Error<F>>
     where
-        P: Plant<F, K, NA>,
-        S: Forces<F, NA>,
+        P: Plant<F, K, NA, NB>,
+        S: Inputs<F, NA, NB>,
     {
         let t = self.t;
         let full = system.expand(&self.mode, &self.y);
@@ -442,16 +479,16 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize> Run<F, K, NA, NC
 /// generated code does, one call per `Input` variant) gets each copy
 /// specialised for its drive and robot: every check of them folds away.
 #[inline(always)]
-pub fn step<F, P, S, const K: usize, const NA: usize, const NC: usize>(
+pub fn step<F, P, S, const K: usize, const NA: usize, const NC: usize, const NB: usize>(
     robot: Robot<P, F, NA, NC>,
-    state: &mut State<F, K, NA, NC>,
+    state: &mut State<F, K, NA, NC, NB>,
     drive: Drive<S, F, K, NC>,
     dt: F,
 ) -> Result<(), Error<F>>
 where
     F: Real,
-    P: Plant<F, K, NA>,
-    S: Forces<F, NA>,
+    P: Plant<F, K, NA, NB>,
+    S: Inputs<F, NA, NB>,
 {
     if !(dt > F::ZERO && dt.is_finite()) {
         return Err(Error::BadStep { dt, t: F::ZERO });
@@ -463,22 +500,26 @@ where
     };
     let system = System::new(robot.plant, robot.friction, robot.controller, drive);
     let mut run = Run::resume(&system, state, F::ZERO, config);
+    // A coordinated wheel the last step (or the start) left off its
+    // condition is moved onto it, or the step fails.
+    system.coordinate(&mut run.y.angles, F::ZERO)?;
     run.advance_to(&system, dt, &mut |_| {})?;
     *state = run.state(&system);
     Ok(())
 }
 
 /// The state at `pose` moving with `eta`, the rolling angles and the
-/// integrals at 0, in the mode a run under `drive` starts in.
-pub fn initial_state<F, P, S, const K: usize, const NA: usize, const NC: usize>(
+/// integrals at 0, in the mode a run under `drive` starts in (see
+/// [`Stepper::new`]).
+pub fn initial_state<F, P, S, const K: usize, const NA: usize, const NC: usize, const NB: usize>(
     robot: Robot<P, F, NA, NC>,
     drive: Drive<S, F, K, NC>,
-    initial: Initial<F, K>,
-) -> State<F, K, NA, NC>
+    initial: Initial<F, K, NB>,
+) -> State<F, K, NA, NC, NB>
 where
     F: Real,
-    P: Plant<F, K, NA>,
-    S: Forces<F, NA>,
+    P: Plant<F, K, NA, NB>,
+    S: Inputs<F, NA, NB>,
 {
     let config = Config {
         integrator: Integrator::Rk4 { step: F::ONE },
@@ -515,8 +556,8 @@ impl<F: Real> SwitchGuard<F> {
     }
 }
 
-fn check_finite<F: Real, const K: usize, const NA: usize, const NC: usize>(
-    y: &Reduced<F, K, NA, NC>,
+fn check_finite<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>(
+    y: &Reduced<F, K, NA, NC, NB>,
     t: F,
 ) -> Result<(), Error<F>> {
     if y.is_finite() {
@@ -527,40 +568,67 @@ fn check_finite<F: Real, const K: usize, const NA: usize, const NC: usize>(
 }
 
 /// The rates of `system` in `mode` (`FREE`: a free mode).
-struct InMode<'a, const FREE: bool, F, P, S, const K: usize, const NA: usize, const NC: usize> {
-    system: &'a System<F, P, S, K, NA, NC>,
+struct InMode<
+    'a,
+    const FREE: bool,
+    F,
+    P,
+    S,
+    const K: usize,
+    const NA: usize,
+    const NC: usize,
+    const NB: usize,
+> {
+    system: &'a System<F, P, S, K, NA, NC, NB>,
     mode: &'a Mode<F, K, NA, NC>,
 }
 
-impl<const FREE: bool, F, P, S, const K: usize, const NA: usize, const NC: usize>
-    Rates<F, K, NA, NC> for InMode<'_, FREE, F, P, S, K, NA, NC>
+impl<
+        const FREE: bool,
+        F,
+        P,
+        S,
+        const K: usize,
+        const NA: usize,
+        const NC: usize,
+        const NB: usize,
+    > Rates<F, K, NA, NC, NB> for InMode<'_, FREE, F, P, S, K, NA, NC, NB>
 where
     F: Real,
-    P: Plant<F, K, NA>,
-    S: Forces<F, NA>,
+    P: Plant<F, K, NA, NB>,
+    S: Inputs<F, NA, NB>,
 {
     #[inline(always)]
-    fn at(&self, t: F, y: &Reduced<F, K, NA, NC>) -> Reduced<F, K, NA, NC> {
+    fn at(&self, t: F, y: &Reduced<F, K, NA, NC, NB>) -> Reduced<F, K, NA, NC, NB> {
         self.system.derivative::<FREE>(self.mode, t, y)
     }
 }
 
 /// One step of size `tau` without error control (for event location).
 #[inline(always)]
-fn fixed_step<const FREE: bool, F, P, S, const K: usize, const NA: usize, const NC: usize>(
+fn fixed_step<
+    const FREE: bool,
+    F,
+    P,
+    S,
+    const K: usize,
+    const NA: usize,
+    const NC: usize,
+    const NB: usize,
+>(
     integrator: Integrator<F>,
-    system: &System<F, P, S, K, NA, NC>,
+    system: &System<F, P, S, K, NA, NC, NB>,
     mode: &Mode<F, K, NA, NC>,
     t: F,
-    y: &Reduced<F, K, NA, NC>,
+    y: &Reduced<F, K, NA, NC, NB>,
     tau: F,
-) -> Reduced<F, K, NA, NC>
+) -> Reduced<F, K, NA, NC, NB>
 where
     F: Real,
-    P: Plant<F, K, NA>,
-    S: Forces<F, NA>,
+    P: Plant<F, K, NA, NB>,
+    S: Inputs<F, NA, NB>,
 {
-    let f = InMode::<FREE, _, _, _, K, NA, NC> { system, mode };
+    let f = InMode::<FREE, _, _, _, K, NA, NC, NB> { system, mode };
     match integrator {
         Integrator::Rk4 { .. } => rk4_step(&f, t, y, tau),
         Integrator::DormandPrince { rtol, atol } => {
@@ -573,22 +641,31 @@ where
 /// is negative, to within `EVENT_TOL h`: the far end of an Illinois
 /// (modified regula falsi) bracket on their minimum.
 #[allow(clippy::too_many_arguments)]
-fn locate<const FREE: bool, F, P, S, const K: usize, const NA: usize, const NC: usize>(
-    system: &System<F, P, S, K, NA, NC>,
+fn locate<
+    const FREE: bool,
+    F,
+    P,
+    S,
+    const K: usize,
+    const NA: usize,
+    const NC: usize,
+    const NB: usize,
+>(
+    system: &System<F, P, S, K, NA, NC, NB>,
     mode: &Mode<F, K, NA, NC>,
     integrator: Integrator<F>,
     t: F,
-    y: &Reduced<F, K, NA, NC>,
+    y: &Reduced<F, K, NA, NC, NB>,
     h: F,
     fired: &Fired<NA, NC>,
 ) -> Result<F, Error<F>>
 where
     F: Real,
-    P: Plant<F, K, NA>,
-    S: Forces<F, NA>,
+    P: Plant<F, K, NA, NB>,
+    S: Inputs<F, NA, NB>,
 {
     let g = |tau: F| {
-        let y_tau = fixed_step::<FREE, _, _, _, K, NA, NC>(integrator, system, mode, t, y, tau);
+        let y_tau = fixed_step::<FREE, _, _, _, K, NA, NC, NB>(integrator, system, mode, t, y, tau);
         system.events::<FREE>(mode, t + tau, &y_tau).least(fired)
     };
     let (mut a, mut fa) = (F::ZERO, g(F::ZERO));
@@ -698,19 +775,27 @@ impl<F: Real> Integration<F> {
     /// exactly to `target`; Dormand-Prince with step-size control (rejected
     /// steps are retried smaller). Returns the step size and the state.
     #[inline(always)]
-    fn step<const FREE: bool, P, S, const K: usize, const NA: usize, const NC: usize>(
+    fn step<
+        const FREE: bool,
+        P,
+        S,
+        const K: usize,
+        const NA: usize,
+        const NC: usize,
+        const NB: usize,
+    >(
         &mut self,
-        system: &System<F, P, S, K, NA, NC>,
+        system: &System<F, P, S, K, NA, NC, NB>,
         mode: &Mode<F, K, NA, NC>,
         t: F,
-        y: &Reduced<F, K, NA, NC>,
+        y: &Reduced<F, K, NA, NC, NB>,
         target: F,
-    ) -> Result<(F, Reduced<F, K, NA, NC>), Error<F>>
+    ) -> Result<(F, Reduced<F, K, NA, NC, NB>), Error<F>>
     where
-        P: Plant<F, K, NA>,
-        S: Forces<F, NA>,
+        P: Plant<F, K, NA, NB>,
+        S: Inputs<F, NA, NB>,
     {
-        let f = InMode::<FREE, _, _, _, K, NA, NC> { system, mode };
+        let f = InMode::<FREE, _, _, _, K, NA, NC, NB> { system, mode };
         match self.integrator {
             Integrator::Rk4 { .. } => {
                 let h = target - t;

@@ -359,6 +359,7 @@ fn experiments(runtime: &Runtime) -> Vec<(&'static str, Scenario, f64)> {
             drive: Drive::OpenLoop(knots),
             friction: runtime.friction.clone(),
             initial: InitialState::default(),
+            angles: Default::default(),
         },
         OPEN_LOOP_DURATION,
     )];
@@ -383,6 +384,7 @@ fn experiments(runtime: &Runtime) -> Vec<(&'static str, Scenario, f64)> {
                     pose: [0.0; 3],
                     velocity: InitialVelocity::Rest,
                 },
+                angles: Default::default(),
             },
             CLOSED_LOOP_DURATION,
         ));

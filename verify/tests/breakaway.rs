@@ -26,6 +26,7 @@ fn lockstep(
         drive: drive(&rt),
         friction: rt.friction.clone(),
         initial: InitialState::default(),
+        angles: Default::default(),
     };
     let dt = 1e-3;
     let config = SimConfig {

@@ -86,6 +86,9 @@ pub struct Derivation {
     pub steering_coordination: Vec<Expr>,
     /// `beta_<w>` of the independent steered wheels, in declaration order.
     pub independent_steering: Vec<String>,
+    /// `beta_<w>` of the coordinated steered wheels, one per entry of
+    /// `steering_coordination` (the wheel whose angle its condition fixes).
+    pub coordinated_steering: Vec<String>,
     pub notes: Vec<String>,
 }
 
@@ -188,6 +191,11 @@ pub fn derive(model: &Model) -> syn::Result<Derivation> {
             .steering
             .iter()
             .map(|&w| model.wheels[w].beta_state())
+            .collect(),
+        coordinated_steering: selection
+            .coordinated
+            .iter()
+            .map(|c| model.wheels[chassis_rows[c.row].wheel].beta_state())
             .collect(),
         notes,
     })

@@ -1,8 +1,10 @@
 //! A [`Plant`] of run-time sizes as the stepping algorithm's plant of fixed
 //! capacity: at most [`MOBILITY`] mobility velocities (there are never
-//! more) and [`MAX_WHEELS`] actuated wheels, the arrays padded with zeros
-//! and the mass matrices with the identity, so that nothing padded moves.
+//! more), [`MAX_WHEELS`] actuated wheels and [`MAX_ANGLES`] angle states,
+//! the arrays padded with zeros and the mass matrices with the identity, so
+//! that nothing padded moves.
 
+use super::plant::AngleKind;
 use super::{Plant, SimError};
 use nalgebra::DMatrix;
 
@@ -12,12 +14,19 @@ pub const MOBILITY: usize = 3;
 /// The most actuated wheels a model file's robot may have to be simulated.
 pub const MAX_WHEELS: usize = 8;
 
+/// The most steered and castor wheels a model file's robot may have to be
+/// simulated.
+pub const MAX_ANGLES: usize = 8;
+
 /// `plant` with its constant matrices read and checked once.
 #[derive(Clone)]
 pub(crate) struct Bounded<'a> {
     plant: &'a dyn Plant,
     k: usize,
     n: usize,
+    nb: usize,
+    kinds: [AngleKind; MAX_ANGLES],
+    steered: bool,
     mass: [[f64; MOBILITY]; MOBILITY],
     mass_inv: [[f64; MOBILITY]; MOBILITY],
     map: [[f64; MAX_WHEELS]; MOBILITY],
@@ -40,6 +49,16 @@ impl<'a> Bounded<'a> {
                 "the robot has {n} actuated wheels; the simulator takes at most {MAX_WHEELS}"
             )));
         }
+        let angle_kinds = plant.angle_kinds();
+        let nb = angle_kinds.len();
+        if nb > MAX_ANGLES {
+            return Err(SimError::new(format!(
+                "the robot has {nb} steered and castor wheels; the simulator takes at most \
+                 {MAX_ANGLES}"
+            )));
+        }
+        let mut kinds = [AngleKind::Castor; MAX_ANGLES];
+        kinds[..nb].copy_from_slice(&angle_kinds);
         let mass = plant.mass_matrix();
         let force_map = plant.force_map();
         if mass.shape() != (k, k) {
@@ -56,9 +75,12 @@ impl<'a> Bounded<'a> {
                 force_map.ncols()
             )));
         }
+        let steered = plant.steered();
         let symmetric = (&mass - mass.transpose()).amax() <= 1e-12 * mass.amax();
         let mass_inv: DMatrix<f64> = match mass.clone().cholesky() {
             Some(ch) if symmetric && mass.iter().all(|m| m.is_finite()) => ch.inverse(),
+            // A steered robot's matrices are read at its angles as it moves.
+            _ if steered => DMatrix::identity(k, k),
             _ => {
                 return Err(SimError::new(
                     "the plant's mass matrix is not symmetric positive definite",
@@ -72,6 +94,9 @@ impl<'a> Bounded<'a> {
             plant,
             k,
             n,
+            nb,
+            kinds,
+            steered,
             mass: identity(),
             mass_inv: identity(),
             map: [[0.0; MAX_WHEELS]; MOBILITY],
@@ -98,9 +123,25 @@ impl<'a> Bounded<'a> {
         Ok(bounded)
     }
 
-    /// The plant's force map, `k x n`.
-    pub fn force_map(&self) -> DMatrix<f64> {
-        DMatrix::from_fn(self.k, self.n, |r, i| self.map[r][i])
+    /// The wheel of angle state `slot`.
+    pub fn angle_wheel(&self, slot: usize) -> String {
+        self.plant
+            .angle_wheels()
+            .into_iter()
+            .nth(slot)
+            .unwrap_or_else(|| format!("angle {slot}"))
+    }
+
+    /// The plant's force map at `angles`, `k x n`.
+    pub fn force_map_at(&self, angles: &[f64]) -> DMatrix<f64> {
+        let map = if self.steered {
+            let mut padded = [0.0; MAX_ANGLES];
+            padded[..angles.len()].copy_from_slice(angles);
+            self.moving(&padded).2
+        } else {
+            self.map
+        };
+        DMatrix::from_fn(self.k, self.n, |r, i| map[r][i])
     }
 }
 
@@ -112,8 +153,64 @@ fn identity() -> [[f64; MOBILITY]; MOBILITY] {
     m
 }
 
-impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS> for Bounded<'_> {
+/// The padded matrices of a steered robot at its angles.
+type Moving = (
+    [[f64; MOBILITY]; MOBILITY],
+    [[f64; MOBILITY]; MOBILITY],
+    [[f64; MAX_WHEELS]; MOBILITY],
+);
+
+impl Bounded<'_> {
+    /// A steered robot's mass matrix, its inverse and its force map at
+    /// `angles`, padded.
+    fn moving(&self, angles: &[f64; MAX_ANGLES]) -> Moving {
+        let (k, n) = (self.k, self.n);
+        let mut mass = [0.0; MOBILITY * MOBILITY];
+        let mut inverse = [0.0; MOBILITY * MOBILITY];
+        let mut map = [0.0; MOBILITY * MAX_WHEELS];
+        self.plant.matrices_at(
+            &angles[..self.nb],
+            &mut mass[..k * k],
+            &mut inverse[..k * k],
+            &mut map[..k * n],
+        );
+        let mut out = (identity(), identity(), [[0.0; MAX_WHEELS]; MOBILITY]);
+        for r in 0..k {
+            for c in 0..k {
+                out.0[r][c] = mass[r * k + c];
+                out.1[r][c] = inverse[r * k + c];
+            }
+            for i in 0..n {
+                out.2[r][i] = map[r * n + i];
+            }
+        }
+        out
+    }
+
+    /// `-bias + force_map net` at the angles and steering rates.
+    fn general(
+        &self,
+        eta: &[f64; MOBILITY],
+        net: &[f64; MAX_WHEELS],
+        map: &[[f64; MAX_WHEELS]; MOBILITY],
+        (angles, steering): (&[f64; MAX_ANGLES], &[f64; MAX_ANGLES]),
+    ) -> [f64; MOBILITY] {
+        let mut general = chassis_sim::Plant::bias(self, eta, angles, steering);
+        for g in general.iter_mut() {
+            *g = -*g;
+        }
+        for (i, &f) in net.iter().enumerate().take(self.n) {
+            for (r, g) in general.iter_mut().enumerate().take(self.k) {
+                *g += map[r][i] * f;
+            }
+        }
+        general
+    }
+}
+
+impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
     const BOUNDED: bool = true;
+    const STEERED: bool = true;
 
     fn mobility(&self) -> usize {
         self.k
@@ -123,54 +220,126 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS> for Bounded<'_> {
         self.n
     }
 
-    fn mass_matrix(&self) -> [[f64; MOBILITY]; MOBILITY] {
-        self.mass
+    fn angles(&self) -> usize {
+        self.nb
     }
 
-    fn mass_matrix_inverse(&self) -> [[f64; MOBILITY]; MOBILITY] {
-        self.mass_inv
+    fn steered(&self) -> bool {
+        self.steered
     }
 
-    fn force_map(&self) -> [[f64; MAX_WHEELS]; MOBILITY] {
-        self.map
+    fn angle_kinds(&self) -> [AngleKind; MAX_ANGLES] {
+        self.kinds
+    }
+
+    fn mass_matrix(&self, angles: &[f64; MAX_ANGLES]) -> [[f64; MOBILITY]; MOBILITY] {
+        if self.steered {
+            self.moving(angles).0
+        } else {
+            self.mass
+        }
+    }
+
+    fn mass_matrix_inverse(&self, angles: &[f64; MAX_ANGLES]) -> [[f64; MOBILITY]; MOBILITY] {
+        if self.steered {
+            self.moving(angles).1
+        } else {
+            self.mass_inv
+        }
+    }
+
+    fn force_map(&self, angles: &[f64; MAX_ANGLES]) -> [[f64; MAX_WHEELS]; MOBILITY] {
+        if self.steered {
+            self.moving(angles).2
+        } else {
+            self.map
+        }
     }
 
     fn wheel_radii(&self) -> [f64; MAX_WHEELS] {
         self.radius
     }
 
-    fn bias(&self, eta: &[f64; MOBILITY]) -> [f64; MOBILITY] {
+    fn bias(
+        &self,
+        eta: &[f64; MOBILITY],
+        angles: &[f64; MAX_ANGLES],
+        steering: &[f64; MAX_ANGLES],
+    ) -> [f64; MOBILITY] {
         let mut out = [0.0; MOBILITY];
-        self.plant.bias(&eta[..self.k], &mut out[..self.k]);
+        let (k, nb) = (self.k, self.nb);
+        self.plant
+            .bias_at(&eta[..k], &angles[..nb], &steering[..nb], &mut out[..k]);
         out
     }
 
-    fn body_velocity(&self, eta: &[f64; MOBILITY]) -> [f64; 3] {
-        self.plant.body_velocity(&eta[..self.k])
+    fn body_velocity(&self, eta: &[f64; MOBILITY], angles: &[f64; MAX_ANGLES]) -> [f64; 3] {
+        self.plant
+            .body_velocity_at(&eta[..self.k], &angles[..self.nb])
     }
 
-    fn rim_speeds(&self, eta: &[f64; MOBILITY]) -> [f64; MAX_WHEELS] {
+    fn rim_speeds(&self, eta: &[f64; MOBILITY], angles: &[f64; MAX_ANGLES]) -> [f64; MAX_WHEELS] {
+        let map = if self.steered {
+            self.moving(angles).2
+        } else {
+            self.map
+        };
         let mut rim = [0.0; MAX_WHEELS];
         for (i, v) in rim.iter_mut().enumerate().take(self.n) {
-            *v = (0..self.k).map(|r| self.map[r][i] * eta[r]).sum();
+            *v = (0..self.k).map(|r| map[r][i] * eta[r]).sum();
         }
         rim
     }
 
-    fn acceleration(&self, eta: &[f64; MOBILITY], net: &[f64; MAX_WHEELS]) -> [f64; MOBILITY] {
-        let mut general = self.bias(eta);
-        for g in general.iter_mut() {
-            *g = -*g;
-        }
-        for (i, &f) in net.iter().enumerate().take(self.n) {
-            for (r, g) in general.iter_mut().enumerate().take(self.k) {
-                *g += self.map[r][i] * f;
-            }
-        }
+    fn acceleration(
+        &self,
+        eta: &[f64; MOBILITY],
+        net: &[f64; MAX_WHEELS],
+        angles: &[f64; MAX_ANGLES],
+        steering: &[f64; MAX_ANGLES],
+    ) -> [f64; MOBILITY] {
+        let (mass_inv, map) = if self.steered {
+            let (_, inverse, map) = self.moving(angles);
+            (inverse, map)
+        } else {
+            (self.mass_inv, self.map)
+        };
+        let general = self.general(eta, net, &map, (angles, steering));
         let mut eta_dot = [0.0; MOBILITY];
         for (j, a) in eta_dot.iter_mut().enumerate().take(self.k) {
-            *a = (0..self.k).map(|r| self.mass_inv[j][r] * general[r]).sum();
+            *a = (0..self.k).map(|r| mass_inv[j][r] * general[r]).sum();
         }
         eta_dot
+    }
+
+    fn angle_rates(
+        &self,
+        eta: &[f64; MOBILITY],
+        angles: &[f64; MAX_ANGLES],
+        steering: &[f64; MAX_ANGLES],
+    ) -> [f64; MAX_ANGLES] {
+        let mut out = [0.0; MAX_ANGLES];
+        let (k, nb) = (self.k, self.nb);
+        self.plant
+            .angle_rates(&eta[..k], &angles[..nb], &steering[..nb], &mut out[..nb]);
+        out
+    }
+
+    fn coordination(&self, angles: &[f64; MAX_ANGLES]) -> ([f64; MAX_ANGLES], [f64; MAX_ANGLES]) {
+        let mut residual = [0.0; MAX_ANGLES];
+        let mut slope = [1.0; MAX_ANGLES];
+        let nb = self.nb;
+        self.plant
+            .coordination(&angles[..nb], &mut residual[..nb], &mut slope[..nb]);
+        (residual, slope)
+    }
+
+    fn forward_speed(&self, angles: &[f64; MAX_ANGLES]) -> Option<(f64, [f64; MAX_ANGLES])> {
+        let mut gradient = [0.0; MAX_ANGLES];
+        let nb = self.nb;
+        let s = self
+            .plant
+            .forward_speed(&angles[..nb], &mut gradient[..nb])?;
+        Some((s, gradient))
     }
 }

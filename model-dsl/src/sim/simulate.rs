@@ -1,12 +1,13 @@
 //! The simulation API: configuration, inputs, initial state, trajectory.
 
-use super::bounded::{Bounded, MAX_WHEELS, MOBILITY};
+use super::bounded::{Bounded, MAX_ANGLES, MAX_WHEELS, MOBILITY};
 use super::input::{Knots, PiecewiseLinear};
 use super::pi_loop::{self, channel_names, check_setpoint, pseudo_inverse, PiConfig};
+use super::plant::AngleKind;
 use super::stepping::{self, Stepper};
 use super::{Event, FrictionLaw, Integrator, Plant, SimError};
 use crate::model::LoopKind;
-use chassis_sim::{Initial, Robot};
+use chassis_sim::{Control, Initial, Robot};
 use nalgebra::{DMatrix, DVector};
 
 /// How the simulator steps.
@@ -63,6 +64,11 @@ pub enum Drive {
         setpoints: Vec<(f64, Vec<f64>)>,
         controller: PiConfig,
     },
+    /// The body loop of a robot with one mobility velocity (a car, a
+    /// tricycle) tracking the forward speed of its reference point in m/s:
+    /// the setpoint of `eta` is the speed converted through `Sigma(beta)` at
+    /// each instant.
+    Speed { speed: f64, controller: PiConfig },
     /// The ideal kinematic model: `eta = setpoint` from `t = 0`, no forces,
     /// no friction.
     Kinematic { setpoint: Vec<f64> },
@@ -79,6 +85,10 @@ pub enum InitialVelocity {
     /// The actuated wheels' rim speeds in m/s; they must be consistent with
     /// an admissible motion.
     RimSpeeds(Vec<f64>),
+    /// A robot with one mobility velocity: the forward speed of its
+    /// reference point in m/s, converted through `Sigma` at the initial
+    /// angles.
+    Speed(f64),
 }
 
 /// The initial state; the wheels' rolling angles start at 0.
@@ -96,6 +106,23 @@ pub struct Scenario {
     /// One law per actuated wheel, or `None` for no friction.
     pub friction: Option<Vec<FrictionLaw>>,
     pub initial: InitialState,
+    /// The steered and castor wheels' angles; none for a robot without.
+    pub angles: Angles,
+}
+
+/// The angle states of a robot with steered or castor wheels
+/// (`beta_<wheel>`, in declaration order, the plant's order).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Angles {
+    /// Each angle at `t = 0` in rad; missing ones are 0. An independent
+    /// steered wheel with a profile starts where the profile does; a
+    /// coordinated one at the root of its condition nearest the plane
+    /// parallel to the first independent wheel's, whatever is given here.
+    pub initial: Vec<f64>,
+    /// Per angle, an independent steered wheel's steering profile: knots
+    /// `(t, angle)`, linear between them and held after the last (their
+    /// times are step ends); empty keeps the initial angle.
+    pub steering: Vec<Vec<(f64, f64)>>,
 }
 
 /// The state at one output time. Per-wheel vectors follow the plant's
@@ -119,6 +146,8 @@ pub struct Sample {
     pub stuck: Vec<bool>,
     /// Rolling angles in rad (integrated rim speed over radius).
     pub wheel_angle: Vec<f64>,
+    /// The steered and castor wheels' angles in rad, in the plant's order.
+    pub angles: Vec<f64>,
     /// Closed loop: each wheel's command in N before saturation (the PI
     /// loop's `alloc (kp e + ki integral)`); empty otherwise.
     pub command: Vec<f64>,
@@ -162,7 +191,12 @@ pub fn simulate_each(
     check_config(config)?;
     let prepared = prepare(plant, scenario)?;
     let breakpoints = prepared.breakpoints.clone();
-    stepping::run(Stepper::start(prepared, config), config, &breakpoints, each)
+    stepping::run(
+        Stepper::start(prepared, config)?,
+        config,
+        &breakpoints,
+        each,
+    )
 }
 
 /// What `scenario` makes of `plant`: the robot and its drive for the
@@ -171,9 +205,11 @@ pub fn simulate_each(
 pub(crate) struct Prepared<'a> {
     pub robot: Robot<Bounded<'a>, f64, MAX_WHEELS, MAX_WHEELS>,
     pub drive: chassis_sim::Drive<Knots, f64, MOBILITY, MAX_WHEELS>,
-    pub initial: Initial<f64, MOBILITY>,
+    pub initial: Initial<f64, MOBILITY, MAX_ANGLES>,
     /// A piecewise-constant setpoint's knots; empty for a constant one.
     pub setpoints: Vec<(f64, [f64; MAX_WHEELS])>,
+    /// Per angle state, its steering profile (`None`: not steered).
+    pub steering: Vec<Option<PiecewiseLinear>>,
     pub breakpoints: Vec<f64>,
 }
 
@@ -184,10 +220,15 @@ pub(crate) fn prepare<'a>(
     let k = plant.mobility();
     let n = plant.wheels();
     let bounded = Bounded::new(plant)?;
-    let force_map = bounded.force_map();
+    let (angles, steering) = initial_angles(plant, &scenario.angles)?;
+    let force_map = bounded.force_map_at(&angles);
     let mut breakpoints = Vec::new();
+    for profile in steering.iter().flatten() {
+        breakpoints.extend(profile.breakpoints());
+    }
     let mut setpoints = Vec::new();
     let mut controller = None;
+    let mut forces = Vec::new();
     let closed_loop = |config: &PiConfig, setpoint: &[f64]| {
         let channels = match config.loop_kind {
             LoopKind::Body => k,
@@ -196,7 +237,7 @@ pub(crate) fn prepare<'a>(
         let w = check_setpoint(setpoint, channels, channel_names(config.loop_kind))?;
         Ok::<_, SimError>((pi_loop::controller(config, &force_map)?, w))
     };
-    let drive = match &scenario.drive {
+    let control = match &scenario.drive {
         Drive::OpenLoop(knots) => {
             if knots.len() != n {
                 return Err(SimError::new(format!(
@@ -204,13 +245,13 @@ pub(crate) fn prepare<'a>(
                     knots.len()
                 )));
             }
-            let inputs = knots
+            forces = knots
                 .iter()
                 .enumerate()
                 .map(|(i, k)| PiecewiseLinear::new(k.clone(), i))
                 .collect::<Result<Vec<_>, _>>()?;
-            breakpoints.extend(inputs.iter().flat_map(PiecewiseLinear::breakpoints));
-            chassis_sim::Drive::Forces(Knots(inputs))
+            breakpoints.extend(forces.iter().flat_map(PiecewiseLinear::breakpoints));
+            Control::Open
         }
         Drive::ClosedLoop {
             setpoint,
@@ -218,7 +259,7 @@ pub(crate) fn prepare<'a>(
         } => {
             let (c, w) = closed_loop(config, setpoint)?;
             controller = Some(c);
-            chassis_sim::Drive::Setpoint(w)
+            Control::Setpoint(w)
         }
         Drive::ClosedLoopSchedule {
             setpoints: knots,
@@ -245,13 +286,33 @@ pub(crate) fn prepare<'a>(
             }
             breakpoints.extend(knots.iter().map(|&(t, _)| t));
             controller = Some(c);
-            chassis_sim::Drive::Setpoint(w)
+            Control::Setpoint(w)
+        }
+        Drive::Speed {
+            speed,
+            controller: config,
+        } => {
+            if config.loop_kind != LoopKind::Body || k != 1 {
+                return Err(SimError::new(format!(
+                    "a speed setpoint needs a body loop on one mobility velocity; the robot has {k} \
+                     and a loop on its {}",
+                    channel_names(config.loop_kind)
+                )));
+            }
+            if !speed.is_finite() {
+                return Err(SimError::new(format!(
+                    "the speed setpoint {speed} is not a finite number"
+                )));
+            }
+            let (c, _) = closed_loop(config, &[0.0])?;
+            controller = Some(c);
+            Control::Speed(*speed)
         }
         Drive::Kinematic { setpoint } => {
             check_len("kinematic setpoint", setpoint, k, "mobility velocities")?;
             let mut eta = [0.0; MOBILITY];
             eta[..k].copy_from_slice(setpoint);
-            chassis_sim::Drive::Kinematic(eta)
+            Control::Kinematic(eta)
         }
     };
     let friction = match &scenario.friction {
@@ -277,18 +338,87 @@ pub(crate) fn prepare<'a>(
             Some(padded)
         }
     };
-    let initial = initial_state(&force_map, &scenario.initial)?;
+    let initial = initial_state(plant, &force_map, &scenario.initial, &angles)?;
+    let mut padded = [0.0; MAX_ANGLES];
+    padded[..angles.len()].copy_from_slice(&angles);
     Ok(Prepared {
         robot: Robot {
             plant: bounded,
             friction,
             controller,
         },
-        drive,
-        initial,
+        drive: chassis_sim::Drive {
+            inputs: Knots {
+                forces,
+                steering: [0.0; MAX_ANGLES],
+            },
+            control,
+        },
+        initial: Initial {
+            angles: padded,
+            ..initial
+        },
         setpoints,
+        steering,
         breakpoints,
     })
+}
+
+/// The angles at `t = 0` and the steering profiles, checked against the
+/// plant's angle states: a profile only for an independent steered wheel.
+#[allow(clippy::type_complexity)]
+fn initial_angles(
+    plant: &dyn Plant,
+    angles: &Angles,
+) -> Result<(Vec<f64>, Vec<Option<PiecewiseLinear>>), SimError> {
+    let kinds = plant.angle_kinds();
+    let wheels = plant.angle_wheels();
+    let nb = kinds.len();
+    for (what, len) in [
+        ("initial angles", angles.initial.len()),
+        ("steering profiles", angles.steering.len()),
+    ] {
+        if len > nb {
+            return Err(SimError::new(format!(
+                "{len} {what} for {nb} steered and castor wheels"
+            )));
+        }
+    }
+    let mut steering = Vec::with_capacity(nb);
+    let mut values = vec![0.0; nb];
+    for i in 0..nb {
+        if let Some(&a) = angles.initial.get(i) {
+            if !a.is_finite() {
+                return Err(SimError::new(format!(
+                    "the initial angle of wheel `{}` is {a}; it must be finite",
+                    wheels[i]
+                )));
+            }
+            values[i] = a;
+        }
+        let knots = angles.steering.get(i).cloned().unwrap_or_default();
+        if knots.is_empty() {
+            steering.push(None);
+            continue;
+        }
+        if kinds[i] != AngleKind::Steered {
+            return Err(SimError::new(format!(
+                "wheel `{}` is not an independent steered wheel; only those take a steering profile",
+                wheels[i]
+            )));
+        }
+        let profile = PiecewiseLinear::steering(knots, &wheels[i])?;
+        values[i] = profile.at(0.0);
+        steering.push(Some(profile));
+    }
+    let mut start = vec![0.0; nb];
+    plant.coordination_start(&values, &mut start);
+    for i in 0..nb {
+        if kinds[i] == AngleKind::Coordinated {
+            values[i] = start[i];
+        }
+    }
+    Ok((values, steering))
 }
 
 /// Output samples one run may produce (each holds a few vectors).
@@ -354,9 +484,11 @@ fn check_len(what: &str, values: &[f64], expected: usize, unit: &str) -> Result<
 }
 
 fn initial_state(
+    plant: &dyn Plant,
     force_map: &DMatrix<f64>,
     initial: &InitialState,
-) -> Result<Initial<f64, MOBILITY>, SimError> {
+    angles: &[f64],
+) -> Result<Initial<f64, MOBILITY, MAX_ANGLES>, SimError> {
     check_len("initial pose", &initial.pose, 3, "pose coordinates")?;
     let (k, n) = force_map.shape();
     let eta = match &initial.velocity {
@@ -379,11 +511,29 @@ fn initial_state(
             }
             eta.iter().copied().collect()
         }
+        InitialVelocity::Speed(v) => {
+            let mut gradient = vec![0.0; angles.len()];
+            match plant.forward_speed(angles, &mut gradient) {
+                Some(s) if s != 0.0 && (v / s).is_finite() => vec![v / s],
+                Some(_) => {
+                    return Err(SimError::new(format!(
+                        "the initial speed v = {v} m/s cannot be had at the initial angles {angles:?}: \
+                         there the reference point cannot move forward"
+                    )))
+                }
+                None => {
+                    return Err(SimError::new(
+                        "an initial forward speed needs a robot with one mobility velocity",
+                    ))
+                }
+            }
+        }
     };
     let mut padded = [0.0; MOBILITY];
     padded[..k].copy_from_slice(&eta);
     Ok(Initial {
         pose: initial.pose,
         eta: padded,
+        angles: [0.0; MAX_ANGLES],
     })
 }

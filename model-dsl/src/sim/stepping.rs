@@ -3,10 +3,11 @@
 //! samples at the output times, steps ending on the open-loop inputs'
 //! knots and on the setpoint's jumps.
 
-use super::bounded::{Bounded, MAX_WHEELS, MOBILITY};
-use super::input::Knots;
+use super::bounded::{Bounded, MAX_ANGLES, MAX_WHEELS, MOBILITY};
+use super::input::{Knots, PiecewiseLinear};
 use super::simulate::{check_config, prepare, Prepared, Sample, Scenario, SimConfig};
 use super::{Event, Integrator, Plant, SimError};
+use chassis_sim::Control;
 
 /// RK4 steps one `Stepper::step` may take.
 const MAX_STEPS_AT_ONCE: f64 = 1e9;
@@ -17,9 +18,12 @@ const MAX_STEPS_AT_ONCE: f64 = 1e9;
 /// drive, single steps uses it directly.
 #[derive(Clone)]
 pub struct Stepper<'a> {
-    inner: chassis_sim::Stepper<f64, Bounded<'a>, Knots, MOBILITY, MAX_WHEELS, MAX_WHEELS>,
+    inner:
+        chassis_sim::Stepper<f64, Bounded<'a>, Knots, MOBILITY, MAX_WHEELS, MAX_WHEELS, MAX_ANGLES>,
     /// A piecewise-constant setpoint's knots; empty for a constant one.
     setpoints: Vec<(f64, [f64; MAX_WHEELS])>,
+    /// Per angle state, its steering profile (`None`: not steered).
+    steering: Vec<Option<PiecewiseLinear>>,
     closed_loop: bool,
     integrator: Integrator,
     events: Vec<Event>,
@@ -37,28 +41,41 @@ impl<'a> Stepper<'a> {
         config: &SimConfig,
     ) -> Result<Stepper<'a>, SimError> {
         check_config(config)?;
-        Ok(Stepper::start(prepare(plant, scenario)?, config))
+        Stepper::start(prepare(plant, scenario)?, config)
     }
 
-    pub(crate) fn start(prepared: Prepared<'a>, config: &SimConfig) -> Stepper<'a> {
-        let closed_loop = matches!(prepared.drive, chassis_sim::Drive::Setpoint(_));
+    pub(crate) fn start(
+        prepared: Prepared<'a>,
+        config: &SimConfig,
+    ) -> Result<Stepper<'a>, SimError> {
+        let closed_loop = matches!(
+            prepared.drive.control,
+            Control::Setpoint(_) | Control::Speed(_)
+        );
         let settings = chassis_sim::Config {
             integrator: config.integrator,
             first_step: 0.1 * config.dt,
             locate_events: config.locate_events,
         };
-        Stepper {
-            inner: chassis_sim::Stepper::new(
-                prepared.robot,
-                prepared.drive,
-                prepared.initial,
-                settings,
-            ),
+        let mut drive = prepared.drive;
+        set_steering(&mut drive.inputs.steering, &prepared.steering, 0.0);
+        if let Control::Speed(_) = drive.control {
+            check_speed_conversion(
+                &prepared.robot.plant,
+                &prepared.initial.angles,
+                (0.0, 0.0),
+                &drive.inputs.steering,
+            )?;
+        }
+        let inner = chassis_sim::Stepper::new(prepared.robot, drive, prepared.initial, settings);
+        Ok(Stepper {
+            inner,
             setpoints: prepared.setpoints,
+            steering: prepared.steering,
             closed_loop,
             integrator: config.integrator,
             events: Vec::new(),
-        }
+        })
     }
 
     /// Advances the simulation by `dt` seconds: RK4 in equal steps no
@@ -113,6 +130,8 @@ impl<'a> Stepper<'a> {
         refill(&mut out.friction, &o.friction[..n]);
         refill(&mut out.stuck, &o.stuck[..n]);
         refill(&mut out.wheel_angle, &o.wheel_angle[..n]);
+        let nb = chassis_sim::Plant::angles(self.inner.plant());
+        refill(&mut out.angles, &o.angles[..nb]);
         let commands = if self.closed_loop { n } else { 0 };
         refill(&mut out.command, &o.command[..commands]);
     }
@@ -123,18 +142,32 @@ impl<'a> Stepper<'a> {
     }
 
     /// Steps to exactly `stop > t` (see `step`), ending a step at every
-    /// jump of a piecewise-constant setpoint on the way.
+    /// jump of a piecewise-constant setpoint and every steering knot on the
+    /// way.
     fn advance_to(&mut self, stop: f64) -> Result<(), SimError> {
         while self.time() < stop {
             let t = self.time();
             let next = self.setpoints.partition_point(|&(ti, _)| ti <= t);
-            if let Some(&(_, w)) = self.setpoints.get(next.saturating_sub(1)) {
-                self.inner.set_drive(chassis_sim::Drive::Setpoint(w));
+            let mut end = stop;
+            if let Some(&(jump, _)) = self.setpoints.get(next) {
+                end = end.min(jump);
             }
-            let end = match self.setpoints.get(next) {
-                Some(&(jump, _)) if jump < stop => jump,
-                _ => stop,
-            };
+            for profile in self.steering.iter().flatten() {
+                if let Some(knot) = profile.breakpoints().find(|&k| k > t) {
+                    end = end.min(knot);
+                }
+            }
+            let steering = &self.steering;
+            let drive = self.inner.drive_mut();
+            if let Some(&(_, w)) = self.setpoints.get(next.saturating_sub(1)) {
+                drive.control = Control::Setpoint(w);
+            }
+            set_steering(&mut drive.inputs.steering, steering, t);
+            if let Control::Speed(_) = drive.control {
+                let rates = drive.inputs.steering;
+                let angles = self.inner.state().angles;
+                check_speed_conversion(self.inner.plant(), &angles, (t, end), &rates)?;
+            }
             let events = &mut self.events;
             self.inner.advance_to(end, &mut |e| events.push(e))?;
         }
@@ -145,6 +178,62 @@ impl<'a> Stepper<'a> {
     pub(crate) fn into_events(self) -> Vec<Event> {
         self.events
     }
+}
+
+/// The steering rates of the stretch that starts at `t` into `rates`.
+fn set_steering(rates: &mut [f64; MAX_ANGLES], steering: &[Option<PiecewiseLinear>], t: f64) {
+    for (rate, profile) in rates.iter_mut().zip(steering) {
+        *rate = profile.as_ref().map_or(0.0, |p| p.slope_after(t));
+    }
+}
+
+/// A speed setpoint is converted to `eta` through `Sigma`'s forward speed
+/// `s(beta)`: an error where `s` reaches 0 on the stretch `[t0, t1]` that
+/// starts at `angles` and steers at `rates`, naming the moving wheel, its
+/// angle and the time (found by bisection, the angles linear in time).
+fn check_speed_conversion(
+    plant: &Bounded,
+    angles: &[f64; MAX_ANGLES],
+    (t0, t1): (f64, f64),
+    rates: &[f64; MAX_ANGLES],
+) -> Result<(), SimError> {
+    let at = |t: f64| {
+        let mut a = *angles;
+        for (ai, r) in a.iter_mut().zip(rates) {
+            *ai += r * (t - t0);
+        }
+        a
+    };
+    let speed =
+        |t: f64| chassis_sim::Plant::forward_speed(plant, &at(t)).map_or(f64::NAN, |(s, _)| s);
+    let (s0, s1) = (speed(t0), speed(t1));
+    let zero = if s0 == 0.0 {
+        t0
+    } else if s1 == 0.0 || s0.signum() != s1.signum() {
+        let (mut a, mut b) = (t0, t1);
+        for _ in 0..200 {
+            let c = 0.5 * (a + b);
+            if c <= a || c >= b {
+                break;
+            }
+            if speed(c).signum() == s0.signum() {
+                a = c;
+            } else {
+                b = c;
+            }
+        }
+        b
+    } else {
+        return Ok(());
+    };
+    let slot = rates.iter().position(|&r| r != 0.0).unwrap_or(0);
+    let wheel = plant.angle_wheel(slot);
+    Err(SimError::new(format!(
+        "steered wheel `{wheel}` reaches beta = {} rad at t = {zero} s, where the forward speed \
+         no longer determines the motion (Sigma's x_dot_L row is 0), so the speed setpoint \
+         cannot be converted",
+        at(zero)[slot]
+    )))
 }
 
 fn refill<T: Copy>(v: &mut Vec<T>, from: &[T]) {

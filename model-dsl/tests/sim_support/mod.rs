@@ -140,6 +140,7 @@ pub fn paper_closed_loop(friction: bool) -> Scenario {
         },
         friction: friction.then(|| vec![law, law]),
         initial: InitialState::default(),
+        angles: Default::default(),
     }
 }
 
@@ -159,6 +160,7 @@ pub fn simulate_shipped(
         drive,
         friction: rt.friction.clone(),
         initial: InitialState::default(),
+        angles: Default::default(),
     };
     let config = model_dsl::sim::SimConfig {
         duration,

@@ -97,6 +97,7 @@ impl PaperExperiment {
             drive,
             friction: runtime.friction.clone(),
             initial: InitialState::default(),
+            angles: Default::default(),
         })
     }
 

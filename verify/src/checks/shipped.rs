@@ -84,6 +84,7 @@ impl Run {
             drive,
             friction: runtime.friction.clone(),
             initial: InitialState::default(),
+            angles: Default::default(),
         };
         let config = SimConfig {
             duration: DURATION,

@@ -134,6 +134,7 @@ pub fn friction_dissipates(runtime: &Runtime, initial_eta: &[f64], duration: f64
             pose: [0.0; 3],
             velocity: InitialVelocity::Eta(initial_eta.to_vec()),
         },
+        angles: Default::default(),
     };
     let config = SimConfig {
         duration,
