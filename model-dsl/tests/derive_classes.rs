@@ -235,7 +235,7 @@ fn bad_wheels_are_reported_together() {
         [
             "wheel `right` has radius 0; give it a positive `radius`",
             "castor `rear` has offset `d = 0`, which leaves its steering rate undetermined; give \
-             it `d > 0` or make it `steered`"
+             it a non-zero `d` or make it `steered`"
         ]
     );
 }

@@ -90,6 +90,94 @@ fn castor_sliding_row_has_its_offset_and_is_not_in_c1_star() {
     );
 }
 
+/// The paper's robot with a castor `front` ahead of the axle at `(c, 0)`,
+/// offset `d` (a parameter, so the same text serves either sign).
+fn paper_with_front_castor(d: f64) -> model_dsl::Model {
+    model_dsl::parse_str(&format!(
+        "robot CastorAhead {{
+            params {{ r = 0.02, b = 0.05, c = 0.1, d = {d:?}, rc = 0.01 }}
+            wheels {{
+                right: fixed {{ alpha = -pi/2, beta = pi, l = b, radius = r }},
+                left:  fixed {{ alpha = pi/2,  beta = 0,  l = b, radius = r }},
+                front: castor {{ alpha = 0, l = c, d = d, radius = rc }},
+            }}
+        }}"
+    ))
+    .unwrap()
+}
+
+/// `beta_front_dot` from the derived inverse kinematics at `env`, for the
+/// global velocity `xi`.
+fn castor_rate(
+    d: &model_dsl::Derivation,
+    env: &std::collections::BTreeMap<String, f64>,
+    xi: [f64; 3],
+) -> f64 {
+    let ik = &d.inverse_kinematics;
+    let row = ik.rows.iter().position(|r| r == "beta_front_dot").unwrap();
+    let m = numeric(ik, env);
+    (0..3).map(|j| m[(row, j)] * xi[j]).sum()
+}
+
+#[test]
+fn castor_ahead_of_its_steering_axis_has_the_same_row() {
+    // conventions.md's castor row with alpha = 0, l = c, solved by hand for
+    // the steering rate, on xi_dot_L = [u, w, omega] = R(phi)^-1 xi_dot_G:
+    // beta_dot = -(u cos(beta) + w sin(beta) + (d + c sin(beta)) omega) / d,
+    // the same for d < 0 (the wheel ahead of its steering axis) as for d > 0.
+    let (c, d) = (0.1, -0.02);
+    let model = paper_with_front_castor(d);
+    let derivation = model_dsl::derive(&model).unwrap();
+    for seed in 0..20 {
+        let env = point(&model, &derivation, seed).unwrap();
+        assert_a_s_zero(&derivation, &env);
+        let (phi, beta) = (env["phi"], env["beta_front"]);
+        let xi = [
+            0.3 - 0.05 * seed as f64,
+            0.1 * (seed % 3) as f64,
+            0.7 - 0.1 * seed as f64,
+        ];
+        let (s, co) = phi.sin_cos();
+        let (u, w, omega) = (co * xi[0] + s * xi[1], -s * xi[0] + co * xi[1], xi[2]);
+        let by_hand = -(u * beta.cos() + w * beta.sin() + (d + c * beta.sin()) * omega) / d;
+        let derived = castor_rate(&derivation, &env, xi);
+        assert!(
+            (derived - by_hand).abs() < 1e-12 * (1.0 + by_hand.abs()),
+            "beta_front_dot {derived}, by hand {by_hand} at {env:?}"
+        );
+    }
+}
+
+#[test]
+fn castor_with_negative_offset_is_the_castor_turned_around() {
+    // Turning the wheel by pi about its steering axis moves its contact point
+    // to the other side of the axis: the row at (-d, beta + pi) is minus the
+    // row at (d, beta), so both castors steer at the same rate.
+    let (ahead, behind) = (
+        paper_with_front_castor(-0.02),
+        paper_with_front_castor(0.02),
+    );
+    let (da, db) = (
+        model_dsl::derive(&ahead).unwrap(),
+        model_dsl::derive(&behind).unwrap(),
+    );
+    for seed in 0..20 {
+        let env = point(&ahead, &da, seed).unwrap();
+        let mut turned = point(&behind, &db, seed).unwrap();
+        turned.insert(
+            "beta_front".into(),
+            env["beta_front"] + std::f64::consts::PI,
+        );
+        turned.insert("phi".into(), env["phi"]);
+        let xi = [0.4, -0.2 + 0.02 * seed as f64, 1.0 - 0.1 * seed as f64];
+        let (a, b) = (castor_rate(&da, &env, xi), castor_rate(&db, &turned, xi));
+        assert!(
+            (a - b).abs() < 1e-12 * (1.0 + a.abs()),
+            "{a} against {b} at {env:?}"
+        );
+    }
+}
+
 #[test]
 fn swedish_rolling_row_turns_by_gamma() {
     let m = mecanum();

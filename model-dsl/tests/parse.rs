@@ -113,6 +113,19 @@ fn every_wheel_kind_and_its_keys() {
 }
 
 #[test]
+fn castor_offset_may_be_negative() {
+    // conventions.md's castor row holds for either sign: `d < 0` is the
+    // wheel ahead of its steering axis.
+    let model = parse_str(&with_wheels(
+        "c: castor { alpha = pi, l = 0.04, d = -0.01, radius = 0.01 },",
+    ))
+    .unwrap();
+    assert!(
+        matches!(&model.wheels[0].kind, WheelKind::Castor { d } if d.eval(&|_| None) == Ok(-0.01))
+    );
+}
+
+#[test]
 fn actuated_overrides_the_default() {
     let model = parse_str(&with_wheels(
         "a: fixed { alpha = 0, beta = 0, l = b, radius = r, actuated = false },

@@ -144,6 +144,11 @@ fn negative_radius_is_reported_with_its_value() {
     );
 }
 
+/// The message for a castor's `d = 0` (conventions.md: only `d = 0` is not a castor).
+const NO_OFFSET: &str = "`d` of wheel `c` is 0, but a castor with no offset is a steered wheel; \
+     make it `steered` or give `d` a non-zero value (negative puts the wheel ahead of its \
+     steering axis)";
+
 #[test]
 fn negative_distance_and_castor_offset() {
     let all = errors(&one_wheel(
@@ -152,12 +157,21 @@ fn negative_distance_and_castor_offset() {
     let messages: Vec<&str> = all.iter().map(|d| d.message.as_str()).collect();
     assert_eq!(
         messages,
-        [
-            "`l` of wheel `c` must be >= 0, got -1",
-            "`d` of wheel `c` must be > 0, got 0",
-        ]
+        ["`l` of wheel `c` must be >= 0, got -1", NO_OFFSET]
     );
     assert_eq!((all[1].line, all[1].column), (3, 40));
+}
+
+#[test]
+fn castor_without_offset_is_a_steered_wheel() {
+    // `d = e - e` is 0 at the model's values, though no literal 0 is written.
+    assert_single(
+        "robot T {\n    params { e = 0.01 }\n    wheels {\n        \
+         c: castor { alpha = pi, l = 0.04, d = e - e, radius = 0.01 },\n    }\n}\n",
+        4,
+        43,
+        NO_OFFSET,
+    );
 }
 
 #[test]

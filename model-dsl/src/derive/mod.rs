@@ -234,7 +234,7 @@ fn check_wheels(model: &Model, wheels: &[Constraints]) -> syn::Result<()> {
                     w.span,
                     format!(
                         "castor `{name}` has offset `d = 0`, which leaves its steering rate \
-                         undetermined; give it `d > 0` or make it `steered`"
+                         undetermined; give it a non-zero `d` or make it `steered`"
                     ),
                 ));
             }

@@ -66,6 +66,9 @@ enum Rule {
     Finite,
     NonNegative,
     Positive,
+    /// A castor's offset `d`: either sign is a castor (`d < 0` puts the
+    /// wheel ahead of its steering axis), `0` is a steered wheel.
+    CastorOffset,
 }
 
 impl Scope {
@@ -112,6 +115,18 @@ impl Scope {
             Rule::Finite => None,
             Rule::NonNegative => (v < 0.0).then_some(">= 0"),
             Rule::Positive => (v <= 0.0).then_some("> 0"),
+            Rule::CastorOffset if v == 0.0 => {
+                cx.error(
+                    span,
+                    format!(
+                        "{what} is 0, but a castor with no offset is a steered wheel; make it \
+                         `steered` or give `d` a non-zero value (negative puts the wheel ahead \
+                         of its steering axis)"
+                    ),
+                );
+                return None;
+            }
+            Rule::CastorOffset => None,
         };
         match bound {
             Some(bound) => {
@@ -370,7 +385,7 @@ fn check_wheels(ast: &RobotAst, scope: &Scope, cx: &Ctxt) -> Option<Vec<Wheel>> 
     (wheels.len() == block.wheels.len()).then_some(wheels)
 }
 
-/// One wheel: its kind's keys, angles finite, `l >= 0`, `d > 0`, `radius > 0`.
+/// One wheel: its kind's keys, angles finite, `l >= 0`, `d != 0`, `radius > 0`.
 fn check_wheel(w: &WheelAst, scope: &Scope, cx: &Ctxt) -> Option<Wheel> {
     let kind = w.kind?;
     let e = &w.entries;
@@ -391,7 +406,7 @@ fn check_wheel(w: &WheelAst, scope: &Scope, cx: &Ctxt) -> Option<Wheel> {
     let kind = match kind {
         Kind::Fixed => get("beta", Rule::Finite).map(|beta| WheelKind::Fixed { beta }),
         Kind::Steered => Some(WheelKind::Steered),
-        Kind::Castor => get("d", Rule::Positive).map(|d| WheelKind::Castor { d }),
+        Kind::Castor => get("d", Rule::CastorOffset).map(|d| WheelKind::Castor { d }),
         Kind::Swedish => {
             let beta = get("beta", Rule::Finite);
             let gamma = get("gamma", Rule::Finite);
