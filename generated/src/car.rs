@@ -83,19 +83,51 @@ pub const INPUTS: [&str; NU] = ["eta_1", "beta_front_right_dot"];
 
 /// The parameters of `Car`, in model units.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[allow(non_snake_case)]
 pub struct Params {
     /// `r = 1/20` in the model.
     pub r: f64,
     /// `w = 1/10` in the model.
     pub w: f64,
+    /// `m = 1` in the model.
+    pub m: f64,
+    /// `g = 981/100` in the model.
+    pub g: f64,
+    /// `length = 7/25` in the model.
+    pub length: f64,
+    /// `width = 2*w` in the model.
+    pub width: f64,
+    /// `J = m*(length^2 + width^2)/12 + m*(sqrt(3)*w/2)^2` in the model.
+    pub J: f64,
+    /// `m_eta = 12*m*w^2` in the model.
+    pub m_eta: f64,
 }
 
 /// The model file's values.
 impl Default for Params {
+    #[allow(non_snake_case)]
     fn default() -> Params {
         let r: f64 = 0.05;
         let w: f64 = 0.1;
-        Params { r, w }
+        let m: f64 = 1.0;
+        let g: f64 = 9.81;
+        let length: f64 = 0.28;
+        let width: f64 = 2.0 * w;
+        let J: f64 = {
+            let J_0 = 1.7320508075688772 * w * 0.5;
+            m * (length * length + width * width) * 0.08333333333333333 + m * (J_0 * J_0)
+        };
+        let m_eta: f64 = 12.0 * m * (w * w);
+        Params {
+            r,
+            w,
+            m,
+            g,
+            length,
+            width,
+            J,
+            m_eta,
+        }
     }
 }
 

@@ -4,10 +4,10 @@
 // Operations per call (f64; shared subexpressions counted once):
 //   inverse_kinematics: 7 add, 9 mul, 6 div, 0 neg, 3 sin, 2 cos
 //   constraint_residual: 13 add, 18 mul, 0 div, 0 neg, 3 sin, 3 cos
-//   kinematic_model: 2 add, 10 mul, 3 div, 4 neg, 2 sin, 2 cos
-//   kinematic_jacobians: 4 add, 17 mul, 5 div, 9 neg, 2 sin, 2 cos
-//   discrete_kinematics: 29 add, 47 mul, 7 div, 3 neg, 7 sin, 7 cos
-//   discrete_kinematics_jacobians: 88 add, 159 mul, 20 div, 17 neg, 7 sin, 7 cos
+//   kinematic_model: 2 add, 11 mul, 3 div, 1 neg, 2 sin, 2 cos
+//   kinematic_jacobians: 4 add, 18 mul, 6 div, 2 neg, 2 sin, 2 cos
+//   discrete_kinematics: 29 add, 47 mul, 9 div, 1 neg, 7 sin, 7 cos
+//   discrete_kinematics_jacobians: 88 add, 158 mul, 27 div, 3 neg, 7 sin, 7 cos
 
 //! Kinematics of the robot `Tricycle`
 //! (mobility class (1,1), coordinates `x, y, phi, theta_front, theta_right, theta_left, beta_front`).
@@ -18,10 +18,10 @@
 //!
 //! - `inverse_kinematics`: 7 add, 9 mul, 6 div, 0 neg, 3 sin, 2 cos
 //! - `constraint_residual`: 13 add, 18 mul, 0 div, 0 neg, 3 sin, 3 cos
-//! - `kinematic_model`: 2 add, 10 mul, 3 div, 4 neg, 2 sin, 2 cos
-//! - `kinematic_jacobians`: 4 add, 17 mul, 5 div, 9 neg, 2 sin, 2 cos
-//! - `discrete_kinematics`: 29 add, 47 mul, 7 div, 3 neg, 7 sin, 7 cos
-//! - `discrete_kinematics_jacobians`: 88 add, 159 mul, 20 div, 17 neg, 7 sin, 7 cos
+//! - `kinematic_model`: 2 add, 11 mul, 3 div, 1 neg, 2 sin, 2 cos
+//! - `kinematic_jacobians`: 4 add, 18 mul, 6 div, 2 neg, 2 sin, 2 cos
+//! - `discrete_kinematics`: 29 add, 47 mul, 9 div, 1 neg, 7 sin, 7 cos
+//! - `discrete_kinematics_jacobians`: 88 add, 158 mul, 27 div, 3 neg, 7 sin, 7 cos
 //!
 //! No `step`: wheel `front` is steered: dynamics exist only for robots without steered wheels, so this module has kinematics only.
 //!
@@ -31,7 +31,7 @@
 pub const NQ: usize = 7;
 
 /// The number of actuated wheels.
-pub const NA: usize = 3;
+pub const NA: usize = 1;
 
 /// The number of wheel rates `inverse_kinematics` returns.
 pub const NW: usize = 3;
@@ -54,7 +54,7 @@ pub const COORDINATES: [&str; NQ] = [
 ];
 
 /// The actuated wheels, in declaration order (the entries of `wheel_speeds`).
-pub const ACTUATED_WHEELS: [&str; NA] = ["front", "right", "left"];
+pub const ACTUATED_WHEELS: [&str; NA] = ["front"];
 
 /// The entries `inverse_kinematics` returns.
 pub const WHEEL_RATES: [&str; NW] = [
@@ -74,7 +74,7 @@ pub const CONSTRAINTS: [&str; NR] = [
 ];
 
 /// The inputs `u` of `kinematic_model`.
-pub const INPUTS: [&str; NU] = ["eta_1", "beta_front_dot"];
+pub const INPUTS: [&str; NU] = ["theta_front_dot", "beta_front_dot"];
 
 /// The parameters of `Tricycle`, in model units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -86,6 +86,18 @@ pub struct Params {
     pub b: f64,
     /// `L = 3/10` in the model.
     pub L: f64,
+    /// `m = 3/2` in the model.
+    pub m: f64,
+    /// `g = 981/100` in the model.
+    pub g: f64,
+    /// `length = 2/5` in the model.
+    pub length: f64,
+    /// `width = 2*b` in the model.
+    pub width: f64,
+    /// `J = m*(length^2 + width^2)/12 + m*(L/2)^2` in the model.
+    pub J: f64,
+    /// `m_eta = m*L^2` in the model.
+    pub m_eta: f64,
 }
 
 /// The model file's values.
@@ -95,7 +107,26 @@ impl Default for Params {
         let r: f64 = 0.05;
         let b: f64 = 0.1;
         let L: f64 = 0.3;
-        Params { r, b, L }
+        let m: f64 = 1.5;
+        let g: f64 = 9.81;
+        let length: f64 = 0.4;
+        let width: f64 = 2.0 * b;
+        let J: f64 = {
+            let J_0 = L * 0.5;
+            m * (length * length + width * width) * 0.08333333333333333 + m * (J_0 * J_0)
+        };
+        let m_eta: f64 = m * (L * L);
+        Params {
+            r,
+            b,
+            L,
+            m,
+            g,
+            length,
+            width,
+            J,
+            m_eta,
+        }
     }
 }
 
@@ -138,19 +169,21 @@ pub fn constraint_residual(p: &Params, q: &[f64; NQ], q_dot: &[f64; NQ]) -> [f64
     ]
 }
 
-/// `q_dot = S(q) u` for the inputs `u = [eta_1, beta_front_dot]` (the paper's eq. 19 generalised); every result satisfies `constraint_residual(p, q, &q_dot) = 0`.
+/// `q_dot = S(q) u` for the inputs `u = [theta_front_dot, beta_front_dot]` (the paper's eq. 19 generalised); every result satisfies `constraint_residual(p, q, &q_dot) = 0`.
 #[must_use]
 pub fn kinematic_model(p: &Params, q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
-    let t0 = p.L * q[6].sin();
-    let t1 = q[6].cos();
-    let t2 = p.b * t1;
+    let t0 = q[6].sin();
+    let t1 = p.r * t0;
+    let t2 = q[6].cos();
+    let t3 = p.L * t0;
+    let t4 = p.b * t2;
     [
-        -(t0 * q[2].cos() * u[0]),
-        -(t0 * q[2].sin() * u[0]),
-        t1 * u[0],
-        -(p.L / p.r * u[0]),
-        (t2 - t0) / p.r * u[0],
-        -((t0 + t2) / p.r * u[0]),
+        t1 * q[2].cos() * u[0],
+        t1 * q[2].sin() * u[0],
+        -(p.r * t2 / p.L * u[0]),
+        u[0],
+        (t3 - t4) / p.L * u[0],
+        (t3 + t4) / p.L * u[0],
         u[1],
     ]
 }
@@ -162,7 +195,7 @@ pub fn kinematic_jacobians(
     q: &[f64; NQ],
     u: &[f64; NU],
 ) -> ([[f64; NQ]; NQ], [[f64; NU]; NQ]) {
-    let t0 = p.L * u[0];
+    let t0 = p.r * u[0];
     let t1 = q[6].sin();
     let t2 = t0 * t1;
     let t3 = q[2].sin();
@@ -170,25 +203,26 @@ pub fn kinematic_jacobians(
     let t5 = q[2].cos();
     let t6 = p.b * t1;
     let t7 = p.L * t4;
-    let t8 = p.L * t1;
-    let t9 = p.b * t4;
+    let t8 = p.r * t1;
+    let t9 = p.L * t1;
+    let t10 = p.b * t4;
     (
         [
-            [0.0, 0.0, t2 * t3, 0.0, 0.0, 0.0, -(t0 * t4 * t5)],
-            [0.0, 0.0, -(t2 * t5), 0.0, 0.0, 0.0, -(t0 * t3 * t4)],
-            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -(u[0] * t1)],
+            [0.0, 0.0, -(t2 * t3), 0.0, 0.0, 0.0, t0 * t4 * t5],
+            [0.0, 0.0, t2 * t5, 0.0, 0.0, 0.0, t0 * t3 * t4],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, t2 / p.L],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -(u[0] * (t6 + t7) / p.r)],
-            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, u[0] * (t6 - t7) / p.r],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, u[0] * (t6 + t7) / p.L],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, u[0] * (t7 - t6) / p.L],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         ],
         [
-            [-(t8 * t5), 0.0],
-            [-(t8 * t3), 0.0],
-            [t4, 0.0],
-            [-(p.L / p.r), 0.0],
-            [(t9 - t8) / p.r, 0.0],
-            [-((t8 + t9) / p.r), 0.0],
+            [t8 * t5, 0.0],
+            [t8 * t3, 0.0],
+            [-(p.r * t4 / p.L), 0.0],
+            [1.0, 0.0],
+            [(t9 - t10) / p.L, 0.0],
+            [(t9 + t10) / p.L, 0.0],
             [0.0, 1.0],
         ],
     )
@@ -203,7 +237,7 @@ pub fn discrete_kinematics(
     h: f64,
 ) -> [f64; NQ] {
     let t0 = 0.16666666666666666 * h;
-    let t1 = p.L * u[0];
+    let t1 = p.r * u[0];
     let t2 = q[6].sin();
     let t3 = t1 * t2;
     let t4 = 0.5 * h;
@@ -211,41 +245,41 @@ pub fn discrete_kinematics(
     let t6 = t5.sin();
     let t7 = t1 * t6;
     let t8 = q[6].cos();
-    let t9 = u[0] * t8;
-    let t10 = q[2] + t4 * t9;
+    let t9 = t1 * t8 / p.L;
+    let t10 = q[2] - t4 * t9;
     let t11 = t5.cos();
-    let t12 = u[0] * t11;
-    let t13 = q[2] + t4 * t12;
+    let t12 = t1 * t11 / p.L;
+    let t13 = q[2] - t4 * t12;
     let t14 = q[6] + h * u[1];
     let t15 = t14.sin();
     let t16 = t1 * t15;
-    let t17 = q[2] + h * t12;
+    let t17 = q[2] - h * t12;
     let t18 = t14.cos();
-    let t19 = p.b * t8;
-    let t20 = p.L * t2;
-    let t21 = p.b * t11;
-    let t22 = p.L * t6;
-    let t23 = p.b * t18;
-    let t24 = p.L * t15;
+    let t19 = p.L * t2;
+    let t20 = p.b * t8;
+    let t21 = p.L * t6;
+    let t22 = p.b * t11;
+    let t23 = p.L * t15;
+    let t24 = p.b * t18;
     [
         q[0]
             + t0
-                * (-(t3 * q[2].cos()) - 2.0 * (t7 * t10.cos()) - 2.0 * (t7 * t13.cos())
-                    - t16 * t17.cos()),
+                * (t3 * q[2].cos() + 2.0 * (t7 * t10.cos()) + 2.0 * (t7 * t13.cos())
+                    + t16 * t17.cos()),
         q[1]
             + t0
-                * (-(t3 * q[2].sin()) - 2.0 * (t7 * t10.sin()) - 2.0 * (t7 * t13.sin())
-                    - t16 * t17.sin()),
-        q[2] + t0 * (t9 + 4.0 * t12 + u[0] * t18),
-        q[3] - h * (t1 / p.r),
+                * (t3 * q[2].sin() + 2.0 * (t7 * t10.sin()) + 2.0 * (t7 * t13.sin())
+                    + t16 * t17.sin()),
+        q[2] + t0 * (-t9 - 4.0 * t12 - t1 * t18 / p.L),
+        q[3] + h * u[0],
         q[4]
             + t0
-                * (u[0] * (t19 - t20) / p.r + 4.0 * (u[0] * (t21 - t22) / p.r)
-                    + u[0] * (t23 - t24) / p.r),
+                * (u[0] * (t19 - t20) / p.L + 4.0 * (u[0] * (t21 - t22) / p.L)
+                    + u[0] * (t23 - t24) / p.L),
         q[5]
             + t0
-                * (-(u[0] * (t19 + t20) / p.r) - 4.0 * (u[0] * (t21 + t22) / p.r)
-                    - u[0] * (t23 + t24) / p.r),
+                * (u[0] * (t20 + t19) / p.L + 4.0 * (u[0] * (t22 + t21) / p.L)
+                    + u[0] * (t24 + t23) / p.L),
         t14,
     ]
 }
@@ -259,7 +293,7 @@ pub fn discrete_kinematics_jacobians(
     h: f64,
 ) -> ([f64; NQ], [[f64; NQ]; NQ], [[f64; NU]; NQ]) {
     let t0 = 0.16666666666666666 * h;
-    let t1 = p.L * u[0];
+    let t1 = p.r * u[0];
     let t2 = q[6].sin();
     let t3 = t1 * t2;
     let t4 = q[2].cos();
@@ -268,108 +302,115 @@ pub fn discrete_kinematics_jacobians(
     let t7 = t6.sin();
     let t8 = t1 * t7;
     let t9 = q[6].cos();
-    let t10 = u[0] * t9;
-    let t11 = q[2] + t5 * t10;
-    let t12 = t11.cos();
-    let t13 = t8 * t12;
-    let t14 = t6.cos();
-    let t15 = u[0] * t14;
-    let t16 = q[2] + t5 * t15;
-    let t17 = t16.cos();
-    let t18 = t8 * t17;
-    let t19 = q[6] + h * u[1];
-    let t20 = t19.sin();
-    let t21 = t1 * t20;
-    let t22 = q[2] + h * t15;
-    let t23 = t22.cos();
-    let t24 = t21 * t23;
-    let t25 = t0 * (-(t3 * t4) - 2.0 * t13 - 2.0 * t18 - t24);
-    let t26 = q[2].sin();
-    let t27 = t3 * t26;
-    let t28 = t11.sin();
-    let t29 = t8 * t28;
-    let t30 = 2.0 * t29;
-    let t31 = t16.sin();
-    let t32 = t8 * t31;
-    let t33 = 2.0 * t32;
-    let t34 = t22.sin();
-    let t35 = t21 * t34;
-    let t36 = t19.cos();
-    let t37 = p.b * t9;
-    let t38 = p.L * t2;
-    let t39 = t37 - t38;
-    let t40 = p.b * t14;
-    let t41 = p.L * t7;
+    let t10 = t1 * t9;
+    let t11 = t10 / p.L;
+    let t12 = q[2] - t5 * t11;
+    let t13 = t12.cos();
+    let t14 = t8 * t13;
+    let t15 = t6.cos();
+    let t16 = t1 * t15;
+    let t17 = t16 / p.L;
+    let t18 = q[2] - t5 * t17;
+    let t19 = t18.cos();
+    let t20 = t8 * t19;
+    let t21 = q[6] + h * u[1];
+    let t22 = t21.sin();
+    let t23 = t1 * t22;
+    let t24 = q[2] - h * t17;
+    let t25 = t24.cos();
+    let t26 = t23 * t25;
+    let t27 = t0 * (t3 * t4 + 2.0 * t14 + 2.0 * t20 + t26);
+    let t28 = q[2].sin();
+    let t29 = t3 * t28;
+    let t30 = t12.sin();
+    let t31 = t8 * t30;
+    let t32 = 2.0 * t31;
+    let t33 = t18.sin();
+    let t34 = t8 * t33;
+    let t35 = 2.0 * t34;
+    let t36 = t24.sin();
+    let t37 = t23 * t36;
+    let t38 = t21.cos();
+    let t39 = t1 * t38;
+    let t40 = p.L * t2;
+    let t41 = p.b * t9;
     let t42 = t40 - t41;
-    let t43 = p.b * t36;
-    let t44 = p.L * t20;
+    let t43 = p.L * t7;
+    let t44 = p.b * t15;
     let t45 = t43 - t44;
-    let t46 = u[0] * t2;
-    let t47 = t5 * t46;
-    let t48 = t1 * t14;
-    let t49 = t48 * t12;
-    let t50 = u[0] * t7;
+    let t46 = p.L * t22;
+    let t47 = p.b * t38;
+    let t48 = t46 - t47;
+    let t49 = t16 * t13;
+    let t50 = t3 / p.L;
     let t51 = t5 * t50;
-    let t52 = t48 * t17;
-    let t53 = h * t50;
-    let t54 = t1 * t36 * t23;
-    let t55 = t1 * t28 * t14;
-    let t56 = t1 * t31 * t14;
-    let t57 = t1 * t34 * t36;
-    let t58 = u[0] * t20;
-    let t59 = p.b * t2;
-    let t60 = p.L * t9;
-    let t61 = p.b * t7;
-    let t62 = p.L * t14;
-    let t63 = u[0] * (t61 + t62) / p.r;
-    let t64 = p.b * t20;
-    let t65 = p.L * t36;
-    let t66 = u[0] * (t64 + t65) / p.r;
-    let t67 = u[0] * (t61 - t62) / p.r;
-    let t68 = u[0] * (t64 - t65) / p.r;
-    let t69 = t5 * t9;
-    let t70 = t5 * t14;
-    let t71 = h * t14;
-    let t72 = t50 * t5;
+    let t52 = t16 * t19;
+    let t53 = t8 / p.L;
+    let t54 = t5 * t53;
+    let t55 = t39 * t25;
+    let t56 = h * t53;
+    let t57 = t1 * t30 * t15;
+    let t58 = t1 * t33 * t15;
+    let t59 = t1 * t36 * t38;
+    let t60 = t23 / p.L;
+    let t61 = p.b * t2;
+    let t62 = p.L * t9;
+    let t63 = p.b * t7;
+    let t64 = p.L * t15;
+    let t65 = u[0] * (t63 + t64) / p.L;
+    let t66 = p.b * t22;
+    let t67 = p.L * t38;
+    let t68 = u[0] * (t66 + t67) / p.L;
+    let t69 = u[0] * (t64 - t63) / p.L;
+    let t70 = u[0] * (t67 - t66) / p.L;
+    let t71 = p.r * t2;
+    let t72 = p.r * t9 / p.L;
     let t73 = t5 * t72;
-    let t74 = h * t72;
+    let t74 = p.r * t7;
+    let t75 = p.r * t15 / p.L;
+    let t76 = t5 * t75;
+    let t77 = h * t75;
+    let t78 = p.r * t22;
+    let t79 = t53 * t5;
+    let t80 = t5 * t79;
+    let t81 = h * t79;
     (
         [
-            q[0] + t25,
-            q[1] + t0 * (-t27 - t30 - t33 - t35),
-            q[2] + t0 * (t10 + 4.0 * t15 + u[0] * t36),
-            q[3] - h * (t1 / p.r),
-            q[4] + t0 * (u[0] * t39 / p.r + 4.0 * (u[0] * t42 / p.r) + u[0] * t45 / p.r),
+            q[0] + t27,
+            q[1] + t0 * (t29 + t32 + t35 + t37),
+            q[2] + t0 * (-t11 - 4.0 * t17 - t39 / p.L),
+            q[3] + h * u[0],
+            q[4] + t0 * (u[0] * t42 / p.L + 4.0 * (u[0] * t45 / p.L) + u[0] * t48 / p.L),
             q[5]
                 + t0
-                    * (-(u[0] * (t37 + t38) / p.r) - 4.0 * (u[0] * (t40 + t41) / p.r)
-                        - u[0] * (t43 + t44) / p.r),
-            t19,
+                    * (u[0] * (t41 + t40) / p.L + 4.0 * (u[0] * (t44 + t43) / p.L)
+                        + u[0] * (t47 + t46) / p.L),
+            t21,
         ],
         [
             [
                 1.0,
                 0.0,
-                t0 * (t27 + t30 + t33 + t35),
+                t0 * (-t29 - t32 - t35 - t37),
                 0.0,
                 0.0,
                 0.0,
                 t0
-                    * (2.0 * (-(t29 * t47) - t49) - t1 * t9 * t4
-                        + 2.0 * (-(t32 * t51) - t52) + (-(t35 * t53) - t54)),
+                    * (t10 * t4 + 2.0 * (t49 - t31 * t51) + 2.0 * (t52 - t34 * t54)
+                        + (t55 - t37 * t56)),
             ],
             [
                 0.0,
                 1.0,
-                t25,
+                t27,
                 0.0,
                 0.0,
                 0.0,
                 t0
-                    * (2.0 * (t13 * t47 - t55) - t1 * t26 * t9 + 2.0 * (t18 * t51 - t56)
-                        + (t24 * t53 - t57)),
+                    * (t1 * t28 * t9 + 2.0 * (t14 * t51 + t57) + 2.0 * (t20 * t54 + t58)
+                        + (t26 * t56 + t59)),
             ],
-            [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, t0 * (-t46 - 4.0 * t50 - t58)],
+            [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, t0 * (t50 + 4.0 * t53 + t60)],
             [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
             [
                 0.0,
@@ -378,7 +419,7 @@ pub fn discrete_kinematics_jacobians(
                 0.0,
                 1.0,
                 0.0,
-                t0 * (-(u[0] * (t59 + t60) / p.r) - 4.0 * t63 - t66),
+                t0 * (u[0] * (t61 + t62) / p.L + 4.0 * t65 + t68),
             ],
             [
                 0.0,
@@ -387,38 +428,36 @@ pub fn discrete_kinematics_jacobians(
                 0.0,
                 0.0,
                 1.0,
-                t0 * (u[0] * (t59 - t60) / p.r + 4.0 * t67 + t68),
+                t0 * (u[0] * (t62 - t61) / p.L + 4.0 * t69 + t70),
             ],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
         ],
         [
             [
                 t0
-                    * (2.0 * (t29 * t69 - t41 * t12) - t38 * t4
-                        + 2.0 * (t32 * t70 - t41 * t17) + (t35 * t71 - t44 * t23)),
+                    * (t71 * t4 + 2.0 * (t31 * t73 + t74 * t13)
+                        + 2.0 * (t34 * t76 + t74 * t19) + (t37 * t77 + t78 * t25)),
                 t0
-                    * (2.0 * (-(t32 * t73) - t52 * t5) - 2.0 * (t49 * t5)
-                        + (-(t35 * t74) - t54 * h)),
+                    * (2.0 * (t49 * t5) + 2.0 * (t52 * t5 - t34 * t80)
+                        + (t55 * h - t37 * t81)),
             ],
             [
                 t0
-                    * (2.0 * (-(t13 * t69) - t41 * t28) - t38 * t26
-                        + 2.0 * (-(t18 * t70) - t41 * t31) + (-(t24 * t71) - t44 * t34)),
+                    * (t71 * t28 + 2.0 * (t74 * t30 - t14 * t73)
+                        + 2.0 * (t74 * t33 - t20 * t76) + (t78 * t36 - t26 * t77)),
                 t0
-                    * (2.0 * (t18 * t73 - t56 * t5) - 2.0 * (t55 * t5)
-                        + (t24 * t74 - t57 * h)),
+                    * (2.0 * (t57 * t5) + 2.0 * (t20 * t80 + t58 * t5)
+                        + (t26 * t81 + t59 * h)),
             ],
-            [t0 * (t9 + 4.0 * t14 + t36), t0 * (-(4.0 * t72) - t58 * h)],
-            [-(h * (p.L / p.r)), 0.0],
+            [t0 * (-t72 - 4.0 * t75 - p.r * t38 / p.L), t0 * (4.0 * t79 + t60 * h)],
+            [h, 0.0],
             [
-                t0 * (t39 / p.r + 4.0 * (t42 / p.r) + t45 / p.r),
-                t0 * (-(4.0 * (t63 * t5)) - t66 * h),
+                t0 * (t42 / p.L + 4.0 * (t45 / p.L) + t48 / p.L),
+                t0 * (4.0 * (t65 * t5) + t68 * h),
             ],
             [
-                t0
-                    * (-((t38 + t37) / p.r) - 4.0 * ((t41 + t40) / p.r)
-                        - (t44 + t43) / p.r),
-                t0 * (4.0 * (t67 * t5) + t68 * h),
+                t0 * ((t40 + t41) / p.L + 4.0 * ((t43 + t44) / p.L) + (t46 + t47) / p.L),
+                t0 * (4.0 * (t69 * t5) + t70 * h),
             ],
             [0.0, h],
         ],

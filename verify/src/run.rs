@@ -16,10 +16,10 @@ use crate::checks::{
     DIFFERENCE_TOLERANCE, KINEMATIC_TOLERANCE,
 };
 use crate::points::{configurations, Rng, Values};
-use model_dsl::jacobians;
 use model_dsl::model::LoopKind;
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{simulate, Drive, InitialState, InitialVelocity, Plant, Scenario, SimConfig};
+use model_dsl::{dynamics, jacobians};
 use model_dsl::{Derivation, Model};
 use nalgebra::DVector;
 use std::collections::BTreeMap;
@@ -94,7 +94,7 @@ pub fn check_source(origin: &str, source: &str) -> Vec<CheckResult> {
             &mut rng,
         ));
     }
-    if model.body.is_some() {
+    if has_dynamics(&model) {
         if let Ok(runtime) = Runtime::new(&model, &BTreeMap::new()) {
             results.extend(shipped_step_agreement(source, &runtime));
             results.extend(generated_dynamics_jacobians(source, &runtime, &mut rng));
@@ -103,6 +103,14 @@ pub fn check_source(origin: &str, source: &str) -> Vec<CheckResult> {
     results.push(deterministic_derivation(source));
     results.push(deterministic_codegen(source));
     results
+}
+
+/// Whether `model` has dynamics that chassis simulates: a `body` and a wheel
+/// set [`dynamics::check_supported`] accepts. The shipped car and tricycle
+/// carry `body`, `friction` and `controller` values while steered dynamics
+/// are not supported, which is no failure of these checks.
+fn has_dynamics(model: &Model) -> bool {
+    model.body.is_some() && dynamics::check_supported(model).is_ok()
 }
 
 /// Every check on a parsed model and its derivation (the determinism checks
@@ -141,7 +149,7 @@ pub fn check_model(model: &Model, derivation: &Derivation) -> Vec<CheckResult> {
         ));
     }
     results.extend(jacobian_checks(model, derivation, &values, &points));
-    if model.body.is_some() {
+    if has_dynamics(model) {
         match Runtime::new(model, &BTreeMap::new()) {
             Ok(runtime) => {
                 results.extend(dynamic_checks(&runtime, reference.as_ref(), &mut rng));
