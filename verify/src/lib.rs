@@ -10,7 +10,10 @@
 //! `constraint_matrix`, `kinematic_model`, `forward_kinematics` and
 //! `inverse_kinematics`, named like the derived ones so that each comparison
 //! reads one to one. [`reference::paper_step`] is the hand-written hybrid
-//! step of the paper's robot with friction and its PI loop.
+//! step of the paper's robot with friction and its PI loop;
+//! [`reference::car`] is the bicycle-type model of a rear-wheel-drive car
+//! with its longitudinal dynamics, friction and stiction, in plain `f64`
+//! arguments, for the checks of the derived steered dynamics.
 //!
 //! ```
 //! use nalgebra::{Vector2, Vector5};

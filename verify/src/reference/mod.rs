@@ -1,6 +1,7 @@
 //! Hand-written reference models, one module per shipped model file, written
 //! from the paper and textbooks and never from the derivation code.
 
+pub mod car;
 pub mod frame;
 pub mod mecanum4;
 pub mod omni3;

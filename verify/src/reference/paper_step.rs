@@ -437,7 +437,7 @@ fn guards(p: &Params, mode: &Mode, y: &Vector, input: &Input) -> [f64; 2] {
 /// `guard(end) = at_end < 0` and `guard(0) >= 0`: Illinois regula falsi,
 /// returning the bracket's far side (where the guard has crossed) once the
 /// bracket is narrower than `tolerance`.
-fn locate(guard: impl Fn(f64) -> f64, end: f64, at_end: f64, tolerance: f64) -> f64 {
+pub(super) fn locate(guard: impl Fn(f64) -> f64, end: f64, at_end: f64, tolerance: f64) -> f64 {
     let (mut lo, mut hi) = (0.0, end);
     let (mut g_lo, mut g_hi) = (guard(0.0).max(0.0), at_end);
     let mut side = 0;
