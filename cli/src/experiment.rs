@@ -2,13 +2,14 @@
 //! two experiments (section 3, Fig. 7-10) on its robot, with CSV files, SVG
 //! plots and a table of the figures its claims rest on.
 
-use crate::plot::{line_plot, Series};
+use crate::plot::{line_plot, line_plot_with_legend, path_plot_with_inset, Inset, Series};
 use crate::simulate::{to_csv, write_atomically};
 use crate::table::fixed;
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{
     simulate, Drive, InitialState, Integrator, Sample, Scenario, SimConfig, Trajectory,
 };
+use plotters::prelude::SeriesLabelPosition;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -166,6 +167,93 @@ fn final_pose(t: &Trajectory) -> [f64; 3] {
 
 fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// How long before the end the inset of Fig. 9 shows each path: at the
+/// paper's 0.5 m/s, 0.25 m of path, more than the window holds.
+const INSET_TAIL: f64 = 0.5;
+
+/// The inset of Fig. 9: the end points of `runs` magnified, a square window
+/// around them with a quarter of their spread as margin, and the last
+/// [`INSET_TAIL`] seconds of each path (the start, which passes the same
+/// place, left out).
+fn end_inset(runs: &[&Trajectory]) -> Inset {
+    let ends: Vec<[f64; 3]> = runs.iter().map(|t| final_pose(t)).collect();
+    let fold = |i: usize| {
+        ends.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p[i]), hi.max(p[i]))
+            })
+    };
+    let ((x0, x1), (y0, y1)) = (fold(0), fold(1));
+    let spread = (x1 - x0).max(y1 - y0).max(1e-3);
+    let half = 0.75 * spread;
+    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+    let window = (cx - half, cx + half, cy - half, cy + half);
+    let end = runs
+        .iter()
+        .filter_map(|t| t.samples.last())
+        .fold(0.0, |e: f64, s| e.max(s.t));
+    let series = runs
+        .iter()
+        .map(|t| Series {
+            label: String::new(),
+            points: t
+                .samples
+                .iter()
+                .filter(|s| s.t >= end - INSET_TAIL)
+                .map(|s| (s.pose[0], s.pose[1]))
+                .collect(),
+        })
+        .collect();
+    Inset {
+        title: format!("the end points, {:.0} mm across", 2000.0 * half),
+        window,
+        series,
+    }
+}
+
+/// Each of `others`' distance from `reference` in the plane at every sample
+/// time, `(t, [d_1, ..])` [s, m]: the runs share the output schedule.
+fn deviations<const N: usize>(
+    reference: &Trajectory,
+    others: &[&Trajectory; N],
+) -> Result<Vec<(f64, [f64; N])>, String> {
+    if others
+        .iter()
+        .any(|o| o.samples.len() != reference.samples.len())
+    {
+        return Err("error: the closed-loop runs have different sample times".to_string());
+    }
+    reference
+        .samples
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let mut d = [0.0; N];
+            for (d, o) in d.iter_mut().zip(others) {
+                let s = &o.samples[i];
+                if s.t != r.t {
+                    return Err(format!(
+                        "error: the closed-loop runs sample at {} s and {} s",
+                        r.t, s.t
+                    ));
+                }
+                *d = distance(r.pose, s.pose);
+            }
+            Ok((r.t, d))
+        })
+        .collect()
+}
+
+/// The data of `closed_loop_deviation.svg`: `t`, then the no-friction and
+/// the friction path's distance from the kinematic one [m].
+fn deviation_csv(rows: &[(f64, [f64; 2])]) -> String {
+    let mut out = String::from("t,d_no_friction,d_friction\n");
+    for (t, [a, b]) in rows {
+        let _ = writeln!(out, "{t},{a},{b}");
+    }
+    out
 }
 
 fn open_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
@@ -341,18 +429,45 @@ fn closed_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
         &friction,
         &mut files,
     )?;
+    let runs = [&ideal, &free, &friction];
     let path = dir.join("closed_loop_trajectory.svg");
-    line_plot(
+    path_plot_with_inset(
         &path,
         "Closed loop (paper Fig. 9): unit circle, kinematic and dynamic models",
-        "x [m]",
-        "y [m]",
         &[
             path_series("kinematic (ideal)", &ideal),
             path_series("dynamics, no friction", &free),
             path_series("dynamics with friction", &friction),
         ],
-        true,
+        &end_inset(&runs),
+    )?;
+    files.push(path);
+    let deviation = deviations(&ideal, &[&free, &friction])?;
+    let path = dir.join("closed_loop_deviation.csv");
+    write_atomically(&path, &deviation_csv(&deviation))?;
+    files.push(path);
+    let path = dir.join("closed_loop_deviation.svg");
+    // The lower right holds only the kinematic path's own distance, 0.
+    line_plot_with_legend(
+        &path,
+        "Closed loop (paper Fig. 9): each path's distance from the kinematic one",
+        "t [s]",
+        "distance from the kinematic path [m]",
+        &[
+            Series {
+                label: "kinematic (ideal)".to_string(),
+                points: deviation.iter().map(|&(t, _)| (t, 0.0)).collect(),
+            },
+            Series {
+                label: "dynamics, no friction".to_string(),
+                points: deviation.iter().map(|&(t, d)| (t, d[0])).collect(),
+            },
+            Series {
+                label: "dynamics with friction".to_string(),
+                points: deviation.iter().map(|&(t, d)| (t, d[1])).collect(),
+            },
+        ],
+        SeriesLabelPosition::LowerRight,
     )?;
     files.push(path);
     forces_plot(

@@ -558,3 +558,68 @@ fn derive_jacobians_bad_at_input_is_an_error() {
     let o = chassis(&["derive", "models/paper_diff_drive.chassis", "--at", "v=1"]);
     assert_error(&o, "`v` is not a parameter");
 }
+
+/// The columns `names` of a CSV file, each parsed as numbers.
+fn csv_columns<const N: usize>(path: &Path, names: [&str; N]) -> Vec<[f64; N]> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let at = names.map(|n| header.iter().position(|h| *h == n).unwrap());
+    lines
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            at.map(|i| cells[i].parse().unwrap())
+        })
+        .collect()
+}
+
+/// Fig. 9's deviation panel plots what its table says: at every sample the
+/// distance it plots is the distance between the path CSVs' positions, it
+/// starts at 0 (all three start at the origin), and its last values are the
+/// table's final distances.
+#[test]
+fn closed_loop_deviation_is_the_distance_between_the_paths() {
+    let dir = scratch("closed-loop");
+    let o = chassis(&["experiment", "closed-loop", "--out", dir.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report = stdout(&o);
+    for file in ["closed_loop_deviation.csv", "closed_loop_deviation.svg"] {
+        assert!(report.contains(file), "{file} is listed: {report}");
+    }
+    let path = |name: &str| csv_columns(&dir.join(name), ["t", "x", "y"]);
+    let kinematic = path("closed_loop_kinematic.csv");
+    let dynamic = [
+        path("closed_loop_no_friction.csv"),
+        path("closed_loop_friction.csv"),
+    ];
+    let deviation = csv_columns(
+        &dir.join("closed_loop_deviation.csv"),
+        ["t", "d_no_friction", "d_friction"],
+    );
+    assert_eq!(deviation.len(), kinematic.len());
+    for (i, row) in deviation.iter().enumerate() {
+        for (j, run) in dynamic.iter().enumerate() {
+            let (k, d) = (kinematic[i], run[i]);
+            assert_eq!((row[0], d[0]), (k[0], k[0]), "sample times");
+            let between = (d[1] - k[1]).hypot(d[2] - k[2]);
+            assert!((row[1 + j] - between).abs() <= 1e-15, "row {i}: {row:?}");
+        }
+    }
+    assert_eq!(deviation[0][1..], [0.0, 0.0]);
+    let end = deviation.last().unwrap();
+    for (line, d) in [
+        ("final distance kinematic - no friction:", end[1]),
+        ("final distance kinematic - friction:", end[2]),
+    ] {
+        let printed = report.lines().find(|l| l.contains(line)).unwrap();
+        assert!(
+            printed.contains(&format!("{d:.4} m")),
+            "{printed} against {d}"
+        );
+    }
+    // The friction's slower start leaves its path further behind.
+    assert!(end[2] > end[1] && end[1] > 0.01, "{end:?}");
+    let svg = std::fs::read_to_string(dir.join("closed_loop_trajectory.svg")).unwrap();
+    assert!(svg.contains("the end points"), "the inset is drawn");
+    std::fs::remove_dir_all(dir).unwrap();
+}
