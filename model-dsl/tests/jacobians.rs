@@ -3,6 +3,7 @@
 //! shipped model that they exist and have the shapes the conventions give.
 //! The numeric checks against finite differences are `verify`'s.
 
+use model_dsl::dynamics::check_supported;
 use model_dsl::jacobians::{kinematic, slipping_mode, DiscreteKinematics};
 use model_dsl::{Expr, Model};
 use std::time::Instant;
@@ -113,7 +114,9 @@ fn every_shipped_model_linearises() {
         assert_eq!(rk4.q_next.len(), n);
         assert_eq!((rk4.f.nrows(), rk4.g.ncols()), (n, k.inputs.len()));
         let mode = slipping_mode(&model, &d).unwrap();
-        assert_eq!(mode.is_some(), model.body.is_some(), "{stem}");
+        // A steered robot's body waits for its dynamics (`check_supported`).
+        let simulated = model.body.is_some() && check_supported(&model).is_ok();
+        assert_eq!(mode.is_some(), simulated, "{stem}");
         if let Some(mode) = mode {
             let nx = 3 + d.sigma.cols.len();
             assert_eq!(
