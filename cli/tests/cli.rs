@@ -296,8 +296,8 @@ fn simulate_rejects_bad_input_with_a_message_and_no_file() {
         assert!(!out.exists(), "nothing half-written");
     }
     assert_error(
-        &chassis(&["simulate", "models/tricycle.chassis", "--out", o]),
-        "model `Tricycle` has no `body` block",
+        &chassis(&["simulate", "models/two_steered.chassis", "--out", o]),
+        "model `TwoSteered` has no `body` block",
     );
     assert_error(
         &chassis(&["simulate", "models/unicycle.chassis", "--out", o]),
