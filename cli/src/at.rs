@@ -26,8 +26,23 @@ pub fn parse_assignments(args: &[String], flag: &str) -> Result<BTreeMap<String,
     Ok(values)
 }
 
-/// A number or a constant expression (`0.3`, `-pi/2`).
+/// A number or a constant expression (`0.3`, `-pi/2`). A plain decimal
+/// literal is read as Rust reads it, the nearest float, so a value printed
+/// in Rust's shortest round-trip form (as the CSV and Parquet files hold
+/// them) comes back to the last bit.
 pub fn parse_number(text: &str) -> Result<f64, String> {
+    let plain = text
+        .strip_prefix('-')
+        .unwrap_or(text)
+        .chars()
+        .all(|c| c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '-' | '+'));
+    if plain {
+        if let Ok(v) = text.parse::<f64>() {
+            if v.is_finite() {
+                return Ok(v);
+            }
+        }
+    }
     let expr: Expr = model_dsl::parse_expr(text).map_err(|e| e.message().to_string())?;
     let v = expr
         .eval(&|_| None)

@@ -2,13 +2,19 @@
 //! tape, its friction laws and its controller, all at one set of parameter
 //! values. This is the reference path `chassis simulate` takes for any model
 //! file, with no Rust compiled.
+//!
+//! [`Prepared`] is the part that does not depend on the values: the
+//! derivation and the symbolic dynamics, done once. [`Prepared::runtime`]
+//! evaluates it at values, which is cheap, so `chassis dataset` derives a
+//! model once and makes a [`Runtime`] per trajectory; [`Runtime::new`] is
+//! the two steps in one.
 
 use crate::derive::Derivation;
 use crate::dynamics::{derive_dynamics, Dynamics};
 use crate::model::{LoopKind, Model, WheelKind};
 use crate::sim::evaluated::EvaluatedPlant;
 use crate::sim::{FrictionLaw, PiConfig};
-use crate::Error;
+use crate::{Error, Expr};
 use std::collections::BTreeMap;
 
 /// Everything a simulation of one model needs.
@@ -16,7 +22,9 @@ use std::collections::BTreeMap;
 pub struct Runtime {
     pub derivation: Derivation,
     pub dynamics: Dynamics,
-    /// The parameter values used (the model's, with overrides).
+    /// The values used: the parameters (the model's, with overrides), and
+    /// every numeric value of the `body`, `friction` and `controller` blocks
+    /// under its [`Prepared::value_names`] name (`friction.mu_k`).
     pub values: BTreeMap<String, f64>,
     pub plant: EvaluatedPlant,
     /// The friction law of each actuated wheel, `None` without a `friction` block.
@@ -27,12 +35,51 @@ pub struct Runtime {
 
 impl Runtime {
     /// Derives `model` and evaluates its dynamics with the model's parameter
-    /// values, `overrides` replacing some of them.
+    /// values, `overrides` replacing some of them (any of
+    /// [`Prepared::value_names`]).
     ///
     /// Dynamics exist for robots with `delta_s = 0` (differential drive,
     /// omnidirectional, with any passive castor or spherical wheels); a
     /// steered robot is an error, as is a model without `body`.
     pub fn new(model: &Model, overrides: &BTreeMap<String, f64>) -> Result<Runtime, Error> {
+        Prepared::new(model)?.runtime(overrides)
+    }
+
+    /// The actuated wheels' names, in the order of every per-wheel vector.
+    pub fn wheels(&self) -> &[String] {
+        &self.dynamics.wheels
+    }
+
+    /// The mobility velocities' names (`v`, `v_y`, `omega`), in `eta` order.
+    pub fn eta(&self) -> &[String] {
+        &self.dynamics.eta
+    }
+}
+
+/// A model derived once, to be evaluated at many values.
+///
+/// Every numeric value of the `body`, `friction` and `controller` blocks is
+/// a symbol of its own in the derived dynamics (`body.mass`,
+/// `friction.mu_k`, `controller.kp.omega`), whose value is the block's
+/// expression unless a run overrides it. So a block value can be changed
+/// like a parameter, without deriving again, and a parameter such as `m`
+/// still reaches every block value written in it.
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    /// The model with its block values replaced by their symbols.
+    model: Model,
+    /// Each block value's symbol and the model's expression for it.
+    block_values: Vec<(String, Expr)>,
+    /// Each controller gain's symbol under the name that sets every channel
+    /// (`controller.kp`), when the model has a controller.
+    gain_groups: Vec<(String, Vec<String>)>,
+    derivation: Derivation,
+    dynamics: Dynamics,
+}
+
+impl Prepared {
+    /// Derives `model` and its dynamics with symbolic block values.
+    pub fn new(model: &Model) -> Result<Prepared, Error> {
         if let Some(w) = model
             .wheels
             .iter()
@@ -64,19 +111,146 @@ impl Runtime {
         }
         let derivation = crate::derive(model)?;
         let actuated: Vec<String> = model.actuated_wheels().map(|w| w.name.clone()).collect();
+        let mut symbolic = model.clone();
+        let mut block_values = Vec::new();
+        let mut symbol = |name: String, expr: &mut Expr| {
+            block_values.push((name.clone(), expr.clone()));
+            *expr = Expr::sym(name);
+        };
+        if let Some(body) = &mut symbolic.body {
+            symbol("body.mass".into(), &mut body.mass);
+            symbol("body.inertia".into(), &mut body.inertia);
+        }
+        if let Some(f) = &mut symbolic.friction {
+            symbol("friction.mu_k".into(), &mut f.mu_k);
+            symbol("friction.mu_s".into(), &mut f.mu_s);
+            symbol("friction.mu_v".into(), &mut f.mu_v);
+            symbol("friction.c_s".into(), &mut f.c_s);
+            if let Some(normal) = &mut f.normal {
+                symbol("friction.normal".into(), normal);
+            }
+        }
+        let mut gain_groups = Vec::new();
+        if let Some(c) = &mut symbolic.controller {
+            let channels = match c.loop_kind {
+                LoopKind::Body => &derivation.sigma.cols,
+                LoopKind::Wheels => &actuated,
+            };
+            for (key, gains) in [("kp", &mut c.kp), ("ki", &mut c.ki)] {
+                // One gain for every channel becomes one per channel, so that
+                // each channel's gain can be set on its own.
+                if gains.len() == 1 && channels.len() > 1 {
+                    *gains = vec![gains[0].clone(); channels.len()];
+                }
+                if gains.len() != channels.len() {
+                    return Err(syn::Error::new(
+                        c.span,
+                        format!(
+                            "`{key}` has {} gains but this robot's loop has {} channels ({}); give one gain, or one per channel",
+                            gains.len(),
+                            channels.len(),
+                            channels.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+                        ),
+                    )
+                    .into());
+                }
+                let names: Vec<String> = channels
+                    .iter()
+                    .map(|ch| format!("controller.{key}.{ch}"))
+                    .collect();
+                for (name, gain) in names.iter().zip(gains.iter_mut()) {
+                    symbol(name.clone(), gain);
+                }
+                gain_groups.push((format!("controller.{key}"), names));
+            }
+            symbol("controller.force_limit".into(), &mut c.force_limit);
+        }
         let dynamics = derive_dynamics(
-            model,
+            &symbolic,
             &derivation.sigma.matrix,
             &derivation.sigma.cols,
             &derivation.rolling_rows.matrix,
             &actuated,
         )?;
-        let values = model
-            .values(overrides)
+        Ok(Prepared {
+            model: symbolic,
+            block_values,
+            gain_groups,
+            derivation,
+            dynamics,
+        })
+    }
+
+    /// Every name a run may override: the parameters in declaration order,
+    /// then the block values (`body.mass`, `friction.mu_k`, ...,
+    /// `controller.kp` for every channel's gain and `controller.kp.<channel>`
+    /// for one).
+    pub fn value_names(&self) -> Vec<String> {
+        let mut names: Vec<String> = self.model.params.iter().map(|p| p.name.clone()).collect();
+        for (name, _) in &self.block_values {
+            if let Some((group, _)) = self
+                .gain_groups
+                .iter()
+                .find(|(_, members)| members.first() == Some(name))
+            {
+                names.push(group.clone());
+            }
+            names.push(name.clone());
+        }
+        names
+    }
+
+    /// The model made runnable with `overrides` replacing some of its
+    /// values (names from [`Prepared::value_names`]).
+    pub fn runtime(&self, overrides: &BTreeMap<String, f64>) -> Result<Runtime, Error> {
+        let known = self.value_names();
+        if let Some(bad) = overrides.keys().find(|k| !known.contains(k)) {
+            return Err(Error::msg(format!(
+                "`{bad}` is not a value of model `{}`; its values are {}",
+                self.model.name,
+                known
+                    .iter()
+                    .map(|n| format!("`{n}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+        }
+        let params: BTreeMap<String, f64> = overrides
+            .iter()
+            .filter(|(k, _)| self.model.param(k).is_some())
+            .map(|(k, v)| (k.clone(), *v))
+            .collect();
+        let mut values = self
+            .model
+            .values(&params)
             .map_err(|e| Error::msg(format!("cannot evaluate the parameters: {e}")))?;
+        let mut given = overrides.clone();
+        for (group, members) in &self.gain_groups {
+            if let Some(&v) = overrides.get(group) {
+                if let Some(member) = members.iter().find(|m| overrides.contains_key(*m)) {
+                    return Err(Error::msg(format!(
+                        "`{group}` sets every channel's gain and `{member}` one of them; give one of the two"
+                    )));
+                }
+                for m in members {
+                    given.insert(m.clone(), v);
+                }
+            }
+        }
+        for (name, expr) in &self.block_values {
+            let v = match given.get(name) {
+                Some(v) => *v,
+                None => expr
+                    .eval_map(&values)
+                    .map_err(|e| Error::msg(format!("cannot evaluate `{name} = {expr}`: {e}")))?,
+            };
+            values.insert(name.clone(), v);
+        }
+        let model = &self.model;
+        let dynamics = &self.dynamics;
         let radii: Vec<_> = model.actuated_wheels().map(|w| w.radius.clone()).collect();
-        let plant = EvaluatedPlant::new(&dynamics, &values, &radii)?;
-        let eval = |e: &crate::Expr| {
+        let plant = EvaluatedPlant::new(dynamics, &values, &radii)?;
+        let eval = |e: &Expr| {
             e.eval_map(&values)
                 .map_err(|err| Error::msg(format!("cannot evaluate `{e}`: {err}")))
         };
@@ -109,50 +283,20 @@ impl Runtime {
         };
         let controller = match &model.controller {
             None => None,
-            Some(c) => Some({
-                let channels = match c.loop_kind {
-                    LoopKind::Body => dynamics.eta.clone(),
-                    LoopKind::Wheels => dynamics.wheels.clone(),
-                };
-                for (key, gains) in [("kp", &c.kp), ("ki", &c.ki)] {
-                    if gains.len() != 1 && gains.len() != channels.len() {
-                        return Err(syn::Error::new(
-                            c.span,
-                            format!(
-                                "`{key}` has {} gains but this robot's loop has {} channels ({}); give one gain, or one per channel",
-                                gains.len(),
-                                channels.len(),
-                                channels.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
-                            ),
-                        )
-                        .into());
-                    }
-                }
-                PiConfig {
-                    loop_kind: c.loop_kind,
-                    kp: c.kp.iter().map(eval).collect::<Result<_, _>>()?,
-                    ki: c.ki.iter().map(eval).collect::<Result<_, _>>()?,
-                    force_limit: eval(&c.force_limit)?,
-                }
+            Some(c) => Some(PiConfig {
+                loop_kind: c.loop_kind,
+                kp: c.kp.iter().map(eval).collect::<Result<_, _>>()?,
+                ki: c.ki.iter().map(eval).collect::<Result<_, _>>()?,
+                force_limit: eval(&c.force_limit)?,
             }),
         };
         Ok(Runtime {
-            derivation,
-            dynamics,
+            derivation: self.derivation.clone(),
+            dynamics: dynamics.clone(),
             values,
             plant,
             friction,
             controller,
         })
-    }
-
-    /// The actuated wheels' names, in the order of every per-wheel vector.
-    pub fn wheels(&self) -> &[String] {
-        &self.dynamics.wheels
-    }
-
-    /// The mobility velocities' names (`v`, `v_y`, `omega`), in `eta` order.
-    pub fn eta(&self) -> &[String] {
-        &self.dynamics.eta
     }
 }
