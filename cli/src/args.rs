@@ -27,6 +27,8 @@ pub enum Command {
     },
     /// Simulate the dynamics with friction and the internal loop; writes a CSV.
     Simulate(crate::simulate::SimulateArgs),
+    /// Simulate many trajectories with sampled values and inputs; writes Parquet.
+    Dataset(crate::dataset::DatasetArgs),
     /// Emit the model's self-contained Rust code (kinematics, dynamics, step).
     Codegen {
         /// The model file (`*.chassis`).
@@ -73,6 +75,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
     let report = match cli.command {
         Command::Derive { file, at, json } => crate::derive::run(&file, &at, json)?,
         Command::Simulate(args) => crate::simulate::run(&args)?,
+        Command::Dataset(args) => crate::dataset::run(&args)?,
         Command::Paper { out } => crate::paper::run(&out)?,
         Command::Codegen {
             file,

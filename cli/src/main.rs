@@ -4,6 +4,7 @@
 mod args;
 mod at;
 mod codegen;
+mod dataset;
 mod derive;
 mod experiment;
 mod paper;

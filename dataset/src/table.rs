@@ -1,0 +1,330 @@
+//! The two tables as Arrow record batches and Parquet files: the samples
+//! (one row per output sample) and the trajectories (one row per
+//! trajectory), with typed columns and each column's unit in its field
+//! metadata (`unit`), as `dataset.json` lists them.
+
+use crate::dataset::Dataset;
+use crate::draw::Draw;
+use crate::run::Column;
+use crate::Error;
+use arrow_array::builder::{Float64Builder, ListBuilder};
+use arrow_array::{ArrayRef, BooleanArray, Float64Array, RecordBatch, StringArray, UInt64Array};
+use arrow_schema::{DataType, Field, Schema, SchemaRef};
+use model_dsl::sim::Sample;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use parquet::arrow::ArrowWriter;
+use parquet::basic::Compression;
+use parquet::file::properties::WriterProperties;
+use parquet::schema::types::ColumnPath;
+use std::collections::HashMap;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+use std::sync::Arc;
+
+/// A column of either table as `dataset.json` describes it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ColumnInfo {
+    pub name: String,
+    /// `uint64`, `float64`, `bool`, `list<float64>` or `string`.
+    pub kind: &'static str,
+    pub unit: Option<&'static str>,
+}
+
+impl ColumnInfo {
+    fn field(&self) -> Field {
+        let data_type = match self.kind {
+            "uint64" => DataType::UInt64,
+            "bool" => DataType::Boolean,
+            "string" => DataType::Utf8,
+            "list<float64>" => {
+                DataType::List(Arc::new(Field::new("item", DataType::Float64, true)))
+            }
+            _ => DataType::Float64,
+        };
+        let field = Field::new(&self.name, data_type, false);
+        match self.unit {
+            Some(unit) => field.with_metadata(HashMap::from([("unit".into(), unit.into())])),
+            None => field,
+        }
+    }
+}
+
+fn schema(columns: &[ColumnInfo]) -> SchemaRef {
+    Arc::new(Schema::new(
+        columns.iter().map(ColumnInfo::field).collect::<Vec<_>>(),
+    ))
+}
+
+impl Dataset {
+    /// The samples table's columns: `trajectory`, then `chassis simulate`'s.
+    pub fn samples_columns(&self) -> Vec<ColumnInfo> {
+        let mut columns = vec![ColumnInfo {
+            name: "trajectory".into(),
+            kind: "uint64",
+            unit: None,
+        }];
+        columns.extend(self.sample_columns.iter().map(|c| ColumnInfo {
+            name: c.name.clone(),
+            kind: if c.quantity.is_flag() {
+                "bool"
+            } else {
+                "float64"
+            },
+            unit: (!c.unit.is_empty()).then_some(c.unit),
+        }));
+        columns
+    }
+
+    /// The trajectories table's columns: `trajectory`, every `[params]`
+    /// and `[initial]` value under its spec name, the input's knots as
+    /// lists, and `status`.
+    pub fn trajectories_columns(&self) -> Vec<ColumnInfo> {
+        let float = |name: &str, unit| ColumnInfo {
+            name: name.to_string(),
+            kind: "float64",
+            unit,
+        };
+        let list = |name: &str, unit| ColumnInfo {
+            name: name.to_string(),
+            kind: "list<float64>",
+            unit: Some(unit),
+        };
+        let mut columns = vec![ColumnInfo {
+            name: "trajectory".into(),
+            kind: "uint64",
+            unit: None,
+        }];
+        let spec = &self.spec;
+        for e in spec.params.iter().chain(&spec.initial) {
+            columns.push(float(&e.name, self.value_unit(&e.name)));
+        }
+        if let Some(input) = &spec.input {
+            columns.push(list("knot_t", "s"));
+            let unit = |name: &str| match input {
+                crate::spec::InputSpec::Forces { .. } => "N",
+                crate::spec::InputSpec::Setpoints { .. } => {
+                    self.setpoint_unit(name.trim_start_matches("setpoint_"))
+                }
+            };
+            for name in self.knot_columns() {
+                columns.push(list(&name, unit(&name)));
+            }
+        }
+        columns.push(ColumnInfo {
+            name: "status".into(),
+            kind: "string",
+            unit: None,
+        });
+        columns
+    }
+}
+
+/// One trajectory's samples, column by column, in the order of
+/// [`Dataset::sample_columns`]: numbers and flags apart.
+#[derive(Clone, Debug, Default)]
+pub struct SampleColumns {
+    pub rows: usize,
+    numbers: Vec<Vec<f64>>,
+    flags: Vec<Vec<bool>>,
+}
+
+impl SampleColumns {
+    /// Empty columns for `columns`, with room for `rows` samples.
+    pub fn new(columns: &[Column], rows: usize) -> SampleColumns {
+        let flags = columns.iter().filter(|c| c.quantity.is_flag()).count();
+        SampleColumns {
+            rows: 0,
+            numbers: vec![Vec::with_capacity(rows); columns.len() - flags],
+            flags: vec![Vec::with_capacity(rows); flags],
+        }
+    }
+
+    /// Appends `sample`, whose body velocity is `body`.
+    pub fn push(&mut self, columns: &[Column], sample: &Sample, body: &[f64; 3]) {
+        let (mut n, mut f) = (0, 0);
+        for c in columns {
+            let value = c.quantity.number(sample, body);
+            if c.quantity.is_flag() {
+                self.flags[f].push(value != 0.0);
+                f += 1;
+            } else {
+                self.numbers[n].push(value);
+                n += 1;
+            }
+        }
+        self.rows += 1;
+    }
+
+    /// Drops every sample (a trajectory that failed has none).
+    pub fn clear(&mut self) {
+        self.rows = 0;
+        self.numbers.iter_mut().for_each(Vec::clear);
+        self.flags.iter_mut().for_each(Vec::clear);
+    }
+}
+
+/// One simulated trajectory: what it drew, how it ended, its samples.
+#[derive(Clone, Debug)]
+pub struct Simulated {
+    pub draw: Draw,
+    /// `ok`, or the simulator's error.
+    pub status: String,
+    pub samples: SampleColumns,
+}
+
+/// The samples of a part's trajectories as one batch.
+pub fn samples_batch(dataset: &Dataset, part: &[Simulated]) -> Result<RecordBatch, Error> {
+    let rows: usize = part.iter().map(|s| s.samples.rows).sum();
+    let mut trajectory = Vec::with_capacity(rows);
+    for s in part {
+        trajectory.extend(std::iter::repeat_n(s.draw.trajectory, s.samples.rows));
+    }
+    let mut arrays: Vec<ArrayRef> = vec![Arc::new(UInt64Array::from(trajectory))];
+    let (mut n, mut f) = (0, 0);
+    for c in &dataset.sample_columns {
+        if c.quantity.is_flag() {
+            let mut values = Vec::with_capacity(rows);
+            part.iter()
+                .for_each(|s| values.extend_from_slice(&s.samples.flags[f]));
+            arrays.push(Arc::new(BooleanArray::from(values)));
+            f += 1;
+        } else {
+            let mut values = Vec::with_capacity(rows);
+            part.iter()
+                .for_each(|s| values.extend_from_slice(&s.samples.numbers[n]));
+            arrays.push(Arc::new(Float64Array::from(values)));
+            n += 1;
+        }
+    }
+    RecordBatch::try_new(schema(&dataset.samples_columns()), arrays)
+        .map_err(|e| Error::new(format!("error: cannot assemble the samples: {e}")))
+}
+
+/// The rows of a part's trajectories as one batch.
+pub fn trajectories_batch(dataset: &Dataset, part: &[Simulated]) -> Result<RecordBatch, Error> {
+    let spec = &dataset.spec;
+    let mut arrays: Vec<ArrayRef> = vec![Arc::new(UInt64Array::from_iter_values(
+        part.iter().map(|s| s.draw.trajectory),
+    ))];
+    for i in 0..spec.params.len() {
+        arrays.push(Arc::new(Float64Array::from_iter_values(
+            part.iter().map(|s| s.draw.params[i]),
+        )));
+    }
+    for i in 0..spec.initial.len() {
+        arrays.push(Arc::new(Float64Array::from_iter_values(
+            part.iter().map(|s| s.draw.initial[i]),
+        )));
+    }
+    if spec.input.is_some() {
+        let list = |values: &dyn Fn(&Simulated) -> &[f64]| {
+            let mut builder = ListBuilder::new(Float64Builder::new());
+            for s in part {
+                builder.values().append_slice(values(s));
+                builder.append(true);
+            }
+            Arc::new(builder.finish()) as ArrayRef
+        };
+        arrays.push(list(&|s| &s.draw.knot_t));
+        for i in 0..dataset.knot_columns().len() {
+            arrays.push(list(&|s| &s.draw.knots[i]));
+        }
+    }
+    arrays.push(Arc::new(StringArray::from_iter_values(
+        part.iter().map(|s| s.status.as_str()),
+    )));
+    RecordBatch::try_new(schema(&dataset.trajectories_columns()), arrays)
+        .map_err(|e| Error::new(format!("error: cannot assemble the trajectories: {e}")))
+}
+
+/// Snappy-compressed pages; a dictionary only for `trajectory`, whose runs
+/// of one value it turns into almost nothing (floats gain little from one);
+/// row groups of at most 65536 rows, so a gathered trajectories table is
+/// written in bounded memory.
+fn properties() -> WriterProperties {
+    WriterProperties::builder()
+        .set_compression(Compression::SNAPPY)
+        .set_dictionary_enabled(false)
+        .set_column_dictionary_enabled(ColumnPath::from("trajectory"), true)
+        .set_max_row_group_row_count(Some(1 << 16))
+        .build()
+}
+
+/// Writes `batches` to a hidden temporary file beside `path`, then renames
+/// it to `path`: a file under its final name is always complete.
+pub fn write_parquet(
+    path: &Path,
+    schema: SchemaRef,
+    batches: impl IntoIterator<Item = Result<RecordBatch, Error>>,
+) -> Result<(), Error> {
+    let tmp = temporary(path);
+    let result = write_to(&tmp, schema, batches).and_then(|()| {
+        std::fs::rename(&tmp, path)
+            .map_err(|e| Error::new(format!("error: cannot write `{}`: {e}", path.display())))
+    });
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+fn write_to(
+    tmp: &Path,
+    schema: SchemaRef,
+    batches: impl IntoIterator<Item = Result<RecordBatch, Error>>,
+) -> Result<(), Error> {
+    let cannot = |e: &dyn std::fmt::Display| {
+        Error::new(format!("error: cannot write `{}`: {e}", tmp.display()))
+    };
+    let file = File::create(tmp).map_err(|e| cannot(&e))?;
+    let mut writer = ArrowWriter::try_new(BufWriter::new(file), schema, Some(properties()))
+        .map_err(|e| cannot(&e))?;
+    for batch in batches {
+        writer.write(&batch?).map_err(|e| cannot(&e))?;
+    }
+    let mut out = writer.into_inner().map_err(|e| cannot(&e))?;
+    out.flush().map_err(|e| cannot(&e))?;
+    out.get_ref().sync_all().map_err(|e| cannot(&e))
+}
+
+/// The temporary name of `path` while it is written: hidden (a leading
+/// dot), so that readers of a folder of parts (PyArrow, DuckDB's globs)
+/// skip it, and ending in `.partial`.
+pub fn temporary(path: &Path) -> std::path::PathBuf {
+    let name = path
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    path.with_file_name(format!(".{name}.partial"))
+}
+
+/// Copies the rows of the trajectories files `parts`, in order, into one
+/// file at `path` (written as [`write_parquet`] does), one part in memory
+/// at a time.
+pub fn gather(dataset: &Dataset, parts: &[std::path::PathBuf], path: &Path) -> Result<(), Error> {
+    let batches = parts.iter().flat_map(|part| match read_parquet(part) {
+        Ok(batches) => batches.into_iter().map(Ok).collect::<Vec<_>>(),
+        Err(e) => vec![Err(e)],
+    });
+    write_parquet(path, schema(&dataset.trajectories_columns()), batches)
+}
+
+/// Every batch of the Parquet file at `path`.
+pub fn read_parquet(path: &Path) -> Result<Vec<RecordBatch>, Error> {
+    let cannot = |e: &dyn std::fmt::Display| {
+        Error::new(format!("error: cannot read `{}`: {e}", path.display()))
+    };
+    let file = File::open(path).map_err(|e| cannot(&e))?;
+    let reader = ParquetRecordBatchReaderBuilder::try_new(file)
+        .map_err(|e| cannot(&e))?
+        .build()
+        .map_err(|e| cannot(&e))?;
+    reader
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| cannot(&e))
+}
+
+/// The schema a table's columns make, for writing it.
+pub fn table_schema(columns: &[ColumnInfo]) -> SchemaRef {
+    schema(columns)
+}
