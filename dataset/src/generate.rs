@@ -59,7 +59,7 @@ pub struct Summary {
 }
 
 /// The file of part `p` in one of the part folders (`samples`, `trajectories`).
-pub fn part_file(out: &Path, folder: &str, p: u64) -> PathBuf {
+fn part_file(out: &Path, folder: &str, p: u64) -> PathBuf {
     out.join(folder).join(format!("part-{p:05}.parquet"))
 }
 
@@ -180,11 +180,13 @@ pub fn generate(dataset: &Dataset, options: &Options) -> Result<Summary, Error> 
     if let Some(e) = failure.into_inner().expect("not poisoned") {
         return Err(e);
     }
-    let parts: Vec<PathBuf> = owned
-        .iter()
-        .map(|p| part_file(out, "trajectories", *p))
-        .collect();
-    table::gather(dataset, &parts, &shard_file)?;
+    if !pending.is_empty() || !shard_file.exists() {
+        let parts: Vec<PathBuf> = owned
+            .iter()
+            .map(|p| part_file(out, "trajectories", *p))
+            .collect();
+        table::gather(dataset, &parts, &shard_file)?;
+    }
     Ok(Summary {
         trajectories,
         failed: failed.into_inner().expect("not poisoned"),
@@ -215,7 +217,7 @@ fn write_part(dataset: &Dataset, out: &Path, p: u64, part: &[Simulated]) -> Resu
 
 /// Trajectory `k` drawn and simulated; a trajectory the simulator cannot
 /// finish keeps its draw, its error as status, and no samples.
-pub fn simulate(dataset: &Dataset, prepared: &Prepared, k: u64) -> Result<Simulated, Error> {
+fn simulate(dataset: &Dataset, prepared: &Prepared, k: u64) -> Result<Simulated, Error> {
     let (draw, runtime) = dataset.draw(prepared, k)?;
     let spec = &dataset.spec;
     let columns = &dataset.sample_columns;

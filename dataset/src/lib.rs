@@ -63,8 +63,7 @@ pub mod table;
 
 pub use dataset::Dataset;
 pub use error::Error;
-pub use generate::{generate, part_file, simulate, with_prepared, Options, Summary};
-pub use manifest::FILE as MANIFEST;
+pub use generate::{generate, with_prepared, Options, Summary};
 pub use progress::Progress;
 pub use shard::Shard;
 pub use spec::Spec;

@@ -323,8 +323,3 @@ pub fn read_parquet(path: &Path) -> Result<Vec<RecordBatch>, Error> {
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| cannot(&e))
 }
-
-/// The schema a table's columns make, for writing it.
-pub fn table_schema(columns: &[ColumnInfo]) -> SchemaRef {
-    schema(columns)
-}
