@@ -104,12 +104,19 @@ pub fn generate(dataset: &Dataset, options: &Options) -> Result<Summary, Error> 
         .num_threads(options.jobs)
         .build()
         .map_err(|e| Error::new(format!("error: cannot start {} threads: {e}", options.jobs)))?;
-    let pending_trajectories: Vec<u64> = pending.iter().flat_map(|p| spec.part_range(*p)).collect();
-    pool.install(|| {
-        pending_trajectories.par_iter().try_for_each(|&k| {
-            with_prepared(dataset, |prepared| dataset.draw(prepared, k).map(drop))?
-        })
-    })?;
+    // Every draw checked first; the error is the first trajectory's that fails.
+    let unsampleable = pool.install(|| {
+        pending
+            .par_iter()
+            .flat_map(|p| spec.part_range(*p).into_par_iter())
+            .find_map_first(|k| {
+                with_prepared(dataset, |prepared| dataset.draw(prepared, k).err())
+                    .unwrap_or_else(Some)
+            })
+    });
+    if let Some(e) = unsampleable {
+        return Err(e);
+    }
 
     for folder in ["samples", "trajectories"] {
         let dir = out.join(folder);

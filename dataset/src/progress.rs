@@ -45,7 +45,7 @@ impl Reporter {
             let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
             bar.set_style(
                 ProgressStyle::with_template(
-                    "{bar:40} {pos}/{len} trajectories  {per_sec}  {eta} left",
+                    "{wide_bar} {pos}/{len} trajectories  {per_sec}  {eta} left",
                 )
                 .expect("a valid template"),
             );
