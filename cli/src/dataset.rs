@@ -53,12 +53,13 @@ pub fn run(args: &DatasetArgs) -> Result<String, String> {
     } else {
         format!(", shard {}/{}", shard.index, shard.count)
     };
+    let parts = |n: u64| format!("{n} part{}", if n == 1 { "" } else { "s" });
     Ok(format!(
-        "wrote {} ({} trajectories in {} parts{shard_text}; {} parts already there; {} trajectories failed, their errors in {}) in {:.1} s\n",
+        "wrote {} ({} trajectories in {}{shard_text}; {} already there; {} failed, with their errors in {}) in {:.1} s\n",
         args.out.display(),
         summary.trajectories,
-        summary.parts_written + summary.parts_skipped,
-        summary.parts_skipped,
+        parts(summary.parts_written + summary.parts_skipped),
+        parts(summary.parts_skipped),
         summary.failed,
         summary.trajectories_file.display(),
         summary.seconds

@@ -758,7 +758,7 @@ fn a_trajectory_the_simulator_cannot_finish_is_recorded_and_the_run_goes_on() {
         .collect();
     assert!(!failed.is_empty() && failed.len() < 8, "{status:?}");
     assert!(
-        report.contains(&format!("{} trajectories failed", failed.len())),
+        report.contains(&format!("; {} failed, with their errors in", failed.len())),
         "{report}"
     );
     for s in status.iter().filter(|s| *s != "ok") {
