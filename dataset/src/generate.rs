@@ -1,12 +1,13 @@
 //! Generating a dataset: the trajectories of a shard's parts simulated in
-//! parallel, part after part, each part written while the next is
-//! simulated, and the run's records beside them.
+//! parallel, part after part; each part encoded as Parquet by the pool
+//! while the next is simulated, and written by a thread of its own that
+//! waits on the disk; and the run's records beside them.
 //!
 //! Memory is bounded by the parts in flight: the one being simulated and
-//! at most [`WAITING`] waiting to be written, whatever the number of
-//! trajectories. Threads are a pool of `--jobs` workers; the model is
-//! derived once per worker (its symbolic form is not shared across threads)
-//! and evaluated at each trajectory's values.
+//! at most [`WAITING`] simulated ones not yet on the disk, whatever the
+//! number of trajectories. The pool has `--jobs` workers; the model is
+//! derived once per worker (its symbolic form is not shared across
+//! threads) and evaluated at each trajectory's values.
 
 use crate::dataset::Dataset;
 use crate::progress::{Progress, Reporter};
@@ -19,7 +20,7 @@ use rayon::prelude::*;
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
-use std::sync::{Condvar, Mutex};
+use std::sync::{mpsc, Condvar, Mutex};
 use std::time::Instant;
 
 /// Simulated parts that may wait to be written while the next is simulated.
@@ -139,48 +140,77 @@ pub fn generate(dataset: &Dataset, options: &Options) -> Result<Summary, Error> 
     let written = Mutex::new(0u64);
     let waiting = (Mutex::new(0usize), Condvar::new());
     let failure: Mutex<Option<Error>> = Mutex::new(None);
-    let result = pool.in_place_scope(|scope| -> Result<(), Error> {
-        for &p in &pending {
-            {
-                let mut count = waiting.0.lock().expect("not poisoned");
-                while *count >= WAITING {
-                    count = waiting.1.wait(count).expect("not poisoned");
-                }
-            }
-            if let Some(e) = failure.lock().expect("not poisoned").take() {
-                return Err(e);
-            }
-            let part: Vec<Simulated> = pool.install(|| {
-                spec.part_range(p)
-                    .into_par_iter()
-                    .map(|k| {
-                        let s = with_prepared(dataset, |prepared| simulate(dataset, prepared, k))??;
-                        reporter.trajectory_done();
-                        Ok(s)
-                    })
-                    .collect::<Result<_, Error>>()
-            })?;
-            *waiting.0.lock().expect("not poisoned") += 1;
-            let (failed, written, waiting, failure, reporter) =
-                (&failed, &written, &waiting, &failure, &reporter);
-            scope.spawn(move |_| {
-                match write_part(dataset, out, p, &part) {
+    let fail = |e: Error| {
+        failure.lock().expect("not poisoned").get_or_insert(e);
+    };
+    let part_left = || {
+        *waiting.0.lock().expect("not poisoned") -= 1;
+        waiting.1.notify_all();
+    };
+    // The pool simulates and encodes; one more thread waits on the disk
+    // (writes and flushes), so that a part being flushed never holds up the
+    // next one's simulation, even with one job.
+    let (to_disk, from_pool) = mpsc::sync_channel::<(u64, Vec<u8>, Vec<u8>)>(WAITING);
+    let result = std::thread::scope(|threads| {
+        threads.spawn(|| {
+            for (p, trajectories, samples) in from_pool {
+                let written_files =
+                    table::write_atomically(&part_file(out, "trajectories", p), &trajectories)
+                        .and_then(|()| {
+                            table::write_atomically(&part_file(out, "samples", p), &samples)
+                        });
+                match written_files {
                     Ok(()) => {
-                        *failed.lock().expect("not poisoned") +=
-                            part.iter().filter(|s| s.status != "ok").count() as u64;
                         let mut n = written.lock().expect("not poisoned");
                         *n += 1;
                         reporter.part_written(p, *n);
                     }
-                    Err(e) => {
-                        failure.lock().expect("not poisoned").get_or_insert(e);
+                    Err(e) => fail(e),
+                }
+                part_left();
+            }
+        });
+        let simulated = pool.in_place_scope(|scope| -> Result<(), Error> {
+            for &p in &pending {
+                {
+                    let mut count = waiting.0.lock().expect("not poisoned");
+                    while *count >= WAITING {
+                        count = waiting.1.wait(count).expect("not poisoned");
                     }
                 }
-                *waiting.0.lock().expect("not poisoned") -= 1;
-                waiting.1.notify_all();
-            });
-        }
-        Ok(())
+                if let Some(e) = failure.lock().expect("not poisoned").take() {
+                    return Err(e);
+                }
+                let part: Vec<Simulated> = pool.install(|| {
+                    spec.part_range(p)
+                        .into_par_iter()
+                        .map(|k| {
+                            let s =
+                                with_prepared(dataset, |prepared| simulate(dataset, prepared, k))??;
+                            reporter.trajectory_done();
+                            Ok(s)
+                        })
+                        .collect::<Result<_, Error>>()
+                })?;
+                *failed.lock().expect("not poisoned") +=
+                    part.iter().filter(|s| s.status != "ok").count() as u64;
+                *waiting.0.lock().expect("not poisoned") += 1;
+                let to_disk = to_disk.clone();
+                let (fail, part_left) = (&fail, &part_left);
+                scope.spawn(move |_| match encode_part(dataset, &part) {
+                    Ok((trajectories, samples)) => {
+                        let _ = to_disk.send((p, trajectories, samples));
+                    }
+                    Err(e) => {
+                        fail(e);
+                        part_left();
+                    }
+                });
+            }
+            Ok(())
+        });
+        drop(to_disk);
+        simulated
     });
     reporter.finish();
     result?;
@@ -204,22 +234,13 @@ pub fn generate(dataset: &Dataset, options: &Options) -> Result<Summary, Error> 
     })
 }
 
-/// Writes part `p`: its trajectories file, then its samples file, each
-/// under a temporary name renamed when complete, so a part whose two files
-/// are both there is whole.
-fn write_part(dataset: &Dataset, out: &Path, p: u64, part: &[Simulated]) -> Result<(), Error> {
-    let trajectories = table::trajectories_batch(dataset, part)?;
-    table::write_parquet(
-        &part_file(out, "trajectories", p),
-        trajectories.schema(),
-        [Ok(trajectories)],
-    )?;
-    let samples = table::samples_batch(dataset, part)?;
-    table::write_parquet(
-        &part_file(out, "samples", p),
-        samples.schema(),
-        [Ok(samples)],
-    )
+/// Part `p` as the bytes of its two files: its trajectories and its
+/// samples. The disk thread writes the trajectories first, so a part whose
+/// samples file is there is whole.
+fn encode_part(dataset: &Dataset, part: &[Simulated]) -> Result<(Vec<u8>, Vec<u8>), Error> {
+    let trajectories = table::encode(&table::trajectories_batch(dataset, part)?)?;
+    let samples = table::encode(&table::samples_batch(dataset, part)?)?;
+    Ok((trajectories, samples))
 }
 
 /// Trajectory `k` drawn and simulated; a trajectory the simulator cannot

@@ -288,6 +288,33 @@ fn write_to(
     out.get_ref().sync_all().map_err(|e| cannot(&e))
 }
 
+/// `batch` as the bytes of a Parquet file, encoded in memory (CPU work
+/// that a pool thread does, apart from the disk's).
+pub fn encode(batch: &RecordBatch) -> Result<Vec<u8>, Error> {
+    let cannot =
+        |e: &dyn std::fmt::Display| Error::new(format!("error: cannot encode a part: {e}"));
+    let mut writer = ArrowWriter::try_new(Vec::new(), batch.schema(), Some(properties()))
+        .map_err(|e| cannot(&e))?;
+    writer.write(batch).map_err(|e| cannot(&e))?;
+    writer.into_inner().map_err(|e| cannot(&e))
+}
+
+/// Writes `bytes` to a hidden temporary file beside `path`, flushed to the
+/// disk, then renames it to `path`.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    let tmp = temporary(path);
+    let result = File::create(&tmp)
+        .and_then(|mut file| {
+            file.write_all(bytes)?;
+            file.sync_all()
+        })
+        .and_then(|()| std::fs::rename(&tmp, path));
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::new(format!("error: cannot write `{}`: {e}", path.display()))
+    })
+}
+
 /// The temporary name of `path` while it is written: hidden (a leading
 /// dot), so that readers of a folder of parts (PyArrow, DuckDB's globs)
 /// skip it, and ending in `.partial`.
