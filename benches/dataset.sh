@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # The figures of BENCHMARKS.md's section "Datasets", in one run:
 # trajectories per second with --jobs 1 and --jobs 2, the bare simulation of
-# the same trajectories (dataset/examples/bare.rs), and the peak memory of
-# 10,000 trajectories of datasets/paper_friction.toml. Each timing is the
-# median of RUNS runs (default 3). Needs a release build:
+# the same trajectories (dataset/examples/bare.rs), the peak memory of
+# 10,000 trajectories of datasets/paper_friction.toml, and, as a control of
+# what the machine gives two threads at that moment, two bare simulations
+# run at once as separate processes. Each timing is the median of RUNS runs
+# (default 3). Needs a release build:
 #
-#     cargo build --release -p chassis -p dataset --example bare
+#     cargo build --release -p chassis && cargo build --release -p dataset --example bare
 #     benches/dataset.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -35,6 +37,12 @@ for jobs in 1 2; do
     echo "jobs $jobs: $t s for 10000 trajectories ($(awk -v t="$t" 'BEGIN { printf "%.0f", 10000 / t }') trajectories/s), peak RSS $((rss / 1024)) MiB"
 done
 du -sh "$work/out" | awk '{ print "output: " $1 }'
+bare() { target/release/examples/bare "$spec" | sed -e 's/.*simulation \([0-9.]*\) s.*/\1/'; }
+for _ in $(seq "$runs"); do bare; done | median |
+    awk '{ print "bare simulation on one thread: " $1 " s" }'
 for _ in $(seq "$runs"); do
-    target/release/examples/bare "$spec" | sed -e 's/.*simulation \([0-9.]*\) s.*/\1/'
-done | median | awk '{ print "bare simulation on one thread: " $1 " s" }'
+    start=$(date +%s.%N)
+    bare > /dev/null & bare > /dev/null
+    wait
+    echo "$(date +%s.%N) - $start" | bc
+done | median | awk '{ print "control: two bare simulations at once, as two processes: " $1 " s" }'

@@ -13,7 +13,7 @@ use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use model_dsl::sim::Sample;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::ArrowWriter;
-use parquet::basic::Compression;
+use parquet::basic::{Compression, Encoding};
 use parquet::file::properties::WriterProperties;
 use parquet::schema::types::ColumnPath;
 use std::collections::HashMap;
@@ -239,16 +239,27 @@ pub fn trajectories_batch(dataset: &Dataset, part: &[Simulated]) -> Result<Recor
 }
 
 /// Snappy-compressed pages; a dictionary only for `trajectory`, whose runs
-/// of one value it turns into almost nothing (floats gain little from one);
-/// row groups of at most 65536 rows, so a gathered trajectories table is
-/// written in bounded memory.
-fn properties() -> WriterProperties {
-    WriterProperties::builder()
+/// of one value it turns into almost nothing; the float columns split into
+/// byte streams (`BYTE_STREAM_SPLIT`: a sample's neighbours share their
+/// sign and exponent bytes, which Snappy then finds), which makes the
+/// files a fraction of the plain size for a few per cent of the time; row
+/// groups of at most 65536 rows, so a gathered trajectories table is written
+/// in bounded memory.
+fn properties(schema: &Schema) -> WriterProperties {
+    let mut builder = WriterProperties::builder()
         .set_compression(Compression::SNAPPY)
         .set_dictionary_enabled(false)
         .set_column_dictionary_enabled(ColumnPath::from("trajectory"), true)
-        .set_max_row_group_row_count(Some(1 << 16))
-        .build()
+        .set_max_row_group_row_count(Some(1 << 16));
+    for field in schema.fields() {
+        if field.data_type() == &DataType::Float64 {
+            builder = builder.set_column_encoding(
+                ColumnPath::from(field.name().as_str()),
+                Encoding::BYTE_STREAM_SPLIT,
+            );
+        }
+    }
+    builder.build()
 }
 
 /// Writes `batches` to a hidden temporary file beside `path`, then renames
@@ -278,7 +289,8 @@ fn write_to(
         Error::new(format!("error: cannot write `{}`: {e}", tmp.display()))
     };
     let file = File::create(tmp).map_err(|e| cannot(&e))?;
-    let mut writer = ArrowWriter::try_new(BufWriter::new(file), schema, Some(properties()))
+    let properties = properties(&schema);
+    let mut writer = ArrowWriter::try_new(BufWriter::new(file), schema, Some(properties))
         .map_err(|e| cannot(&e))?;
     for batch in batches {
         writer.write(&batch?).map_err(|e| cannot(&e))?;
@@ -293,7 +305,8 @@ fn write_to(
 pub fn encode(batch: &RecordBatch) -> Result<Vec<u8>, Error> {
     let cannot =
         |e: &dyn std::fmt::Display| Error::new(format!("error: cannot encode a part: {e}"));
-    let mut writer = ArrowWriter::try_new(Vec::new(), batch.schema(), Some(properties()))
+    let properties = properties(&batch.schema());
+    let mut writer = ArrowWriter::try_new(Vec::new(), batch.schema(), Some(properties))
         .map_err(|e| cannot(&e))?;
     writer.write(batch).map_err(|e| cannot(&e))?;
     writer.into_inner().map_err(|e| cannot(&e))
