@@ -115,7 +115,7 @@ fn no_std_f32_builds_against_its_header_only() {
 #[test]
 fn the_header_names_the_dependencies() {
     let paper = std::fs::read_to_string(root().join("models/paper_diff_drive.chassis")).unwrap();
-    let car = std::fs::read_to_string(root().join("models/car.chassis")).unwrap();
+    let kinematic = std::fs::read_to_string(root().join("models/two_steered.chassis")).unwrap();
     let emit = |src: &str, math| {
         let options = Options {
             target: Target {
@@ -137,6 +137,9 @@ fn the_header_names_the_dependencies() {
             "libm = \"0.2\""
         ]
     );
-    assert!(emit(&car, Math::Std).is_empty(), "kinematics need no crate");
-    assert_eq!(emit(&car, Math::Libm), ["libm = \"0.2\""]);
+    assert!(
+        emit(&kinematic, Math::Std).is_empty(),
+        "kinematics need no crate"
+    );
+    assert_eq!(emit(&kinematic, Math::Libm), ["libm = \"0.2\""]);
 }

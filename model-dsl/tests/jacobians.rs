@@ -114,8 +114,13 @@ fn every_shipped_model_linearises() {
         assert_eq!(rk4.q_next.len(), n);
         assert_eq!((rk4.f.nrows(), rk4.g.ncols()), (n, k.inputs.len()));
         let mode = slipping_mode(&model, &d).unwrap();
-        // A steered robot's body waits for its dynamics (`check_supported`).
-        let simulated = model.body.is_some() && check_supported(&model).is_ok();
+        // A steered robot's slipping mode would need its steering angles in
+        // the state: its dynamics have no linearisation (yet).
+        let steered = model
+            .wheels
+            .iter()
+            .any(|w| matches!(w.kind, model_dsl::model::WheelKind::Steered));
+        let simulated = model.body.is_some() && check_supported(&model).is_ok() && !steered;
         assert_eq!(mode.is_some(), simulated, "{stem}");
         if let Some(mode) = mode {
             let nx = 3 + d.sigma.cols.len();
