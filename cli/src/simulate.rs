@@ -3,7 +3,7 @@
 use crate::at::{parse_assignments, parse_number};
 use dataset::run::{columns, quoted, Input, Knots, Named, Run};
 use model_dsl::runtime::{Prepared, Runtime};
-use model_dsl::sim::{simulate, Integrator, Plant, Trajectory};
+use model_dsl::sim::{simulate, Integrator, Trajectory};
 use std::path::{Path, PathBuf};
 
 /// Which integrator `--integrator` names.
@@ -34,9 +34,19 @@ pub struct SimulateArgs {
     /// its time `T` to the next knot's (the first also before it).
     #[arg(long, value_name = "[T:]NAME=VALUE,...", allow_hyphen_values = true)]
     pub setpoint: Vec<String>,
-    /// Initial state: `x, y, phi`, the mobility velocities (`v, omega`) or rim speeds `v_<wheel>`.
+    /// Initial state: `x, y, phi`, the mobility velocities (`v, omega`) or rim speeds
+    /// `v_<wheel>`, the steered and castor wheels' angles `beta_<wheel>`; a robot with one
+    /// mobility velocity (a car) also takes its forward speed `v`.
     #[arg(long, value_name = "NAME=VALUE,...", allow_hyphen_values = true)]
     pub initial: Vec<String>,
+    /// A steered robot: an independent steered wheel's angle in rad through `T:ANGLE`
+    /// knots, piecewise linear, held after the last; repeat per wheel.
+    #[arg(
+        long,
+        value_name = "WHEEL=T:ANGLE,T:ANGLE,...",
+        allow_hyphen_values = true
+    )]
+    pub steer: Vec<String>,
     /// Drop the model's friction block.
     #[arg(long)]
     pub no_friction: bool,
@@ -124,7 +134,7 @@ pub fn plan(args: &SimulateArgs) -> Result<Run, String> {
             Some(knots) => Input::Schedule(knots),
         }
     } else {
-        Input::Forces(forces(&args.force)?)
+        Input::Forces(wheel_knots("force", "F", &args.force)?)
     };
     let integrator = match args.integrator {
         IntegratorName::Rk4 => Integrator::Rk4 {
@@ -142,6 +152,7 @@ pub fn plan(args: &SimulateArgs) -> Result<Run, String> {
         input,
         initial: parse_assignments(&args.initial, "--initial")?,
         friction: !args.no_friction && !args.kinematic,
+        steer: wheel_knots("steer", "ANGLE", &args.steer)?,
     })
 }
 
@@ -174,21 +185,23 @@ fn setpoints(args: &[String]) -> Result<Option<Vec<(f64, Named)>>, String> {
     Ok(Some(knots))
 }
 
-/// `--force WHEEL=T:F,T:F,...`, one list of knots per named wheel.
-fn forces(args: &[String]) -> Result<Vec<(String, Knots)>, String> {
+/// `--force WHEEL=T:F,...` or `--steer WHEEL=T:ANGLE,...`: one list of knots
+/// per named wheel; `value` names the knot's second number in errors.
+fn wheel_knots(flag: &str, value: &str, args: &[String]) -> Result<Vec<(String, Knots)>, String> {
     let mut knots = Vec::with_capacity(args.len());
     for arg in args {
-        let (wheel, list) = arg
-            .split_once('=')
-            .ok_or_else(|| format!("error: `--force {arg}`: expected `WHEEL=T:F,T:F,...`"))?;
+        let (wheel, list) = arg.split_once('=').ok_or_else(|| {
+            format!("error: `--{flag} {arg}`: expected `WHEEL=T:{value},T:{value},...`")
+        })?;
         let mut list_knots = Vec::new();
         for knot in list.split(',').map(str::trim) {
             let (t, f) = knot.split_once(':').ok_or_else(|| {
-                format!("error: `--force {arg}`: knot `{knot}` is not `T:F` (time:force)")
+                format!("error: `--{flag} {arg}`: knot `{knot}` is not `T:{value}`")
             })?;
-            let t = parse_number(t.trim()).map_err(|e| format!("error: `--force {arg}`: {e}"))?;
-            let f = parse_number(f.trim()).map_err(|e| format!("error: `--force {arg}`: {e}"))?;
-            list_knots.push((t, f));
+            let number = |s: &str| {
+                parse_number(s.trim()).map_err(|e| format!("error: `--{flag} {arg}`: {e}"))
+            };
+            list_knots.push((number(t)?, number(f)?));
         }
         knots.push((wheel.trim().to_string(), list_knots));
     }
@@ -204,7 +217,7 @@ pub fn to_csv(runtime: &Runtime, trajectory: &Trajectory) -> String {
     let mut out = header.join(",");
     out.push('\n');
     for s in &trajectory.samples {
-        let body = runtime.plant.body_velocity(&s.eta);
+        let body = dataset::run::body_velocity(runtime, s);
         for (i, c) in columns.iter().enumerate() {
             if i > 0 {
                 out.push(',');

@@ -185,6 +185,7 @@ impl Dataset {
             input,
             initial: named(&spec.initial, &draw.initial),
             friction: true,
+            steer: Vec::new(),
         }
     }
 }

@@ -15,7 +15,7 @@ use crate::shard::Shard;
 use crate::table::{self, Simulated};
 use crate::Error;
 use model_dsl::runtime::Prepared;
-use model_dsl::sim::{simulate_each, Plant, Sample};
+use model_dsl::sim::{simulate_each, Sample};
 use rayon::prelude::*;
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
@@ -255,7 +255,7 @@ fn simulate(dataset: &Dataset, prepared: &Prepared, k: u64) -> Result<Simulated,
         Err(e) => e.trim_start_matches("error: ").to_string(),
         Ok((scenario, config)) => {
             let mut each = |s: &Sample| {
-                let body = runtime.plant.body_velocity(&s.eta);
+                let body = crate::run::body_velocity(&runtime, s);
                 samples.push(columns, s, &body);
             };
             match simulate_each(&runtime.plant, &scenario, &config, &mut each) {

@@ -3,10 +3,12 @@
 //! columns both write. Sharing it is what makes every trajectory of a dataset
 //! equal `chassis simulate` with its values.
 
+use model_dsl::dynamics::AngleKind;
 use model_dsl::model::LoopKind;
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{
-    Drive, InitialState, InitialVelocity, Integrator, PiConfig, Plant, Sample, Scenario, SimConfig,
+    Angles, Drive, InitialState, InitialVelocity, Integrator, PiConfig, Plant, Sample, Scenario,
+    SimConfig,
 };
 use std::collections::BTreeMap;
 
@@ -25,6 +27,10 @@ pub struct Run {
     pub initial: BTreeMap<String, f64>,
     /// The model's friction block; `false` is `--no-friction`.
     pub friction: bool,
+    /// Independent steered wheels' angles (`--steer`): knots `(t, angle)` of
+    /// named wheels, piecewise linear, held after the last; an unnamed one
+    /// keeps its initial angle.
+    pub steer: Vec<(String, Knots)>,
 }
 
 /// Knots `(t, value)` in increasing time.
@@ -83,15 +89,27 @@ impl Run {
             }
         }
         let kinematic = matches!(self.input, Input::Kinematic(_));
+        let angles = angles(&self.initial, &self.steer, runtime)?;
         let drive = match &self.input {
             Input::Forces(knots) => Drive::OpenLoop(forces(knots, runtime.wheels())?),
             Input::Kinematic(setpoint) => Drive::Kinematic {
                 setpoint: named_values(setpoint, runtime.eta(), "--setpoint", "mobility velocity")?,
             },
+            Input::Setpoint(setpoint) if forward_speed(setpoint, runtime).is_some() => {
+                let speed = forward_speed(setpoint, runtime).unwrap_or_default();
+                let controller = controller(runtime)?;
+                if controller.loop_kind != LoopKind::Body {
+                    return Err(format!(
+                        "error: `--setpoint v=..`: the forward speed is a setpoint of a body loop; `{}` has `loop = wheels`",
+                        runtime.derivation.robot
+                    ));
+                }
+                Drive::Speed { speed, controller }
+            }
             Input::Setpoint(setpoint) => {
                 let controller = controller(runtime)?;
                 let setpoint = setpoint_values(setpoint, runtime, &controller)?;
-                if self.friction {
+                if self.friction && !runtime.dynamics.steered {
                     check_reachable(runtime, &controller, &setpoint)?;
                 }
                 Drive::ClosedLoop {
@@ -104,7 +122,7 @@ impl Run {
                 let mut setpoints = Vec::with_capacity(knots.len());
                 for (t, values) in knots {
                     let setpoint = setpoint_values(values, runtime, &controller)?;
-                    if self.friction {
+                    if self.friction && !runtime.dynamics.steered {
                         check_reachable(runtime, &controller, &setpoint)?;
                     }
                     setpoints.push((*t, setpoint));
@@ -124,7 +142,7 @@ impl Run {
             drive,
             friction,
             initial: initial_state(&self.initial, runtime)?,
-            angles: Default::default(),
+            angles,
         };
         let config = SimConfig {
             duration: self.duration,
@@ -147,12 +165,105 @@ pub fn setpoint_names(runtime: &Runtime) -> Result<&[String], String> {
 }
 
 /// The names `--initial` takes for `runtime`: `x, y, phi`, the mobility
-/// velocities, then the rim speeds `v_<wheel>`.
+/// velocities (and `v`, the forward speed, for a robot with one whose name
+/// it is not), the rim speeds `v_<wheel>`, then the steered and castor
+/// wheels' angles `beta_<wheel>`.
 pub fn initial_names(runtime: &Runtime) -> Vec<String> {
     let mut known: Vec<String> = ["x", "y", "phi"].map(String::from).to_vec();
     known.extend(runtime.eta().iter().cloned());
+    if speed_name(runtime) {
+        known.push("v".into());
+    }
     known.extend(rim_names(runtime));
+    known.extend(runtime.dynamics.angles.iter().cloned());
     known
+}
+
+/// Whether `v` names the forward speed of `runtime`'s reference point: a
+/// robot with one mobility velocity not itself called `v` (a car's is
+/// `eta_1`, in the basis that stays finite at every steering angle).
+fn speed_name(runtime: &Runtime) -> bool {
+    runtime.eta().len() == 1 && runtime.eta()[0] != "v"
+}
+
+/// The forward speed a setpoint names as `v`, for a robot where `v` is not a
+/// mobility velocity but its forward speed.
+fn forward_speed(given: &BTreeMap<String, f64>, runtime: &Runtime) -> Option<f64> {
+    if !speed_name(runtime) {
+        return None;
+    }
+    given.get("v").copied()
+}
+
+/// The angle states at `t = 0` and the steering profiles, by the wheels'
+/// names: `beta_<wheel>` in `initial`, the wheel in `steer`, which must be
+/// an independent steered wheel.
+fn angles(
+    initial: &BTreeMap<String, f64>,
+    steer: &[(String, Knots)],
+    runtime: &Runtime,
+) -> Result<Angles, String> {
+    let d = &runtime.dynamics;
+    let wheel_of = |beta: &str| beta.strip_prefix("beta_").unwrap_or(beta).to_string();
+    let mut steering = vec![Vec::new(); d.angles.len()];
+    for (wheel, knots) in steer {
+        let beta = format!("beta_{wheel}");
+        let Some(i) = d.angles.iter().position(|b| *b == beta) else {
+            let steered: Vec<String> = d
+                .angles
+                .iter()
+                .zip(&d.angle_kinds)
+                .filter(|(_, k)| **k == AngleKind::Steered)
+                .map(|(b, _)| wheel_of(b))
+                .collect();
+            return Err(format!(
+                "error: `--steer {wheel}=..`: `{wheel}` is not a steered wheel of `{}`; its independent steered wheels: {}",
+                runtime.derivation.robot,
+                if steered.is_empty() { "none".to_string() } else { quoted(&steered) }
+            ));
+        };
+        match d.angle_kinds[i] {
+            AngleKind::Steered => {}
+            AngleKind::Coordinated => {
+                let leaders: Vec<String> = runtime
+                    .derivation
+                    .independent_steering
+                    .iter()
+                    .map(|b| wheel_of(b))
+                    .collect();
+                return Err(format!(
+                    "error: `--steer {wheel}=..`: wheel `{wheel}` is coordinated: it follows {} through the coordination condition; steer {} instead",
+                    quoted(&leaders),
+                    quoted(&leaders)
+                ));
+            }
+            AngleKind::Castor => {
+                return Err(format!(
+                    "error: `--steer {wheel}=..`: wheel `{wheel}` is a castor, whose angle follows the motion; only steered wheels take `--steer`"
+                ))
+            }
+        }
+        if !steering[i].is_empty() {
+            return Err(format!("error: `--steer` names wheel `{wheel}` twice"));
+        }
+        for pair in knots.windows(2) {
+            let (prev, t) = (pair[0].0, pair[1].0);
+            if t <= prev {
+                return Err(format!(
+                    "error: `--steer {wheel}=..`: knot times must increase ({t} after {prev})"
+                ));
+            }
+        }
+        steering[i] = knots.clone();
+    }
+    Ok(Angles {
+        initial: d
+            .angles
+            .iter()
+            .map(|b| initial.get(b).copied().unwrap_or(0.0))
+            .collect(),
+        steering,
+    })
 }
 
 fn rim_names(runtime: &Runtime) -> Vec<String> {
@@ -304,6 +415,23 @@ fn initial_state(given: &BTreeMap<String, f64>, runtime: &Runtime) -> Result<Ini
     let rim_names = rim_names(runtime);
     let value = |n: &str| given.get(n).copied().unwrap_or(0.0);
     let pose = [value("x"), value("y"), value("phi")];
+    if speed_name(runtime) && given.contains_key("v") {
+        if runtime
+            .eta()
+            .iter()
+            .chain(&rim_names)
+            .any(|n| given.contains_key(n))
+        {
+            return Err(
+                "error: `--initial`: give the velocity as the forward speed `v`, a mobility velocity or rim speeds, one of them"
+                    .into(),
+            );
+        }
+        return Ok(InitialState {
+            pose,
+            velocity: InitialVelocity::Speed(value("v")),
+        });
+    }
     let eta_given = runtime.eta().iter().any(|n| given.contains_key(n));
     let rim_given = rim_names.iter().any(|n| given.contains_key(n));
     let velocity = match (eta_given, rim_given) {
@@ -341,6 +469,8 @@ pub enum Quantity {
     Friction(usize),
     Stuck(usize),
     WheelAngle(usize),
+    /// A steered or castor wheel's angle.
+    Angle(usize),
     Command(usize),
 }
 
@@ -362,6 +492,7 @@ impl Quantity {
             Quantity::Friction(i) => sample.friction[i],
             Quantity::Stuck(i) => f64::from(u8::from(sample.stuck[i])),
             Quantity::WheelAngle(i) => sample.wheel_angle[i],
+            Quantity::Angle(i) => sample.angles[i],
             Quantity::Command(i) => sample.command[i],
         }
     }
@@ -369,7 +500,8 @@ impl Quantity {
 
 /// The columns of `chassis simulate`'s CSV for `runtime` (cli.md): `t, x,
 /// y, phi, v, omega` (and `v_y` for robots that move sideways), then per
-/// actuated wheel `v_, F_, Ffr_, stuck_, theta_`, and in closed loop, last,
+/// actuated wheel `v_, F_, Ffr_, stuck_, theta_`, per steered and castor
+/// wheel `beta_`, and in closed loop, last,
 /// per wheel `u_`, its command before saturation (it differs from `F_` while
 /// the wheel is saturated, and equals the limit while it slides along it).
 pub fn columns(runtime: &Runtime, closed_loop: bool) -> Vec<Column> {
@@ -400,10 +532,19 @@ pub fn columns(runtime: &Runtime, closed_loop: bool) -> Vec<Column> {
             Quantity::WheelAngle(i),
         ));
     }
+    for (i, beta) in runtime.dynamics.angles.iter().enumerate() {
+        columns.push(column(beta, "rad", Quantity::Angle(i)));
+    }
     if closed_loop {
         for (i, w) in runtime.wheels().iter().enumerate() {
             columns.push(column(&format!("u_{w}"), "N", Quantity::Command(i)));
         }
     }
     columns
+}
+
+/// The robot-frame velocity `[v, v_y, omega] = Sigma eta` of `sample`, at
+/// its angles for a steered robot.
+pub fn body_velocity(runtime: &Runtime, sample: &Sample) -> [f64; 3] {
+    runtime.plant.body_velocity_at(&sample.eta, &sample.angles)
 }

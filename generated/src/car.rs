@@ -1107,7 +1107,7 @@ pub fn discrete_kinematics_jacobians(
 pub const K: usize = 1;
 
 /// The mobility velocities, in order (`Sigma`'s columns).
-pub const ETA_NAMES: [&str; K] = ["omega"];
+pub const ETA_NAMES: [&str; K] = ["eta_1"];
 
 /// The number of angle states: steered and castor wheels.
 pub const NB: usize = 2;
@@ -1177,7 +1177,7 @@ pub fn bias(
     let t0 = angles[0].sin();
     let t1 = angles[0].cos();
     [
-        16.0 * steering[0] * p.m * eta[0] * (p.w * p.w) * t0 * t1
+        16.0 * steering[0] * eta[0] * p.m * (p.w * p.w) * t0 * t1
             + 3.4641016151377544 * p.J * steering[0] * eta[0] * (t1 * t1)
             - 2.0 * p.J * steering[0] * eta[0] * t0 * t1
             - 1.7320508075688772 * p.J * steering[0] * eta[0],
@@ -1215,7 +1215,7 @@ pub fn acceleration(
     let t1 = p.w * p.w;
     let t2 = t1 * t1;
     let t3 = angles[0].sin();
-    let t4 = 256.0 * steering[0] * t0 * eta[0] * t2 * t3;
+    let t4 = 256.0 * steering[0] * eta[0] * t0 * t2 * t3;
     let t5 = angles[0].cos();
     let t6 = t5 * t5;
     let t7 = t6 * t5;
@@ -1223,7 +1223,7 @@ pub fn acceleration(
     let t9 = t1 * p.w;
     let t10 = 27.712812921102035 * net[1] * p.m * t9;
     let t11 = 27.712812921102035 * net[0] * p.m * t9;
-    let t12 = 27.712812921102035 * p.J * steering[0] * p.m * eta[0] * t1;
+    let t12 = 27.712812921102035 * p.J * steering[0] * eta[0] * p.m * t1;
     let t13 = 80.0 * net[1] * p.m * t9 * t3;
     let t14 = 48.0 * net[0] * p.m * t9 * t3;
     let t15 = p.J * p.J;
@@ -1232,10 +1232,10 @@ pub fn acceleration(
     let t18 = t6 * t6;
     let t19 = 32.0 * p.J * p.m * t1;
     [
-        (t4 * t7 - t8 * steering[0] * p.m * eta[0] * t1 * t3 * t7 - t4 * t5 + t10 * t7
+        (t4 * t7 - t8 * steering[0] * eta[0] * p.m * t1 * t3 * t7 - t4 * t5 + t10 * t7
             - t11 * t7 - t12 * t6 + t13 * t6 + t14 * t6
             + t16 * steering[0] * eta[0] * t3 * t7
-            + 16.0 * p.J * steering[0] * p.m * eta[0] * t1 * t3 * t5
+            + 16.0 * p.J * steering[0] * eta[0] * p.m * t1 * t3 * t5
             - 20.784609690826528 * net[1] * p.J * p.w * t7 - t10 * t5
             - 6.928203230275509 * net[0] * p.J * p.w * t7 + t11 * t5
             - 6.928203230275509 * t15 * steering[0] * eta[0] * t6 + t12

@@ -504,7 +504,7 @@ pub fn discrete_kinematics_jacobians(
 pub const K: usize = 1;
 
 /// The mobility velocities, in order (`Sigma`'s columns).
-pub const ETA_NAMES: [&str; K] = ["omega"];
+pub const ETA_NAMES: [&str; K] = ["eta_1"];
 
 /// The number of angle states: steered and castor wheels.
 pub const NB: usize = 1;
@@ -547,7 +547,7 @@ pub fn bias(
     let t0 = angles[0].sin();
     let t1 = angles[0].cos();
     [
-        p.L * p.L * steering[0] * p.m * eta[0] * t0 * t1
+        p.L * p.L * steering[0] * eta[0] * p.m * t0 * t1
             - p.J * steering[0] * eta[0] * t0 * t1,
     ]
 }
@@ -579,7 +579,7 @@ pub fn acceleration(
     let t3 = t0 * p.m;
     let t4 = t2 * t2;
     [
-        (t0 * steering[0] * p.m * eta[0] * t1 * t2 - p.J * steering[0] * eta[0] * t1 * t2
+        (t0 * steering[0] * eta[0] * p.m * t1 * t2 - p.J * steering[0] * eta[0] * t1 * t2
             + net[0] * p.L) / (t3 * t4 - p.J * t4 - t3),
     ]
 }

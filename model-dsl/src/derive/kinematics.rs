@@ -330,11 +330,18 @@ fn sigma(model: &Model, rows: &[ChassisRow], basis: &[usize]) -> Labeled {
             .map(|w| w.beta_state())
             .collect();
         let symbols = c.symbols();
-        let ns = if states.iter().any(|s| symbols.contains(s)) {
-            c.nullspace_fraction_free()
-        } else {
-            c.nullspace()
-        };
+        if states.iter().any(|s| symbols.contains(s)) {
+            // A fraction-free column scales its free coordinate by a function
+            // of the angles, so it is no longer `v` or `omega` itself.
+            let ns = c.nullspace_fraction_free();
+            let names = (1..=ns.free.len()).map(|j| format!("eta_{j}")).collect();
+            return Labeled {
+                rows: BODY_RATES.map(String::from).to_vec(),
+                cols: names,
+                matrix: ns.basis.canonical(),
+            };
+        }
+        let ns = c.nullspace();
         (ns.basis.canonical(), ns.free)
     };
     Labeled {

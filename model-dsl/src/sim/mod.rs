@@ -32,7 +32,7 @@ pub use input::PiecewiseLinear;
 pub use pi_loop::PiConfig;
 pub use plant::Plant;
 pub use simulate::{
-    simulate, simulate_each, Drive, InitialState, InitialVelocity, Sample, Scenario, SimConfig,
-    Trajectory,
+    simulate, simulate_each, Angles, Drive, InitialState, InitialVelocity, Sample, Scenario,
+    SimConfig, Trajectory,
 };
 pub use stepping::Stepper;
