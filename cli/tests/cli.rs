@@ -305,6 +305,133 @@ fn simulate_rejects_bad_input_with_a_message_and_no_file() {
     );
 }
 
+/// The car's straight-ahead `beta_front_right` (`pi/2 - alpha`, `alpha = -pi/6`).
+const CAR_STRAIGHT: &str = "2.0943951023931953";
+
+#[test]
+fn simulate_rejects_bad_steering_with_a_message_and_no_file() {
+    let dir = scratch("steer-errors");
+    let out = dir.join("never.csv");
+    let o = out.to_str().unwrap();
+    let straight = format!("beta_front_right={CAR_STRAIGHT}");
+    let held = format!("front_right=0:{CAR_STRAIGHT},0.5:{CAR_STRAIGHT}");
+    // beta_front_right = pi puts the front right wheel across the car: its
+    // forward speed no longer moves it, `x_dot_L = -4 w sin(beta) eta_1 = 0`;
+    // the ramp from 2 pi/3 at 0.5 s to 3.6 at 1.5 s passes pi at
+    // 0.5 + (pi - 2 pi/3) / (3.6 - 2 pi/3) = 1.1955 s.
+    let singular = format!("front_right=0:{CAR_STRAIGHT},0.5:{CAR_STRAIGHT},1.5:3.6");
+    let cases: Vec<(&str, Vec<&str>, &str)> = vec![
+        (
+            "models/paper_diff_drive.chassis",
+            vec!["--steer", "right=0:0.1"],
+            "`right` is not a steered wheel of `PaperDiffDrive`; its independent steered wheels: none",
+        ),
+        (
+            "models/car.chassis",
+            vec!["--steer", "rear_left=0:0.1"],
+            "`rear_left` is not a steered wheel of `Car`; its independent steered wheels: `front_right`",
+        ),
+        (
+            "models/car.chassis",
+            vec!["--steer", "front_left=0:1.0"],
+            "wheel `front_left` is coordinated: it follows `front_right`",
+        ),
+        (
+            "models/car.chassis",
+            vec!["--steer", "front_right=1:2.0,0.5:2.1"],
+            "knot times must increase (0.5 after 1)",
+        ),
+        (
+            "models/car.chassis",
+            vec!["--steer", "front_right=0:2.0,0.5"],
+            "knot `0.5` is not `T:ANGLE`",
+        ),
+        (
+            "models/car.chassis",
+            vec!["--setpoint", "v=0.5", "--initial", &straight, "--steer", &singular],
+            "steered wheel `front_right` reaches beta = 3.14159265358979",
+        ),
+        (
+            "models/car.chassis",
+            vec!["--setpoint", "omega=0.5", "--initial", &straight, "--steer", &held],
+            "`omega` is not a mobility velocity of this robot; expected one of `eta_1`",
+        ),
+        (
+            "models/tricycle.chassis",
+            vec!["--setpoint", "v=0.5,omega=1"],
+            "`omega` is not a mobility velocity of this robot",
+        ),
+    ];
+    for (model, extra, expected) in cases {
+        let mut args = vec!["simulate", model, "--out", o];
+        args.extend(extra);
+        assert_error(&chassis(&args), expected);
+        assert!(!out.exists(), "nothing half-written");
+    }
+    let o = chassis(&[
+        "simulate",
+        "models/car.chassis",
+        "--setpoint",
+        "v=0.5",
+        "--initial",
+        &straight,
+        "--steer",
+        &singular,
+        "--out",
+        o,
+    ]);
+    assert!(
+        stderr(&o).contains("at t = 1.1955327741435"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// The car steered in at its cruising speed: the CSV carries both front
+/// wheels' angles, the steered one through its knots and the coordinated
+/// one on the Ackermann condition, and `v` is the forward speed.
+#[test]
+fn simulate_steers_the_car_and_writes_its_angles() {
+    let dir = scratch("steer");
+    let out = dir.join("car.csv");
+    let o = chassis(&[
+        "simulate",
+        "models/car.chassis",
+        "--setpoint",
+        "v=0.5",
+        "--initial",
+        &format!("v=0.5,beta_front_right={CAR_STRAIGHT}"),
+        "--steer",
+        &format!("front_right=0:{CAR_STRAIGHT},1:{CAR_STRAIGHT},2:2.4"),
+        "--duration",
+        "3",
+        "--dt",
+        "0.01",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv(&out);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (first, last) = (&rows[0], rows.last().unwrap());
+    assert_eq!(first[col("v")], 0.5);
+    assert_eq!(
+        first[col("beta_front_right")],
+        CAR_STRAIGHT.parse::<f64>().unwrap()
+    );
+    // Straight ahead the left wheel is parallel to the right one: pi/3 (its alpha is +pi/6).
+    assert!((first[col("beta_front_left")] - std::f64::consts::FRAC_PI_3).abs() < 1e-12);
+    assert!((last[col("beta_front_right")] - 2.4).abs() < 1e-12);
+    // Turned left (beta_front_right above straight ahead), the car yaws left
+    // and the coordinated inner wheel turns further than the outer one.
+    assert!(last[col("omega")] > 0.0);
+    let turn = |c: &str, straight: f64| last[col(c)] - straight;
+    assert!(
+        turn("beta_front_left", std::f64::consts::FRAC_PI_3)
+            > turn("beta_front_right", CAR_STRAIGHT.parse().unwrap())
+    );
+}
+
 /// In closed loop the CSV ends with each wheel's command `u_<wheel>`: the
 /// force equals it while the wheel is linear, and is the limit (5 N for
 /// `omni3`) while the command is beyond it or, sliding, on it.

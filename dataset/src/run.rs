@@ -97,6 +97,12 @@ impl Run {
             },
             Input::Setpoint(setpoint) if forward_speed(setpoint, runtime).is_some() => {
                 let speed = forward_speed(setpoint, runtime).unwrap_or_default();
+                if let Some(bad) = setpoint.keys().find(|k| *k != "v") {
+                    return Err(format!(
+                        "error: `--setpoint {bad}=..`: `{bad}` is not a mobility velocity of this robot; with its forward speed `v` it takes nothing else (its one mobility velocity is {})",
+                        quoted(runtime.eta())
+                    ));
+                }
                 let controller = controller(runtime)?;
                 if controller.loop_kind != LoopKind::Body {
                     return Err(format!(

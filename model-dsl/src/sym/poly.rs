@@ -849,13 +849,19 @@ impl RatFunc {
             return RatFunc::zero();
         }
         let (mut num, mut den) = (num, den);
-        // Rationalise: den = a + b*sqrt(n) times its conjugate a - b*sqrt(n)
-        // is free of sqrt(n) (den has degree <= 1 in it after reduction).
+        // Rationalise a numeric denominator: a + b*sqrt(n) times its conjugate
+        // a - b*sqrt(n) is free of sqrt(n) (den has degree <= 1 in it after
+        // reduction). Only for numbers: a conjugate with symbols in it has
+        // zeros of its own (the car's straight-ahead steering), and
+        // multiplying by it would put a 0/0 there.
         while let Some(s) = den
             .atoms()
             .into_iter()
             .find(|a| matches!(**a, AtomKind::Surd(_)))
         {
+            if !den.atoms().iter().all(|a| matches!(**a, AtomKind::Surd(_))) {
+                break;
+            }
             let parts = den.coefficients_in(&s);
             let (a, b) = (
                 parts.get(&0).cloned().unwrap_or_default(),
@@ -883,8 +889,8 @@ impl RatFunc {
         RatFunc::coprime(num, den)
     }
 
-    /// `num / den` for coprime `num` and a surd-free `den`: only the numeric
-    /// content and the sign of `den` are normalised.
+    /// `num / den` for coprime `num` and `den` (surd-free unless it has
+    /// symbols): only the numeric content and the sign of `den` are normalised.
     fn coprime(num: Poly, den: Poly) -> RatFunc {
         if num.is_zero() {
             return RatFunc::zero();
