@@ -201,7 +201,8 @@ fn list(batches: &[RecordBatch], name: &str, row: usize) -> Vec<f64> {
 /// trajectories table `rows`, built as a user would from `dataset.json`
 /// and the row: the model, duration, sample interval and integrator of the
 /// spec; every `[params]` value as `--at`, every `[initial]` value as
-/// `--initial`, the input's knots as `--force` or `--setpoint T:..`.
+/// `--initial`, the input's knots as `--force` or `--setpoint T:..`, the
+/// steering's as `--steer`.
 fn simulate_args(
     manifest: &serde_json::Value,
     rows: &[RecordBatch],
@@ -283,6 +284,17 @@ fn simulate_args(
             }
         }
         _ => {}
+    }
+    for name in columns.iter().filter(|c| c.starts_with("beta_")) {
+        let knots: Vec<String> = knot_t
+            .iter()
+            .zip(list(rows, name, row))
+            .map(|(t, beta)| format!("{t}:{beta}"))
+            .collect();
+        args.extend([
+            "--steer".into(),
+            format!("{}={}", &name["beta_".len()..], knots.join(",")),
+        ]);
     }
     args
 }
@@ -442,6 +454,68 @@ setpoint = { v = [-0.3, 0.3], v_y = [-0.3, 0.3], omega = [-0.5, 0.5] }
             names.iter().any(|n| n.starts_with("u_")),
             "closed loop has the commands: {names:?}"
         );
+        assert_reproduced(&out, pick(4));
+    }
+}
+
+/// Steered robots with sampled steering: the car pushed open loop, the
+/// tricycle under its speed loop (its one mobility velocity `eta_1`), both
+/// steered through angles drawn at every knot around straight ahead
+/// (`beta_front_right = 2 pi/3` for the car, `beta_front = pi/2` for the
+/// tricycle).
+#[test]
+fn steered_robots_follow_sampled_steering_as_chassis_simulate_does() {
+    let dir = scratch("steer");
+    let cases = [
+        (
+            "car",
+            r#"
+trajectories = 4
+seed = 7
+duration = 1.0
+dt = 0.02
+part_size = 2
+[params]
+"friction.mu_k" = { uniform = [0.02, 0.04] }
+[initial]
+v = { uniform = [0.2, 0.4] }
+[input]
+kind = "forces"
+knot_interval = 0.25
+range = [0.0, 0.6]
+steer = { front_right = [1.8, 2.4] }
+"#,
+        ),
+        (
+            "tricycle",
+            r#"
+trajectories = 4
+seed = 9
+duration = 1.0
+dt = 0.02
+integrator = "rk4"
+step = 0.005
+part_size = 4
+[input]
+kind = "setpoints"
+knot_interval = 0.5
+setpoint = { eta_1 = [-2.0, -1.0] }
+steer = { front = [1.2, 1.9] }
+"#,
+        ),
+    ];
+    for (model, body) in cases {
+        let spec = spec(&dir, &format!("{model}.toml"), model, body);
+        let out = dir.join(model);
+        ok(run(&spec, &out, &[]));
+        let manifest = manifest(&out);
+        let unit = manifest["columns"]["trajectories"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["name"].as_str().unwrap().starts_with("beta_"))
+            .map(|c| c["unit"].as_str().unwrap().to_string());
+        assert_eq!(unit.as_deref(), Some("rad"), "the steering knots' column");
         assert_reproduced(&out, pick(4));
     }
 }
@@ -666,7 +740,7 @@ fn bad_specs_are_errors_at_their_line_and_column_and_write_nothing() {
         (
             "steer",
             "trajectories = 2\n[input]\nkind = \"forces\"\nknot_interval = 0.5\nrange = [-1, 1]\nsteer = { front = [-0.4, 0.4] }\n",
-            "steer.toml:7:1: error: `steer`: steered robots have no dynamics yet",
+            "steer.toml:7:11: error: `front`: model `PaperDiffDrive` has no independent steered wheel to steer; remove `steer`",
         ),
         (
             "always-broken",
@@ -678,6 +752,17 @@ fn bad_specs_are_errors_at_their_line_and_column_and_write_nothing() {
         let spec = spec(&dir, &format!("{name}.toml"), "paper_diff_drive", body);
         assert_refused(&run(&spec, &out, &[]), expected, &out);
     }
+    let coordinated = spec(
+        &dir,
+        "coordinated.toml",
+        "car",
+        "trajectories = 2\n[input]\nkind = \"forces\"\nknot_interval = 0.5\nrange = [0, 1]\nsteer = { front_left = [0.9, 1.2] }\n",
+    );
+    assert_refused(
+        &run(&coordinated, &out, &[]),
+        "coordinated.toml:7:11: error: `front_left` is not an independent steered wheel of this robot; expected one of `front_right`",
+        &out,
+    );
     let spec = spec(&dir, "good.toml", "paper_diff_drive", PAPER);
     assert_refused(
         &run(&spec, &out, &["--shard", "3/3"]),

@@ -86,10 +86,10 @@ impl Dataset {
     }
 
     /// The names of the input's knot-value columns: `F_<wheel>` for forces,
-    /// `setpoint_<name>` for setpoints.
+    /// `setpoint_<name>` for setpoints; then `beta_<wheel>` per steered wheel.
     pub fn knot_columns(&self) -> Vec<String> {
-        match &self.spec.input {
-            None => Vec::new(),
+        let mut columns: Vec<String> = match &self.spec.input {
+            None => return Vec::new(),
             Some(InputSpec::Forces { .. }) => {
                 self.wheels.iter().map(|w| format!("F_{w}")).collect()
             }
@@ -97,7 +97,9 @@ impl Dataset {
                 .iter()
                 .map(|e| format!("setpoint_{}", e.name))
                 .collect(),
-        }
+        };
+        columns.extend(self.spec.steer.iter().map(|e| format!("beta_{}", e.name)));
+        columns
     }
 
     /// The unit of a sampled value of the trajectories table, where the
@@ -106,6 +108,7 @@ impl Dataset {
         let unit = match name {
             "x" | "y" => "m",
             "phi" => "rad",
+            _ if name.starts_with("beta_") => "rad",
             "v" | "v_y" => "m/s",
             "omega" => "rad/s",
             "body.mass" => "kg",
@@ -185,6 +188,22 @@ fn check_names(
                 ),
             )),
         }
+    }
+    let steered = run::steered_wheels(nominal);
+    match spec.steer.first() {
+        Some(e) if steered.is_empty() => errors.push((
+            e.at,
+            format!(
+                "`{}`: model `{}` has no independent steered wheel to steer; remove `steer`",
+                e.name, model.name
+            ),
+        )),
+        _ => unknown(
+            &spec.steer,
+            &steered,
+            "an independent steered wheel",
+            &mut errors,
+        ),
     }
     if errors.is_empty() {
         return Ok(());

@@ -7,7 +7,8 @@
 //! draw stopped, while a draw breaks the model's checks), then `[initial]`
 //! in spec order, then the input: for forces every actuated wheel's knots in
 //! time order, wheel after wheel; for setpoints every knot's components in
-//! spec order, knot after knot. A fixed number draws nothing.
+//! spec order, knot after knot; then the steering angles, every knot's in
+//! `steer`'s order, knot after knot. A fixed number draws nothing.
 
 use crate::dataset::Dataset;
 use crate::run::{Input, Run};
@@ -95,7 +96,7 @@ impl Dataset {
             return (Vec::new(), Vec::new());
         };
         let knot_t = input.knot_times(self.spec.duration);
-        let knots = match input {
+        let mut knots: Vec<Vec<f64>> = match input {
             InputSpec::Forces { range, .. } => {
                 let force = crate::distribution::Distribution::Uniform(range.0, range.1);
                 self.wheels
@@ -113,6 +114,13 @@ impl Dataset {
                 columns
             }
         };
+        let mut angles = vec![Vec::with_capacity(knot_t.len()); self.spec.steer.len()];
+        for _ in &knot_t {
+            for (column, e) in angles.iter_mut().zip(&self.spec.steer) {
+                column.push(e.distribution.draw(rng));
+            }
+        }
+        knots.extend(angles);
         (knot_t, knots)
     }
 
@@ -169,7 +177,8 @@ impl Dataset {
                     .iter()
                     .enumerate()
                     .map(|(i, t)| {
-                        let values: Vec<f64> = draw.knots.iter().map(|c| c[i]).collect();
+                        let values: Vec<f64> =
+                            draw.knots[..setpoint.len()].iter().map(|c| c[i]).collect();
                         (*t, named(setpoint, &values))
                     })
                     .collect(),
@@ -185,7 +194,15 @@ impl Dataset {
             input,
             initial: named(&spec.initial, &draw.initial),
             friction: true,
-            steer: Vec::new(),
+            steer: spec
+                .steer
+                .iter()
+                .zip(&draw.knots[draw.knots.len() - spec.steer.len()..])
+                .map(|(e, angles)| {
+                    let knots = draw.knot_t.iter().copied().zip(angles.iter().copied());
+                    (e.name.clone(), knots.collect())
+                })
+                .collect(),
         }
     }
 }

@@ -201,6 +201,17 @@ fn forward_speed(given: &BTreeMap<String, f64>, runtime: &Runtime) -> Option<f64
     given.get("v").copied()
 }
 
+/// The independent steered wheels of `runtime`, which `--steer` names.
+pub fn steered_wheels(runtime: &Runtime) -> Vec<String> {
+    let d = &runtime.dynamics;
+    d.angles
+        .iter()
+        .zip(&d.angle_kinds)
+        .filter(|(_, k)| **k == AngleKind::Steered)
+        .map(|(b, _)| b.strip_prefix("beta_").unwrap_or(b).to_string())
+        .collect()
+}
+
 /// The angle states at `t = 0` and the steering profiles, by the wheels'
 /// names: `beta_<wheel>` in `initial`, the wheel in `steer`, which must be
 /// an independent steered wheel.
@@ -215,13 +226,7 @@ fn angles(
     for (wheel, knots) in steer {
         let beta = format!("beta_{wheel}");
         let Some(i) = d.angles.iter().position(|b| *b == beta) else {
-            let steered: Vec<String> = d
-                .angles
-                .iter()
-                .zip(&d.angle_kinds)
-                .filter(|(_, k)| **k == AngleKind::Steered)
-                .map(|(b, _)| wheel_of(b))
-                .collect();
+            let steered = steered_wheels(runtime);
             return Err(format!(
                 "error: `--steer {wheel}=..`: `{wheel}` is not a steered wheel of `{}`; its independent steered wheels: {}",
                 runtime.derivation.robot,

@@ -31,6 +31,9 @@ pub struct Spec {
     /// The `[initial]` entries in spec order.
     pub initial: Vec<Entry>,
     pub input: Option<InputSpec>,
+    /// `[input]`'s `steer`: per independent steered wheel (the entry's
+    /// name), its angle in rad at every knot, linear between them.
+    pub steer: Vec<Entry>,
 }
 
 /// The integrator and its settings; defaults as `chassis simulate`.
@@ -183,6 +186,9 @@ impl Spec {
                 }
             };
             map.insert("input".into(), input);
+            if !self.steer.is_empty() {
+                map["input"]["steer"] = entries(&self.steer);
+            }
         }
         spec
     }
@@ -278,10 +284,16 @@ impl<'a> Ctxt<'a> {
         let integrator = self.integrator(root, dt);
         let params = self.entries(root, "params", true);
         let initial = self.entries(root, "initial", false);
+        let mut steer = Some(Vec::new());
         let input = match root.get("input") {
             None => None,
             Some(v) => match v.get_ref().as_table() {
-                Some(t) => self.input(t, v.span(), duration),
+                Some(t) => {
+                    if let Some(angles) = t.get("steer") {
+                        steer = self.components(angles, "{ front = [lo, hi] }");
+                    }
+                    self.input(t, v.span(), duration)
+                }
                 None => {
                     self.expected(v, "a table `[input]`");
                     None
@@ -313,6 +325,7 @@ impl<'a> Ctxt<'a> {
             params,
             initial,
             input,
+            steer: steer?,
         })
     }
 
@@ -635,12 +648,6 @@ impl<'a> Ctxt<'a> {
     }
 
     fn input(&mut self, table: &Table, span: Range<usize>, duration: f64) -> Option<InputSpec> {
-        if let Some((key, _)) = table.get_key_value("steer") {
-            self.error(
-                key.span().start,
-                "`steer`: steered robots have no dynamics yet, so there is no steering to sample; remove `steer`".into(),
-            );
-        }
         let kind = match table.get("kind") {
             Some(v) => self.string(v).map(|k| (k, v.span())),
             None => {
@@ -689,7 +696,7 @@ impl<'a> Ctxt<'a> {
                 let message = format!(
                     "`{}` is not a key of `kind = \"{kind}\"`; it takes {}",
                     key.get_ref(),
-                    list(&allowed[1..allowed.len() - 1])
+                    list(&allowed[1..])
                 );
                 self.error(key.span().start, message);
             }
@@ -714,7 +721,7 @@ impl<'a> Ctxt<'a> {
             }
             _ => {
                 let setpoint = match table.get("setpoint") {
-                    Some(v) => self.setpoint(v),
+                    Some(v) => self.components(v, "{ v = [lo, hi], omega = [lo, hi] }"),
                     None => {
                         self.error(
                             span.start,
@@ -731,10 +738,10 @@ impl<'a> Ctxt<'a> {
         }
     }
 
-    /// `setpoint = { NAME = [lo, hi] or a number, ... }`.
-    fn setpoint(&mut self, v: &Value) -> Option<Vec<Entry>> {
+    /// `setpoint` or `steer`: `{ NAME = [lo, hi] or a distribution, ... }`.
+    fn components(&mut self, v: &Value, example: &str) -> Option<Vec<Entry>> {
         let Some(table) = v.get_ref().as_table() else {
-            self.expected(v, "a table `{ v = [lo, hi], omega = [lo, hi] }`");
+            self.expected(v, &format!("a table `{example}`"));
             return None;
         };
         let mut out = Vec::new();
