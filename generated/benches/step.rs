@@ -1,8 +1,9 @@
 //! One step of the paper's closed-loop model with friction, three ways: the
 //! generated `step`, the hand-written reference
 //! (`verify::reference::paper_step`), and the evaluator (`model_dsl::sim`
-//! through its public API); and the generated inverse kinematics of the
-//! mecanum robot. Run with `cargo bench -p generated --bench step`.
+//! through its public API); one of the car's, in a turn, generated and
+//! evaluated; and the generated inverse kinematics of the mecanum robot.
+//! Run with `cargo bench -p generated --bench step`.
 //!
 //! Every step starts from the same state on the unit circle, 2 s into the
 //! closed-loop experiment (setpoint `v = 0.5 m/s`, `omega = 0.5 rad/s`,
@@ -10,13 +11,13 @@
 //! single-step form of `simulate`, cloned from the same start each time.
 
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
-use generated::{mecanum4, paper_diff_drive as robot};
+use generated::{car, mecanum4, paper_diff_drive as robot};
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{
     Drive, InitialState, InitialVelocity, Integrator, Scenario, SimConfig, Stepper,
 };
 use std::collections::BTreeMap;
-use verify::reference::paper_step;
+use verify::reference::{car as car_reference, paper_step};
 
 const DT: f64 = 1e-3;
 const SETPOINT: [f64; 2] = [0.5, 0.5];
@@ -111,6 +112,79 @@ fn paper_closed_loop(c: &mut Criterion) {
     group.finish();
 }
 
+/// The car's setpoint: `eta_1` for 0.5 m/s straight ahead
+/// (`v = -2 sqrt(3) w eta_1`, `w = 0.1`), held through a left turn at the
+/// bicycle angle 0.2 rad, its front right wheel at `beta_front_right`.
+fn car_turning() -> (car::Params, car::Input) {
+    let beta = car_reference::front_wheel_angles(&car_reference::Params::default(), 0.2)[0];
+    let steering = car::Steering {
+        start: [beta],
+        end: [beta],
+    };
+    let setpoint = [-0.5 / (2.0 * 3f64.sqrt() * 0.1)];
+    (
+        car::Params::default(),
+        car::Input::Setpoint { setpoint, steering },
+    )
+}
+
+fn car_closed_loop(c: &mut Criterion) {
+    let (p, input) = car_turning();
+    let mut start = car::initial_state(&p, [0.0; 3], [0.0; car::K], &input);
+    for _ in 0..2000 {
+        car::step(&p, &mut start, &input, DT).expect("the car's closed-loop step succeeds");
+    }
+    let mut group = c.benchmark_group("step/car_closed_loop");
+    group.bench_function("generated", |b| {
+        b.iter(|| {
+            let mut s = black_box(start);
+            car::step(black_box(&p), &mut s, black_box(&input), black_box(DT))
+                .expect("the car's closed-loop step succeeds");
+            s
+        })
+    });
+
+    let model = model_dsl::parse_str(include_str!("../../models/car.chassis"))
+        .expect("the car's model parses");
+    let rt = Runtime::new(&model, &BTreeMap::new()).expect("the car has dynamics");
+    let car::Input::Setpoint { setpoint, .. } = input else {
+        unreachable!("the car runs closed loop")
+    };
+    let scenario = Scenario {
+        drive: Drive::ClosedLoop {
+            setpoint: setpoint.to_vec(),
+            controller: rt.controller.clone().expect("the car has a controller"),
+        },
+        friction: rt.friction.clone(),
+        initial: InitialState {
+            pose: start.pose,
+            velocity: InitialVelocity::Eta(start.eta.to_vec()),
+        },
+        angles: model_dsl::sim::Angles {
+            initial: start.angles.to_vec(),
+            steering: vec![Vec::new(); car::NB],
+        },
+    };
+    let config = SimConfig {
+        duration: DT,
+        dt: DT,
+        integrator: Integrator::Rk4 { step: DT },
+        locate_events: true,
+    };
+    let stepper = Stepper::new(&rt.plant, &scenario, &config).expect("the car's run starts");
+    group.bench_function("evaluator", |b| {
+        b.iter_batched_ref(
+            || stepper.clone(),
+            |s| {
+                s.step(black_box(DT))
+                    .expect("the car's closed-loop step succeeds")
+            },
+            BatchSize::SmallInput,
+        )
+    });
+    group.finish();
+}
+
 fn mecanum_kinematics(c: &mut Criterion) {
     let p = mecanum4::Params::default();
     let q = [0.1; mecanum4::NQ];
@@ -120,5 +194,10 @@ fn mecanum_kinematics(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, paper_closed_loop, mecanum_kinematics);
+criterion_group!(
+    benches,
+    paper_closed_loop,
+    car_closed_loop,
+    mecanum_kinematics
+);
 criterion_main!(benches);
