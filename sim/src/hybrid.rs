@@ -675,14 +675,17 @@ where
         } else {
             &mode.reduction
         };
-        self.evaluate_in::<FREE>(mode, reduction, t, y, &steering, forces)
+        let moving = self.moving_alloc(&y.angles);
+        self.evaluate_in::<FREE>(mode, reduction, moving.as_ref(), t, y, &steering, forces)
     }
 
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn evaluate_in<const FREE: bool>(
         &self,
         mode: &Mode<F, K, NA, NC>,
         r: &Reduction<F, K, NA>,
+        moving: Option<&[[F; NC]; NA]>,
         t: F,
         y: &Reduced<F, K, NA, NC, NB>,
         steering: &[F; NB],
@@ -717,8 +720,7 @@ where
                 p.force = self.drive.inputs.forces(t);
             }
             Control::Setpoint(_) | Control::Speed(_) => {
-                let moving = self.moving_alloc(angles);
-                if let Some((pi, w, _)) = self.closed(moving.as_ref(), angles, steering) {
+                if let Some((pi, w, _)) = self.closed(moving, angles, steering) {
                     p.err = pi.errors(&w, &p.eta, &p.rim);
                     p.commands = pi.commands(&p.err, &y.integral);
                     p.limit = pi.c.limit;
@@ -784,7 +786,7 @@ where
                 p.friction[i] = if independent { p.force[i] + v } else { v };
             }
         }
-        self.sliding(mode, r, y, steering, &mut p);
+        self.sliding(mode, r, moving, y, steering, &mut p);
         p
     }
 
@@ -815,6 +817,7 @@ where
         &self,
         mode: &Mode<F, K, NA, NC>,
         r: &Reduction<F, K, NA>,
+        moving: Option<&[[F; NC]; NA]>,
         y: &Reduced<F, K, NA, NC, NB>,
         steering: &[F; NB],
         p: &mut Point<F, K, NA, NC>,
@@ -822,8 +825,7 @@ where
         if !mode.pi.slides() {
             return;
         }
-        let moving = self.moving_alloc(&y.angles);
-        let Some((pi, _, w_rate)) = self.closed(moving.as_ref(), &y.angles, steering) else {
+        let Some((pi, _, w_rate)) = self.closed(moving, &y.angles, steering) else {
             return;
         };
         let k = self.k();
@@ -884,7 +886,10 @@ where
         } else {
             &mode.reduction
         };
-        let p = self.evaluate_in::<FREE>(mode, reduction, t, y, &steering, true);
+        // A steered body loop's allocation at the angles, once for the
+        // forces and the integrators' rates.
+        let moving = self.moving_alloc(&y.angles);
+        let p = self.evaluate_in::<FREE>(mode, reduction, moving.as_ref(), t, y, &steering, true);
         let mut rate = Reduced::ZERO;
         let [vx, vy, w] = self.plant.body_velocity(&p.eta, &y.angles);
         let (sin, cos) = y.pose[2].sin_cos();
@@ -902,7 +907,6 @@ where
             rate.integral = if FREE {
                 held_rates(&p.err, &mode.pi, self.nc())
             } else {
-                let moving = self.moving_alloc(&y.angles);
                 match self.closed(moving.as_ref(), &y.angles, &steering) {
                     Some((pi, _, _)) => pi.integral_rates(&p.err, &mode.pi, &p.lambda),
                     None => held_rates(&p.err, &mode.pi, self.nc()),
