@@ -329,7 +329,7 @@ pub fn generate(
                         )
                     };
                     notes.push(format!(
-                        "No closed loop: {why}; `Input` has open-loop forces only."
+                        "No closed loop: {why}; `step` takes open-loop forces only (a setpoint is `chassis_sim::Error::NoController`)."
                     ));
                     None
                 }
@@ -404,13 +404,13 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
         quote!(0)
     };
     let friction_laws = if features.friction {
-        quote! {{
-            let [mu_k, mu_s, mu_v, c_s] = friction_coefficients(p);
-            Some(normal_loads(p).map(|normal| #sim::FrictionLaw { mu_k, mu_s, mu_v, c_s, normal }))
-        }}
+        quote!(Some(friction))
     } else {
         quote!(None)
     };
+    let friction_binding = features.friction.then(|| {
+        quote!(let friction = #sim::FrictionLaw::per_wheel(friction_coefficients(p), normal_loads(p));)
+    });
     let pi = match controller {
         None => quote!(None),
         Some(body) => {
@@ -424,17 +424,7 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
             } else {
                 quote!(allocation(p))
             };
-            quote! {{
-                let [kp, ki] = pi_gains(p);
-                Some(#sim::Controller {
-                    measured: #measured,
-                    channels: NC,
-                    kp,
-                    ki,
-                    limit: force_limit(p),
-                    alloc: #alloc,
-                })
-            }}
+            quote!(Some(#sim::Controller::new(#measured, NC, pi_gains(p), force_limit(p), #alloc)))
         }
     };
     let kinds = features.names.iter().enumerate().map(|(i, _)| {
@@ -454,18 +444,16 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
     let (angles_arg, steering_arg) = if features.steered {
         (quote!(angles), quote!(steering))
     } else {
-        (quote!(_angles), quote!(_steering))
+        (quote!(_), quote!(_))
     };
-    let angle_rates = if features.angles > 0 {
-        quote!(angle_rates(self.0, eta, angles, steering))
-    } else {
-        quote!([])
-    };
-    let (rates_angles, rates_steering) = if features.angles > 0 {
-        (quote!(angles), quote!(steering))
-    } else {
-        (quote!(_angles), quote!(_steering))
-    };
+    // Without angle states the trait's default (no angle moves) stands.
+    let angle_rates = (features.angles > 0).then(|| {
+        quote! {
+            fn angle_rates(&self, eta: &[#f; K], angles: &[#f; NB], steering: &[#f; NB]) -> [#f; NB] {
+                angle_rates(self.0, eta, angles, steering)
+            }
+        }
+    });
     let steered_const = features.steered.then(|| {
         quote!(
             const STEERED: bool = true;
@@ -513,31 +501,16 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
             }
         }
     });
-    let steering_field = features.steered.then(|| {
-        quote! {
-            /// The steering over the step.
-            steering: Steering,
-        }
-    });
     let setpoint_variant = controller.is_some().then(|| {
-        if features.steered {
-            quote! {
-                /// Closed loop: the PI loop tracks this constant setpoint (the
-                /// mobility velocities `eta` for `loop = body`, the rim speeds in
-                /// m/s for `loop = wheels`).
-                Setpoint {
-                    setpoint: [#f; NC],
-                    /// The steering over the step.
-                    steering: Steering,
-                },
-            }
-        } else {
-            quote! {
-                /// Closed loop: the PI loop tracks this constant setpoint (the
-                /// mobility velocities `eta` for `loop = body`, the rim speeds in
-                /// m/s for `loop = wheels`).
-                Setpoint([#f; NC]),
-            }
+        quote! {
+            /// Closed loop: the PI loop tracks this constant setpoint (the
+            /// mobility velocities `eta` for `loop = body`, the rim speeds in
+            /// m/s for `loop = wheels`).
+            Setpoint {
+                setpoint: [#f; NC],
+                /// The steering over the step.
+                steering: Steering,
+            },
         }
     });
     let slots: Vec<Literal> = features
@@ -546,9 +519,12 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
         .map(|&i| Literal::usize_unsuffixed(i))
         .collect();
     let js: Vec<Literal> = (0..ns).map(Literal::usize_unsuffixed).collect();
-    // Each variant builds its whole drive, so that a call for one variant
-    // knows the drive's kind where it is inlined.
-    let (inputs_ty, drive_body, input_methods) = if features.steered {
+    // A robot without steering takes the stepping algorithm's own input; a
+    // steered one's also carries its independent steering angles, in the
+    // slots of its angle states, so it is emitted with the model. Each
+    // variant builds its whole drive, so that a call for one variant knows
+    // the drive's kind where it is inlined.
+    let input_items = if features.steered {
         let setpoint_arm = controller.is_some().then(|| {
             quote! {
                 Input::Setpoint { setpoint, .. } => #sim::Drive {
@@ -563,9 +539,7 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
         let setpoint_steering = controller
             .is_some()
             .then(|| quote!(Input::Setpoint { steering, .. } => steering,));
-        (
-            quote!(#sim::SteeredRamp<#f, NA, NB>),
-            quote! {
+        let drive_body = quote! {
                 let steering = self.steering();
                 let mut rates = [0.0; NB];
                 #(rates[#slots] = (steering.end[#js] - steering.start[#js]) / dt;)*
@@ -579,8 +553,33 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
                     },
                     #setpoint_arm
                 }
-            },
-            quote! {
+        };
+        quote! {
+            /// What drives the robot during one step.
+            #[derive(Clone, Copy, Debug, PartialEq)]
+            pub enum Input {
+                /// Open loop: each actuated wheel's traction force in N at the
+                /// step's start and at its end, linear in between (a
+                /// piecewise-linear force whose knots fall on step boundaries is
+                /// reproduced exactly). The integrators hold.
+                Forces {
+                    /// Forces at the start of the step.
+                    start: [#f; NA],
+                    /// Forces at the end of the step.
+                    end: [#f; NA],
+                    /// The steering over the step.
+                    steering: Steering,
+                },
+                #setpoint_variant
+            }
+
+            impl Input {
+                /// The stepping algorithm's drive over a step of `dt` seconds.
+                #[must_use]
+                pub fn drive(&self, dt: #f) -> #sim::Drive<#sim::SteeredRamp<#f, NA, NB>, #f, K, #nc> {
+                    #drive_body
+                }
+
                 /// The steering over the step.
                 #[must_use]
                 pub fn steering(&self) -> Steering {
@@ -589,30 +588,14 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
                         #setpoint_steering
                     }
                 }
-            },
-        )
-    } else {
-        let setpoint_arm = controller.is_some().then(|| {
-            quote! {
-                Input::Setpoint(w) => #sim::Drive {
-                    inputs: #sim::Ramp { start: [0.0; NA], end: [0.0; NA], duration: dt },
-                    control: #sim::Control::Setpoint(w),
-                },
             }
-        });
-        (
-            quote!(#sim::Ramp<#f, NA>),
-            quote! {
-                match *self {
-                    Input::Forces { start, end } => #sim::Drive {
-                        inputs: #sim::Ramp { start, end, duration: dt },
-                        control: #sim::Control::Open,
-                    },
-                    #setpoint_arm
-                }
-            },
-            quote!(),
-        )
+        }
+    } else {
+        quote! {
+            /// What drives the robot during one step: forces at its start and
+            /// end, or the PI loop's setpoint (`chassis_sim::StepInput`).
+            pub type Input = #sim::StepInput<#f, NA, #nc>;
+        }
     };
     let (forces_pattern, setpoint_pattern) = if features.steered {
         (quote!(Input::Forces { .. }), quote!(Input::Setpoint { .. }))
@@ -624,8 +607,8 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
     } else {
         quote!(s)
     };
-    let setpoint_step = controller
-        .is_some()
+    // Without a controller the stepping algorithm refuses a setpoint.
+    let setpoint_step = (controller.is_some() || !features.steered)
         .then(|| quote!(#setpoint_pattern => #sim::step(robot(p), #state, input.drive(dt), dt),));
     // The independent angles start where the input says, and a coordinated
     // wheel's search for its root where its plane parallels the first one.
@@ -702,10 +685,7 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
             fn acceleration(&self, eta: &[#f; K], net: &[#f; NA], #angles_arg: &[#f; NB], #steering_arg: &[#f; NB]) -> [#f; K] {
                 acceleration(self.0, eta, net #s)
             }
-            fn angle_rates(&self, eta: &[#f; K], #rates_angles: &[#f; NB], #rates_steering: &[#f; NB]) -> [#f; NB] {
-                let _ = eta;
-                #angle_rates
-            }
+            #angle_rates
             #coordination
             #speed
         }
@@ -714,6 +694,7 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
         /// wheels' friction (eq. 25-29) and its internal PI loop (Fig. 1, 4).
         #[must_use]
         pub fn robot(p: &Params) -> #sim::Robot<Dynamics<'_>, #f, NA, #nc> {
+            #friction_binding
             #sim::Robot {
                 plant: Dynamics(p),
                 friction: #friction_laws,
@@ -729,32 +710,7 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
 
         #steering_items
 
-        /// What drives the robot during one step.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub enum Input {
-            /// Open loop: each actuated wheel's traction force in N at the
-            /// step's start and at its end, linear in between (a
-            /// piecewise-linear force whose knots fall on step boundaries is
-            /// reproduced exactly). The integrators hold.
-            Forces {
-                /// Forces at the start of the step.
-                start: [#f; NA],
-                /// Forces at the end of the step.
-                end: [#f; NA],
-                #steering_field
-            },
-            #setpoint_variant
-        }
-
-        impl Input {
-            /// The stepping algorithm's drive over a step of `dt` seconds.
-            #[must_use]
-            pub fn drive(&self, dt: #f) -> #sim::Drive<#inputs_ty, #f, K, #nc> {
-                #drive_body
-            }
-
-            #input_methods
-        }
+        #input_items
 
         /// The state at `pose` moving with the mobility velocities `eta`, the
         /// wheels' angles and the integrators at 0, in the mode the simulator
@@ -771,9 +727,8 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
         /// located in time (`chassis_sim::step`, the algorithm `chassis
         /// simulate`'s RK4 runs with step `dt`). On an error (a `dt` that is
         /// not positive and finite, modes that chatter, a state no longer
-        /// finite) `s` is left as it was. Each kind of input calls the
-        /// algorithm from its own site, so that each copy is specialised for
-        /// its drive.
+        /// finite) `s` is left as it was. Each input kind calls the algorithm
+        /// from its own site, which specialises it for that drive.
         pub fn step(p: &Params, s: &mut State, input: &Input, dt: #f) -> Result<(), #sim::Error<#f>> {
             #stepped
         }

@@ -53,8 +53,7 @@ fn the_paper_robot_has_the_step_surface() {
         "pub type State = chassis_sim::State<f64, K, NA, NC, NB>;",
         "impl chassis_sim::Plant<f64, K, NA, NB> for Dynamics<'_> {",
         "pub fn robot(p: &Params) -> chassis_sim::Robot<Dynamics<'_>, f64, NA, NC> {",
-        "pub enum Input {",
-        "Setpoint([f64; NC]),",
+        "pub type Input = chassis_sim::StepInput<f64, NA, NC>;",
         "pub const K: usize = 2;",
         "pub const NC: usize = 2;",
         "pub const ETA_NAMES: [&str; K] = [\"v\", \"omega\"];",
@@ -163,7 +162,7 @@ fn a_steered_robot_steps_with_its_angles() {
 fn mecanum_body_loop_has_one_channel_per_mobility_velocity() {
     let code = std_f64(MECANUM);
     assert!(code.contains("pub fn step("));
-    assert!(code.contains("Setpoint([f64; NC])"));
+    assert!(code.contains("pub type Input = chassis_sim::StepInput<f64, NA, NC>;"));
     assert!(code.contains("pub const NC: usize = 3;"));
 }
 
@@ -173,10 +172,11 @@ fn gains_that_fit_no_channel_count_leave_open_loop_only() {
     let src = MECANUM.replace("kp = [200, 200, 8]", "kp = [200, 8]");
     let code = std_f64(&src);
     assert!(code.contains("pub fn step("));
-    assert!(!code.contains("Setpoint("));
+    assert!(code.contains("pub type Input = chassis_sim::StepInput<f64, NA, 0>;"));
+    assert!(!code.contains("pub const NC"));
     assert!(code.contains(
         "//! No closed loop: the controller's `kp` has neither one gain nor one per channel (3); \
-         `Input` has open-loop forces only."
+         `step` takes open-loop forces only (a setpoint is `chassis_sim::Error::NoController`)."
     ));
 }
 

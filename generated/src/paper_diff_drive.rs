@@ -496,49 +496,35 @@ impl chassis_sim::Plant<f64, K, NA, NB> for Dynamics<'_> {
     fn angle_kinds(&self) -> [chassis_sim::AngleKind; NB] {
         []
     }
-    fn mass_matrix(&self, _angles: &[f64; NB]) -> [[f64; K]; K] {
+    fn mass_matrix(&self, _: &[f64; NB]) -> [[f64; K]; K] {
         mass_matrix(self.0)
     }
-    fn mass_matrix_inverse(&self, _angles: &[f64; NB]) -> [[f64; K]; K] {
+    fn mass_matrix_inverse(&self, _: &[f64; NB]) -> [[f64; K]; K] {
         mass_matrix_inverse(self.0)
     }
-    fn force_map(&self, _angles: &[f64; NB]) -> [[f64; NA]; K] {
+    fn force_map(&self, _: &[f64; NB]) -> [[f64; NA]; K] {
         force_map(self.0)
     }
     fn wheel_radii(&self) -> [f64; NA] {
         wheel_radii(self.0)
     }
-    fn bias(
-        &self,
-        eta: &[f64; K],
-        _angles: &[f64; NB],
-        _steering: &[f64; NB],
-    ) -> [f64; K] {
+    fn bias(&self, eta: &[f64; K], _: &[f64; NB], _: &[f64; NB]) -> [f64; K] {
         bias(self.0, eta)
     }
-    fn body_velocity(&self, eta: &[f64; K], _angles: &[f64; NB]) -> [f64; 3] {
+    fn body_velocity(&self, eta: &[f64; K], _: &[f64; NB]) -> [f64; 3] {
         body_velocity(self.0, eta)
     }
-    fn rim_speeds(&self, eta: &[f64; K], _angles: &[f64; NB]) -> [f64; NA] {
+    fn rim_speeds(&self, eta: &[f64; K], _: &[f64; NB]) -> [f64; NA] {
         rim_speeds(self.0, eta)
     }
     fn acceleration(
         &self,
         eta: &[f64; K],
         net: &[f64; NA],
-        _angles: &[f64; NB],
-        _steering: &[f64; NB],
+        _: &[f64; NB],
+        _: &[f64; NB],
     ) -> [f64; K] {
         acceleration(self.0, eta, net)
-    }
-    fn angle_rates(
-        &self,
-        eta: &[f64; K],
-        _angles: &[f64; NB],
-        _steering: &[f64; NB],
-    ) -> [f64; NB] {
-        let _ = eta;
-        []
     }
 }
 
@@ -546,32 +532,22 @@ impl chassis_sim::Plant<f64, K, NA, NB> for Dynamics<'_> {
 /// wheels' friction (eq. 25-29) and its internal PI loop (Fig. 1, 4).
 #[must_use]
 pub fn robot(p: &Params) -> chassis_sim::Robot<Dynamics<'_>, f64, NA, NC> {
+    let friction = chassis_sim::FrictionLaw::per_wheel(
+        friction_coefficients(p),
+        normal_loads(p),
+    );
     chassis_sim::Robot {
         plant: Dynamics(p),
-        friction: {
-            let [mu_k, mu_s, mu_v, c_s] = friction_coefficients(p);
-            Some(
-                normal_loads(p)
-                    .map(|normal| chassis_sim::FrictionLaw {
-                        mu_k,
-                        mu_s,
-                        mu_v,
-                        c_s,
-                        normal,
-                    }),
-            )
-        },
-        controller: {
-            let [kp, ki] = pi_gains(p);
-            Some(chassis_sim::Controller {
-                measured: chassis_sim::Measured::Body,
-                channels: NC,
-                kp,
-                ki,
-                limit: force_limit(p),
-                alloc: allocation(p),
-            })
-        },
+        friction: Some(friction),
+        controller: Some(
+            chassis_sim::Controller::new(
+                chassis_sim::Measured::Body,
+                NC,
+                pi_gains(p),
+                force_limit(p),
+                allocation(p),
+            ),
+        ),
     }
 }
 
@@ -581,56 +557,9 @@ pub fn robot(p: &Params) -> chassis_sim::Robot<Dynamics<'_>, f64, NA, NC> {
 /// directions, the PI loop's state). `initial_state` makes the first.
 pub type State = chassis_sim::State<f64, K, NA, NC, NB>;
 
-/// What drives the robot during one step.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Input {
-    /// Open loop: each actuated wheel's traction force in N at the
-    /// step's start and at its end, linear in between (a
-    /// piecewise-linear force whose knots fall on step boundaries is
-    /// reproduced exactly). The integrators hold.
-    Forces {
-        /// Forces at the start of the step.
-        start: [f64; NA],
-        /// Forces at the end of the step.
-        end: [f64; NA],
-    },
-    /// Closed loop: the PI loop tracks this constant setpoint (the
-    /// mobility velocities `eta` for `loop = body`, the rim speeds in
-    /// m/s for `loop = wheels`).
-    Setpoint([f64; NC]),
-}
-
-impl Input {
-    /// The stepping algorithm's drive over a step of `dt` seconds.
-    #[must_use]
-    pub fn drive(
-        &self,
-        dt: f64,
-    ) -> chassis_sim::Drive<chassis_sim::Ramp<f64, NA>, f64, K, NC> {
-        match *self {
-            Input::Forces { start, end } => {
-                chassis_sim::Drive {
-                    inputs: chassis_sim::Ramp {
-                        start,
-                        end,
-                        duration: dt,
-                    },
-                    control: chassis_sim::Control::Open,
-                }
-            }
-            Input::Setpoint(w) => {
-                chassis_sim::Drive {
-                    inputs: chassis_sim::Ramp {
-                        start: [0.0; NA],
-                        end: [0.0; NA],
-                        duration: dt,
-                    },
-                    control: chassis_sim::Control::Setpoint(w),
-                }
-            }
-        }
-    }
-}
+/// What drives the robot during one step: forces at its start and
+/// end, or the PI loop's setpoint (`chassis_sim::StepInput`).
+pub type Input = chassis_sim::StepInput<f64, NA, NC>;
 
 /// The state at `pose` moving with the mobility velocities `eta`, the
 /// wheels' angles and the integrators at 0, in the mode the simulator
@@ -655,9 +584,8 @@ pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -
 /// located in time (`chassis_sim::step`, the algorithm `chassis
 /// simulate`'s RK4 runs with step `dt`). On an error (a `dt` that is
 /// not positive and finite, modes that chatter, a state no longer
-/// finite) `s` is left as it was. Each kind of input calls the
-/// algorithm from its own site, so that each copy is specialised for
-/// its drive.
+/// finite) `s` is left as it was. Each input kind calls the algorithm
+/// from its own site, which specialises it for that drive.
 pub fn step(
     p: &Params,
     s: &mut State,

@@ -686,7 +686,6 @@ impl chassis_sim::Plant<f64, K, NA, NB> for Dynamics<'_> {
         angles: &[f64; NB],
         steering: &[f64; NB],
     ) -> [f64; NB] {
-        let _ = eta;
         angle_rates(self.0, eta, angles, steering)
     }
     fn forward_speed(&self, angles: &[f64; NB]) -> Option<(f64, [f64; NB])> {
@@ -699,32 +698,22 @@ impl chassis_sim::Plant<f64, K, NA, NB> for Dynamics<'_> {
 /// wheels' friction (eq. 25-29) and its internal PI loop (Fig. 1, 4).
 #[must_use]
 pub fn robot(p: &Params) -> chassis_sim::Robot<Dynamics<'_>, f64, NA, NC> {
+    let friction = chassis_sim::FrictionLaw::per_wheel(
+        friction_coefficients(p),
+        normal_loads(p),
+    );
     chassis_sim::Robot {
         plant: Dynamics(p),
-        friction: {
-            let [mu_k, mu_s, mu_v, c_s] = friction_coefficients(p);
-            Some(
-                normal_loads(p)
-                    .map(|normal| chassis_sim::FrictionLaw {
-                        mu_k,
-                        mu_s,
-                        mu_v,
-                        c_s,
-                        normal,
-                    }),
-            )
-        },
-        controller: {
-            let [kp, ki] = pi_gains(p);
-            Some(chassis_sim::Controller {
-                measured: chassis_sim::Measured::Body,
-                channels: NC,
-                kp,
-                ki,
-                limit: force_limit(p),
-                alloc: [[0.0; NC]; NA],
-            })
-        },
+        friction: Some(friction),
+        controller: Some(
+            chassis_sim::Controller::new(
+                chassis_sim::Measured::Body,
+                NC,
+                pi_gains(p),
+                force_limit(p),
+                [[0.0; NC]; NA],
+            ),
+        ),
     }
 }
 
@@ -848,9 +837,8 @@ pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -
 /// located in time (`chassis_sim::step`, the algorithm `chassis
 /// simulate`'s RK4 runs with step `dt`). On an error (a `dt` that is
 /// not positive and finite, modes that chatter, a state no longer
-/// finite) `s` is left as it was. Each kind of input calls the
-/// algorithm from its own site, so that each copy is specialised for
-/// its drive.
+/// finite) `s` is left as it was. Each input kind calls the algorithm
+/// from its own site, which specialises it for that drive.
 pub fn step(
     p: &Params,
     s: &mut State,

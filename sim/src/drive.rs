@@ -93,3 +93,43 @@ pub struct Drive<S, F, const K: usize, const NC: usize> {
     pub inputs: S,
     pub control: Control<F, K, NC>,
 }
+
+/// One step's input of a robot without steered wheels, as a generated
+/// `step` takes it (the generated `Input` is this type).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StepInput<F, const NA: usize, const NC: usize> {
+    /// Open loop: each actuated wheel's traction force in N at the step's
+    /// start and at its end, linear in between (a piecewise-linear force
+    /// whose knots fall on step boundaries is reproduced exactly). The
+    /// integrators hold.
+    Forces { start: [F; NA], end: [F; NA] },
+    /// Closed loop: the PI loop tracks this constant setpoint (the mobility
+    /// velocities `eta` for a body loop, the rim speeds in m/s for a wheel
+    /// loop).
+    Setpoint([F; NC]),
+}
+
+impl<F: Real, const NA: usize, const NC: usize> StepInput<F, NA, NC> {
+    /// The drive over a step of `dt` seconds.
+    #[inline(always)]
+    pub fn drive<const K: usize>(&self, dt: F) -> Drive<Ramp<F, NA>, F, K, NC> {
+        match *self {
+            StepInput::Forces { start, end } => Drive {
+                inputs: Ramp {
+                    start,
+                    end,
+                    duration: dt,
+                },
+                control: Control::Open,
+            },
+            StepInput::Setpoint(w) => Drive {
+                inputs: Ramp {
+                    start: [F::ZERO; NA],
+                    end: [F::ZERO; NA],
+                    duration: dt,
+                },
+                control: Control::Setpoint(w),
+            },
+        }
+    }
+}

@@ -24,6 +24,8 @@ pub enum Error<F = f64> {
     /// (`angle`: its slot among the angle states): Newton's method did not
     /// converge.
     Coordination { angle: usize, t: F },
+    /// A setpoint for a robot without a controller.
+    NoController,
 }
 
 impl<F: fmt::Display> fmt::Display for Error<F> {
@@ -52,6 +54,9 @@ impl<F: fmt::Display> fmt::Display for Error<F> {
                 f,
                 "the coordination condition of angle {angle} has no root near its angle at t = {t} s"
             ),
+            Error::NoController => {
+                write!(f, "a setpoint needs the robot's controller, and it has none")
+            }
 
         }
     }

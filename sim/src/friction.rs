@@ -31,6 +31,22 @@ pub enum FrictionError<F = f64> {
 }
 
 impl<F: Real> FrictionLaw<F> {
+    /// One law per wheel: the coefficients `[mu_k, mu_s, mu_v, c_s]` shared,
+    /// each wheel's own normal load.
+    pub fn per_wheel<const NA: usize>(
+        coefficients: [F; 4],
+        normal: [F; NA],
+    ) -> [FrictionLaw<F>; NA] {
+        let [mu_k, mu_s, mu_v, c_s] = coefficients;
+        normal.map(|normal| FrictionLaw {
+            mu_k,
+            mu_s,
+            mu_v,
+            c_s,
+            normal,
+        })
+    }
+
     /// Checks the coefficients: all finite and non-negative, and
     /// `mu_s >= mu_k` as the paper states after eq. (27).
     pub fn validate(&self) -> Result<(), FrictionError<F>> {

@@ -49,7 +49,6 @@
 //!     fn acceleration(&self, _: &[f64; 2], net: &[f64; 2], _: &[f64; 0], _: &[f64; 0]) -> [f64; 2] {
 //!         [(net[0] + net[1]) / self.m, self.b * (net[0] - net[1]) / self.j]
 //!     }
-//!     fn angle_rates(&self, _: &[f64; 2], _: &[f64; 0], _: &[f64; 0]) -> [f64; 0] { [] }
 //! }
 //!
 //! let law = FrictionLaw { mu_k: 0.05, mu_s: 0.05, mu_v: 0.1, c_s: 20.0, normal: 0.5 * 9.81 };
@@ -102,7 +101,7 @@ pub mod robot;
 pub mod state;
 pub mod stepper;
 
-pub use drive::{Control, Drive, Inputs, Ramp, SteeredRamp};
+pub use drive::{Control, Drive, Inputs, Ramp, SteeredRamp, StepInput};
 pub use error::Error;
 pub use event::{Event, EventKind};
 pub use friction::{FrictionError, FrictionLaw};

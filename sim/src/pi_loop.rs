@@ -62,6 +62,27 @@ pub struct Controller<F, const NA: usize, const NC: usize> {
     pub alloc: [[F; NC]; NA],
 }
 
+impl<F, const NA: usize, const NC: usize> Controller<F, NA, NC> {
+    /// The loop on `measured` with its first `channels` channels in use,
+    /// the gains `[kp, ki]` per channel, the force limit and the allocation.
+    pub fn new(
+        measured: Measured,
+        channels: usize,
+        [kp, ki]: [[F; NC]; 2],
+        limit: F,
+        alloc: [[F; NC]; NA],
+    ) -> Self {
+        Controller {
+            measured,
+            channels,
+            kp,
+            ki,
+            limit,
+            alloc,
+        }
+    }
+}
+
 /// The saturation and anti-windup state of the loop, constant in a mode.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PiMode<F, const NA: usize, const NC: usize> {

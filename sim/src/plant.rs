@@ -114,8 +114,12 @@ pub trait Plant<F: Real, const K: usize, const NA: usize, const NB: usize> {
 
     /// The angles' rates: a steered wheel's is its steering rate, a
     /// coordinated one's follows from its condition, a castor's from its
-    /// sliding row at `eta`.
-    fn angle_rates(&self, eta: &[F; K], angles: &[F; NB], steering: &[F; NB]) -> [F; NB];
+    /// sliding row at `eta`. The default, no angle moving, is a robot's
+    /// without angle states.
+    #[inline(always)]
+    fn angle_rates(&self, _eta: &[F; K], _angles: &[F; NB], _steering: &[F; NB]) -> [F; NB] {
+        [F::ZERO; NB]
+    }
 
     /// Per coordinated wheel, its coordination condition at the angles and
     /// the condition's derivative by its own angle (0 in the other slots):

@@ -12,7 +12,7 @@
 //! force limit (the common one) runs code specialised for it.
 
 use crate::dopri::dopri_step;
-use crate::drive::{Drive, Inputs};
+use crate::drive::{Control, Drive, Inputs};
 use crate::error::Error;
 use crate::event::{Event, EventKind};
 use crate::hybrid::{Fired, Mode, Origin, System};
@@ -492,6 +492,10 @@ where
 {
     if !(dt > F::ZERO && dt.is_finite()) {
         return Err(Error::BadStep { dt, t: F::ZERO });
+    }
+    let closed = matches!(drive.control, Control::Setpoint(_) | Control::Speed(_));
+    if closed && robot.controller.is_none() {
+        return Err(Error::NoController);
     }
     let config = Config {
         integrator: Integrator::Rk4 { step: dt },

@@ -169,7 +169,8 @@ impl<'a> Stepper<'a> {
                 check_speed_conversion(self.inner.plant(), &angles, (t, end), &rates)?;
             }
             let events = &mut self.events;
-            self.inner.advance_to(end, &mut |e| events.push(e))?;
+            let advanced = self.inner.advance_to(end, &mut |e| events.push(e));
+            advanced.map_err(|e| named(self.inner.plant(), e))?;
         }
         Ok(())
     }
@@ -184,6 +185,17 @@ impl<'a> Stepper<'a> {
 fn set_steering(rates: &mut [f64; MAX_ANGLES], steering: &[Option<PiecewiseLinear>], t: f64) {
     for (rate, profile) in rates.iter_mut().zip(steering) {
         *rate = profile.as_ref().map_or(0.0, |p| p.slope_after(t));
+    }
+}
+
+/// The simulator's error, a coordination failure naming its wheel.
+fn named(plant: &Bounded, e: chassis_sim::Error) -> SimError {
+    match e {
+        chassis_sim::Error::Coordination { angle, t } => SimError::new(format!(
+            "coordinated wheel `{}` loses its coordination condition at t = {t} s: Newton's method finds no root near its angle",
+            plant.angle_wheel(angle)
+        )),
+        e => e.into(),
     }
 }
 
