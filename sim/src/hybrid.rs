@@ -517,6 +517,17 @@ where
         }
     }
 
+    /// A steered robot's partly stuck mode at `angles`: its reduction moves
+    /// with them; `None` where the mode's own stands.
+    #[inline(always)]
+    fn moved_reduction<const FREE: bool>(
+        &self,
+        mode: &Mode<F, K, NA, NC>,
+        angles: &[F; NB],
+    ) -> Option<Reduction<F, K, NA>> {
+        (!FREE && self.steered() && mode.ns > 0).then(|| self.reduction(mode, angles))
+    }
+
     /// The reduction of `mode`'s stuck set at `angles` (at the constant
     /// matrices unless the robot is steered).
     fn reduction(&self, mode: &Mode<F, K, NA, NC>, angles: &[F; NB]) -> Reduction<F, K, NA> {
@@ -668,13 +679,8 @@ where
         forces: bool,
     ) -> Point<F, K, NA, NC> {
         let steering = self.steering(t);
-        let moved;
-        let reduction = if !FREE && self.steered() && mode.ns > 0 {
-            moved = self.reduction(mode, &y.angles);
-            &moved
-        } else {
-            &mode.reduction
-        };
+        let moved = self.moved_reduction::<FREE>(mode, &y.angles);
+        let reduction = moved.as_ref().unwrap_or(&mode.reduction);
         let moving = self.moving_alloc(&y.angles);
         self.evaluate_in::<FREE>(mode, reduction, moving.as_ref(), t, y, &steering, forces)
     }
@@ -879,13 +885,8 @@ where
         y: &Reduced<F, K, NA, NC, NB>,
     ) -> Reduced<F, K, NA, NC, NB> {
         let steering = self.steering(t);
-        let moved;
-        let reduction = if !FREE && self.steered() && mode.ns > 0 {
-            moved = self.reduction(mode, &y.angles);
-            &moved
-        } else {
-            &mode.reduction
-        };
+        let moved = self.moved_reduction::<FREE>(mode, &y.angles);
+        let reduction = moved.as_ref().unwrap_or(&mode.reduction);
         // A steered body loop's allocation at the angles, once for the
         // forces and the integrators' rates.
         let moving = self.moving_alloc(&y.angles);
