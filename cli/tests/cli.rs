@@ -160,6 +160,51 @@ fn a_car_derives_its_ackermann_coordination_and_warns_off_it() {
     assert!(stderr(&o).contains("warning: the steering angles violate the coordination"));
 }
 
+/// Regression: the simplifier rationalised the coordinated front wheel's
+/// rate `-(dg/dbeta_R) / (dg/dbeta_L)` by the conjugate of its denominator,
+/// which vanishes straight ahead, so the rate was 0/0 there: `derive --at`
+/// printed 0 for it and every car simulation failed at its first step.
+/// Straight ahead the left wheel turns as fast as the right one (rate 1).
+#[test]
+fn a_car_steers_and_simulates_straight_ahead() {
+    let straight = "beta_front_right=2.0943951023931953";
+    let at = format!("{straight},beta_front_left=1.0471975511965976");
+    let v = json(&chassis(&[
+        "derive",
+        "models/car.chassis",
+        "--json",
+        "--at",
+        &at,
+    ]));
+    let rows = v["kinematic_model"]["numeric"].as_array().unwrap();
+    let left = rows.last().unwrap();
+    assert!((left[1].as_f64().unwrap() - 1.0).abs() < 1e-12, "{left}");
+
+    let dir = scratch("car-straight");
+    let out = dir.join("car.csv");
+    let o = chassis(&[
+        "simulate",
+        "models/car.chassis",
+        "--setpoint",
+        "v=0.5",
+        "--initial",
+        straight,
+        "--duration",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv(&out);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let end = rows.last().unwrap();
+    assert!((end[col("beta_front_left")] - std::f64::consts::FRAC_PI_3).abs() < 1e-12);
+    assert!(end[col("y")].abs() < 1e-12 && end[col("phi")].abs() < 1e-12);
+    // The loop's double pole at -10 1/s has the speed within 1 mm/s after 1 s.
+    assert!((end[col("v")] - 0.5).abs() < 1e-3, "v = {}", end[col("v")]);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
 #[test]
 fn a_skid_steer_base_derives_outside_campions_classes() {
     let v = json(&chassis(&[

@@ -519,6 +519,13 @@ mod tests {
     canonical_case!(surd_of_twelve, n(12).sqrt() => "2*sqrt(3)");
     canonical_case!(surd_of_a_fraction, Expr::frac(1, 2).sqrt() => "sqrt(2)/2");
     canonical_case!(surd_denominator_rationalised, n(1) / (n(1) + n(2).sqrt()) => "sqrt(2) - 1");
+    // Rationalising by the conjugate `2 sin(x) - sqrt(3)` would make this 0/0
+    // at `x = pi/3`, where it is `1/(2 sqrt(3))`: a car's coordinated front
+    // wheel got its rate as 0/0 straight ahead that way.
+    canonical_case!(
+        symbolic_surd_denominator_kept,
+        n(1) / (n(2) * s("x").sin() + n(3).sqrt()) => "1/(2*sin(x) + sqrt(3))"
+    );
     canonical_case!(exact_decimals, Expr::frac(1, 2) * s("x") - s("x") / n(2) => "0");
     canonical_case!(
         polynomial_cancellation,

@@ -262,6 +262,11 @@ impl Poly {
         }
     }
 
+    /// Whether the polynomial is a number: its atoms are surds and `pi` only.
+    fn is_number(&self) -> bool {
+        self.atoms().iter().all(|a| a.is_number())
+    }
+
     /// The terms in print order: degree in the non-numeric atoms descending,
     /// then total degree descending, then lexicographically by atom.
     pub fn display_terms(&self) -> Vec<(&Mono, &BigRational)> {
@@ -784,9 +789,10 @@ fn pseudo_remainder(a: &Poly, b: &Poly, x: &Atom) -> Option<Poly> {
     Some(r)
 }
 
-/// A quotient of polynomials in lowest terms: `num / den` with `den` free of
-/// surds, coprime integer coefficients in `den` and its first printed term
-/// positive (`den = 1` for a polynomial).
+/// A quotient of polynomials in lowest terms: `num / den` with a numeric
+/// `den` free of surds (a symbolic one may keep them: rationalising it would
+/// add zeros), coprime integer coefficients in `den` and its first printed
+/// term positive (`den = 1` for a polynomial).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct RatFunc {
     num: Poly,
@@ -849,8 +855,11 @@ impl RatFunc {
             return RatFunc::zero();
         }
         let (mut num, mut den) = (num, den);
-        // Rationalise: den = a + b*sqrt(n) times its conjugate a - b*sqrt(n)
-        // is free of sqrt(n) (den has degree <= 1 in it after reduction).
+        // Rationalise a numeric denominator: den = a + b*sqrt(n) times its
+        // conjugate a - b*sqrt(n) is free of sqrt(n) (den has degree <= 1 in
+        // it after reduction). Only for numbers a, b: a symbolic conjugate
+        // vanishes where den does not (`2 sin(x) - sqrt(3)` at `x = pi/3`),
+        // and the product would be 0/0 there.
         while let Some(s) = den
             .atoms()
             .into_iter()
@@ -861,6 +870,9 @@ impl RatFunc {
                 parts.get(&0).cloned().unwrap_or_default(),
                 parts.get(&1).cloned().unwrap_or_default(),
             );
+            if !(a.is_number() && b.is_number()) {
+                break;
+            }
             let conj = a.sub(&b.mul_raw(&Poly::atom(s)));
             num = num.mul(&conj);
             den = den.mul(&conj);
@@ -883,7 +895,7 @@ impl RatFunc {
         RatFunc::coprime(num, den)
     }
 
-    /// `num / den` for coprime `num` and a surd-free `den`: only the numeric
+    /// `num / den` for coprime `num` and `den` (surd-free if numeric): only the numeric
     /// content and the sign of `den` are normalised.
     fn coprime(num: Poly, den: Poly) -> RatFunc {
         if num.is_zero() {
