@@ -53,14 +53,19 @@ pub enum Command {
         #[arg(long, default_value = "out/paper")]
         out: PathBuf,
     },
-    /// Reproduce one of the seed paper's experiments (Fig. 7-10).
+    /// Run an experiment: the seed paper's (Fig. 7-10) or the car's turn.
     Experiment {
-        /// `open-loop` (Fig. 7, 8) or `closed-loop` (Fig. 9, 10).
+        /// Which experiment.
         #[arg(value_enum)]
         name: crate::experiment::Experiment,
         /// The directory for the CSV files and plots (default `out/<name>`).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// The integrator: `dopri` (Dormand-Prince at `rtol = 1e-10`, `atol =
+        /// 1e-12`) or `rk4` (classical RK4 at the 1 ms sample interval), to
+        /// compare the two.
+        #[arg(long, value_enum, default_value = "dopri", hide_possible_values = true)]
+        integrator: crate::simulate::IntegratorName,
     },
     /// Check derived models against the hand-written references; non-zero exit on any failure.
     Verify {
@@ -92,9 +97,13 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
             no_std,
             float,
         } => crate::codegen::run(&file, out.as_ref(), no_std, float)?,
-        Command::Experiment { name, out } => {
+        Command::Experiment {
+            name,
+            out,
+            integrator,
+        } => {
             let dir = out.unwrap_or_else(|| PathBuf::from("out").join(name.name()));
-            let report = crate::experiment::run(name, crate::experiment::PAPER_MODEL, &dir)?;
+            let report = crate::experiment::run(name, &dir, integrator)?;
             let mut text = report.table;
             text.push_str("\nwrote:\n");
             for f in &report.files {

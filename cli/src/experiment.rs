@@ -1,9 +1,10 @@
-//! `chassis experiment open-loop|closed-loop [--out DIR]`: the seed paper's
-//! two experiments (section 3, Fig. 7-10) on its robot, with CSV files, SVG
-//! plots and a table of the figures its claims rest on.
+//! `chassis experiment open-loop|closed-loop|car-turn [--out DIR]`: the seed
+//! paper's two experiments (section 3, Fig. 7-10) on its robot, and the car's
+//! turn (`car_turn.rs`), each with CSV files, SVG plots and a table of the
+//! figures its claims rest on.
 
 use crate::plot::{line_plot, line_plot_with_legend, path_plot_with_inset, Inset, Series};
-use crate::simulate::{to_csv, write_atomically};
+use crate::simulate::{to_csv, write_atomically, IntegratorName};
 use crate::table::fixed;
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{
@@ -18,13 +19,19 @@ use std::path::{Path, PathBuf};
 /// experiments run from any directory.
 pub const PAPER_MODEL: &str = include_str!("../../models/paper_diff_drive.chassis");
 
-/// The paper's experiments.
+/// The car of `car-turn`, built in like [`PAPER_MODEL`].
+pub const CAR_MODEL: &str = include_str!("../../models/car.chassis");
+
+/// The experiments.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Experiment {
     /// Fig. 7, 8: a trapezoid force, with and without friction.
     OpenLoop,
     /// Fig. 9, 10: the PI loop on the unit circle, kinematic vs dynamic models.
     ClosedLoop,
+    /// The car's PI loop to a cruising speed, a turn and out again, with and
+    /// without friction.
+    CarTurn,
 }
 
 impl Experiment {
@@ -32,6 +39,17 @@ impl Experiment {
         match self {
             Experiment::OpenLoop => "open-loop",
             Experiment::ClosedLoop => "closed-loop",
+            Experiment::CarTurn => "car-turn",
+        }
+    }
+
+    /// The model file it runs, as `(file name, text)`.
+    fn model(self) -> (&'static str, &'static str) {
+        match self {
+            Experiment::OpenLoop | Experiment::ClosedLoop => {
+                ("paper_diff_drive.chassis", PAPER_MODEL)
+            }
+            Experiment::CarTurn => ("car.chassis", CAR_MODEL),
         }
     }
 }
@@ -48,28 +66,49 @@ pub struct Report {
     pub files: Vec<PathBuf>,
 }
 
-/// Runs `experiment` on the model text `model_src` and writes its files to `dir`.
-pub fn run(experiment: Experiment, model_src: &str, dir: &Path) -> Result<Report, String> {
-    let model =
-        model_dsl::parse_str(model_src).map_err(|e| e.render("paper_diff_drive.chassis"))?;
-    let runtime =
-        Runtime::new(&model, &BTreeMap::new()).map_err(|e| e.render("paper_diff_drive.chassis"))?;
+/// Runs `experiment` on its built-in model with the integrator `integrator`
+/// and writes its files to `dir`.
+pub fn run(
+    experiment: Experiment,
+    dir: &Path,
+    integrator: IntegratorName,
+) -> Result<Report, String> {
+    let (origin, source) = experiment.model();
+    let model = model_dsl::parse_str(source).map_err(|e| e.render(origin))?;
+    let runtime = Runtime::new(&model, &BTreeMap::new()).map_err(|e| e.render(origin))?;
     std::fs::create_dir_all(dir)
         .map_err(|e| format!("error: cannot create `{}`: {e}", dir.display()))?;
+    let integrator = integrator_of(integrator);
     match experiment {
-        Experiment::OpenLoop => open_loop(&runtime, dir),
-        Experiment::ClosedLoop => closed_loop(&runtime, dir),
+        Experiment::OpenLoop => open_loop(&runtime, dir, integrator),
+        Experiment::ClosedLoop => closed_loop(&runtime, dir, integrator),
+        Experiment::CarTurn => crate::car_turn::run(&runtime, dir, integrator),
     }
 }
 
-fn config(duration: f64) -> SimConfig {
-    SimConfig {
-        duration,
-        dt: 1e-3,
-        integrator: Integrator::DormandPrince {
+/// The experiments' output sample interval [s]; every knot of their inputs
+/// falls on it, so it is also RK4's step.
+pub const SAMPLE_INTERVAL: f64 = 1e-3;
+
+/// `name` at the experiments' settings: Dormand-Prince at `rtol = 1e-10`,
+/// `atol = 1e-12`, or classical RK4 at [`SAMPLE_INTERVAL`], to compare with.
+fn integrator_of(name: IntegratorName) -> Integrator {
+    match name {
+        IntegratorName::Dopri => Integrator::DormandPrince {
             rtol: 1e-10,
             atol: 1e-12,
         },
+        IntegratorName::Rk4 => Integrator::Rk4 {
+            step: SAMPLE_INTERVAL,
+        },
+    }
+}
+
+fn config(duration: f64, integrator: Integrator) -> SimConfig {
+    SimConfig {
+        duration,
+        dt: SAMPLE_INTERVAL,
+        integrator,
         locate_events: true,
     }
 }
@@ -82,12 +121,18 @@ fn wheel_index(runtime: &Runtime, name: &str) -> Result<usize, String> {
         .ok_or_else(|| format!("error: the paper's model has no actuated wheel `{name}`"))
 }
 
-fn run_one(runtime: &Runtime, scenario: &Scenario, duration: f64) -> Result<Trajectory, String> {
-    simulate(&runtime.plant, scenario, &config(duration))
-        .map_err(|e| format!("error: {}", e.message))
+/// Simulates `scenario` on the runtime's plant, the error as a message.
+pub fn run_one(
+    runtime: &Runtime,
+    scenario: &Scenario,
+    config: &SimConfig,
+) -> Result<Trajectory, String> {
+    simulate(&runtime.plant, scenario, config).map_err(|e| format!("error: {}", e.message))
 }
 
-fn save_csv(
+/// Writes the run `t` as `dir/name` in `chassis simulate`'s CSV format and
+/// lists the file in `files`.
+pub fn save_csv(
     runtime: &Runtime,
     dir: &Path,
     name: &str,
@@ -100,17 +145,19 @@ fn save_csv(
     Ok(())
 }
 
-fn path_series(label: &str, t: &Trajectory) -> Series {
+/// The path of `t` in the plane.
+pub fn path_series(label: &str, t: &Trajectory) -> Series {
     Series {
         label: label.to_string(),
         points: t.samples.iter().map(|s| (s.pose[0], s.pose[1])).collect(),
     }
 }
 
-fn time_series(label: &str, t: &Trajectory, f: impl Fn(&Sample) -> f64) -> Series {
+/// `f` of each of `samples` over time.
+pub fn time_series(label: &str, samples: &[Sample], f: impl Fn(&Sample) -> f64) -> Series {
     Series {
         label: label.to_string(),
-        points: t.samples.iter().map(|s| (s.t, f(s))).collect(),
+        points: samples.iter().map(|s| (s.t, f(s))).collect(),
     }
 }
 
@@ -131,9 +178,9 @@ fn forces_plot(
         "t [s]",
         "force [N]",
         &[
-            time_series("traction F_R", friction, |s| s.force[right]),
-            time_series("friction Ffr_R", friction, |s| s.friction[right]),
-            time_series("net F_R - Ffr_R", friction, |s| {
+            time_series("traction F_R", &friction.samples, |s| s.force[right]),
+            time_series("friction Ffr_R", &friction.samples, |s| s.friction[right]),
+            time_series("net F_R - Ffr_R", &friction.samples, |s| {
                 s.force[right] - s.friction[right]
             }),
         ],
@@ -256,7 +303,7 @@ fn deviation_csv(rows: &[(f64, [f64; 2])]) -> String {
     out
 }
 
-fn open_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
+fn open_loop(runtime: &Runtime, dir: &Path, integrator: Integrator) -> Result<Report, String> {
     let right = wheel_index(runtime, "right")?;
     let left = wheel_index(runtime, "left")?;
     let mut knots = vec![Vec::new(); runtime.wheels().len()];
@@ -275,8 +322,9 @@ fn open_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
         friction: None,
         ..with.clone()
     };
-    let friction = run_one(runtime, &with, OPEN_LOOP_DURATION)?;
-    let free = run_one(runtime, &without, OPEN_LOOP_DURATION)?;
+    let config = config(OPEN_LOOP_DURATION, integrator);
+    let friction = run_one(runtime, &with, &config)?;
+    let free = run_one(runtime, &without, &config)?;
     let mut files = Vec::new();
     save_csv(
         runtime,
@@ -380,7 +428,7 @@ fn end_velocity(t: &Trajectory) -> (f64, f64) {
     (end.eta[0], end.eta.get(1).copied().unwrap_or(0.0))
 }
 
-fn closed_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
+fn closed_loop(runtime: &Runtime, dir: &Path, integrator: Integrator) -> Result<Report, String> {
     let right = wheel_index(runtime, "right")?;
     let controller = runtime
         .controller
@@ -403,13 +451,10 @@ fn closed_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
         initial: InitialState::default(),
         angles: Default::default(),
     };
-    let ideal = run_one(runtime, &kinematic, CLOSED_LOOP_DURATION)?;
-    let free = run_one(runtime, &closed(None), CLOSED_LOOP_DURATION)?;
-    let friction = run_one(
-        runtime,
-        &closed(runtime.friction.clone()),
-        CLOSED_LOOP_DURATION,
-    )?;
+    let config = config(CLOSED_LOOP_DURATION, integrator);
+    let ideal = run_one(runtime, &kinematic, &config)?;
+    let free = run_one(runtime, &closed(None), &config)?;
+    let friction = run_one(runtime, &closed(runtime.friction.clone()), &config)?;
     let mut files = Vec::new();
     save_csv(
         runtime,
@@ -454,8 +499,7 @@ fn closed_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
     line_plot_with_legend(
         &path,
         "Closed loop (paper Fig. 9): each path's distance from the kinematic one",
-        "t [s]",
-        "distance from the kinematic path [m]",
+        ("t [s]", "distance from the kinematic path [m]"),
         &[
             Series {
                 label: "kinematic (ideal)".to_string(),
@@ -470,6 +514,7 @@ fn closed_loop(runtime: &Runtime, dir: &Path) -> Result<Report, String> {
                 points: deviation.iter().map(|&(t, d)| (t, d[1])).collect(),
             },
         ],
+        false,
         SeriesLabelPosition::LowerRight,
     )?;
     files.push(path);

@@ -3,6 +3,7 @@
 
 mod args;
 mod at;
+mod car_turn;
 mod codegen;
 mod dataset;
 mod derive;

@@ -4,6 +4,7 @@
 //! runs the verification, and ends with where every file went.
 
 use crate::experiment::{self, Experiment, PAPER_MODEL};
+use crate::simulate::IntegratorName;
 use std::path::{Path, PathBuf};
 
 const ORIGIN: &str = "models/paper_diff_drive.chassis";
@@ -23,7 +24,7 @@ pub fn run(dir: &Path) -> Result<String, String> {
 
     let mut files: Vec<PathBuf> = Vec::new();
     for e in [Experiment::OpenLoop, Experiment::ClosedLoop] {
-        let report = experiment::run(e, PAPER_MODEL, &dir.join(e.name()))?;
+        let report = experiment::run(e, &dir.join(e.name()), IntegratorName::Dopri)?;
         out.push('\n');
         out.push_str(&report.table);
         files.extend(report.files);

@@ -49,17 +49,25 @@ pub fn line_plot(
     )
 }
 
-/// [`line_plot`] over time with the legend at `legend`, for data that
-/// leaves the middle right of the plot no room.
+/// [`line_plot`] with the legend at `legend`, for data that leaves the
+/// middle right of the plot no room.
 pub fn line_plot_with_legend(
     path: &Path,
     title: &str,
-    x_label: &str,
-    y_label: &str,
+    (x_label, y_label): (&str, &str),
     series: &[Series],
+    equal_axes: bool,
     legend: SeriesLabelPosition,
 ) -> Result<(), String> {
-    plot_with(path, title, (x_label, y_label), series, false, legend, None)
+    plot_with(
+        path,
+        title,
+        (x_label, y_label),
+        series,
+        equal_axes,
+        legend,
+        None,
+    )
 }
 
 /// [`line_plot`] of paths in the plane (equal axes) with `inset` drawn in

@@ -668,3 +668,243 @@ fn closed_loop_deviation_is_the_distance_between_the_paths() {
     assert!(svg.contains("the end points"), "the inset is drawn");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// `chassis experiment car-turn` into a scratch directory `name` with the
+/// integrator `integrator`; the directory and the printed report.
+fn car_turn(name: &str, integrator: &str) -> (PathBuf, String) {
+    let dir = scratch(name);
+    let o = chassis(&[
+        "experiment",
+        "car-turn",
+        "--integrator",
+        integrator,
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    (dir, stdout(&o))
+}
+
+/// The number in the report's line that starts with `label`, in column
+/// `column` (0 the first number after the label).
+fn reported(report: &str, label: &str, column: usize) -> f64 {
+    let line = report
+        .lines()
+        .find(|l| l.trim_start().starts_with(label))
+        .unwrap_or_else(|| panic!("no line {label:?} in {report}"));
+    let numbers: Vec<f64> = line[line.find(label).unwrap() + label.len()..]
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    numbers[column]
+}
+
+/// The rows of a car-turn CSV from `from` to `to` seconds.
+fn rows_between(rows: &[Vec<f64>], from: f64, to: f64) -> Vec<&Vec<f64>> {
+    rows.iter()
+        .filter(|r| r[0] >= from - 5e-4 && r[0] <= to + 5e-4)
+        .collect()
+}
+
+/// The car's wheelbase `L` and half track `w` in `models/car.chassis`: the
+/// front wheels at `(sqrt(3) w, -+w)`, `w = 0.1 m`.
+const CAR_W: f64 = 0.1;
+
+/// RK4 and Dormand-Prince agree on the experiment: RK4 at the 1 ms sample
+/// interval against Dormand-Prince at `rtol = 1e-10`. The difference is
+/// RK4's own error: measured 1.6e-12 m (friction) and 1.9e-12 m (none);
+/// halving RK4's step shrinks it 11-fold (fourth order, 16, less rounding),
+/// and Dormand-Prince at `rtol = 1e-12` moves by 6e-17 m. The bound 2e-11 m
+/// keeps a factor 10 over the measurement; a lost order (a steering knot or a
+/// stick/slip event inside a step) shows as 1e-9 m or more.
+#[test]
+fn car_turn_rk4_and_dormand_prince_agree() {
+    let (dopri, _) = car_turn("car-turn-dopri", "dopri");
+    let (rk4, _) = car_turn("car-turn-rk4", "rk4");
+    for file in ["car_turn_friction.csv", "car_turn_no_friction.csv"] {
+        let a = csv_columns(&dopri.join(file), ["t", "x", "y"]);
+        let b = csv_columns(&rk4.join(file), ["t", "x", "y"]);
+        assert_eq!(a.len(), b.len(), "{file}");
+        assert_eq!(a.len(), 8001, "{file}: 0 to 8 s every 1 ms");
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(p, q)| {
+                assert_eq!(p[0], q[0], "sample times");
+                (p[1] - q[1]).hypot(p[2] - q[2])
+            })
+            .fold(0.0, f64::max);
+        assert!(worst < 2e-11, "{file}: the paths differ by {worst:e} m");
+    }
+    std::fs::remove_dir_all(dopri).unwrap();
+    std::fs::remove_dir_all(rk4).unwrap();
+}
+
+/// Without friction the car in the held turn runs on the circle its geometry
+/// gives: the right front wheel at its own angle `delta_R` is square to the
+/// line from the centre of rotation on the rear axle line, so
+/// `tan(delta_R) = L / (R + w)`, `R = L / tan(delta_R) - w` (not `L /
+/// tan(delta_R)`, 0.1 m more). At every held sample `v / omega` is that `R`,
+/// and the table's circle fit and prediction agree with it.
+#[test]
+fn car_turn_radius_is_the_geometrys_without_friction() {
+    let (dir, report) = car_turn("car-turn-radius", "dopri");
+    let (l, w, delta_r) = (3f64.sqrt() * CAR_W, CAR_W, 0.3f64);
+    let radius = l / delta_r.tan() - w;
+    let (header, rows) = csv(&dir.join("car_turn_no_friction.csv"));
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let straight = 2.0 * std::f64::consts::FRAC_PI_3;
+    let held = rows_between(&rows, 2.5, 5.0);
+    assert_eq!(held.len(), 2501);
+    for r in held {
+        let beta = r[col("beta_front_right")];
+        assert!((beta - straight - delta_r).abs() < 1e-12, "beta = {beta}");
+        let r_measured = r[col("v")] / r[col("omega")];
+        assert!(
+            (r_measured - radius).abs() < 1e-9 * radius,
+            "t = {}: v / omega = {r_measured}, R = {radius}",
+            r[0]
+        );
+    }
+    let predicted = reported(&report, "predicted radius L / tan(delta) [m]", 0);
+    assert!((predicted - radius).abs() < 1e-6, "{predicted} vs {radius}");
+    for column in [0, 1] {
+        let fitted = reported(
+            &report,
+            "measured radius, circle fit over 2.5-5 s [m]",
+            column,
+        );
+        assert!((fitted - radius).abs() < 1e-6, "{fitted} vs {radius}");
+        let residual = reported(&report, "the fit's rms residual [m]", column);
+        assert!(
+            residual < 1e-9,
+            "the held positions lie on a circle: {residual}"
+        );
+    }
+    assert!(report.contains(&format!("{:.6}", l / delta_r.tan())));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// The turn costs speed and the loop wins it back: steering in raises the
+/// mass the forward speed sees, `m + J tan^2(delta)/L^2`, so at kept energy
+/// the speed would drop by the table's coasting loss; the loop holds the dip
+/// to a fraction of that, and 2.5 s after the turn (25 of the loop's time
+/// constants) both runs are back at the setpoint to 1e-9 m/s (measured
+/// 9e-12 with friction).
+#[test]
+fn car_turn_speed_dips_and_settles_back_at_the_setpoint() {
+    let (dir, report) = car_turn("car-turn-speed", "dopri");
+    let coasting = reported(&report, "a coasting car would lose", 0);
+    for (column, file) in ["car_turn_no_friction.csv", "car_turn_friction.csv"]
+        .iter()
+        .enumerate()
+    {
+        let v = csv_columns(&dir.join(file), ["t", "v"]);
+        let lowest = v
+            .iter()
+            .filter(|r| r[0] >= 2.0 && r[0] <= 5.0)
+            .map(|r| r[1])
+            .fold(f64::INFINITY, f64::min);
+        let lost = reported(
+            &report,
+            "speed lost in the turn, 0.5 - lowest v over 2-5 s [m/s]",
+            column,
+        );
+        assert!((lost - (0.5 - lowest)).abs() < 1e-6, "{file}: {lost}");
+        assert!(
+            lost > 1e-4 && lost < coasting / 10.0,
+            "{file}: {lost} vs {coasting}"
+        );
+        let end = v.last().unwrap();
+        assert_eq!(end[0], 8.0);
+        assert!((end[1] - 0.5).abs() < 1e-9, "{file}: v = {} at 8 s", end[1]);
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// In the held turn with friction the car is in steady state: each rear
+/// wheel's friction is the law's at its rim speed, `F_k + (F_s - F_k)
+/// exp(-c_s v) + mu_v v` with `F_k = 0.03 m g / 4`, `F_s = 0.05 m g / 4`,
+/// `c_s = 20`, `mu_v = 0.2` (`models/car.chassis`), and the kinetic energy is
+/// constant, so the wheels' net power `sum v_i (F_i - Ffr_i)` is 0. The one
+/// loop channel splits its force in proportion to the rim speeds, so the
+/// outer (right) wheel pushes more than its friction and the inner less;
+/// straight again, each wheel's traction is its friction.
+#[test]
+fn car_turn_held_turn_forces_balance_friction() {
+    let (dir, report) = car_turn("car-turn-forces", "dopri");
+    let (header, rows) = csv(&dir.join("car_turn_friction.csv"));
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let normal = 9.81 / 4.0;
+    let law = |v: f64| {
+        let (f_k, f_s) = (0.03 * normal, 0.05 * normal);
+        f_k + (f_s - f_k) * (-20.0 * v).exp() + 0.2 * v
+    };
+    let wheels = ["rear_right", "rear_left"];
+    let at = |t: f64| rows_between(&rows, t, t)[0].clone();
+    let held = at(5.0);
+    let v = wheels.map(|w| held[col(&format!("v_{w}"))]);
+    let f = wheels.map(|w| held[col(&format!("F_{w}"))]);
+    let ffr = wheels.map(|w| held[col(&format!("Ffr_{w}"))]);
+    for i in 0..2 {
+        assert!(
+            (ffr[i] - law(v[i])).abs() < 1e-12,
+            "{}: {} vs {}",
+            wheels[i],
+            ffr[i],
+            law(v[i])
+        );
+    }
+    // Measured -3e-9 W at 5 s, the loop's tail after the ramp.
+    let power = v[0] * (f[0] - ffr[0]) + v[1] * (f[1] - ffr[1]);
+    assert!(power.abs() < 3e-8, "net power {power:e} W");
+    let split = (v[0] * ffr[0] + v[1] * ffr[1]) / (v[0] * v[0] + v[1] * v[1]);
+    for i in 0..2 {
+        assert!(
+            (f[i] - v[i] * split).abs() < 1e-7,
+            "{}: {} vs {}",
+            wheels[i],
+            f[i],
+            v[i] * split
+        );
+    }
+    assert!(
+        f[0] > ffr[0] + 0.01 && f[1] < ffr[1] - 0.01,
+        "{f:?} {ffr:?}"
+    );
+    let printed = reported(&report, "held turn, 5.0 s, rear_right", 1);
+    assert!((printed - f[0]).abs() < 1e-6, "{printed} vs {}", f[0]);
+    let end = at(8.0);
+    for w in wheels {
+        let (f, ffr) = (end[col(&format!("F_{w}"))], end[col(&format!("Ffr_{w}"))]);
+        assert!((f - ffr).abs() < 1e-9, "{w} straight: {f} vs {ffr}");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// The experiment lists what it wrote, and an unknown name's error lists the
+/// experiments.
+#[test]
+fn car_turn_writes_its_files_and_is_listed() {
+    let (dir, report) = car_turn("car-turn-files", "dopri");
+    for file in [
+        "car_turn_no_friction.csv",
+        "car_turn_friction.csv",
+        "car_turn_path.svg",
+        "car_turn_speed.svg",
+        "car_turn_forces.svg",
+        "car_turn_table.txt",
+    ] {
+        assert!(dir.join(file).is_file(), "{file}");
+        assert!(report.contains(file), "{file} is listed: {report}");
+    }
+    let table = std::fs::read_to_string(dir.join("car_turn_table.txt")).unwrap();
+    assert!(
+        report.starts_with(&table),
+        "the table file is the printed table"
+    );
+    let svg = std::fs::read_to_string(dir.join("car_turn_path.svg")).unwrap();
+    assert!(svg.contains("predicted circle"));
+    assert_error(&chassis(&["experiment", "nope"]), "car-turn");
+    std::fs::remove_dir_all(dir).unwrap();
+}
