@@ -905,6 +905,37 @@ fn car_turn_writes_its_files_and_is_listed() {
     );
     let svg = std::fs::read_to_string(dir.join("car_turn_path.svg")).unwrap();
     assert!(svg.contains("predicted circle"));
+    // Each run is the `chassis simulate` command README.md gives for it.
+    let (s, t) = ("2.0943951023931957", "2.3943951023931957");
+    let steer = format!("front_right=0:{s},2:{s},2.5:{t},5:{t},5.5:{s}");
+    for (file, extra) in [
+        ("car_turn_friction.csv", None),
+        ("car_turn_no_friction.csv", Some("--no-friction")),
+    ] {
+        let out = dir.join(format!("simulated_{file}"));
+        let mut args = vec![
+            "simulate",
+            "models/car.chassis",
+            "--setpoint",
+            "v=0.5",
+            "--rtol",
+            "1e-10",
+            "--steer",
+            &steer,
+            "--duration",
+            "8",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let o = chassis(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let read = |p: PathBuf| std::fs::read_to_string(p).unwrap();
+        assert!(
+            read(out) == read(dir.join(file)),
+            "{file} is not `chassis simulate`'s"
+        );
+    }
     assert_error(&chassis(&["experiment", "nope"]), "car-turn");
     std::fs::remove_dir_all(dir).unwrap();
 }
