@@ -97,6 +97,12 @@ impl Run {
             },
             Input::Setpoint(setpoint) if forward_speed(setpoint, runtime).is_some() => {
                 let speed = forward_speed(setpoint, runtime).unwrap_or_default();
+                if let Some(bad) = setpoint.keys().find(|k| *k != "v") {
+                    return Err(format!(
+                        "error: `--setpoint {bad}=..`: `{bad}` is not a mobility velocity of this robot; with its forward speed `v` it takes nothing else (its one mobility velocity is {})",
+                        quoted(runtime.eta())
+                    ));
+                }
                 let controller = controller(runtime)?;
                 if controller.loop_kind != LoopKind::Body {
                     return Err(format!(
@@ -195,6 +201,17 @@ fn forward_speed(given: &BTreeMap<String, f64>, runtime: &Runtime) -> Option<f64
     given.get("v").copied()
 }
 
+/// The independent steered wheels of `runtime`, which `--steer` names.
+pub fn steered_wheels(runtime: &Runtime) -> Vec<String> {
+    let d = &runtime.dynamics;
+    d.angles
+        .iter()
+        .zip(&d.angle_kinds)
+        .filter(|(_, k)| **k == AngleKind::Steered)
+        .map(|(b, _)| b.strip_prefix("beta_").unwrap_or(b).to_string())
+        .collect()
+}
+
 /// The angle states at `t = 0` and the steering profiles, by the wheels'
 /// names: `beta_<wheel>` in `initial`, the wheel in `steer`, which must be
 /// an independent steered wheel.
@@ -209,13 +226,7 @@ fn angles(
     for (wheel, knots) in steer {
         let beta = format!("beta_{wheel}");
         let Some(i) = d.angles.iter().position(|b| *b == beta) else {
-            let steered: Vec<String> = d
-                .angles
-                .iter()
-                .zip(&d.angle_kinds)
-                .filter(|(_, k)| **k == AngleKind::Steered)
-                .map(|(b, _)| wheel_of(b))
-                .collect();
+            let steered = steered_wheels(runtime);
             return Err(format!(
                 "error: `--steer {wheel}=..`: `{wheel}` is not a steered wheel of `{}`; its independent steered wheels: {}",
                 runtime.derivation.robot,
