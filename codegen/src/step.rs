@@ -482,113 +482,32 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
         .iter()
         .map(|&i| &features.names[i])
         .collect();
-    // The steered robot's `Input` carries its independent steering angles
-    // at the step's start and end.
-    let steering_items = features.steered.then(|| {
-        quote! {
-            /// The number of independent steered wheels.
-            pub const NS: usize = #ns_lit;
-            /// The independent steering angles, in `Steering` order.
-            pub const STEERING: [&str; NS] = [#(#steering_names),*];
-
-            /// The independent steering angles (rad, `STEERING` order) at a
-            /// step's start and end, linear in between: steering is a
-            /// prescribed input.
-            #[derive(Clone, Copy, Debug, PartialEq)]
-            pub struct Steering {
-                pub start: [#f; NS],
-                pub end: [#f; NS],
-            }
-        }
-    });
-    let setpoint_variant = controller.is_some().then(|| {
-        quote! {
-            /// Closed loop: the PI loop tracks this constant setpoint (the
-            /// mobility velocities `eta` for `loop = body`, the rim speeds in
-            /// m/s for `loop = wheels`).
-            Setpoint {
-                setpoint: [#f; NC],
-                /// The steering over the step.
-                steering: Steering,
-            },
-        }
-    });
     let slots: Vec<Literal> = features
         .independent
         .iter()
         .map(|&i| Literal::usize_unsuffixed(i))
         .collect();
-    let js: Vec<Literal> = (0..ns).map(Literal::usize_unsuffixed).collect();
     // A robot without steering takes the stepping algorithm's own input; a
-    // steered one's also carries its independent steering angles, in the
-    // slots of its angle states, so it is emitted with the model. Each
-    // variant builds its whole drive, so that a call for one variant knows
-    // the drive's kind where it is inlined.
+    // steered one's also carries its independent steering angles, which sit
+    // in their slots of the angle states.
     let input_items = if features.steered {
-        let setpoint_arm = controller.is_some().then(|| {
-            quote! {
-                Input::Setpoint { setpoint, .. } => #sim::Drive {
-                    inputs: #sim::SteeredRamp {
-                        forces: #sim::Ramp { start: [0.0; NA], end: [0.0; NA], duration: dt },
-                        steering: rates,
-                    },
-                    control: #sim::Control::Setpoint(setpoint),
-                },
-            }
-        });
-        let setpoint_steering = controller
-            .is_some()
-            .then(|| quote!(Input::Setpoint { steering, .. } => steering,));
-        let drive_body = quote! {
-                let steering = self.steering();
-                let mut rates = [0.0; NB];
-                #(rates[#slots] = (steering.end[#js] - steering.start[#js]) / dt;)*
-                match *self {
-                    Input::Forces { start, end, .. } => #sim::Drive {
-                        inputs: #sim::SteeredRamp {
-                            forces: #sim::Ramp { start, end, duration: dt },
-                            steering: rates,
-                        },
-                        control: #sim::Control::Open,
-                    },
-                    #setpoint_arm
-                }
-        };
         quote! {
-            /// What drives the robot during one step.
-            #[derive(Clone, Copy, Debug, PartialEq)]
-            pub enum Input {
-                /// Open loop: each actuated wheel's traction force in N at the
-                /// step's start and at its end, linear in between (a
-                /// piecewise-linear force whose knots fall on step boundaries is
-                /// reproduced exactly). The integrators hold.
-                Forces {
-                    /// Forces at the start of the step.
-                    start: [#f; NA],
-                    /// Forces at the end of the step.
-                    end: [#f; NA],
-                    /// The steering over the step.
-                    steering: Steering,
-                },
-                #setpoint_variant
-            }
+            /// The number of independent steered wheels.
+            pub const NS: usize = #ns_lit;
+            /// The independent steering angles, in `Steering` order.
+            pub const STEERING: [&str; NS] = [#(#steering_names),*];
+            /// Each independent steering angle's slot in the angle states
+            /// (`ANGLE_NAMES`).
+            pub const STEERING_SLOTS: [usize; NS] = [#(#slots),*];
 
-            impl Input {
-                /// The stepping algorithm's drive over a step of `dt` seconds.
-                #[must_use]
-                pub fn drive(&self, dt: #f) -> #sim::Drive<#sim::SteeredRamp<#f, NA, NB>, #f, K, #nc> {
-                    #drive_body
-                }
+            /// The independent steering angles (rad, `STEERING` order) at a
+            /// step's start and end, linear in between.
+            pub type Steering = #sim::Steering<#f, NS>;
 
-                /// The steering over the step.
-                #[must_use]
-                pub fn steering(&self) -> Steering {
-                    match *self {
-                        Input::Forces { steering, .. } => steering,
-                        #setpoint_steering
-                    }
-                }
-            }
+            /// What drives the robot during one step: forces or the PI loop's
+            /// setpoint, with the steering over the step
+            /// (`chassis_sim::SteeredStepInput`).
+            pub type Input = #sim::SteeredStepInput<#f, NA, #nc, NS>;
         }
     } else {
         quote! {
@@ -602,26 +521,22 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
     } else {
         (quote!(Input::Forces { .. }), quote!(Input::Setpoint(_)))
     };
-    let state = if features.steered {
-        quote!(&mut next)
+    let (state, drive, initial_drive) = if features.steered {
+        (
+            quote!(&mut next),
+            quote!(input.drive(dt, &STEERING_SLOTS)),
+            quote!(input.drive(1.0, &STEERING_SLOTS)),
+        )
     } else {
-        quote!(s)
+        (quote!(s), quote!(input.drive(dt)), quote!(input.drive(1.0)))
     };
-    // Without a controller the stepping algorithm refuses a setpoint.
-    let setpoint_step = (controller.is_some() || !features.steered)
-        .then(|| quote!(#setpoint_pattern => #sim::step(robot(p), #state, input.drive(dt), dt),));
-    // The independent angles start where the input says, and a coordinated
-    // wheel's search for its root where its plane parallels the first one.
-    let start_angles = features.steered.then(|| {
-        quote! {
-            let steering = input.steering();
-            #(next.angles[#slots] = steering.start[#js];)*
-        }
-    });
+    // Each input kind calls the algorithm from its own site, which
+    // specialises it for that drive; without a controller the algorithm
+    // refuses a setpoint.
     let calls = quote! {
         match input {
-            #forces_pattern => #sim::step(robot(p), #state, input.drive(dt), dt),
-            #setpoint_step
+            #forces_pattern => #sim::step(robot(p), #state, #drive, dt),
+            #setpoint_pattern => #sim::step(robot(p), #state, #drive, dt),
         }
     };
     // A steered robot's step starts its independent angles where the input
@@ -629,7 +544,7 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
     let stepped = if features.steered {
         quote! {
             let mut next = *s;
-            #start_angles
+            next.angles = input.start_angles(next.angles, &STEERING_SLOTS);
             #calls?;
             *s = next;
             Ok(())
@@ -637,14 +552,14 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
     } else {
         calls
     };
+    // The independent angles start where the input says, and a coordinated
+    // wheel's search for its root where its plane parallels the first one.
     let initial_angles = if features.steered {
         let coordinate = features
             .coordinated
             .then(|| quote!(let angles = coordination_start(p, &angles);));
         quote! {
-            let mut angles = [0.0; NB];
-            let steering = input.steering();
-            #(angles[#slots] = steering.start[#js];)*
+            let angles = input.start_angles([0.0; NB], &STEERING_SLOTS);
             #coordinate
         }
     } else {
@@ -708,7 +623,6 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
         /// directions, the PI loop's state). `initial_state` makes the first.
         pub type State = #sim::State<#f, K, NA, #nc, NB>;
 
-        #steering_items
 
         #input_items
 
@@ -719,7 +633,7 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
         #[must_use]
         pub fn initial_state(p: &Params, pose: [#f; 3], eta: [#f; K], input: &Input) -> State {
             #initial_angles
-            #sim::initial_state(robot(p), input.drive(1.0), #sim::Initial { pose, eta, angles })
+            #sim::initial_state(robot(p), #initial_drive, #sim::Initial { pose, eta, angles })
         }
 
         /// Advances `s` by `dt` seconds under `input`: one classical RK4 step

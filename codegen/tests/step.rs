@@ -143,9 +143,9 @@ fn a_steered_robot_steps_with_its_angles() {
         "pub const NB: usize = 1;",
         "pub const NS: usize = 1;",
         "pub const STEERING: [&str; NS] = [\"beta_front\"];",
-        "pub struct Steering {",
+        "pub const STEERING_SLOTS: [usize; NS] = [0];",
+        "pub type Input = chassis_sim::SteeredStepInput<f64, NA, NC, NS>;",
         "const STEERED: bool = true;",
-        "Setpoint {\n        setpoint: [f64; NC],",
     ] {
         assert!(code.contains(item), "missing `{item}` in\n{code}");
     }

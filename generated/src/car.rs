@@ -1087,88 +1087,18 @@ pub const NS: usize = 1;
 /// The independent steering angles, in `Steering` order.
 pub const STEERING: [&str; NS] = ["beta_front_right"];
 
+/// Each independent steering angle's slot in the angle states
+/// (`ANGLE_NAMES`).
+pub const STEERING_SLOTS: [usize; NS] = [0];
+
 /// The independent steering angles (rad, `STEERING` order) at a
-/// step's start and end, linear in between: steering is a
-/// prescribed input.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Steering {
-    pub start: [f64; NS],
-    pub end: [f64; NS],
-}
+/// step's start and end, linear in between.
+pub type Steering = chassis_sim::Steering<f64, NS>;
 
-/// What drives the robot during one step.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Input {
-    /// Open loop: each actuated wheel's traction force in N at the
-    /// step's start and at its end, linear in between (a
-    /// piecewise-linear force whose knots fall on step boundaries is
-    /// reproduced exactly). The integrators hold.
-    Forces {
-        /// Forces at the start of the step.
-        start: [f64; NA],
-        /// Forces at the end of the step.
-        end: [f64; NA],
-        /// The steering over the step.
-        steering: Steering,
-    },
-    /// Closed loop: the PI loop tracks this constant setpoint (the
-    /// mobility velocities `eta` for `loop = body`, the rim speeds in
-    /// m/s for `loop = wheels`).
-    Setpoint {
-        setpoint: [f64; NC],
-        /// The steering over the step.
-        steering: Steering,
-    },
-}
-
-impl Input {
-    /// The stepping algorithm's drive over a step of `dt` seconds.
-    #[must_use]
-    pub fn drive(
-        &self,
-        dt: f64,
-    ) -> chassis_sim::Drive<chassis_sim::SteeredRamp<f64, NA, NB>, f64, K, NC> {
-        let steering = self.steering();
-        let mut rates = [0.0; NB];
-        rates[0] = (steering.end[0] - steering.start[0]) / dt;
-        match *self {
-            Input::Forces { start, end, .. } => {
-                chassis_sim::Drive {
-                    inputs: chassis_sim::SteeredRamp {
-                        forces: chassis_sim::Ramp {
-                            start,
-                            end,
-                            duration: dt,
-                        },
-                        steering: rates,
-                    },
-                    control: chassis_sim::Control::Open,
-                }
-            }
-            Input::Setpoint { setpoint, .. } => {
-                chassis_sim::Drive {
-                    inputs: chassis_sim::SteeredRamp {
-                        forces: chassis_sim::Ramp {
-                            start: [0.0; NA],
-                            end: [0.0; NA],
-                            duration: dt,
-                        },
-                        steering: rates,
-                    },
-                    control: chassis_sim::Control::Setpoint(setpoint),
-                }
-            }
-        }
-    }
-    /// The steering over the step.
-    #[must_use]
-    pub fn steering(&self) -> Steering {
-        match *self {
-            Input::Forces { steering, .. } => steering,
-            Input::Setpoint { steering, .. } => steering,
-        }
-    }
-}
+/// What drives the robot during one step: forces or the PI loop's
+/// setpoint, with the steering over the step
+/// (`chassis_sim::SteeredStepInput`).
+pub type Input = chassis_sim::SteeredStepInput<f64, NA, NC, NS>;
 
 /// The state at `pose` moving with the mobility velocities `eta`, the
 /// wheels' angles and the integrators at 0, in the mode the simulator
@@ -1176,13 +1106,11 @@ impl Input {
 /// at rest sticks unless holding it needs more than static friction.
 #[must_use]
 pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -> State {
-    let mut angles = [0.0; NB];
-    let steering = input.steering();
-    angles[0] = steering.start[0];
+    let angles = input.start_angles([0.0; NB], &STEERING_SLOTS);
     let angles = coordination_start(p, &angles);
     chassis_sim::initial_state(
         robot(p),
-        input.drive(1.0),
+        input.drive(1.0, &STEERING_SLOTS),
         chassis_sim::Initial {
             pose,
             eta,
@@ -1205,14 +1133,13 @@ pub fn step(
     dt: f64,
 ) -> Result<(), chassis_sim::Error<f64>> {
     let mut next = *s;
-    let steering = input.steering();
-    next.angles[0] = steering.start[0];
+    next.angles = input.start_angles(next.angles, &STEERING_SLOTS);
     match input {
         Input::Forces { .. } => {
-            chassis_sim::step(robot(p), &mut next, input.drive(dt), dt)
+            chassis_sim::step(robot(p), &mut next, input.drive(dt, &STEERING_SLOTS), dt)
         }
         Input::Setpoint { .. } => {
-            chassis_sim::step(robot(p), &mut next, input.drive(dt), dt)
+            chassis_sim::step(robot(p), &mut next, input.drive(dt, &STEERING_SLOTS), dt)
         }
     }?;
     *s = next;

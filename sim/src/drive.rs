@@ -133,3 +133,95 @@ impl<F: Real, const NA: usize, const NC: usize> StepInput<F, NA, NC> {
         }
     }
 }
+
+/// The independent steering angles (rad) at a step's start and end, linear
+/// in between: steering is a prescribed input.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Steering<F, const NS: usize> {
+    pub start: [F; NS],
+    pub end: [F; NS],
+}
+
+/// One step's input of a robot with `NS` independent steered wheels, as a
+/// generated `step` takes it: [`StepInput`] with the steering over the step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SteeredStepInput<F, const NA: usize, const NC: usize, const NS: usize> {
+    /// Open loop: the traction forces (N) at the step's start and end,
+    /// linear in between; the integrators hold.
+    Forces {
+        start: [F; NA],
+        end: [F; NA],
+        steering: Steering<F, NS>,
+    },
+    /// Closed loop: the PI loop tracks this constant setpoint.
+    Setpoint {
+        setpoint: [F; NC],
+        steering: Steering<F, NS>,
+    },
+}
+
+impl<F: Real, const NA: usize, const NC: usize, const NS: usize> SteeredStepInput<F, NA, NC, NS> {
+    /// The steering over the step.
+    #[inline(always)]
+    pub fn steering(&self) -> Steering<F, NS> {
+        match *self {
+            SteeredStepInput::Forces { steering, .. } => steering,
+            SteeredStepInput::Setpoint { steering, .. } => steering,
+        }
+    }
+
+    /// `angles` with the independent steered wheels' angles, in their
+    /// `slots` of the angle states, at the step's start.
+    #[inline(always)]
+    pub fn start_angles<const NB: usize>(
+        &self,
+        mut angles: [F; NB],
+        slots: &[usize; NS],
+    ) -> [F; NB] {
+        let start = self.steering().start;
+        for (j, &slot) in slots.iter().enumerate() {
+            angles[slot] = start[j];
+        }
+        angles
+    }
+
+    /// The drive over a step of `dt` seconds, the steering rates in the
+    /// independent wheels' `slots` of the angle states.
+    #[inline(always)]
+    pub fn drive<const K: usize, const NB: usize>(
+        &self,
+        dt: F,
+        slots: &[usize; NS],
+    ) -> Drive<SteeredRamp<F, NA, NB>, F, K, NC> {
+        let steering = self.steering();
+        let mut rates = [F::ZERO; NB];
+        for (j, &slot) in slots.iter().enumerate() {
+            rates[slot] = (steering.end[j] - steering.start[j]) / dt;
+        }
+        let (forces, control) = match *self {
+            SteeredStepInput::Forces { start, end, .. } => (
+                Ramp {
+                    start,
+                    end,
+                    duration: dt,
+                },
+                Control::Open,
+            ),
+            SteeredStepInput::Setpoint { setpoint, .. } => (
+                Ramp {
+                    start: [F::ZERO; NA],
+                    end: [F::ZERO; NA],
+                    duration: dt,
+                },
+                Control::Setpoint(setpoint),
+            ),
+        };
+        Drive {
+            inputs: SteeredRamp {
+                forces,
+                steering: rates,
+            },
+            control,
+        }
+    }
+}

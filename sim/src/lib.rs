@@ -101,7 +101,7 @@ pub mod robot;
 pub mod state;
 pub mod stepper;
 
-pub use drive::{Control, Drive, Inputs, Ramp, SteeredRamp, StepInput};
+pub use drive::{Control, Drive, Inputs, Ramp, SteeredRamp, SteeredStepInput, Steering, StepInput};
 pub use error::Error;
 pub use event::{Event, EventKind};
 pub use friction::{FrictionError, FrictionLaw};
