@@ -7,13 +7,14 @@
 
 use crate::catalogue::{reference_for, Reference};
 use crate::checks::{
-    constraint_consistency, deterministic_codegen, deterministic_derivation, discrete_matches,
-    dynamics_match, dynamics_matches, forward_inverse_roundtrip, forward_kinematics_matches,
-    friction_dissipates, generated_dynamics_jacobians, generated_kinematic_jacobians,
+    car_params, car_reference_checks, constraint_consistency, deterministic_codegen,
+    deterministic_derivation, discrete_matches, dynamics_match, dynamics_matches,
+    forward_inverse_roundtrip, forward_kinematics_matches, friction_dissipates,
+    generated_dynamics_jacobians, generated_kinematic_jacobians, generated_turn_agrees,
     inverse_kinematics_matches, kinematic_model_matches, linearisation_matches,
     matches_reference_constraints, paper_implementations_agree, paper_params,
     residual_along_trajectory, shipped_step_agreement, velocity_motion_model_matches, CheckResult,
-    DIFFERENCE_TOLERANCE, KINEMATIC_TOLERANCE,
+    CAR_ROBOT, DIFFERENCE_TOLERANCE, KINEMATIC_TOLERANCE,
 };
 use crate::points::{configurations, Rng, Values};
 use model_dsl::model::LoopKind;
@@ -98,6 +99,11 @@ pub fn check_source(origin: &str, source: &str) -> Vec<CheckResult> {
         if let Ok(runtime) = Runtime::new(&model, &BTreeMap::new()) {
             results.extend(shipped_step_agreement(source, &runtime));
             results.extend(generated_dynamics_jacobians(source, &runtime, &mut rng));
+            if derivation.robot == CAR_ROBOT {
+                if let Ok(reference) = car_params(&runtime) {
+                    results.extend(generated_turn_agrees(source, &runtime, &reference));
+                }
+            }
         }
     }
     results.push(deterministic_derivation(source));
@@ -106,9 +112,9 @@ pub fn check_source(origin: &str, source: &str) -> Vec<CheckResult> {
 }
 
 /// Whether `model` has dynamics that chassis simulates: a `body` and a wheel
-/// set [`dynamics::check_supported`] accepts. The shipped car and tricycle
-/// carry `body`, `friction` and `controller` values while steered dynamics
-/// are not supported, which is no failure of these checks.
+/// set [`dynamics::check_supported`] accepts (every wheel set but an
+/// actuated castor, steered robots included: conventions.md, "Dynamics of
+/// steered and castor robots").
 fn has_dynamics(model: &Model) -> bool {
     model.body.is_some() && dynamics::check_supported(model).is_ok()
 }
@@ -155,6 +161,9 @@ pub fn check_model(model: &Model, derivation: &Derivation) -> Vec<CheckResult> {
                 results.extend(dynamic_checks(&runtime, reference.as_ref(), &mut rng));
                 if name == PAPER_ROBOT {
                     results.extend(paper_agreement(&runtime));
+                }
+                if name == CAR_ROBOT {
+                    results.extend(car_checks(&runtime, &mut rng));
                 }
             }
             Err(e) => results.push(CheckResult::failed(
@@ -239,6 +248,21 @@ fn paper_agreement(runtime: &Runtime) -> Vec<CheckResult> {
         Ok((generated, reference)) => paper_implementations_agree(runtime, &generated, &reference),
         Err(e) => vec![CheckResult::failed(
             "agreement",
+            &runtime.derivation.robot,
+            0.0,
+            e,
+        )],
+    }
+}
+
+/// The derived steered dynamics against the hand-written bicycle model
+/// ([`crate::checks::car_reference_checks`]), with the parameters of the
+/// model under test.
+fn car_checks(runtime: &Runtime, rng: &mut Rng) -> Vec<CheckResult> {
+    match car_params(runtime) {
+        Ok(reference) => car_reference_checks(runtime, &reference, rng),
+        Err(e) => vec![CheckResult::failed(
+            "reference-dynamics",
             &runtime.derivation.robot,
             0.0,
             e,

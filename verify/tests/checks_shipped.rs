@@ -63,10 +63,12 @@ fn each_model_gets_the_checks_that_apply_to_it() {
     // delta_s = 0 robots have forward kinematics; the tricycle has none.
     assert!(checks_of("Omni3").contains(&"reference-forward-kinematics"));
     assert!(!checks_of("Tricycle").contains(&"forward-inverse-roundtrip"));
-    // Only the paper's robot has reference dynamics.
+    // The paper's robot and the car have reference dynamics.
     assert!(checks_of("PaperDiffDrive").contains(&"reference-dynamics"));
-    // Models without a reference get the consistency, the Jacobian, the
-    // simulation and both determinism checks.
+    // The car has no kinematic reference in the catalogue: it gets the
+    // consistency, the Jacobian, the simulation and both determinism checks,
+    // and the bicycle model's (verify::checks::car_reference_checks) with
+    // the generated step's turn.
     assert_eq!(
         checks_of("Car"),
         [
@@ -76,8 +78,13 @@ fn each_model_gets_the_checks_that_apply_to_it() {
             "trajectory-residual/open-loop",
             "trajectory-residual/closed-loop",
             "friction-dissipates",
+            "reference-body-velocity",
+            "reference-dynamics",
+            "reference-dynamics/friction",
+            "agreement/turn/evaluator-vs-reference",
             "jacobian/generated-kinematic",
             "jacobian/generated-discrete",
+            "agreement/turn/generated-vs-reference",
             "deterministic-derivation",
             "deterministic-codegen"
         ]

@@ -8,6 +8,7 @@
 //! compared entry is within `tolerance * scale` (`approx::abs_diff_eq`).
 
 mod agreement;
+mod car;
 mod determinism;
 mod generated_jacobians;
 mod jacobians;
@@ -20,6 +21,12 @@ pub use agreement::{
     evaluator_trajectory, generated_agrees, paper_implementations_agree, paper_params,
     reference_agrees, PaperExperiment, CLOSED_LOOP_REFERENCE_TOLERANCE, DT, GENERATED_TOLERANCE,
     REFERENCE_TOLERANCE,
+};
+pub use car::{
+    body_velocity_matches, car_params, car_reference_checks, evaluator_turn_agrees,
+    evaluator_turn_agrees_at, generated_turn_agrees, generated_turn_agrees_with, rates_match,
+    turn_angle, CAR_POINTS, CAR_ROBOT, CAR_TOLERANCE, MAX_DELTA, MIN_ROLLING_SPEED, TURN,
+    TURN_DURATION, TURN_FORCES, TURN_TOLERANCE,
 };
 pub use determinism::{deterministic_codegen, deterministic_derivation};
 pub use generated_jacobians::{generated_dynamics_jacobians, generated_kinematic_jacobians};

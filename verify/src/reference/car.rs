@@ -421,3 +421,18 @@ pub fn front_wheel_angles(p: &Params, delta: f64) -> [f64; 2] {
         left + std::f64::consts::FRAC_PI_3,
     ]
 }
+
+/// The rates `[beta_front_right_dot, beta_front_left_dot]` of the front
+/// wheels' angles ([`front_wheel_angles`]) while the bicycle's angle moves
+/// at `delta_dot`: from `tan(delta_wheel) = L tan(delta) / (L +- w
+/// tan(delta))`, `d delta_wheel / d delta = L^2 / ((L cos(delta) +- w
+/// sin(delta))^2 + L^2 sin^2(delta))` (`+` the right wheel, `-` the left).
+pub fn front_wheel_rates(p: &Params, delta: f64, delta_dot: f64) -> [f64; 2] {
+    let (s, c) = delta.sin_cos();
+    let (l, w) = (p.wheelbase, p.half_track);
+    let rate = |side: f64| {
+        let across = l * c + side * w * s;
+        l * l / (across * across + (l * s).powi(2)) * delta_dot
+    };
+    [rate(1.0), rate(-1.0)]
+}
