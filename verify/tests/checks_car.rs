@@ -180,3 +180,37 @@ fn the_front_wheel_rates_are_the_derivatives_of_their_angles() {
         assert!((back - delta).abs() < 1e-14);
     }
 }
+
+#[test]
+fn the_shipped_steered_steps_agree_with_the_evaluator_through_a_turn() {
+    // verify::checks::shipped_step_agreement steers the car and the
+    // tricycle through both runs and compares their angle states, the car's
+    // coordinated front left wheel included.
+    const TRICYCLE: &str = include_str!("../../models/tricycle.chassis");
+    for (source, angles) in [
+        (CAR, "beta_front_right, beta_front_left"),
+        (TRICYCLE, "beta_front"),
+    ] {
+        let model = model_dsl::parse_str(source).unwrap();
+        let runtime = Runtime::new(&model, &BTreeMap::new()).unwrap();
+        let results = verify::checks::shipped_step_agreement(source, &runtime);
+        show(&results);
+        let names: Vec<&str> = results.iter().map(|r| r.check.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "agreement/shipped-forces/generated-vs-evaluator",
+                "agreement/shipped-setpoint/generated-vs-evaluator",
+            ]
+        );
+        for r in &results {
+            assert!(r.passed, "{r:?}");
+            assert!(r.detail.contains(angles), "{r:?}");
+        }
+        // A model edited away from the checked-in code gets no comparison.
+        let edited = source.replace("mu_v = 0.2", "mu_v = 0.25");
+        let model = model_dsl::parse_str(&edited).unwrap();
+        let runtime = Runtime::new(&model, &BTreeMap::new()).unwrap();
+        assert!(verify::checks::shipped_step_agreement(&edited, &runtime).is_empty());
+    }
+}

@@ -84,11 +84,19 @@ fn each_model_gets_the_checks_that_apply_to_it() {
             "agreement/turn/evaluator-vs-reference",
             "jacobian/generated-kinematic",
             "jacobian/generated-discrete",
+            "agreement/shipped-forces/generated-vs-evaluator",
+            "agreement/shipped-setpoint/generated-vs-evaluator",
             "agreement/turn/generated-vs-reference",
             "deterministic-derivation",
             "deterministic-codegen"
         ]
     );
+    // The tricycle's checked-in step is raced against the evaluator, steered.
+    let tricycle = checks_of("Tricycle");
+    for run in ["forces", "setpoint"] {
+        let check = format!("agreement/shipped-{run}/generated-vs-evaluator");
+        assert!(tricycle.contains(&check.as_str()), "{tricycle:?}");
+    }
     // Models with a body, friction and a controller are simulated.
     let paper = checks_of("DiffDriveWithCastor");
     for check in [

@@ -157,12 +157,16 @@ pub(crate) struct Observed {
     pub eta: Vec<f64>,
     pub wheel_angle: Vec<f64>,
     pub stuck: Vec<bool>,
+    /// The steered and castor wheels' angles (`Names::angles`); empty for a
+    /// robot without.
+    pub angles: Vec<f64>,
 }
 
 /// The paper robot's mobility velocities and actuated wheels, in order.
 const PAPER_NAMES: Names = Names {
     eta: &["v", "omega"],
     wheels: &["right", "left"],
+    angles: &[],
 };
 
 /// The names a comparison reports entries by: the mobility velocities and
@@ -170,6 +174,9 @@ const PAPER_NAMES: Names = Names {
 pub(crate) struct Names<'a> {
     pub eta: &'a [&'a str],
     pub wheels: &'a [&'a str],
+    /// The angle states (`beta_<wheel>`), compared with the evaluator's
+    /// `Sample::angles`.
+    pub angles: &'a [&'a str],
 }
 
 /// Steps an implementation between the samples of `trajectory` (`advance`
@@ -214,10 +221,19 @@ pub(crate) fn compare_along(
                 &format!("stuck[{wheel}]"),
             );
         }
+        for (i, name) in names.angles.iter().enumerate() {
+            let expected = b.angles.get(i).copied().unwrap_or(f64::NAN);
+            entry(got.angles[i], expected, name);
+        }
     }
+    let angles = if names.angles.is_empty() {
+        String::new()
+    } else {
+        format!(", {}", names.angles.join(", "))
+    };
     let detail = format!(
-        "{what} against the evaluator, RK4 at dt = {DT:e}: pose, {}, wheel angles and stuck \
-         flags at {} samples, relative to max(1, |evaluator|)",
+        "{what} against the evaluator, RK4 at dt = {DT:e}: pose, {}, wheel angles{angles} and \
+         stuck flags at {} samples, relative to max(1, |evaluator|)",
         names.eta.join(", "),
         samples.len().saturating_sub(1)
     );
@@ -252,6 +268,7 @@ pub fn generated_agrees(
                 eta: s.eta.to_vec(),
                 wheel_angle: s.wheel_angle.to_vec(),
                 stuck: s.stuck.to_vec(),
+                angles: Vec::new(),
             })
         },
     )
@@ -280,6 +297,7 @@ pub fn reference_agrees(
                 eta: vec![s.v, s.omega],
                 wheel_angle: vec![s.theta_right, s.theta_left],
                 stuck: vec![s.stuck_right, s.stuck_left],
+                angles: Vec::new(),
             })
         },
     )

@@ -9,6 +9,14 @@
 //!   rad/s) of alternating sign, far enough to saturate, and for
 //!   `loop = wheels` to slide along the force limit.
 //!
+//! A steered robot (the car, the tricycle) steers its independent wheel
+//! through both runs, from straight ahead (`beta = pi/2 - alpha`,
+//! conventions.md) into a left turn, held, across to the right and back
+//! ([`STEER`]), the profile given to the evaluator as knots and to the
+//! generated step as its `Steering` at each step's start and end; the
+//! comparison then covers every angle state too, coordinated ones included
+//! (conventions.md, "Dynamics of steered and castor robots").
+//!
 //! A check applies only to the model its module was emitted from: the
 //! source must emit the checked-in file byte for byte, so a perturbed or
 //! user-edited model is not compared with code generated from another.
@@ -17,10 +25,48 @@ use super::agreement::{compare_along, Names, Observed, DT, GENERATED_TOLERANCE};
 use super::CheckResult;
 use model_dsl::model::LoopKind;
 use model_dsl::runtime::Runtime;
-use model_dsl::sim::{simulate, Drive, InitialState, Integrator, Scenario, SimConfig, Trajectory};
+use model_dsl::sim::{
+    simulate, Angles, Drive, InitialState, Integrator, Scenario, SimConfig, Trajectory,
+};
+use std::collections::BTreeMap;
 
 /// Simulated seconds of each run.
 const DURATION: f64 = 2.0;
+
+/// A steered robot's independent angle in both runs, as offsets `(t, beta -
+/// straight)` [s, rad] from straight ahead, linear between the knots (all on
+/// step ends): 0.4 rad (23 degrees) to the left, held, 0.3 rad to the right,
+/// straight again.
+pub const STEER: [(f64, f64); 5] = [(0.0, 0.0), (0.5, 0.4), (1.0, 0.4), (1.5, -0.3), (2.0, 0.0)];
+
+/// The independent angle at `t` of [`STEER`] from `straight`.
+fn steer(straight: f64, t: f64) -> f64 {
+    let i = STEER
+        .windows(2)
+        .position(|k| t <= k[1].0)
+        .unwrap_or(STEER.len() - 2);
+    let ((t0, b0), (t1, b1)) = (STEER[i], STEER[i + 1]);
+    straight + b0 + (b1 - b0) * ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)
+}
+
+/// The angle `pi/2 - alpha` that puts the wheel of the angle state `angle`
+/// (`beta_<wheel>`) of the model in `source` straight ahead.
+fn straight_ahead(source: &str, angle: &str) -> Result<f64, String> {
+    let model = model_dsl::parse_str(source).map_err(|e| e.render("model"))?;
+    let values = model
+        .values(&BTreeMap::new())
+        .map_err(|e| format!("the parameters do not evaluate: {e}"))?;
+    let wheel = model
+        .wheels
+        .iter()
+        .find(|w| format!("beta_{}", w.name) == angle)
+        .ok_or_else(|| format!("the model has no wheel for `{angle}`"))?;
+    let alpha = wheel
+        .alpha
+        .eval(&|name| values.get(name).copied())
+        .map_err(|e| format!("`alpha` of `{}` does not evaluate: {e:?}", wheel.name))?;
+    Ok(std::f64::consts::FRAC_PI_2 - alpha)
+}
 
 /// The two runs.
 #[derive(Clone, Copy, Debug)]
@@ -56,8 +102,8 @@ impl Run {
         }
     }
 
-    /// The evaluator's run on `runtime`.
-    fn trajectory(self, runtime: &Runtime) -> Result<Trajectory, String> {
+    /// The evaluator's run on `runtime` with the steering `angles`.
+    fn trajectory(self, runtime: &Runtime, angles: Angles) -> Result<Trajectory, String> {
         let wheels = runtime.dynamics.wheels.len();
         let drive = match self {
             Run::Forces => Drive::OpenLoop(
@@ -84,7 +130,7 @@ impl Run {
             drive,
             friction: runtime.friction.clone(),
             initial: InitialState::default(),
-            angles: Default::default(),
+            angles,
         };
         let config = SimConfig {
             duration: DURATION,
@@ -110,7 +156,10 @@ pub(crate) fn emitted_from(source: &str, robot: &str, stem: &str, checked_in: &s
 }
 
 macro_rules! shipped {
-    ($($stem:literal => $module:ident),* $(,)?) => {
+    (
+        unsteered { $($stem:literal => $module:ident),* $(,)? }
+        steered { $($steered_stem:literal => $steered:ident),* $(,)? }
+    ) => {
         /// `agreement/shipped-<run>/generated-vs-evaluator` for the runs of
         /// the module docs, when `source` (the model behind `runtime`) is a
         /// shipped model whose generated module is checked in; none for any
@@ -124,13 +173,14 @@ macro_rules! shipped {
                     let names = Names {
                         eta: &module::ETA_NAMES,
                         wheels: &module::ACTUATED_WHEELS,
+                        angles: &module::ANGLE_NAMES,
                     };
                     let what = concat!("generated::", stringify!($module), "::step");
                     return [Run::Forces, Run::Setpoint]
                         .into_iter()
                         .map(|run| {
                             let check = format!("agreement/shipped-{}/generated-vs-evaluator", run.name());
-                            let trajectory = match run.trajectory(runtime) {
+                            let trajectory = match run.trajectory(runtime, Angles::default()) {
                                 Ok(t) => t,
                                 Err(e) => return CheckResult::failed(&check, robot, GENERATED_TOLERANCE, e),
                             };
@@ -150,6 +200,76 @@ macro_rules! shipped {
                                     eta: s.eta.to_vec(),
                                     wheel_angle: s.wheel_angle.to_vec(),
                                     stuck: s.stuck.to_vec(),
+                                    angles: s.angles.to_vec(),
+                                })
+                            })
+                        })
+                        .collect();
+                }
+            )*
+            $(
+                let checked_in = include_str!(concat!("../../../generated/src/", $steered_stem, ".rs"));
+                if emitted_from(source, robot, $steered_stem, checked_in) {
+                    use generated::$steered as module;
+                    let names = Names {
+                        eta: &module::ETA_NAMES,
+                        wheels: &module::ACTUATED_WHEELS,
+                        angles: &module::ANGLE_NAMES,
+                    };
+                    let what = concat!("generated::", stringify!($steered), "::step");
+                    let straight: Result<[f64; module::NS], String> = module::STEERING
+                        .iter()
+                        .map(|angle| straight_ahead(source, angle))
+                        .collect::<Result<Vec<f64>, String>>()
+                        .map(|v| std::array::from_fn(|i| v[i]));
+                    let angles = straight.clone().map(|straight| Angles {
+                        initial: Vec::new(),
+                        steering: module::ANGLE_NAMES
+                            .iter()
+                            .map(|name| match module::STEERING.iter().position(|s| s == name) {
+                                Some(j) => STEER.iter().map(|&(t, _)| (t, steer(straight[j], t))).collect(),
+                                None => Vec::new(),
+                            })
+                            .collect(),
+                    });
+                    return [Run::Forces, Run::Setpoint]
+                        .into_iter()
+                        .map(|run| {
+                            let check = format!("agreement/shipped-{}/generated-vs-evaluator", run.name());
+                            let (straight, angles) = match (&straight, &angles) {
+                                (Ok(s), Ok(a)) => (*s, a.clone()),
+                                (Err(e), _) | (_, Err(e)) => {
+                                    return CheckResult::failed(&check, robot, GENERATED_TOLERANCE, e.clone())
+                                }
+                            };
+                            let trajectory = match run.trajectory(runtime, angles) {
+                                Ok(t) => t,
+                                Err(e) => return CheckResult::failed(&check, robot, GENERATED_TOLERANCE, e),
+                            };
+                            let steering = |t0: f64, t1: f64| module::Steering {
+                                start: std::array::from_fn(|j| steer(straight[j], t0)),
+                                end: std::array::from_fn(|j| steer(straight[j], t1)),
+                            };
+                            let input = |t0: f64, t1: f64| match run {
+                                Run::Forces => {
+                                    let f = std::array::from_fn(|i| Run::force(runtime, i));
+                                    module::Input::Forces { start: f, end: f, steering: steering(t0, t1) }
+                                }
+                                Run::Setpoint => module::Input::Setpoint {
+                                    setpoint: std::array::from_fn(Run::setpoint),
+                                    steering: steering(t0, t1),
+                                },
+                            };
+                            let p = module::Params::default();
+                            let mut s = module::initial_state(&p, [0.0; 3], [0.0; module::K], &input(0.0, DT));
+                            compare_along((&check, robot), GENERATED_TOLERANCE, &trajectory, (what, &names), |t0, t1| {
+                                module::step(&p, &mut s, &input(t0, t1), t1 - t0).map_err(|e| e.to_string())?;
+                                Ok(Observed {
+                                    pose: s.pose,
+                                    eta: s.eta.to_vec(),
+                                    wheel_angle: s.wheel_angle.to_vec(),
+                                    stuck: s.stuck.to_vec(),
+                                    angles: s.angles.to_vec(),
                                 })
                             })
                         })
@@ -162,8 +282,14 @@ macro_rules! shipped {
 }
 
 shipped! {
-    "paper_diff_drive" => paper_diff_drive,
-    "paper_diff_drive_castor" => paper_diff_drive_castor,
-    "omni3" => omni3,
-    "mecanum4" => mecanum4,
+    unsteered {
+        "paper_diff_drive" => paper_diff_drive,
+        "paper_diff_drive_castor" => paper_diff_drive_castor,
+        "omni3" => omni3,
+        "mecanum4" => mecanum4,
+    }
+    steered {
+        "car" => car,
+        "tricycle" => tricycle,
+    }
 }
