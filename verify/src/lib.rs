@@ -13,7 +13,10 @@
 //! step of the paper's robot with friction and its PI loop;
 //! [`reference::car`] is the bicycle-type model of a rear-wheel-drive car
 //! with its longitudinal dynamics, friction and stiction, in plain `f64`
-//! arguments, for the checks of the derived steered dynamics.
+//! arguments, for the checks of the derived steered dynamics
+//! ([`checks::car_reference_checks`], [`checks::generated_turn_agrees`]:
+//! `reference-body-velocity`, `reference-dynamics[/friction]`,
+//! `agreement/turn/{evaluator,generated}-vs-reference` in `chassis verify`).
 //!
 //! ```
 //! use nalgebra::{Vector2, Vector5};
