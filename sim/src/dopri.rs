@@ -92,11 +92,11 @@ pub(crate) fn dopri_step<
 ) -> (Reduced<F, K, NA, NC, NB>, F) {
     let mut k = [Reduced::ZERO; 7];
     for s in 0..7 {
-        let tmp = y.combine(&k, |y, ks| y + h * weighted(&A[s], &ks, s));
+        let tmp = y.combine(&k, sizes, |y, ks| y + h * weighted(&A[s], &ks, s));
         k[s] = f.at(t + F::of(C[s]) * h, &tmp);
     }
-    let out = y.combine(&k, |y, ks| y + h * weighted(&B, &ks, 7));
-    let err = Reduced::ZERO.combine(&k, |_, ks| h * weighted(&E, &ks, 7));
+    let out = y.combine(&k, sizes, |y, ks| y + h * weighted(&B, &ks, 7));
+    let err = Reduced::ZERO.combine(&k, sizes, |_, ks| h * weighted(&E, &ks, 7));
     let mut sum = -F::ZERO;
     let mut count = 0usize;
     err.active(sizes, |e, part, i| {

@@ -658,7 +658,7 @@ where
     /// The steering rates at `t`.
     #[inline(always)]
     fn steering(&self, t: F) -> [F; NB] {
-        if NB == 0 {
+        if self.plant.angles() == 0 {
             [F::ZERO; NB]
         } else {
             self.drive.inputs.steering(t)
@@ -901,7 +901,7 @@ where
         for i in 0..self.n() {
             rate.theta[i] = p.rim[i] / self.radius[i];
         }
-        if NB > 0 {
+        if self.plant.angles() > 0 {
             rate.angles = self.plant.angle_rates(&p.eta, &y.angles, &steering);
         }
         if self.closed_loop() {
@@ -979,7 +979,7 @@ where
     /// root nearest the angle they had.
     #[inline(always)]
     pub fn coordinate(&self, angles: &mut [F; NB], t: F) -> Result<(), Error<F>> {
-        if NB == 0 || !self.kinds.contains(&AngleKind::Coordinated) {
+        if self.plant.angles() == 0 || !self.kinds.contains(&AngleKind::Coordinated) {
             return Ok(());
         }
         self.newton(angles, t)

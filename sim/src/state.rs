@@ -84,54 +84,46 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
         integral: [F::ZERO; NC],
     };
 
-    /// `self + a k`, entry by entry.
+    /// `self + a k`, entry by entry, over the entries `sizes` integrates.
     #[inline(always)]
-    pub fn plus(&self, a: F, k: &Self) -> Self {
-        let mut out = *self;
-        out.each_mut(k, |o, k| *o += a * k);
-        out
+    pub fn plus(&self, a: F, k: &Self, sizes: Sizes) -> Self {
+        self.combine(&[*k], sizes, |y, [k]| y + a * k)
     }
 
-    /// `f(entry of self, entries of the stages)` for each entry.
+    /// `f(entry of self, entries of the stages)` for each entry `sizes`
+    /// integrates; the others keep `self`'s. Where the sizes are bounds (the
+    /// evaluator's plant), the entries past a robot's own sizes are skipped:
+    /// their rates are 0, so `f` would hand them on unchanged.
     #[inline(always)]
-    pub fn combine<const S: usize>(&self, stages: &[Self; S], f: impl Fn(F, [F; S]) -> F) -> Self {
+    pub fn combine<const S: usize>(
+        &self,
+        stages: &[Self; S],
+        sizes: Sizes,
+        f: impl Fn(F, [F; S]) -> F,
+    ) -> Self {
         let mut out = *self;
         for i in 0..K {
-            out.z[i] = f(self.z[i], stages.map(|s| s.z[i]));
+            out.z[i] = f(self.z[i], core::array::from_fn(|j| stages[j].z[i]));
         }
         for i in 0..3 {
-            out.pose[i] = f(self.pose[i], stages.map(|s| s.pose[i]));
+            out.pose[i] = f(self.pose[i], core::array::from_fn(|j| stages[j].pose[i]));
         }
-        for i in 0..NA {
-            out.theta[i] = f(self.theta[i], stages.map(|s| s.theta[i]));
+        for i in 0..sizes.n.min(NA) {
+            out.theta[i] = f(self.theta[i], core::array::from_fn(|j| stages[j].theta[i]));
         }
-        for i in 0..NB {
-            out.angles[i] = f(self.angles[i], stages.map(|s| s.angles[i]));
+        for i in 0..sizes.angles.min(NB) {
+            out.angles[i] = f(
+                self.angles[i],
+                core::array::from_fn(|j| stages[j].angles[i]),
+            );
         }
-        for i in 0..NC {
-            out.integral[i] = f(self.integral[i], stages.map(|s| s.integral[i]));
+        for i in 0..sizes.channels.min(NC) {
+            out.integral[i] = f(
+                self.integral[i],
+                core::array::from_fn(|j| stages[j].integral[i]),
+            );
         }
         out
-    }
-
-    /// Applies `f` to each entry of `self` with the matching one of `other`.
-    #[inline(always)]
-    pub fn each_mut(&mut self, other: &Self, mut f: impl FnMut(&mut F, F)) {
-        for (o, &k) in self.z.iter_mut().zip(&other.z) {
-            f(o, k);
-        }
-        for (o, &k) in self.pose.iter_mut().zip(&other.pose) {
-            f(o, k);
-        }
-        for (o, &k) in self.theta.iter_mut().zip(&other.theta) {
-            f(o, k);
-        }
-        for (o, &k) in self.angles.iter_mut().zip(&other.angles) {
-            f(o, k);
-        }
-        for (o, &k) in self.integral.iter_mut().zip(&other.integral) {
-            f(o, k);
-        }
     }
 
     /// The integrated entries in the order `[pose, z, theta, angles,
