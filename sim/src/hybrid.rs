@@ -386,6 +386,24 @@ where
         }
     }
 
+    /// The entries an integrator's stages combine: [`System::sizes`] where
+    /// the plant's sizes are bounds (the rest are 0 and stay so), every
+    /// entry otherwise, so that a plant of fixed sizes keeps loops of
+    /// constant length.
+    #[inline(always)]
+    pub fn combined(&self, mode: &Mode<F, K, NA, NC>) -> Sizes {
+        if P::BOUNDED {
+            self.sizes(mode)
+        } else {
+            Sizes {
+                m: K,
+                n: NA,
+                angles: NB,
+                channels: NC,
+            }
+        }
+    }
+
     /// The rim speeds `force_map^T eta` at `angles`, exactly 0 for the
     /// `stuck` wheels.
     #[inline(always)]

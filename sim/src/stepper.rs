@@ -634,7 +634,7 @@ where
 {
     let f = InMode::<FREE, _, _, _, K, NA, NC, NB> { system, mode };
     match integrator {
-        Integrator::Rk4 { .. } => rk4_step(&f, t, y, tau, system.sizes(mode)),
+        Integrator::Rk4 { .. } => rk4_step(&f, t, y, tau, system.combined(mode)),
         Integrator::DormandPrince { rtol, atol } => {
             dopri_step(&f, t, y, tau, rtol, atol, system.sizes(mode)).0
         }
@@ -803,7 +803,7 @@ impl<F: Real> Integration<F> {
         match self.integrator {
             Integrator::Rk4 { .. } => {
                 let h = target - t;
-                Ok((h, rk4_step(&f, t, y, h, system.sizes(mode))))
+                Ok((h, rk4_step(&f, t, y, h, system.combined(mode))))
             }
             Integrator::DormandPrince { rtol, atol } => loop {
                 let remaining = target - t;
