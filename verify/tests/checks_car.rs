@@ -4,6 +4,9 @@
 //! `chassis verify`, and fail, naming the place, when the reference's
 //! parameters are wrong.
 
+mod failing;
+
+use failing::assert_fails;
 use model_dsl::runtime::Runtime;
 use std::collections::BTreeMap;
 use verify::checks::{
@@ -71,17 +74,6 @@ fn chassis_verify_runs_the_car_checks() {
             .unwrap_or_else(|| panic!("no `{check}` in {results:?}"));
         assert!(r.passed, "{r:?}");
     }
-}
-
-fn assert_fails(result: &CheckResult, check: &str, place: &str) {
-    assert_eq!(result.check, check);
-    assert!(!result.passed, "{result:?}");
-    assert!(result.max_deviation > result.tolerance, "{result:?}");
-    assert!(
-        result.detail.contains(place),
-        "{place} not in {}",
-        result.detail
-    );
 }
 
 #[test]

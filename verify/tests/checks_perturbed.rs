@@ -2,6 +2,9 @@
 //! or a reference is wrong: a sign flipped in one wheel's rolling row, a
 //! wrong half axle in a reference, a wheel mounted the wrong way round.
 
+mod failing;
+
+use failing::assert_fails;
 use model_dsl::{derive, parse_str, Derivation, Expr};
 use nalgebra::DMatrix;
 use std::collections::BTreeMap;
@@ -11,7 +14,7 @@ use verify::checks::{
     kinematic_model_matches, matches_reference_constraints,
 };
 use verify::points::{configurations, Rng, Values};
-use verify::{check_source, CheckResult};
+use verify::check_source;
 
 const PAPER: &str = include_str!("../../models/paper_diff_drive.chassis");
 const MECANUM: &str = include_str!("../../models/mecanum4.chassis");
@@ -32,17 +35,6 @@ fn flip(derivation: &mut Derivation, row: &str, col: &str) {
     let j = a.cols.iter().position(|c| c == col).unwrap();
     let flipped: Expr = -a.matrix.get(i, j).clone();
     a.matrix.set(i, j, flipped);
-}
-
-fn assert_fails(result: &CheckResult, check: &str, place: &str) {
-    assert_eq!(result.check, check);
-    assert!(!result.passed, "{result:?}");
-    assert!(result.max_deviation > result.tolerance, "{result:?}");
-    assert!(
-        result.detail.contains(place),
-        "{place} not in {}",
-        result.detail
-    );
 }
 
 #[test]
