@@ -9,12 +9,12 @@ use model_dsl::{derive, parse_str, Derivation, Expr};
 use nalgebra::DMatrix;
 use std::collections::BTreeMap;
 use verify::catalogue::reference_for;
+use verify::check_source;
 use verify::checks::{
     constraint_consistency, deterministic_derivation, dynamics_matches, forward_kinematics_matches,
     kinematic_model_matches, matches_reference_constraints,
 };
 use verify::points::{configurations, Rng, Values};
-use verify::check_source;
 
 const PAPER: &str = include_str!("../../models/paper_diff_drive.chassis");
 const MECANUM: &str = include_str!("../../models/mecanum4.chassis");

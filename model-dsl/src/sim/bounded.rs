@@ -279,10 +279,14 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
     }
 
     fn rim_speeds(&self, eta: &[f64; MOBILITY], angles: &[f64; MAX_ANGLES]) -> [f64; MAX_WHEELS] {
+        // The fixed map by reference: a copy at the bounded size would cost
+        // more than the product.
+        let moved;
         let map = if self.steered {
-            self.moving(angles).2
+            moved = self.moving(angles).2;
+            &moved
         } else {
-            self.map
+            &self.map
         };
         let mut rim = [0.0; MAX_WHEELS];
         for (i, v) in rim.iter_mut().enumerate().take(self.n) {
@@ -298,13 +302,14 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
         angles: &[f64; MAX_ANGLES],
         steering: &[f64; MAX_ANGLES],
     ) -> [f64; MOBILITY] {
+        let moved;
         let (mass_inv, map) = if self.steered {
-            let (_, inverse, map) = self.moving(angles);
-            (inverse, map)
+            moved = self.moving(angles);
+            (&moved.1, &moved.2)
         } else {
-            (self.mass_inv, self.map)
+            (&self.mass_inv, &self.map)
         };
-        let general = self.general(eta, net, &map, (angles, steering));
+        let general = self.general(eta, net, map, (angles, steering));
         let mut eta_dot = [0.0; MOBILITY];
         for (j, a) in eta_dot.iter_mut().enumerate().take(self.k) {
             *a = (0..self.k).map(|r| mass_inv[j][r] * general[r]).sum();
