@@ -170,6 +170,15 @@ impl<F: Real, const NA: usize, const NC: usize, const NS: usize> SteeredStepInpu
         }
     }
 
+    /// The forces or the setpoint without the steering.
+    #[inline(always)]
+    pub fn unsteered(&self) -> StepInput<F, NA, NC> {
+        match *self {
+            SteeredStepInput::Forces { start, end, .. } => StepInput::Forces { start, end },
+            SteeredStepInput::Setpoint { setpoint, .. } => StepInput::Setpoint(setpoint),
+        }
+    }
+
     /// `angles` with the independent steered wheels' angles, in their
     /// `slots` of the angle states, at the step's start.
     #[inline(always)]
@@ -198,27 +207,10 @@ impl<F: Real, const NA: usize, const NC: usize, const NS: usize> SteeredStepInpu
         for (j, &slot) in slots.iter().enumerate() {
             rates[slot] = (steering.end[j] - steering.start[j]) / dt;
         }
-        let (forces, control) = match *self {
-            SteeredStepInput::Forces { start, end, .. } => (
-                Ramp {
-                    start,
-                    end,
-                    duration: dt,
-                },
-                Control::Open,
-            ),
-            SteeredStepInput::Setpoint { setpoint, .. } => (
-                Ramp {
-                    start: [F::ZERO; NA],
-                    end: [F::ZERO; NA],
-                    duration: dt,
-                },
-                Control::Setpoint(setpoint),
-            ),
-        };
+        let Drive { inputs, control } = self.unsteered().drive::<K>(dt);
         Drive {
             inputs: SteeredRamp {
-                forces,
+                forces: inputs,
                 steering: rates,
             },
             control,

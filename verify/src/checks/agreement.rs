@@ -162,6 +162,21 @@ pub(crate) struct Observed {
     pub angles: Vec<f64>,
 }
 
+impl Observed {
+    /// What a generated step's state shows.
+    pub(crate) fn of<const K: usize, const NA: usize, const NC: usize, const NB: usize>(
+        s: &chassis_sim::State<f64, K, NA, NC, NB>,
+    ) -> Observed {
+        Observed {
+            pose: s.pose,
+            eta: s.eta.to_vec(),
+            wheel_angle: s.wheel_angle.to_vec(),
+            stuck: s.stuck.to_vec(),
+            angles: s.angles.to_vec(),
+        }
+    }
+}
+
 /// The paper robot's mobility velocities and actuated wheels, in order.
 const PAPER_NAMES: Names = Names {
     eta: &["v", "omega"],
@@ -263,13 +278,7 @@ pub fn generated_agrees(
         |t0, t1| {
             robot::step(params, &mut s, &experiment.generated_input(t0, t1), t1 - t0)
                 .map_err(|e| e.to_string())?;
-            Ok(Observed {
-                pose: s.pose,
-                eta: s.eta.to_vec(),
-                wheel_angle: s.wheel_angle.to_vec(),
-                stuck: s.stuck.to_vec(),
-                angles: Vec::new(),
-            })
+            Ok(Observed::of(&s))
         },
     )
 }

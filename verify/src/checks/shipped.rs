@@ -195,13 +195,7 @@ macro_rules! shipped {
                             let mut s = module::initial_state(&p, [0.0; 3], [0.0; module::K], &input);
                             compare_along((&check, robot), GENERATED_TOLERANCE, &trajectory, (what, &names), |t0, t1| {
                                 module::step(&p, &mut s, &input, t1 - t0).map_err(|e| e.to_string())?;
-                                Ok(Observed {
-                                    pose: s.pose,
-                                    eta: s.eta.to_vec(),
-                                    wheel_angle: s.wheel_angle.to_vec(),
-                                    stuck: s.stuck.to_vec(),
-                                    angles: s.angles.to_vec(),
-                                })
+                                Ok(Observed::of(&s))
                             })
                         })
                         .collect();
@@ -264,13 +258,7 @@ macro_rules! shipped {
                             let mut s = module::initial_state(&p, [0.0; 3], [0.0; module::K], &input(0.0, DT));
                             compare_along((&check, robot), GENERATED_TOLERANCE, &trajectory, (what, &names), |t0, t1| {
                                 module::step(&p, &mut s, &input(t0, t1), t1 - t0).map_err(|e| e.to_string())?;
-                                Ok(Observed {
-                                    pose: s.pose,
-                                    eta: s.eta.to_vec(),
-                                    wheel_angle: s.wheel_angle.to_vec(),
-                                    stuck: s.stuck.to_vec(),
-                                    angles: s.angles.to_vec(),
-                                })
+                                Ok(Observed::of(&s))
                             })
                         })
                         .collect();
