@@ -68,8 +68,17 @@ impl Lowered {
     }
 }
 
+/// The key under which [`lower`]'s `symbols` give the code of `f` of the
+/// symbol `x` (`sin(beta)`), which the code then reads instead of calling
+/// `f`: a steered robot's functions read the sines and cosines of its
+/// angles, taken once per evaluation.
+pub fn given(f: Func, x: &str) -> String {
+    format!("{}({x})", f.name())
+}
+
 /// Lowers `outputs` to straight-line code over the symbols in `symbols`
-/// (each symbol's code, e.g. `p.r` or `q[2]`). Temporaries are named
+/// (each symbol's code, e.g. `p.r` or `q[2]`, and of a function of a
+/// symbol under [`given`]'s key). Temporaries are named
 /// `<prefix>0`, `<prefix>1`, ...
 pub fn lower(
     outputs: &[Expr],
@@ -197,10 +206,15 @@ impl Graph {
                 let a = sub(a, self)?;
                 self.pow(a, *n)
             }
-            ExprKind::Func(f, a) => {
-                let a = sub(a, self)?;
-                self.func(*f, a)
-            }
+            ExprKind::Func(f, a) => match a.kind() {
+                ExprKind::Sym(x) if symbols.contains_key(&given(*f, x)) => {
+                    self.intern(Node::Sym(given(*f, x)))
+                }
+                _ => {
+                    let a = sub(a, self)?;
+                    self.func(*f, a)
+                }
+            },
         };
         memo.insert(key, id);
         Ok(id)

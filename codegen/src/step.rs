@@ -17,14 +17,14 @@
 //! map turn with them. Every robot with a `body` block and no actuated
 //! castor gets a step, the robots `Runtime::new` accepts.
 
-use crate::emit::{lower, OpCounts};
+use crate::emit::{given, lower, OpCounts};
 use crate::target::Target;
 use model_dsl::derive::Derivation;
 use model_dsl::dynamics::AngleKind;
 use model_dsl::dynamics::{dynamics_of, net_force_symbol};
 use model_dsl::model::LoopKind;
 use model_dsl::sym::normal::canonical;
-use model_dsl::{Expr, Model, SymMatrix};
+use model_dsl::{Expr, Func, Model, SymMatrix};
 use proc_macro2::{Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeMap;
@@ -84,6 +84,7 @@ pub fn generate(
     let nb = dynamics.angles.len();
     let steered = dynamics.steered;
     let f = target.float_type();
+    let sim = format_ident!("{CRATE}");
     let k_lit = Literal::usize_unsuffixed(k);
     let nb_lit = Literal::usize_unsuffixed(nb);
     let eta_names = &dynamics.eta;
@@ -97,26 +98,38 @@ pub fn generate(
         pub const NB: usize = #nb_lit;
         /// The angle states, in order (`State::angles`).
         pub const ANGLE_NAMES: [&str; NB] = [#(#angle_names),*];
+        /// The angle states with their sines and cosines: what the dynamics read.
+        pub type Angles = #sim::Angles<#f, NB>;
     });
     let eta = Vector {
         name: "eta",
         len: quote!(K),
         symbols: &dynamics.eta,
+        trig: false,
     };
     let forces = Vector {
         name: "net",
         len: quote!(NA),
         symbols: &net,
+        trig: false,
     };
+    // The functions read the angles' sines and cosines from
+    // `chassis_sim::Angles`, which takes them once per evaluation.
     let angles = Vector {
         name: "angles",
         len: quote!(NB),
         symbols: &dynamics.angles,
+        trig: true,
+    };
+    let angle_values = Vector {
+        trig: false,
+        ..angles.clone()
     };
     let steering = Vector {
         name: "steering",
         len: quote!(NB),
         symbols: &dynamics.angle_rate_names,
+        trig: false,
     };
     // A steered robot's functions take the angles, and the bias and the
     // accelerations its steering rates too.
@@ -237,7 +250,7 @@ pub fn generate(
             "coordination_start",
             " Where a coordinated wheel's search for the root of its condition starts: \
              its plane parallel to the first independent steered wheel's.",
-            &[&angles],
+            &[&angle_values],
             &dynamics.coordination_start,
             Shape::Vector(quote!([#f; NB])),
         )?;
@@ -449,7 +462,7 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
     // Without angle states the trait's default (no angle moves) stands.
     let angle_rates = (features.angles > 0).then(|| {
         quote! {
-            fn angle_rates(&self, eta: &[#f; K], angles: &[#f; NB], steering: &[#f; NB]) -> [#f; NB] {
+            fn angle_rates(&self, eta: &[#f; K], angles: &Angles, steering: &[#f; NB]) -> [#f; NB] {
                 angle_rates(self.0, eta, angles, steering)
             }
         }
@@ -461,7 +474,7 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
     });
     let coordination = features.coordinated.then(|| {
         quote! {
-            fn coordination(&self, angles: &[#f; NB]) -> ([#f; NB], [#f; NB]) {
+            fn coordination(&self, angles: &Angles) -> ([#f; NB], [#f; NB]) {
                 let [g, slope] = coordination(self.0, angles);
                 (g, slope)
             }
@@ -469,7 +482,7 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
     });
     let speed = features.speed.then(|| {
         quote! {
-            fn forward_speed(&self, angles: &[#f; NB]) -> Option<(#f, [#f; NB])> {
+            fn forward_speed(&self, angles: &Angles) -> Option<(#f, [#f; NB])> {
                 let s = forward_speed(self.0, angles);
                 Some((s[0], core::array::from_fn(|i| s[1 + i])))
             }
@@ -576,28 +589,28 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
             fn angle_kinds(&self) -> [#sim::AngleKind; NB] {
                 [#(#kinds),*]
             }
-            fn mass_matrix(&self, #angles_arg: &[#f; NB]) -> [[#f; K]; K] {
+            fn mass_matrix(&self, #angles_arg: &Angles) -> [[#f; K]; K] {
                 mass_matrix(self.0 #a)
             }
-            fn mass_matrix_inverse(&self, #angles_arg: &[#f; NB]) -> [[#f; K]; K] {
+            fn mass_matrix_inverse(&self, #angles_arg: &Angles) -> [[#f; K]; K] {
                 mass_matrix_inverse(self.0 #a)
             }
-            fn force_map(&self, #angles_arg: &[#f; NB]) -> [[#f; NA]; K] {
+            fn force_map(&self, #angles_arg: &Angles) -> [[#f; NA]; K] {
                 force_map(self.0 #a)
             }
             fn wheel_radii(&self) -> [#f; NA] {
                 wheel_radii(self.0)
             }
-            fn bias(&self, eta: &[#f; K], #angles_arg: &[#f; NB], #steering_arg: &[#f; NB]) -> [#f; K] {
+            fn bias(&self, eta: &[#f; K], #angles_arg: &Angles, #steering_arg: &[#f; NB]) -> [#f; K] {
                 bias(self.0, eta #s)
             }
-            fn body_velocity(&self, eta: &[#f; K], #angles_arg: &[#f; NB]) -> [#f; 3] {
+            fn body_velocity(&self, eta: &[#f; K], #angles_arg: &Angles) -> [#f; 3] {
                 body_velocity(self.0, eta #a)
             }
-            fn rim_speeds(&self, eta: &[#f; K], #angles_arg: &[#f; NB]) -> [#f; NA] {
+            fn rim_speeds(&self, eta: &[#f; K], #angles_arg: &Angles) -> [#f; NA] {
                 rim_speeds(self.0, eta #a)
             }
-            fn acceleration(&self, eta: &[#f; K], net: &[#f; NA], #angles_arg: &[#f; NB], #steering_arg: &[#f; NB]) -> [#f; K] {
+            fn acceleration(&self, eta: &[#f; K], net: &[#f; NA], #angles_arg: &Angles, #steering_arg: &[#f; NB]) -> [#f; K] {
                 acceleration(self.0, eta, net #s)
             }
             #angle_rates
@@ -636,13 +649,11 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
             #sim::initial_state(robot(p), #initial_drive, #sim::Initial { pose, eta, angles })
         }
 
-        /// Advances `s` by `dt` seconds under `input`: one classical RK4 step
-        /// of the hybrid stick/slip dynamics, the mode switches inside it
-        /// located in time (`chassis_sim::step`, the algorithm `chassis
-        /// simulate`'s RK4 runs with step `dt`). On an error (a `dt` that is
-        /// not positive and finite, modes that chatter, a state no longer
-        /// finite) `s` is left as it was. Each input kind calls the algorithm
-        /// from its own site, which specialises it for that drive.
+        /// Advances `s` by `dt` seconds under `input`: one RK4 step of the hybrid
+        /// stick/slip dynamics with its mode switches located in time
+        /// (`chassis_sim::step`, what `chassis simulate`'s RK4 runs). On an error
+        /// (`dt` not positive and finite, chattering modes, a state no longer
+        /// finite) `s` is left as it was. Each input kind has its own, specialised call.
         pub fn step(p: &Params, s: &mut State, input: &Input, dt: #f) -> Result<(), #sim::Error<#f>> {
             #stepped
         }
@@ -658,11 +669,34 @@ enum Shape {
     Matrix(usize, TokenStream),
 }
 
-/// An array argument `name: &[F; len]` whose entry `i` is `symbols[i]`.
+/// An array argument `name: &[F; len]` whose entry `i` is `symbols[i]`,
+/// or with `trig` angles `name: &Angles` (the emitted `chassis_sim::Angles` at `NB`), whose
+/// sines and cosines the code reads too.
+#[derive(Clone)]
 struct Vector<'a> {
     name: &'static str,
     len: TokenStream,
     symbols: &'a [String],
+    trig: bool,
+}
+
+impl Vector<'_> {
+    /// `(symbol, code)` for every value the argument gives.
+    fn reads(&self) -> Vec<(String, TokenStream)> {
+        let ident = format_ident!("{}", self.name);
+        let mut reads = Vec::new();
+        for (i, s) in self.symbols.iter().enumerate() {
+            let i = Literal::usize_unsuffixed(i);
+            if self.trig {
+                reads.push((s.clone(), quote!(#ident.value[#i])));
+                reads.push((given(Func::Sin, s), quote!(#ident.sin[#i])));
+                reads.push((given(Func::Cos, s), quote!(#ident.cos[#i])));
+            } else {
+                reads.push((s.clone(), quote!(#ident[#i])));
+            }
+        }
+        reads
+    }
 }
 
 struct Parts<'a> {
@@ -734,11 +768,7 @@ impl Parts<'_> {
     ) -> syn::Result<()> {
         let mut symbols: BTreeMap<String, TokenStream> = self.params.iter().cloned().collect();
         for v in vectors {
-            let ident = format_ident!("{}", v.name);
-            for (i, s) in v.symbols.iter().enumerate() {
-                let i = Literal::usize_unsuffixed(i);
-                symbols.insert(s.clone(), quote!(#ident[#i]));
-            }
+            symbols.extend(v.reads());
         }
         let lowered = lower(outputs, &symbols, self.target, "t")
             .map_err(|e| syn::Error::new(self.span, e.to_string()))?;
@@ -753,9 +783,14 @@ impl Parts<'_> {
         let p = used(&params, "p");
         let f = self.target.float_type();
         let args = vectors.iter().map(|v| {
-            let ident = used(&v.symbols.iter().collect::<Vec<_>>(), v.name);
+            let reads = v.reads();
+            let ident = used(&reads.iter().map(|(s, _)| s).collect::<Vec<_>>(), v.name);
             let len = &v.len;
-            quote!(, #ident: &[#f; #len])
+            if v.trig {
+                quote!(, #ident: &Angles)
+            } else {
+                quote!(, #ident: &[#f; #len])
+            }
         });
         let statements = &lowered.statements;
         let outs = &lowered.outputs;

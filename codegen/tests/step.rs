@@ -149,8 +149,19 @@ fn a_steered_robot_steps_with_its_angles() {
     ] {
         assert!(code.contains(item), "missing `{item}` in\n{code}");
     }
-    assert!(function(&code, "mass_matrix")
-        .starts_with("pub fn mass_matrix(p: &Params, angles: &[f64; NB])"));
+    let mass = function(&code, "mass_matrix");
+    assert!(
+        mass.starts_with("pub fn mass_matrix(p: &Params, angles: &Angles)"),
+        "{mass}"
+    );
+    // The steering angle's sine and cosine are read, taken once per
+    // evaluation by `chassis_sim::Angles`, not computed again here.
+    assert!(mass.contains("angles.cos[0]"), "{mass}");
+    assert!(
+        !mass.contains(".cos()") && !mass.contains(".sin()"),
+        "{mass}"
+    );
+    assert!(code.contains("pub type Angles = chassis_sim::Angles<f64, NB>;"));
     let bias = function(&code, "bias");
     assert!(bias.contains("steering: &[f64; NB]"), "{bias}");
     // The rate term of the moving basis: `Sigma^T M (dSigma/dbeta zeta) eta`.

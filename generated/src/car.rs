@@ -11,17 +11,17 @@
 //   kinematic_jacobians: 24 add, 75 mul, 11 div, 2 neg, 4 sin, 4 cos
 //   discrete_kinematics: 59 add, 112 mul, 15 div, 1 neg, 11 sin, 15 cos
 //   discrete_kinematics_jacobians: 222 add, 443 mul, 52 div, 4 neg, 15 sin, 15 cos
-//   mass_matrix: 4 add, 12 mul, 0 div, 0 neg, 1 sin, 1 cos
-//   mass_matrix_inverse: 4 add, 10 mul, 1 div, 0 neg, 1 sin, 1 cos
-//   force_map: 2 add, 8 mul, 0 div, 0 neg, 1 sin, 1 cos
-//   bias: 3 add, 20 mul, 0 div, 0 neg, 1 sin, 1 cos
-//   body_velocity: 1 add, 5 mul, 0 div, 0 neg, 1 sin, 1 cos
-//   rim_speeds: 2 add, 12 mul, 0 div, 0 neg, 1 sin, 1 cos
-//   acceleration: 11 add, 38 mul, 1 div, 0 neg, 1 sin, 1 cos
-//   angle_rates: 4 add, 14 mul, 1 div, 0 neg, 2 sin, 2 cos
-//   coordination: 4 add, 14 mul, 0 div, 0 neg, 2 sin, 2 cos
+//   mass_matrix: 4 add, 12 mul, 0 div, 0 neg
+//   mass_matrix_inverse: 4 add, 10 mul, 1 div, 0 neg
+//   force_map: 2 add, 8 mul, 0 div, 0 neg
+//   bias: 3 add, 20 mul, 0 div, 0 neg
+//   body_velocity: 1 add, 5 mul, 0 div, 0 neg
+//   rim_speeds: 2 add, 12 mul, 0 div, 0 neg
+//   acceleration: 11 add, 38 mul, 1 div, 0 neg
+//   angle_rates: 4 add, 14 mul, 1 div, 0 neg
+//   coordination: 4 add, 14 mul, 0 div, 0 neg
 //   coordination_start: 1 add, 0 mul, 0 div, 0 neg
-//   forward_speed: 0 add, 3 mul, 0 div, 0 neg, 1 sin, 1 cos
+//   forward_speed: 0 add, 3 mul, 0 div, 0 neg
 //   wheel_radii: 0 add, 0 mul, 0 div, 0 neg
 //   normal_loads: 0 add, 2 mul, 0 div, 0 neg
 //   friction_coefficients: 0 add, 0 mul, 0 div, 0 neg
@@ -41,17 +41,17 @@
 //! - `kinematic_jacobians`: 24 add, 75 mul, 11 div, 2 neg, 4 sin, 4 cos
 //! - `discrete_kinematics`: 59 add, 112 mul, 15 div, 1 neg, 11 sin, 15 cos
 //! - `discrete_kinematics_jacobians`: 222 add, 443 mul, 52 div, 4 neg, 15 sin, 15 cos
-//! - `mass_matrix`: 4 add, 12 mul, 0 div, 0 neg, 1 sin, 1 cos
-//! - `mass_matrix_inverse`: 4 add, 10 mul, 1 div, 0 neg, 1 sin, 1 cos
-//! - `force_map`: 2 add, 8 mul, 0 div, 0 neg, 1 sin, 1 cos
-//! - `bias`: 3 add, 20 mul, 0 div, 0 neg, 1 sin, 1 cos
-//! - `body_velocity`: 1 add, 5 mul, 0 div, 0 neg, 1 sin, 1 cos
-//! - `rim_speeds`: 2 add, 12 mul, 0 div, 0 neg, 1 sin, 1 cos
-//! - `acceleration`: 11 add, 38 mul, 1 div, 0 neg, 1 sin, 1 cos
-//! - `angle_rates`: 4 add, 14 mul, 1 div, 0 neg, 2 sin, 2 cos
-//! - `coordination`: 4 add, 14 mul, 0 div, 0 neg, 2 sin, 2 cos
+//! - `mass_matrix`: 4 add, 12 mul, 0 div, 0 neg
+//! - `mass_matrix_inverse`: 4 add, 10 mul, 1 div, 0 neg
+//! - `force_map`: 2 add, 8 mul, 0 div, 0 neg
+//! - `bias`: 3 add, 20 mul, 0 div, 0 neg
+//! - `body_velocity`: 1 add, 5 mul, 0 div, 0 neg
+//! - `rim_speeds`: 2 add, 12 mul, 0 div, 0 neg
+//! - `acceleration`: 11 add, 38 mul, 1 div, 0 neg
+//! - `angle_rates`: 4 add, 14 mul, 1 div, 0 neg
+//! - `coordination`: 4 add, 14 mul, 0 div, 0 neg
 //! - `coordination_start`: 1 add, 0 mul, 0 div, 0 neg
-//! - `forward_speed`: 0 add, 3 mul, 0 div, 0 neg, 1 sin, 1 cos
+//! - `forward_speed`: 0 add, 3 mul, 0 div, 0 neg
 //! - `wheel_radii`: 0 add, 0 mul, 0 div, 0 neg
 //! - `normal_loads`: 0 add, 2 mul, 0 div, 0 neg
 //! - `friction_coefficients`: 0 add, 0 mul, 0 div, 0 neg
@@ -800,44 +800,44 @@ pub const NB: usize = 2;
 /// The angle states, in order (`State::angles`).
 pub const ANGLE_NAMES: [&str; NB] = ["beta_front_right", "beta_front_left"];
 
+/// The angle states with their sines and cosines: what the dynamics read.
+pub type Angles = chassis_sim::Angles<f64, NB>;
+
 /// `Sigma^T diag(m, m, J) Sigma`: the mass matrix of the dynamics in `eta` (the paper's eq. 21, 24 generalised).
 #[must_use]
-pub fn mass_matrix(p: &Params, angles: &[f64; NB]) -> [[f64; K]; K] {
+pub fn mass_matrix(p: &Params, angles: &Angles) -> [[f64; K]; K] {
     let t0 = p.w * p.w;
-    let t1 = angles[0].cos();
-    let t2 = t1 * t1;
+    let t1 = angles.cos[0] * angles.cos[0];
     [
         [
-            -16.0 * p.m * t0 * t2 + 3.4641016151377544 * p.J * angles[0].sin() * t1
-                + 2.0 * p.J * t2 + 16.0 * p.m * t0 + p.J,
+            -16.0 * p.m * t0 * t1
+                + 3.4641016151377544 * p.J * angles.sin[0] * angles.cos[0]
+                + 2.0 * p.J * t1 + 16.0 * p.m * t0 + p.J,
         ],
     ]
 }
 
 /// The inverse of `mass_matrix`, exact in the parameters.
 #[must_use]
-pub fn mass_matrix_inverse(p: &Params, angles: &[f64; NB]) -> [[f64; K]; K] {
+pub fn mass_matrix_inverse(p: &Params, angles: &Angles) -> [[f64; K]; K] {
     let t0 = 16.0 * p.m * (p.w * p.w);
-    let t1 = angles[0].cos();
-    let t2 = t1 * t1;
+    let t1 = angles.cos[0] * angles.cos[0];
     [
         [
             -1.0
-                / (t0 * t2 - 3.4641016151377544 * p.J * angles[0].sin() * t1
-                    - 2.0 * p.J * t2 - t0 - p.J),
+                / (t0 * t1 - 3.4641016151377544 * p.J * angles.sin[0] * angles.cos[0]
+                    - 2.0 * p.J * t1 - t0 - p.J),
         ],
     ]
 }
 
 /// `Sigma^T [d_1 .. d_na]`: the generalised force of a unit traction force on each actuated wheel; its transpose maps `eta` to the rim speeds.
 #[must_use]
-pub fn force_map(p: &Params, angles: &[f64; NB]) -> [[f64; NA]; K] {
-    let t0 = angles[0].cos();
-    let t1 = angles[0].sin();
+pub fn force_map(p: &Params, angles: &Angles) -> [[f64; NA]; K] {
     [
         [
-            1.7320508075688772 * p.w * t0 - 3.0 * p.w * t1,
-            -1.7320508075688772 * p.w * t0 - 5.0 * p.w * t1,
+            1.7320508075688772 * p.w * angles.cos[0] - 3.0 * p.w * angles.sin[0],
+            -1.7320508075688772 * p.w * angles.cos[0] - 5.0 * p.w * angles.sin[0],
         ],
     ]
 }
@@ -847,34 +847,36 @@ pub fn force_map(p: &Params, angles: &[f64; NB]) -> [[f64; NA]; K] {
 pub fn bias(
     p: &Params,
     eta: &[f64; K],
-    angles: &[f64; NB],
+    angles: &Angles,
     steering: &[f64; NB],
 ) -> [f64; K] {
-    let t0 = angles[0].sin();
-    let t1 = angles[0].cos();
     [
-        16.0 * steering[0] * eta[0] * p.m * (p.w * p.w) * t0 * t1
-            + 3.4641016151377544 * p.J * steering[0] * eta[0] * (t1 * t1)
-            - 2.0 * p.J * steering[0] * eta[0] * t0 * t1
+        16.0 * steering[0] * eta[0] * p.m * (p.w * p.w) * angles.sin[0] * angles.cos[0]
+            + 3.4641016151377544 * p.J * steering[0] * eta[0]
+                * (angles.cos[0] * angles.cos[0])
+            - 2.0 * p.J * steering[0] * eta[0] * angles.sin[0] * angles.cos[0]
             - 1.7320508075688772 * p.J * steering[0] * eta[0],
     ]
 }
 
 /// The robot-frame velocity `[x_dot_L, y_dot_L, phi_dot] = Sigma eta`.
 #[must_use]
-pub fn body_velocity(p: &Params, eta: &[f64; K], angles: &[f64; NB]) -> [f64; 3] {
-    let t0 = angles[0].sin();
-    [-4.0 * p.w * t0 * eta[0], 0.0, (1.7320508075688772 * angles[0].cos() + t0) * eta[0]]
+pub fn body_velocity(p: &Params, eta: &[f64; K], angles: &Angles) -> [f64; 3] {
+    [
+        -4.0 * p.w * angles.sin[0] * eta[0],
+        0.0,
+        (1.7320508075688772 * angles.cos[0] + angles.sin[0]) * eta[0],
+    ]
 }
 
 /// Each actuated wheel's rim speed `force_map^T eta` in m/s.
 #[must_use]
-pub fn rim_speeds(p: &Params, eta: &[f64; K], angles: &[f64; NB]) -> [f64; NA] {
-    let t0 = angles[0].cos();
-    let t1 = angles[0].sin();
+pub fn rim_speeds(p: &Params, eta: &[f64; K], angles: &Angles) -> [f64; NA] {
     [
-        1.7320508075688772 * eta[0] * p.w * t0 - 3.0 * eta[0] * p.w * t1,
-        -1.7320508075688772 * eta[0] * p.w * t0 - 5.0 * eta[0] * p.w * t1,
+        1.7320508075688772 * eta[0] * p.w * angles.cos[0]
+            - 3.0 * eta[0] * p.w * angles.sin[0],
+        -1.7320508075688772 * eta[0] * p.w * angles.cos[0]
+            - 5.0 * eta[0] * p.w * angles.sin[0],
     ]
 }
 
@@ -884,23 +886,23 @@ pub fn acceleration(
     p: &Params,
     eta: &[f64; K],
     net: &[f64; NA],
-    angles: &[f64; NB],
+    angles: &Angles,
     steering: &[f64; NB],
 ) -> [f64; K] {
     let t0 = p.w * p.w;
-    let t1 = angles[0].sin();
-    let t2 = angles[0].cos();
-    let t3 = 3.4641016151377544 * p.J;
-    let t4 = t2 * t2;
-    let t5 = 2.0 * p.J;
-    let t6 = 16.0 * p.m * t0;
+    let t1 = 3.4641016151377544 * p.J;
+    let t2 = angles.cos[0] * angles.cos[0];
+    let t3 = 2.0 * p.J;
+    let t4 = 16.0 * p.m * t0;
     [
-        (16.0 * steering[0] * eta[0] * p.m * t0 * t1 * t2
-            + t3 * steering[0] * eta[0] * t4 - t5 * steering[0] * eta[0] * t1 * t2
-            + 1.7320508075688772 * net[1] * p.w * t2
-            - 1.7320508075688772 * net[0] * p.w * t2
-            - 1.7320508075688772 * p.J * steering[0] * eta[0] + 5.0 * net[1] * p.w * t1
-            + 3.0 * net[0] * p.w * t1) / (t6 * t4 - t3 * t1 * t2 - t5 * t4 - t6 - p.J),
+        (16.0 * steering[0] * eta[0] * p.m * t0 * angles.sin[0] * angles.cos[0]
+            + t1 * steering[0] * eta[0] * t2
+            - t3 * steering[0] * eta[0] * angles.sin[0] * angles.cos[0]
+            + 1.7320508075688772 * net[1] * p.w * angles.cos[0]
+            - 1.7320508075688772 * net[0] * p.w * angles.cos[0]
+            - 1.7320508075688772 * p.J * steering[0] * eta[0]
+            + 5.0 * net[1] * p.w * angles.sin[0] + 3.0 * net[0] * p.w * angles.sin[0])
+            / (t4 * t2 - t1 * angles.sin[0] * angles.cos[0] - t3 * t2 - t4 - p.J),
     ]
 }
 
@@ -909,35 +911,37 @@ pub fn acceleration(
 pub fn angle_rates(
     _p: &Params,
     _eta: &[f64; K],
-    angles: &[f64; NB],
+    angles: &Angles,
     steering: &[f64; NB],
 ) -> [f64; NB] {
     let t0 = 1.7320508075688772 * steering[0];
-    let t1 = angles[1].sin();
-    let t2 = angles[0].sin();
-    let t3 = angles[1].cos();
-    let t4 = angles[0].cos();
     [
         steering[0],
-        (t0 * t1 * t2 + t0 * t3 * t4 - 2.0 * steering[0] * t1 * t4)
-            / (1.7320508075688772 * t1 * t2 + 1.7320508075688772 * t3 * t4
-                + 2.0 * t2 * t3),
+        (t0 * angles.sin[1] * angles.sin[0] + t0 * angles.cos[1] * angles.cos[0]
+            - 2.0 * steering[0] * angles.sin[1] * angles.cos[0])
+            / (1.7320508075688772 * angles.sin[1] * angles.sin[0]
+                + 1.7320508075688772 * angles.cos[1] * angles.cos[0]
+                + 2.0 * angles.sin[0] * angles.cos[1]),
     ]
 }
 
 /// Per angle, a coordinated wheel's coordination condition (0 on it) and the condition's derivative by its angle; `0` and `1` for the other angles.
 #[must_use]
-pub fn coordination(p: &Params, angles: &[f64; NB]) -> [[f64; NB]; 2] {
-    let t0 = angles[1].sin();
-    let t1 = -1.7320508075688772 * p.w * t0;
-    let t2 = angles[0].cos();
-    let t3 = 1.7320508075688772 * p.w;
-    let t4 = angles[0].sin();
-    let t5 = angles[1].cos();
-    let t6 = 2.0 * p.w;
+pub fn coordination(p: &Params, angles: &Angles) -> [[f64; NB]; 2] {
+    let t0 = -1.7320508075688772 * p.w * angles.sin[1];
+    let t1 = 1.7320508075688772 * p.w;
+    let t2 = 2.0 * p.w;
     [
-        [0.0, t1 * t2 + t3 * t4 * t5 - t6 * t0 * t4],
-        [1.0, t1 * t4 - t3 * t5 * t2 - t6 * t4 * t5],
+        [
+            0.0,
+            t0 * angles.cos[0] + t1 * angles.sin[0] * angles.cos[1]
+                - t2 * angles.sin[1] * angles.sin[0],
+        ],
+        [
+            1.0,
+            t0 * angles.sin[0] - t1 * angles.cos[1] * angles.cos[0]
+                - t2 * angles.sin[0] * angles.cos[1],
+        ],
     ]
 }
 
@@ -949,9 +953,9 @@ pub fn coordination_start(_p: &Params, angles: &[f64; NB]) -> [f64; NB] {
 
 /// `[s, ds/dbeta..]` with `x_dot_L = s eta_1`: the forward speed of the reference point per unit `eta_1`, and its derivatives by the angles.
 #[must_use]
-pub fn forward_speed(p: &Params, angles: &[f64; NB]) -> [f64; 1 + NB] {
+pub fn forward_speed(p: &Params, angles: &Angles) -> [f64; 1 + NB] {
     let t0 = -4.0 * p.w;
-    [t0 * angles[0].sin(), t0 * angles[0].cos(), 0.0]
+    [t0 * angles.sin[0], t0 * angles.cos[0], 0.0]
 }
 
 /// Each actuated wheel's radius: its rolling rate is its rim speed over it.
@@ -999,37 +1003,32 @@ impl chassis_sim::Plant<f64, K, NA, NB> for Dynamics<'_> {
     fn angle_kinds(&self) -> [chassis_sim::AngleKind; NB] {
         [chassis_sim::AngleKind::Steered, chassis_sim::AngleKind::Coordinated]
     }
-    fn mass_matrix(&self, angles: &[f64; NB]) -> [[f64; K]; K] {
+    fn mass_matrix(&self, angles: &Angles) -> [[f64; K]; K] {
         mass_matrix(self.0, angles)
     }
-    fn mass_matrix_inverse(&self, angles: &[f64; NB]) -> [[f64; K]; K] {
+    fn mass_matrix_inverse(&self, angles: &Angles) -> [[f64; K]; K] {
         mass_matrix_inverse(self.0, angles)
     }
-    fn force_map(&self, angles: &[f64; NB]) -> [[f64; NA]; K] {
+    fn force_map(&self, angles: &Angles) -> [[f64; NA]; K] {
         force_map(self.0, angles)
     }
     fn wheel_radii(&self) -> [f64; NA] {
         wheel_radii(self.0)
     }
-    fn bias(
-        &self,
-        eta: &[f64; K],
-        angles: &[f64; NB],
-        steering: &[f64; NB],
-    ) -> [f64; K] {
+    fn bias(&self, eta: &[f64; K], angles: &Angles, steering: &[f64; NB]) -> [f64; K] {
         bias(self.0, eta, angles, steering)
     }
-    fn body_velocity(&self, eta: &[f64; K], angles: &[f64; NB]) -> [f64; 3] {
+    fn body_velocity(&self, eta: &[f64; K], angles: &Angles) -> [f64; 3] {
         body_velocity(self.0, eta, angles)
     }
-    fn rim_speeds(&self, eta: &[f64; K], angles: &[f64; NB]) -> [f64; NA] {
+    fn rim_speeds(&self, eta: &[f64; K], angles: &Angles) -> [f64; NA] {
         rim_speeds(self.0, eta, angles)
     }
     fn acceleration(
         &self,
         eta: &[f64; K],
         net: &[f64; NA],
-        angles: &[f64; NB],
+        angles: &Angles,
         steering: &[f64; NB],
     ) -> [f64; K] {
         acceleration(self.0, eta, net, angles, steering)
@@ -1037,16 +1036,16 @@ impl chassis_sim::Plant<f64, K, NA, NB> for Dynamics<'_> {
     fn angle_rates(
         &self,
         eta: &[f64; K],
-        angles: &[f64; NB],
+        angles: &Angles,
         steering: &[f64; NB],
     ) -> [f64; NB] {
         angle_rates(self.0, eta, angles, steering)
     }
-    fn coordination(&self, angles: &[f64; NB]) -> ([f64; NB], [f64; NB]) {
+    fn coordination(&self, angles: &Angles) -> ([f64; NB], [f64; NB]) {
         let [g, slope] = coordination(self.0, angles);
         (g, slope)
     }
-    fn forward_speed(&self, angles: &[f64; NB]) -> Option<(f64, [f64; NB])> {
+    fn forward_speed(&self, angles: &Angles) -> Option<(f64, [f64; NB])> {
         let s = forward_speed(self.0, angles);
         Some((s[0], core::array::from_fn(|i| s[1 + i])))
     }
@@ -1119,13 +1118,11 @@ pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -
     )
 }
 
-/// Advances `s` by `dt` seconds under `input`: one classical RK4 step
-/// of the hybrid stick/slip dynamics, the mode switches inside it
-/// located in time (`chassis_sim::step`, the algorithm `chassis
-/// simulate`'s RK4 runs with step `dt`). On an error (a `dt` that is
-/// not positive and finite, modes that chatter, a state no longer
-/// finite) `s` is left as it was. Each input kind calls the algorithm
-/// from its own site, which specialises it for that drive.
+/// Advances `s` by `dt` seconds under `input`: one RK4 step of the hybrid
+/// stick/slip dynamics with its mode switches located in time
+/// (`chassis_sim::step`, what `chassis simulate`'s RK4 runs). On an error
+/// (`dt` not positive and finite, chattering modes, a state no longer
+/// finite) `s` is left as it was. Each input kind has its own, specialised call.
 pub fn step(
     p: &Params,
     s: &mut State,

@@ -637,6 +637,9 @@ pub const NB: usize = 0;
 /// The angle states, in order (`State::angles`).
 pub const ANGLE_NAMES: [&str; NB] = [];
 
+/// The angle states with their sines and cosines: what the dynamics read.
+pub type Angles = chassis_sim::Angles<f64, NB>;
+
 /// `Sigma^T diag(m, m, J) Sigma`: the mass matrix of the dynamics in `eta` (the paper's eq. 21, 24 generalised).
 #[must_use]
 pub fn mass_matrix(p: &Params) -> [[f64; K]; K] {
@@ -742,32 +745,32 @@ impl chassis_sim::Plant<f64, K, NA, NB> for Dynamics<'_> {
     fn angle_kinds(&self) -> [chassis_sim::AngleKind; NB] {
         []
     }
-    fn mass_matrix(&self, _: &[f64; NB]) -> [[f64; K]; K] {
+    fn mass_matrix(&self, _: &Angles) -> [[f64; K]; K] {
         mass_matrix(self.0)
     }
-    fn mass_matrix_inverse(&self, _: &[f64; NB]) -> [[f64; K]; K] {
+    fn mass_matrix_inverse(&self, _: &Angles) -> [[f64; K]; K] {
         mass_matrix_inverse(self.0)
     }
-    fn force_map(&self, _: &[f64; NB]) -> [[f64; NA]; K] {
+    fn force_map(&self, _: &Angles) -> [[f64; NA]; K] {
         force_map(self.0)
     }
     fn wheel_radii(&self) -> [f64; NA] {
         wheel_radii(self.0)
     }
-    fn bias(&self, eta: &[f64; K], _: &[f64; NB], _: &[f64; NB]) -> [f64; K] {
+    fn bias(&self, eta: &[f64; K], _: &Angles, _: &[f64; NB]) -> [f64; K] {
         bias(self.0, eta)
     }
-    fn body_velocity(&self, eta: &[f64; K], _: &[f64; NB]) -> [f64; 3] {
+    fn body_velocity(&self, eta: &[f64; K], _: &Angles) -> [f64; 3] {
         body_velocity(self.0, eta)
     }
-    fn rim_speeds(&self, eta: &[f64; K], _: &[f64; NB]) -> [f64; NA] {
+    fn rim_speeds(&self, eta: &[f64; K], _: &Angles) -> [f64; NA] {
         rim_speeds(self.0, eta)
     }
     fn acceleration(
         &self,
         eta: &[f64; K],
         net: &[f64; NA],
-        _: &[f64; NB],
+        _: &Angles,
         _: &[f64; NB],
     ) -> [f64; K] {
         acceleration(self.0, eta, net)
@@ -825,13 +828,11 @@ pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -
     )
 }
 
-/// Advances `s` by `dt` seconds under `input`: one classical RK4 step
-/// of the hybrid stick/slip dynamics, the mode switches inside it
-/// located in time (`chassis_sim::step`, the algorithm `chassis
-/// simulate`'s RK4 runs with step `dt`). On an error (a `dt` that is
-/// not positive and finite, modes that chatter, a state no longer
-/// finite) `s` is left as it was. Each input kind calls the algorithm
-/// from its own site, which specialises it for that drive.
+/// Advances `s` by `dt` seconds under `input`: one RK4 step of the hybrid
+/// stick/slip dynamics with its mode switches located in time
+/// (`chassis_sim::step`, what `chassis simulate`'s RK4 runs). On an error
+/// (`dt` not positive and finite, chattering modes, a state no longer
+/// finite) `s` is left as it was. Each input kind has its own, specialised call.
 pub fn step(
     p: &Params,
     s: &mut State,

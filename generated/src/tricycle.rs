@@ -11,15 +11,15 @@
 //   kinematic_jacobians: 4 add, 18 mul, 6 div, 2 neg, 2 sin, 2 cos
 //   discrete_kinematics: 29 add, 47 mul, 9 div, 1 neg, 7 sin, 7 cos
 //   discrete_kinematics_jacobians: 88 add, 158 mul, 27 div, 3 neg, 7 sin, 7 cos
-//   mass_matrix: 2 add, 5 mul, 0 div, 0 neg, 1 cos
-//   mass_matrix_inverse: 2 add, 5 mul, 1 div, 0 neg, 1 cos
+//   mass_matrix: 2 add, 5 mul, 0 div, 0 neg
+//   mass_matrix_inverse: 2 add, 5 mul, 1 div, 0 neg
 //   force_map: 0 add, 0 mul, 0 div, 1 neg
-//   bias: 1 add, 10 mul, 0 div, 0 neg, 1 sin, 1 cos
-//   body_velocity: 0 add, 3 mul, 0 div, 1 neg, 1 sin, 1 cos
+//   bias: 1 add, 10 mul, 0 div, 0 neg
+//   body_velocity: 0 add, 3 mul, 0 div, 1 neg
 //   rim_speeds: 0 add, 1 mul, 0 div, 1 neg
-//   acceleration: 4 add, 15 mul, 1 div, 0 neg, 1 sin, 1 cos
+//   acceleration: 4 add, 15 mul, 1 div, 0 neg
 //   angle_rates: 0 add, 0 mul, 0 div, 0 neg
-//   forward_speed: 0 add, 2 mul, 0 div, 2 neg, 1 sin, 1 cos
+//   forward_speed: 0 add, 2 mul, 0 div, 2 neg
 //   wheel_radii: 0 add, 0 mul, 0 div, 0 neg
 //   normal_loads: 0 add, 2 mul, 0 div, 0 neg
 //   friction_coefficients: 0 add, 0 mul, 0 div, 0 neg
@@ -39,15 +39,15 @@
 //! - `kinematic_jacobians`: 4 add, 18 mul, 6 div, 2 neg, 2 sin, 2 cos
 //! - `discrete_kinematics`: 29 add, 47 mul, 9 div, 1 neg, 7 sin, 7 cos
 //! - `discrete_kinematics_jacobians`: 88 add, 158 mul, 27 div, 3 neg, 7 sin, 7 cos
-//! - `mass_matrix`: 2 add, 5 mul, 0 div, 0 neg, 1 cos
-//! - `mass_matrix_inverse`: 2 add, 5 mul, 1 div, 0 neg, 1 cos
+//! - `mass_matrix`: 2 add, 5 mul, 0 div, 0 neg
+//! - `mass_matrix_inverse`: 2 add, 5 mul, 1 div, 0 neg
 //! - `force_map`: 0 add, 0 mul, 0 div, 1 neg
-//! - `bias`: 1 add, 10 mul, 0 div, 0 neg, 1 sin, 1 cos
-//! - `body_velocity`: 0 add, 3 mul, 0 div, 1 neg, 1 sin, 1 cos
+//! - `bias`: 1 add, 10 mul, 0 div, 0 neg
+//! - `body_velocity`: 0 add, 3 mul, 0 div, 1 neg
 //! - `rim_speeds`: 0 add, 1 mul, 0 div, 1 neg
-//! - `acceleration`: 4 add, 15 mul, 1 div, 0 neg, 1 sin, 1 cos
+//! - `acceleration`: 4 add, 15 mul, 1 div, 0 neg
 //! - `angle_rates`: 0 add, 0 mul, 0 div, 0 neg
-//! - `forward_speed`: 0 add, 2 mul, 0 div, 2 neg, 1 sin, 1 cos
+//! - `forward_speed`: 0 add, 2 mul, 0 div, 2 neg
 //! - `wheel_radii`: 0 add, 0 mul, 0 div, 0 neg
 //! - `normal_loads`: 0 add, 2 mul, 0 div, 0 neg
 //! - `friction_coefficients`: 0 add, 0 mul, 0 div, 0 neg
@@ -512,27 +512,28 @@ pub const NB: usize = 1;
 /// The angle states, in order (`State::angles`).
 pub const ANGLE_NAMES: [&str; NB] = ["beta_front"];
 
+/// The angle states with their sines and cosines: what the dynamics read.
+pub type Angles = chassis_sim::Angles<f64, NB>;
+
 /// `Sigma^T diag(m, m, J) Sigma`: the mass matrix of the dynamics in `eta` (the paper's eq. 21, 24 generalised).
 #[must_use]
-pub fn mass_matrix(p: &Params, angles: &[f64; NB]) -> [[f64; K]; K] {
-    let t0 = angles[0].cos();
-    let t1 = t0 * t0;
-    let t2 = p.L * p.L * p.m;
-    [[p.J * t1 - t2 * t1 + t2]]
+pub fn mass_matrix(p: &Params, angles: &Angles) -> [[f64; K]; K] {
+    let t0 = angles.cos[0] * angles.cos[0];
+    let t1 = p.L * p.L * p.m;
+    [[p.J * t0 - t1 * t0 + t1]]
 }
 
 /// The inverse of `mass_matrix`, exact in the parameters.
 #[must_use]
-pub fn mass_matrix_inverse(p: &Params, angles: &[f64; NB]) -> [[f64; K]; K] {
+pub fn mass_matrix_inverse(p: &Params, angles: &Angles) -> [[f64; K]; K] {
     let t0 = p.L * p.L * p.m;
-    let t1 = angles[0].cos();
-    let t2 = t1 * t1;
-    [[-1.0 / (t0 * t2 - p.J * t2 - t0)]]
+    let t1 = angles.cos[0] * angles.cos[0];
+    [[-1.0 / (t0 * t1 - p.J * t1 - t0)]]
 }
 
 /// `Sigma^T [d_1 .. d_na]`: the generalised force of a unit traction force on each actuated wheel; its transpose maps `eta` to the rim speeds.
 #[must_use]
-pub fn force_map(p: &Params, _angles: &[f64; NB]) -> [[f64; NA]; K] {
+pub fn force_map(p: &Params, _angles: &Angles) -> [[f64; NA]; K] {
     [[-p.L]]
 }
 
@@ -541,26 +542,24 @@ pub fn force_map(p: &Params, _angles: &[f64; NB]) -> [[f64; NA]; K] {
 pub fn bias(
     p: &Params,
     eta: &[f64; K],
-    angles: &[f64; NB],
+    angles: &Angles,
     steering: &[f64; NB],
 ) -> [f64; K] {
-    let t0 = angles[0].sin();
-    let t1 = angles[0].cos();
     [
-        p.L * p.L * steering[0] * eta[0] * p.m * t0 * t1
-            - p.J * steering[0] * eta[0] * t0 * t1,
+        p.L * p.L * steering[0] * eta[0] * p.m * angles.sin[0] * angles.cos[0]
+            - p.J * steering[0] * eta[0] * angles.sin[0] * angles.cos[0],
     ]
 }
 
 /// The robot-frame velocity `[x_dot_L, y_dot_L, phi_dot] = Sigma eta`.
 #[must_use]
-pub fn body_velocity(p: &Params, eta: &[f64; K], angles: &[f64; NB]) -> [f64; 3] {
-    [-(p.L * angles[0].sin() * eta[0]), 0.0, angles[0].cos() * eta[0]]
+pub fn body_velocity(p: &Params, eta: &[f64; K], angles: &Angles) -> [f64; 3] {
+    [-(p.L * angles.sin[0] * eta[0]), 0.0, angles.cos[0] * eta[0]]
 }
 
 /// Each actuated wheel's rim speed `force_map^T eta` in m/s.
 #[must_use]
-pub fn rim_speeds(p: &Params, eta: &[f64; K], _angles: &[f64; NB]) -> [f64; NA] {
+pub fn rim_speeds(p: &Params, eta: &[f64; K], _angles: &Angles) -> [f64; NA] {
     [-(p.L * eta[0])]
 }
 
@@ -570,17 +569,16 @@ pub fn acceleration(
     p: &Params,
     eta: &[f64; K],
     net: &[f64; NA],
-    angles: &[f64; NB],
+    angles: &Angles,
     steering: &[f64; NB],
 ) -> [f64; K] {
     let t0 = p.L * p.L;
-    let t1 = angles[0].sin();
-    let t2 = angles[0].cos();
-    let t3 = t0 * p.m;
-    let t4 = t2 * t2;
+    let t1 = t0 * p.m;
+    let t2 = angles.cos[0] * angles.cos[0];
     [
-        (t0 * steering[0] * eta[0] * p.m * t1 * t2 - p.J * steering[0] * eta[0] * t1 * t2
-            + net[0] * p.L) / (t3 * t4 - p.J * t4 - t3),
+        (t0 * steering[0] * eta[0] * p.m * angles.sin[0] * angles.cos[0]
+            - p.J * steering[0] * eta[0] * angles.sin[0] * angles.cos[0] + net[0] * p.L)
+            / (t1 * t2 - p.J * t2 - t1),
     ]
 }
 
@@ -589,7 +587,7 @@ pub fn acceleration(
 pub fn angle_rates(
     _p: &Params,
     _eta: &[f64; K],
-    _angles: &[f64; NB],
+    _angles: &Angles,
     steering: &[f64; NB],
 ) -> [f64; NB] {
     [steering[0]]
@@ -597,8 +595,8 @@ pub fn angle_rates(
 
 /// `[s, ds/dbeta..]` with `x_dot_L = s eta_1`: the forward speed of the reference point per unit `eta_1`, and its derivatives by the angles.
 #[must_use]
-pub fn forward_speed(p: &Params, angles: &[f64; NB]) -> [f64; 1 + NB] {
-    [-(p.L * angles[0].sin()), -(p.L * angles[0].cos())]
+pub fn forward_speed(p: &Params, angles: &Angles) -> [f64; 1 + NB] {
+    [-(p.L * angles.sin[0]), -(p.L * angles.cos[0])]
 }
 
 /// Each actuated wheel's radius: its rolling rate is its rim speed over it.
@@ -645,37 +643,32 @@ impl chassis_sim::Plant<f64, K, NA, NB> for Dynamics<'_> {
     fn angle_kinds(&self) -> [chassis_sim::AngleKind; NB] {
         [chassis_sim::AngleKind::Steered]
     }
-    fn mass_matrix(&self, angles: &[f64; NB]) -> [[f64; K]; K] {
+    fn mass_matrix(&self, angles: &Angles) -> [[f64; K]; K] {
         mass_matrix(self.0, angles)
     }
-    fn mass_matrix_inverse(&self, angles: &[f64; NB]) -> [[f64; K]; K] {
+    fn mass_matrix_inverse(&self, angles: &Angles) -> [[f64; K]; K] {
         mass_matrix_inverse(self.0, angles)
     }
-    fn force_map(&self, angles: &[f64; NB]) -> [[f64; NA]; K] {
+    fn force_map(&self, angles: &Angles) -> [[f64; NA]; K] {
         force_map(self.0, angles)
     }
     fn wheel_radii(&self) -> [f64; NA] {
         wheel_radii(self.0)
     }
-    fn bias(
-        &self,
-        eta: &[f64; K],
-        angles: &[f64; NB],
-        steering: &[f64; NB],
-    ) -> [f64; K] {
+    fn bias(&self, eta: &[f64; K], angles: &Angles, steering: &[f64; NB]) -> [f64; K] {
         bias(self.0, eta, angles, steering)
     }
-    fn body_velocity(&self, eta: &[f64; K], angles: &[f64; NB]) -> [f64; 3] {
+    fn body_velocity(&self, eta: &[f64; K], angles: &Angles) -> [f64; 3] {
         body_velocity(self.0, eta, angles)
     }
-    fn rim_speeds(&self, eta: &[f64; K], angles: &[f64; NB]) -> [f64; NA] {
+    fn rim_speeds(&self, eta: &[f64; K], angles: &Angles) -> [f64; NA] {
         rim_speeds(self.0, eta, angles)
     }
     fn acceleration(
         &self,
         eta: &[f64; K],
         net: &[f64; NA],
-        angles: &[f64; NB],
+        angles: &Angles,
         steering: &[f64; NB],
     ) -> [f64; K] {
         acceleration(self.0, eta, net, angles, steering)
@@ -683,12 +676,12 @@ impl chassis_sim::Plant<f64, K, NA, NB> for Dynamics<'_> {
     fn angle_rates(
         &self,
         eta: &[f64; K],
-        angles: &[f64; NB],
+        angles: &Angles,
         steering: &[f64; NB],
     ) -> [f64; NB] {
         angle_rates(self.0, eta, angles, steering)
     }
-    fn forward_speed(&self, angles: &[f64; NB]) -> Option<(f64, [f64; NB])> {
+    fn forward_speed(&self, angles: &Angles) -> Option<(f64, [f64; NB])> {
         let s = forward_speed(self.0, angles);
         Some((s[0], core::array::from_fn(|i| s[1 + i])))
     }
@@ -760,13 +753,11 @@ pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -
     )
 }
 
-/// Advances `s` by `dt` seconds under `input`: one classical RK4 step
-/// of the hybrid stick/slip dynamics, the mode switches inside it
-/// located in time (`chassis_sim::step`, the algorithm `chassis
-/// simulate`'s RK4 runs with step `dt`). On an error (a `dt` that is
-/// not positive and finite, modes that chatter, a state no longer
-/// finite) `s` is left as it was. Each input kind calls the algorithm
-/// from its own site, which specialises it for that drive.
+/// Advances `s` by `dt` seconds under `input`: one RK4 step of the hybrid
+/// stick/slip dynamics with its mode switches located in time
+/// (`chassis_sim::step`, what `chassis simulate`'s RK4 runs). On an error
+/// (`dt` not positive and finite, chattering modes, a state no longer
+/// finite) `s` is left as it was. Each input kind has its own, specialised call.
 pub fn step(
     p: &Params,
     s: &mut State,

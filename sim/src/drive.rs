@@ -17,6 +17,12 @@ pub trait Inputs<F: Real, const NA: usize, const NB: usize> {
     fn steering(&self, _t: F) -> [F; NB] {
         [F::ZERO; NB]
     }
+
+    /// Whether the steering rates are 0 at every time these inputs cover;
+    /// `false` where that is not known.
+    fn steering_holds(&self) -> bool {
+        false
+    }
 }
 
 /// Forces linear in time from `start` at `t = 0` to `end` at `t = duration`:
@@ -45,6 +51,11 @@ impl<F: Real, const NA: usize, const NB: usize> Inputs<F, NA, NB> for Ramp<F, NA
     fn forces(&self, t: F) -> [F; NA] {
         self.at(t)
     }
+
+    #[inline(always)]
+    fn steering_holds(&self) -> bool {
+        true
+    }
 }
 
 /// A [`Ramp`] of the forces with the independent steering angles linear
@@ -65,6 +76,11 @@ impl<F: Real, const NA: usize, const NB: usize> Inputs<F, NA, NB> for SteeredRam
     #[inline(always)]
     fn steering(&self, _t: F) -> [F; NB] {
         self.steering
+    }
+
+    #[inline(always)]
+    fn steering_holds(&self) -> bool {
+        self.steering.iter().all(|rate| *rate == F::ZERO)
     }
 }
 

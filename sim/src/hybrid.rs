@@ -75,7 +75,7 @@ use crate::error::Error;
 use crate::friction::{self, FrictionLaw};
 use crate::linalg::{dot, invert, orthonormal_basis};
 use crate::pi_loop::{held_rates, saturation_value, Controller, Loop, Measured, PiMode};
-use crate::plant::{AngleKind, Plant};
+use crate::plant::{AngleKind, Angles, Plant};
 use crate::real::Real;
 use crate::state::{Full, Reduced, Sizes};
 
@@ -91,6 +91,10 @@ pub(crate) struct System<F, P, S, const K: usize, const NA: usize, const NC: usi
     map: [[F; NA]; K],
     radius: [F; NA],
     kinds: [AngleKind; NB],
+    /// The angles of a step over which none moves ([`System::hold`]).
+    held: Option<Angles<F, NB>>,
+    /// A steered body loop's allocation at the held angles.
+    held_alloc: Option<[[F; NC]; NA]>,
     friction: Option<[friction::Forces<F>; NA]>,
     controller: Option<Controller<F, NA, NC>>,
     pub drive: Drive<S, F, K, NC>,
@@ -247,6 +251,14 @@ pub(crate) struct Fired<const NA: usize, const NC: usize> {
     slide_end: [bool; NA],
 }
 
+/// Where an evaluation is: its time, the angles there and the steering
+/// rates then.
+struct At<'a, F, const NB: usize> {
+    t: F,
+    angles: &'a Angles<F, NB>,
+    steering: &'a [F; NB],
+}
+
 /// Newton iterations the coordination of a steered wheel may take.
 const COORDINATION_ITERATIONS: usize = 32;
 
@@ -272,13 +284,17 @@ where
             Control::Kinematic(_) => None,
             _ => friction.map(|laws| laws.map(|law| law.forces())),
         };
-        let rest = [F::ZERO; NB];
+        let rest = Angles::first([F::ZERO; NB], 0);
+        // A robot without angles holds them always.
+        let held = (plant.angles() == 0).then_some(rest);
         System {
             mass: plant.mass_matrix(&rest),
             mass_inv: plant.mass_matrix_inverse(&rest),
             map: plant.force_map(&rest),
             radius: plant.wheel_radii(),
             kinds: plant.angle_kinds(),
+            held,
+            held_alloc: None,
             plant,
             friction,
             controller,
@@ -305,6 +321,37 @@ where
         }
     }
 
+    /// `values` with their sines and cosines: the held ones over a step
+    /// whose angles hold, read in place, or else taken into `fresh`.
+    #[inline(always)]
+    pub fn angles<'a>(
+        &'a self,
+        values: &[F; NB],
+        fresh: &'a mut Option<Angles<F, NB>>,
+    ) -> &'a Angles<F, NB> {
+        match &self.held {
+            Some(held) => held,
+            None => fresh.insert(Angles::first(*values, self.plant.angles())),
+        }
+    }
+
+    /// Holds `angles` for one step over which none moves: the steering
+    /// holds still and no angle is a castor's (a coordinated wheel follows
+    /// steering that holds). Their sines and cosines (`known`, if taken
+    /// already) and a steered body loop's allocation are then taken once,
+    /// and no angle rate or coordination is evaluated. `angles` must be on
+    /// their coordination conditions.
+    #[inline(always)]
+    fn hold(&mut self, angles: &[F; NB], known: Option<Angles<F, NB>>) {
+        let n = self.plant.angles();
+        let castor = self.kinds.iter().take(n).any(|k| *k == AngleKind::Castor);
+        if n > 0 && !castor && self.drive.inputs.steering_holds() {
+            let held = known.unwrap_or_else(|| Angles::first(*angles, n));
+            self.held_alloc = self.moving_alloc(&held);
+            self.held = Some(held);
+        }
+    }
+
     #[inline(always)]
     fn steered(&self) -> bool {
         P::STEERED && self.plant.steered()
@@ -312,7 +359,7 @@ where
 
     /// The force map at `angles`.
     #[inline(always)]
-    fn map_at(&self, angles: &[F; NB]) -> [[F; NA]; K] {
+    fn map_at(&self, angles: &Angles<F, NB>) -> [[F; NA]; K] {
         if self.steered() {
             self.plant.force_map(angles)
         } else {
@@ -324,10 +371,19 @@ where
     /// squares of its force map there); `None` where the controller's own
     /// is constant.
     #[inline(always)]
-    fn moving_alloc(&self, angles: &[F; NB]) -> Option<[[F; NC]; NA]> {
+    fn moving_alloc(&self, angles: &Angles<F, NB>) -> Option<[[F; NC]; NA]> {
         let c = self.controller.as_ref()?;
-        (self.steered() && c.measured == Measured::Body)
-            .then(|| least_squares(&self.plant.force_map(angles), self.k(), self.n()))
+        if !(self.steered() && c.measured == Measured::Body) {
+            return None;
+        }
+        if self.held.is_some() {
+            return self.held_alloc;
+        }
+        Some(least_squares(
+            &self.plant.force_map(angles),
+            self.k(),
+            self.n(),
+        ))
     }
 
     /// The closed loop at `angles`: the controller with its allocation
@@ -338,7 +394,7 @@ where
     fn closed<'s>(
         &'s self,
         moving: Option<&'s [[F; NC]; NA]>,
-        angles: &[F; NB],
+        angles: &Angles<F, NB>,
         steering: &[F; NB],
     ) -> Option<(Loop<'s, F, NA, NC>, [F; NC], [F; NC])> {
         let c = self.controller.as_ref()?;
@@ -407,7 +463,7 @@ where
     /// The rim speeds `force_map^T eta` at `angles`, exactly 0 for the
     /// `stuck` wheels.
     #[inline(always)]
-    pub fn rim_speeds(&self, eta: &[F; K], angles: &[F; NB], stuck: &[bool; NA]) -> [F; NA] {
+    pub fn rim_speeds(&self, eta: &[F; K], angles: &Angles<F, NB>, stuck: &[bool; NA]) -> [F; NA] {
         let mut rim = self.plant.rim_speeds(eta, angles);
         for i in 0..self.n() {
             if stuck[i] {
@@ -513,7 +569,7 @@ where
         if self.kinematic() {
             mode.reduction.m = 0;
         } else if mode.ns > 0 {
-            mode.reduction = self.reduction(&mode, angles);
+            mode.reduction = self.reduction(&mode, self.angles(angles, &mut None));
         }
         mode
     }
@@ -541,14 +597,14 @@ where
     fn moved_reduction<const FREE: bool>(
         &self,
         mode: &Mode<F, K, NA, NC>,
-        angles: &[F; NB],
+        angles: &Angles<F, NB>,
     ) -> Option<Reduction<F, K, NA>> {
         (!FREE && self.steered() && mode.ns > 0).then(|| self.reduction(mode, angles))
     }
 
     /// The reduction of `mode`'s stuck set at `angles` (at the constant
     /// matrices unless the robot is steered).
-    fn reduction(&self, mode: &Mode<F, K, NA, NC>, angles: &[F; NB]) -> Reduction<F, K, NA> {
+    fn reduction(&self, mode: &Mode<F, K, NA, NC>, angles: &Angles<F, NB>) -> Reduction<F, K, NA> {
         let (k, n) = (self.k(), self.n());
         let (mass, mass_inv, map) = if self.steered() {
             (
@@ -697,26 +753,31 @@ where
         forces: bool,
     ) -> Point<F, K, NA, NC> {
         let steering = self.steering(t);
-        let moved = self.moved_reduction::<FREE>(mode, &y.angles);
+        let mut fresh = None;
+        let angles = self.angles(&y.angles, &mut fresh);
+        let moved = self.moved_reduction::<FREE>(mode, angles);
         let reduction = moved.as_ref().unwrap_or(&mode.reduction);
-        let moving = self.moving_alloc(&y.angles);
-        self.evaluate_in::<FREE>(mode, reduction, moving.as_ref(), t, y, &steering, forces)
+        let moving = self.moving_alloc(angles);
+        let at = At {
+            t,
+            angles,
+            steering: &steering,
+        };
+        self.evaluate_in::<FREE>(mode, reduction, moving.as_ref(), &at, y, forces)
     }
 
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
     fn evaluate_in<const FREE: bool>(
         &self,
         mode: &Mode<F, K, NA, NC>,
         r: &Reduction<F, K, NA>,
         moving: Option<&[[F; NC]; NA]>,
-        t: F,
+        at: &At<'_, F, NB>,
         y: &Reduced<F, K, NA, NC, NB>,
-        steering: &[F; NB],
         forces: bool,
     ) -> Point<F, K, NA, NC> {
         let n = self.n();
-        let angles = &y.angles;
+        let (t, angles, steering) = (at.t, at.angles, at.steering);
         let stuck = if FREE { [false; NA] } else { mode.stuck };
         let eta = self.eta_of::<FREE>(mode, r, y);
         let rim = if FREE {
@@ -810,7 +871,7 @@ where
                 p.friction[i] = if independent { p.force[i] + v } else { v };
             }
         }
-        self.sliding(mode, r, moving, y, steering, &mut p);
+        self.sliding(mode, r, moving, angles, steering, &mut p);
         p
     }
 
@@ -842,14 +903,14 @@ where
         mode: &Mode<F, K, NA, NC>,
         r: &Reduction<F, K, NA>,
         moving: Option<&[[F; NC]; NA]>,
-        y: &Reduced<F, K, NA, NC, NB>,
+        angles: &Angles<F, NB>,
         steering: &[F; NB],
         p: &mut Point<F, K, NA, NC>,
     ) {
         if !mode.pi.slides() {
             return;
         }
-        let Some((pi, _, w_rate)) = self.closed(moving, &y.angles, steering) else {
+        let Some((pi, _, w_rate)) = self.closed(moving, angles, steering) else {
             return;
         };
         let k = self.k();
@@ -869,7 +930,7 @@ where
         match pi.c.measured {
             Measured::Body => measured_rate[..k].copy_from_slice(&eta_dot[..k]),
             Measured::Wheels => {
-                let rim_rate = self.rim_speeds(&eta_dot, &y.angles, &mode.stuck);
+                let rim_rate = self.rim_speeds(&eta_dot, angles, &mode.stuck);
                 measured_rate[..self.n()].copy_from_slice(&rim_rate[..self.n()]);
             }
         }
@@ -902,15 +963,22 @@ where
         t: F,
         y: &Reduced<F, K, NA, NC, NB>,
     ) -> Reduced<F, K, NA, NC, NB> {
-        let steering = self.steering(t);
-        let moved = self.moved_reduction::<FREE>(mode, &y.angles);
+        let steering = &self.steering(t);
+        let mut fresh = None;
+        let angles = self.angles(&y.angles, &mut fresh);
+        let moved = self.moved_reduction::<FREE>(mode, angles);
         let reduction = moved.as_ref().unwrap_or(&mode.reduction);
         // A steered body loop's allocation at the angles, once for the
         // forces and the integrators' rates.
-        let moving = self.moving_alloc(&y.angles);
-        let p = self.evaluate_in::<FREE>(mode, reduction, moving.as_ref(), t, y, &steering, true);
+        let moving = self.moving_alloc(angles);
+        let at = At {
+            t,
+            angles,
+            steering,
+        };
+        let p = self.evaluate_in::<FREE>(mode, reduction, moving.as_ref(), &at, y, true);
         let mut rate = Reduced::ZERO;
-        let [vx, vy, w] = self.plant.body_velocity(&p.eta, &y.angles);
+        let [vx, vy, w] = self.plant.body_velocity(&p.eta, angles);
         let (sin, cos) = y.pose[2].sin_cos();
         rate.pose = [cos * vx - sin * vy, sin * vx + cos * vy, w];
         if !self.kinematic() {
@@ -919,14 +987,15 @@ where
         for i in 0..self.n() {
             rate.theta[i] = p.rim[i] / self.radius[i];
         }
-        if self.plant.angles() > 0 {
-            rate.angles = self.plant.angle_rates(&p.eta, &y.angles, &steering);
+        // Held angles have no rates.
+        if self.plant.angles() > 0 && self.held.is_none() {
+            rate.angles = self.plant.angle_rates(&p.eta, angles, steering);
         }
         if self.closed_loop() {
             rate.integral = if FREE {
                 held_rates(&p.err, &mode.pi, self.nc())
             } else {
-                match self.closed(moving.as_ref(), &y.angles, &steering) {
+                match self.closed(moving.as_ref(), angles, steering) {
                     Some((pi, _, _)) => pi.integral_rates(&p.err, &mode.pi, &p.lambda),
                     None => held_rates(&p.err, &mode.pi, self.nc()),
                 }
@@ -997,17 +1066,39 @@ where
     /// root nearest the angle they had.
     #[inline(always)]
     pub fn coordinate(&self, angles: &mut [F; NB], t: F) -> Result<(), Error<F>> {
-        if self.plant.angles() == 0 || !self.kinds.contains(&AngleKind::Coordinated) {
-            return Ok(());
+        if self.held.is_none() && self.coordinated() {
+            self.newton(angles, t)?;
         }
-        self.newton(angles, t)
+        Ok(())
     }
 
-    /// [`System::coordinate`]'s iterations.
-    fn newton(&self, angles: &mut [F; NB], t: F) -> Result<(), Error<F>> {
+    #[inline(always)]
+    fn coordinated(&self) -> bool {
+        self.plant.angles() > 0 && self.kinds.contains(&AngleKind::Coordinated)
+    }
+
+    /// [`System::coordinate`] at a step's start, and then [`System::hold`]
+    /// with the sines and cosines Newton's method took last.
+    #[inline(always)]
+    pub fn coordinate_and_hold(&mut self, angles: &mut [F; NB], t: F) -> Result<(), Error<F>> {
+        let known = if self.coordinated() {
+            Some(self.newton(angles, t)?)
+        } else {
+            None
+        };
+        self.hold(angles, known);
+        Ok(())
+    }
+
+    /// [`System::coordinate`]'s iterations, and the angles where they
+    /// stopped with their sines and cosines. A step below rounding is not
+    /// taken, so those are the angles' own.
+    fn newton(&self, angles: &mut [F; NB], t: F) -> Result<Angles<F, NB>, Error<F>> {
         for _ in 0..COORDINATION_ITERATIONS {
-            let (g, slope) = self.plant.coordination(angles);
+            let at = Angles::first(*angles, self.plant.angles());
+            let (g, slope) = self.plant.coordination(&at);
             let mut done = true;
+            let mut next = *angles;
             for (i, kind) in self.kinds.iter().enumerate().take(self.plant.angles()) {
                 if *kind != AngleKind::Coordinated {
                     continue;
@@ -1016,14 +1107,15 @@ where
                 if !step.is_finite() {
                     return Err(Error::Coordination { angle: i, t });
                 }
-                angles[i] -= step;
-                if step.abs() > F::of(4.0) * F::EPSILON * (F::ONE + angles[i].abs()) {
+                next[i] -= step;
+                if step.abs() > F::of(4.0) * F::EPSILON * (F::ONE + next[i].abs()) {
                     done = false;
                 }
             }
             if done {
-                return Ok(());
+                return Ok(at);
             }
+            *angles = next;
         }
         Err(Error::Coordination {
             angle: self
@@ -1044,7 +1136,8 @@ where
         full: &Full<F, K, NA, NC, NB>,
         from: &Origin<F, K, NA, NC, NB>,
     ) -> (Mode<F, K, NA, NC>, Reduced<F, K, NA, NC, NB>) {
-        let angles = &full.angles;
+        let mut fresh = None;
+        let angles = self.angles(&full.angles, &mut fresh);
         let steering = self.steering(t);
         let mut pi_mode = PiMode::LINEAR;
         let moving = self.moving_alloc(angles);
@@ -1057,7 +1150,7 @@ where
             pi_mode = pi.mode(&err, &pi.commands(&err, &full.integral));
         }
         let Some(laws) = &self.friction else {
-            let mut mode = self.build_mode([false; NA], [F::ZERO; NA], pi_mode, angles);
+            let mut mode = self.build_mode([false; NA], [F::ZERO; NA], pi_mode, &full.angles);
             let y = match from.y {
                 Some(y) => *y,
                 None => self.reduce(&mode, full),
@@ -1099,7 +1192,7 @@ where
     ) {
         let n = self.n();
         let angles = &full.angles;
-        let rim = self.rim_speeds(&full.eta, angles, from.stuck);
+        let rim = self.rim_speeds(&full.eta, self.angles(angles, &mut None), from.stuck);
         let mut set = [false; NA];
         let mut dirs = [F::ZERO; NA];
         for i in 0..n {
@@ -1170,8 +1263,10 @@ where
         if !self.closed_loop() {
             return;
         }
-        let moving = self.moving_alloc(&y.angles);
-        let Some((pi, _, _)) = self.closed(moving.as_ref(), &y.angles, &self.steering(t)) else {
+        let mut fresh = None;
+        let angles = self.angles(&y.angles, &mut fresh);
+        let moving = self.moving_alloc(angles);
+        let Some((pi, _, _)) = self.closed(moving.as_ref(), angles, &self.steering(t)) else {
             return;
         };
         let n = self.n();

@@ -27,26 +27,26 @@
 //! push it sticks at once.
 //!
 //! ```
-//! use chassis_sim::{AngleKind, Config, Control, Drive, FrictionLaw, Initial, Integrator, Plant,
-//!                   Ramp, Robot, Stepper};
+//! use chassis_sim::{AngleKind, Angles, Config, Control, Drive, FrictionLaw, Initial, Integrator,
+//!                   Plant, Ramp, Robot, Stepper};
 //!
 //! struct DiffDrive { m: f64, j: f64, b: f64, r: f64 }
 //!
 //! // No steered wheel and no castor: no angle states (`NB = 0`).
 //! impl Plant<f64, 2, 2, 0> for DiffDrive {
 //!     fn angle_kinds(&self) -> [AngleKind; 0] { [] }
-//!     fn mass_matrix(&self, _: &[f64; 0]) -> [[f64; 2]; 2] { [[self.m, 0.0], [0.0, self.j]] }
-//!     fn mass_matrix_inverse(&self, _: &[f64; 0]) -> [[f64; 2]; 2] {
+//!     fn mass_matrix(&self, _: &Angles<f64, 0>) -> [[f64; 2]; 2] { [[self.m, 0.0], [0.0, self.j]] }
+//!     fn mass_matrix_inverse(&self, _: &Angles<f64, 0>) -> [[f64; 2]; 2] {
 //!         [[1.0 / self.m, 0.0], [0.0, 1.0 / self.j]]
 //!     }
-//!     fn force_map(&self, _: &[f64; 0]) -> [[f64; 2]; 2] { [[1.0, 1.0], [self.b, -self.b]] }
+//!     fn force_map(&self, _: &Angles<f64, 0>) -> [[f64; 2]; 2] { [[1.0, 1.0], [self.b, -self.b]] }
 //!     fn wheel_radii(&self) -> [f64; 2] { [self.r; 2] }
-//!     fn bias(&self, _: &[f64; 2], _: &[f64; 0], _: &[f64; 0]) -> [f64; 2] { [0.0; 2] }
-//!     fn body_velocity(&self, eta: &[f64; 2], _: &[f64; 0]) -> [f64; 3] { [eta[0], 0.0, eta[1]] }
-//!     fn rim_speeds(&self, eta: &[f64; 2], _: &[f64; 0]) -> [f64; 2] {
+//!     fn bias(&self, _: &[f64; 2], _: &Angles<f64, 0>, _: &[f64; 0]) -> [f64; 2] { [0.0; 2] }
+//!     fn body_velocity(&self, eta: &[f64; 2], _: &Angles<f64, 0>) -> [f64; 3] { [eta[0], 0.0, eta[1]] }
+//!     fn rim_speeds(&self, eta: &[f64; 2], _: &Angles<f64, 0>) -> [f64; 2] {
 //!         [eta[0] + self.b * eta[1], eta[0] - self.b * eta[1]]
 //!     }
-//!     fn acceleration(&self, _: &[f64; 2], net: &[f64; 2], _: &[f64; 0], _: &[f64; 0]) -> [f64; 2] {
+//!     fn acceleration(&self, _: &[f64; 2], net: &[f64; 2], _: &Angles<f64, 0>, _: &[f64; 0]) -> [f64; 2] {
 //!         [(net[0] + net[1]) / self.m, self.b * (net[0] - net[1]) / self.j]
 //!     }
 //! }
@@ -106,7 +106,7 @@ pub use error::Error;
 pub use event::{Event, EventKind};
 pub use friction::{FrictionError, FrictionLaw};
 pub use pi_loop::{Controller, Measured, PiMode};
-pub use plant::{AngleKind, Plant};
+pub use plant::{AngleKind, Angles, Plant};
 pub use real::Real;
 pub use robot::Robot;
 pub use state::State;

@@ -3,6 +3,41 @@
 
 use crate::real::Real;
 
+/// The angle states with their sines and cosines, taken once where the
+/// angles are known: a steered robot's matrices are polynomials in them,
+/// so that the plant's functions read them rather than each taking its own
+/// (and a step whose angles hold takes them once).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Angles<F, const NB: usize> {
+    /// The angles, rad.
+    pub value: [F; NB],
+    /// `sin` of each.
+    pub sin: [F; NB],
+    /// `cos` of each.
+    pub cos: [F; NB],
+}
+
+impl<F: Real, const NB: usize> Angles<F, NB> {
+    /// `value` with its sines and cosines.
+    #[inline(always)]
+    pub fn new(value: [F; NB]) -> Self {
+        Self::first(value, NB)
+    }
+
+    /// `value` with the sines and cosines of its first `n` entries, those
+    /// of 0 for the rest: a plant whose [`Plant::angles`] is a bound pads
+    /// with angles that never move.
+    #[inline(always)]
+    pub fn first(value: [F; NB], n: usize) -> Self {
+        let mut sin = [F::ZERO; NB];
+        let mut cos = [F::ONE; NB];
+        for i in 0..n.min(NB) {
+            (sin[i], cos[i]) = value[i].sin_cos();
+        }
+        Angles { value, sin, cos }
+    }
+}
+
 /// What an angle state is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AngleKind {
@@ -76,14 +111,14 @@ pub trait Plant<F: Real, const K: usize, const NA: usize, const NB: usize> {
     fn angle_kinds(&self) -> [AngleKind; NB];
 
     /// `Sigma^T M Sigma` at the angles: symmetric positive definite.
-    fn mass_matrix(&self, angles: &[F; NB]) -> [[F; K]; K];
+    fn mass_matrix(&self, angles: &Angles<F, NB>) -> [[F; K]; K];
 
     /// The inverse of [`Plant::mass_matrix`].
-    fn mass_matrix_inverse(&self, angles: &[F; NB]) -> [[F; K]; K];
+    fn mass_matrix_inverse(&self, angles: &Angles<F, NB>) -> [[F; K]; K];
 
     /// `Sigma^T [d_1 .. d_n]` at the angles: the generalised force of a
     /// unit traction force on each actuated wheel, row `r` for `eta_r`.
-    fn force_map(&self, angles: &[F; NB]) -> [[F; NA]; K];
+    fn force_map(&self, angles: &Angles<F, NB>) -> [[F; NA]; K];
 
     /// Each actuated wheel's radius: its rolling rate is its rim speed over
     /// it.
@@ -92,13 +127,13 @@ pub trait Plant<F: Real, const K: usize, const NA: usize, const NB: usize> {
     /// The velocity terms at `eta`, the angles and the steering rates
     /// `steering` (in the independent wheels' slots): `Sigma^T (omega x m
     /// v)`, and for a steered robot `Sigma^T M (dSigma/dbeta_s zeta) eta`.
-    fn bias(&self, eta: &[F; K], angles: &[F; NB], steering: &[F; NB]) -> [F; K];
+    fn bias(&self, eta: &[F; K], angles: &Angles<F, NB>, steering: &[F; NB]) -> [F; K];
 
     /// The robot-frame velocity `[x_dot_L, y_dot_L, phi_dot] = Sigma eta`.
-    fn body_velocity(&self, eta: &[F; K], angles: &[F; NB]) -> [F; 3];
+    fn body_velocity(&self, eta: &[F; K], angles: &Angles<F, NB>) -> [F; 3];
 
     /// The rim speeds `force_map^T eta`.
-    fn rim_speeds(&self, eta: &[F; K], angles: &[F; NB]) -> [F; NA];
+    fn rim_speeds(&self, eta: &[F; K], angles: &Angles<F, NB>) -> [F; NA];
 
     /// The accelerations with no wheel stuck,
     /// `mass_matrix^-1 (force_map net - bias)`, for the net wheel forces
@@ -108,7 +143,7 @@ pub trait Plant<F: Real, const K: usize, const NA: usize, const NB: usize> {
         &self,
         eta: &[F; K],
         net: &[F; NA],
-        angles: &[F; NB],
+        angles: &Angles<F, NB>,
         steering: &[F; NB],
     ) -> [F; K];
 
@@ -117,7 +152,7 @@ pub trait Plant<F: Real, const K: usize, const NA: usize, const NB: usize> {
     /// sliding row at `eta`. The default, no angle moving, is a robot's
     /// without angle states.
     #[inline(always)]
-    fn angle_rates(&self, _eta: &[F; K], _angles: &[F; NB], _steering: &[F; NB]) -> [F; NB] {
+    fn angle_rates(&self, _eta: &[F; K], _angles: &Angles<F, NB>, _steering: &[F; NB]) -> [F; NB] {
         [F::ZERO; NB]
     }
 
@@ -125,7 +160,7 @@ pub trait Plant<F: Real, const K: usize, const NA: usize, const NB: usize> {
     /// the condition's derivative by its own angle (0 in the other slots):
     /// Newton's method on these keeps it on the condition.
     #[inline(always)]
-    fn coordination(&self, _angles: &[F; NB]) -> ([F; NB], [F; NB]) {
+    fn coordination(&self, _angles: &Angles<F, NB>) -> ([F; NB], [F; NB]) {
         ([F::ZERO; NB], [F::ZERO; NB])
     }
 
@@ -133,7 +168,7 @@ pub trait Plant<F: Real, const K: usize, const NA: usize, const NB: usize> {
     /// forward speed of the reference point, and its derivatives by the
     /// angles. `None` when the robot has no such speed.
     #[inline(always)]
-    fn forward_speed(&self, _angles: &[F; NB]) -> Option<(F, [F; NB])> {
+    fn forward_speed(&self, _angles: &Angles<F, NB>) -> Option<(F, [F; NB])> {
         None
     }
 }

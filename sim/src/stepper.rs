@@ -218,7 +218,7 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
             angles = initial.angles;
         }
         let none = [false; NA];
-        let rim = system.rim_speeds(&initial.eta, &angles, &none);
+        let rim = system.rim_speeds(&initial.eta, system.angles(&angles, &mut None), &none);
         let mut dir = [F::ZERO; NA];
         for i in 0..system.n() {
             dir[i] = rim[i].sign();
@@ -502,11 +502,12 @@ where
         first_step: dt,
         locate_events: true,
     };
-    let system = System::new(robot.plant, robot.friction, robot.controller, drive);
+    let mut system = System::new(robot.plant, robot.friction, robot.controller, drive);
     let mut run = Run::resume(&system, state, F::ZERO, config);
     // A coordinated wheel the last step (or the start) left off its
-    // condition is moved onto it, or the step fails.
-    system.coordinate(&mut run.y.angles, F::ZERO)?;
+    // condition is moved onto it, or the step fails; angles that do not
+    // move over this one step are held.
+    system.coordinate_and_hold(&mut run.y.angles, F::ZERO)?;
     run.advance_to(&system, dt, &mut |_| {})?;
     *state = run.state(&system);
     Ok(())

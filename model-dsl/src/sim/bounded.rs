@@ -6,6 +6,7 @@
 
 use super::plant::AngleKind;
 use super::{Plant, SimError};
+use chassis_sim::Angles;
 use nalgebra::DMatrix;
 
 /// The capacity for mobility velocities: `delta_m <= 3`.
@@ -193,7 +194,7 @@ impl Bounded<'_> {
         eta: &[f64; MOBILITY],
         net: &[f64; MAX_WHEELS],
         map: &[[f64; MAX_WHEELS]; MOBILITY],
-        (angles, steering): (&[f64; MAX_ANGLES], &[f64; MAX_ANGLES]),
+        (angles, steering): (&Angles<f64, MAX_ANGLES>, &[f64; MAX_ANGLES]),
     ) -> [f64; MOBILITY] {
         let mut general = chassis_sim::Plant::bias(self, eta, angles, steering);
         for g in general.iter_mut() {
@@ -232,25 +233,25 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
         self.kinds
     }
 
-    fn mass_matrix(&self, angles: &[f64; MAX_ANGLES]) -> [[f64; MOBILITY]; MOBILITY] {
+    fn mass_matrix(&self, angles: &Angles<f64, MAX_ANGLES>) -> [[f64; MOBILITY]; MOBILITY] {
         if self.steered {
-            self.moving(angles).0
+            self.moving(&angles.value).0
         } else {
             self.mass
         }
     }
 
-    fn mass_matrix_inverse(&self, angles: &[f64; MAX_ANGLES]) -> [[f64; MOBILITY]; MOBILITY] {
+    fn mass_matrix_inverse(&self, angles: &Angles<f64, MAX_ANGLES>) -> [[f64; MOBILITY]; MOBILITY] {
         if self.steered {
-            self.moving(angles).1
+            self.moving(&angles.value).1
         } else {
             self.mass_inv
         }
     }
 
-    fn force_map(&self, angles: &[f64; MAX_ANGLES]) -> [[f64; MAX_WHEELS]; MOBILITY] {
+    fn force_map(&self, angles: &Angles<f64, MAX_ANGLES>) -> [[f64; MAX_WHEELS]; MOBILITY] {
         if self.steered {
-            self.moving(angles).2
+            self.moving(&angles.value).2
         } else {
             self.map
         }
@@ -263,27 +264,35 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
     fn bias(
         &self,
         eta: &[f64; MOBILITY],
-        angles: &[f64; MAX_ANGLES],
+        angles: &Angles<f64, MAX_ANGLES>,
         steering: &[f64; MAX_ANGLES],
     ) -> [f64; MOBILITY] {
         let mut out = [0.0; MOBILITY];
         let (k, nb) = (self.k, self.nb);
-        self.plant
-            .bias_at(&eta[..k], &angles[..nb], &steering[..nb], &mut out[..k]);
+        self.plant.bias_at(
+            &eta[..k],
+            &angles.value[..nb],
+            &steering[..nb],
+            &mut out[..k],
+        );
         out
     }
 
-    fn body_velocity(&self, eta: &[f64; MOBILITY], angles: &[f64; MAX_ANGLES]) -> [f64; 3] {
+    fn body_velocity(&self, eta: &[f64; MOBILITY], angles: &Angles<f64, MAX_ANGLES>) -> [f64; 3] {
         self.plant
-            .body_velocity_at(&eta[..self.k], &angles[..self.nb])
+            .body_velocity_at(&eta[..self.k], &angles.value[..self.nb])
     }
 
-    fn rim_speeds(&self, eta: &[f64; MOBILITY], angles: &[f64; MAX_ANGLES]) -> [f64; MAX_WHEELS] {
+    fn rim_speeds(
+        &self,
+        eta: &[f64; MOBILITY],
+        angles: &Angles<f64, MAX_ANGLES>,
+    ) -> [f64; MAX_WHEELS] {
         // The fixed map by reference: a copy at the bounded size would cost
         // more than the product.
         let moved;
         let map = if self.steered {
-            moved = self.moving(angles).2;
+            moved = self.moving(&angles.value).2;
             &moved
         } else {
             &self.map
@@ -299,12 +308,12 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
         &self,
         eta: &[f64; MOBILITY],
         net: &[f64; MAX_WHEELS],
-        angles: &[f64; MAX_ANGLES],
+        angles: &Angles<f64, MAX_ANGLES>,
         steering: &[f64; MAX_ANGLES],
     ) -> [f64; MOBILITY] {
         let moved;
         let (mass_inv, map) = if self.steered {
-            moved = self.moving(angles);
+            moved = self.moving(&angles.value);
             (&moved.1, &moved.2)
         } else {
             (&self.mass_inv, &self.map)
@@ -320,31 +329,38 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
     fn angle_rates(
         &self,
         eta: &[f64; MOBILITY],
-        angles: &[f64; MAX_ANGLES],
+        angles: &Angles<f64, MAX_ANGLES>,
         steering: &[f64; MAX_ANGLES],
     ) -> [f64; MAX_ANGLES] {
         let mut out = [0.0; MAX_ANGLES];
         let (k, nb) = (self.k, self.nb);
-        self.plant
-            .angle_rates(&eta[..k], &angles[..nb], &steering[..nb], &mut out[..nb]);
+        self.plant.angle_rates(
+            &eta[..k],
+            &angles.value[..nb],
+            &steering[..nb],
+            &mut out[..nb],
+        );
         out
     }
 
-    fn coordination(&self, angles: &[f64; MAX_ANGLES]) -> ([f64; MAX_ANGLES], [f64; MAX_ANGLES]) {
+    fn coordination(
+        &self,
+        angles: &Angles<f64, MAX_ANGLES>,
+    ) -> ([f64; MAX_ANGLES], [f64; MAX_ANGLES]) {
         let mut residual = [0.0; MAX_ANGLES];
         let mut slope = [1.0; MAX_ANGLES];
         let nb = self.nb;
         self.plant
-            .coordination(&angles[..nb], &mut residual[..nb], &mut slope[..nb]);
+            .coordination(&angles.value[..nb], &mut residual[..nb], &mut slope[..nb]);
         (residual, slope)
     }
 
-    fn forward_speed(&self, angles: &[f64; MAX_ANGLES]) -> Option<(f64, [f64; MAX_ANGLES])> {
+    fn forward_speed(&self, angles: &Angles<f64, MAX_ANGLES>) -> Option<(f64, [f64; MAX_ANGLES])> {
         let mut gradient = [0.0; MAX_ANGLES];
         let nb = self.nb;
         let s = self
             .plant
-            .forward_speed(&angles[..nb], &mut gradient[..nb])?;
+            .forward_speed(&angles.value[..nb], &mut gradient[..nb])?;
         Some((s, gradient))
     }
 }

@@ -216,8 +216,10 @@ fn check_speed_conversion(
         }
         a
     };
-    let speed =
-        |t: f64| chassis_sim::Plant::forward_speed(plant, &at(t)).map_or(f64::NAN, |(s, _)| s);
+    let speed = |t: f64| {
+        chassis_sim::Plant::forward_speed(plant, &chassis_sim::Angles::new(at(t)))
+            .map_or(f64::NAN, |(s, _)| s)
+    };
     let (s0, s1) = (speed(t0), speed(t1));
     let zero = if s0 == 0.0 {
         t0

@@ -508,7 +508,7 @@ pub fn generated_turn_agrees_with(
         ("generated::car::step", DT),
         |_, t0, t1| {
             robot::step(p, &mut s, &input(t0, t1), t1 - t0).map_err(|e| e.to_string())?;
-            let speed = robot::forward_speed(p, &s.angles)[0];
+            let speed = robot::forward_speed(p, &robot::Angles::new(s.angles))[0];
             Ok([
                 s.pose[0],
                 s.pose[1],
