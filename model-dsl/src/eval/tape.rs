@@ -157,6 +157,18 @@ impl Tape {
         self.inputs
     }
 
+    /// The outputs when none depends on the inputs: what every evaluation
+    /// gives, read once instead.
+    pub fn constant(&self) -> Option<Vec<f64>> {
+        self.outputs
+            .iter()
+            .map(|v| match *v {
+                Value::Const(c) => Some(c),
+                Value::Reg(_) => None,
+            })
+            .collect()
+    }
+
     /// The number of outputs [`Tape::eval`] writes.
     pub fn output_count(&self) -> usize {
         self.outputs.len()

@@ -32,6 +32,10 @@ pub(crate) struct Bounded<'a> {
     mass_inv: [[f64; MOBILITY]; MOBILITY],
     map: [[f64; MAX_WHEELS]; MOBILITY],
     radius: [f64; MAX_WHEELS],
+    /// The bias where it is constant ([`Plant::constant_bias`]).
+    bias: Option<[f64; MOBILITY]>,
+    /// `Sigma` where it is constant ([`Plant::constant_sigma`]).
+    sigma: Option<[[f64; MOBILITY]; 3]>,
 }
 
 impl<'a> Bounded<'a> {
@@ -102,6 +106,23 @@ impl<'a> Bounded<'a> {
             mass_inv: identity(),
             map: [[0.0; MAX_WHEELS]; MOBILITY],
             radius: [1.0; MAX_WHEELS],
+            bias: plant.constant_bias().filter(|b| b.len() == k).map(|b| {
+                let mut padded = [0.0; MOBILITY];
+                padded[..k].copy_from_slice(&b);
+                padded
+            }),
+            sigma: plant
+                .constant_sigma()
+                .filter(|s| s.shape() == (3, k))
+                .map(|s| {
+                    let mut padded = [[0.0; MOBILITY]; 3];
+                    for (i, row) in padded.iter_mut().enumerate() {
+                        for (j, v) in row.iter_mut().enumerate().take(k) {
+                            *v = s[(i, j)];
+                        }
+                    }
+                    padded
+                }),
         };
         for r in 0..k {
             for c in 0..k {
@@ -267,6 +288,9 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
         angles: &Angles<f64, MAX_ANGLES>,
         steering: &[f64; MAX_ANGLES],
     ) -> [f64; MOBILITY] {
+        if let Some(bias) = self.bias {
+            return bias;
+        }
         let mut out = [0.0; MOBILITY];
         let (k, nb) = (self.k, self.nb);
         self.plant.bias_at(
@@ -279,6 +303,10 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
     }
 
     fn body_velocity(&self, eta: &[f64; MOBILITY], angles: &Angles<f64, MAX_ANGLES>) -> [f64; 3] {
+        if let Some(sigma) = &self.sigma {
+            // The evaluated plant's sum, in its order.
+            return sigma.map(|row| (0..self.k).map(|j| row[j] * eta[j]).sum());
+        }
         self.plant
             .body_velocity_at(&eta[..self.k], &angles.value[..self.nb])
     }

@@ -210,6 +210,14 @@ impl Plant for EvaluatedPlant {
         v
     }
 
+    fn constant_bias(&self) -> Option<Vec<f64>> {
+        self.bias.constant()
+    }
+
+    fn constant_sigma(&self) -> Option<DMatrix<f64>> {
+        self.moving.is_none().then(|| self.sigma.clone())
+    }
+
     fn wheel_radius(&self, i: usize) -> f64 {
         self.radii[i]
     }

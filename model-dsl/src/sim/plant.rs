@@ -31,6 +31,16 @@ pub trait Plant {
     fn bias(&self, eta: &[f64], out: &mut [f64]);
     /// The robot-frame velocity `[x_dot_L, y_dot_L, phi_dot] = Sigma eta`.
     fn body_velocity(&self, eta: &[f64]) -> [f64; 3];
+    /// The bias when it depends on nothing (the paper's robot has none):
+    /// read once, not evaluated at every step. `None` otherwise.
+    fn constant_bias(&self) -> Option<Vec<f64>> {
+        None
+    }
+    /// `Sigma` (`3 x k`) when it is constant (a robot without steering),
+    /// so that `Sigma eta` is a product of arrays; `None` otherwise.
+    fn constant_sigma(&self) -> Option<DMatrix<f64>> {
+        None
+    }
     /// Radius of actuated wheel `i`: its rolling rate is its rim speed over this.
     fn wheel_radius(&self, i: usize) -> f64;
 
