@@ -201,3 +201,56 @@ fn mecanum4_open_loop_with_sticking_matches_the_evaluator() {
     });
     assert!(deviation < 1e-9, "max deviation {deviation:e}");
 }
+
+/// A step whose steering holds still holds the car's angles: their sines and
+/// cosines and its body loop's allocation are taken once, at the step's start
+/// (`chassis_sim::step`). A `chassis_sim::Stepper`, which takes them at every
+/// stage, integrates the same equations, so the two agree to rounding (2.6e-15
+/// here), from rest under the PI loop into the turn at the bicycle angle 0.2
+/// rad.
+#[test]
+fn a_step_with_held_steering_matches_a_stepper_that_does_not_hold() {
+    use generated::car;
+    let p = car::Params::default();
+    let beta = verify::reference::car::front_wheel_angles(&Default::default(), 0.2)[0];
+    let input = car::Input::Setpoint {
+        setpoint: [-0.5 / (2.0 * 3f64.sqrt() * 0.1)],
+        steering: car::Steering {
+            start: [beta],
+            end: [beta],
+        },
+    };
+    let mut held = car::initial_state(&p, [0.0; 3], [0.0; car::K], &input);
+    let config = chassis_sim::Config {
+        integrator: chassis_sim::Integrator::Rk4 { step: DT },
+        first_step: DT,
+        locate_events: true,
+    };
+    let drive = input.drive(DT, &car::STEERING_SLOTS);
+    let mut stepper = chassis_sim::Stepper::resume(car::robot(&p), drive, &held, 0.0, config);
+    let mut deviation: f64 = 0.0;
+    for k in 1..=1500 {
+        car::step(&p, &mut held, &input, DT).expect("the held step succeeds");
+        stepper
+            .advance_to(k as f64 * DT, &mut |_| {})
+            .expect("the stepper steps");
+        let s = stepper.state();
+        let pairs = held
+            .pose
+            .iter()
+            .zip(&s.pose)
+            .chain(held.eta.iter().zip(&s.eta));
+        for (a, b) in pairs.chain(held.angles.iter().zip(&s.angles)) {
+            deviation = deviation.max((a - b).abs());
+        }
+    }
+    assert!(
+        held.eta[0] < -1.0,
+        "the loop drives the car: eta {:?}",
+        held.eta
+    );
+    assert!(
+        deviation < 1e-12,
+        "held and stepped differ by {deviation:e}"
+    );
+}
