@@ -12,9 +12,9 @@
 //! friction coefficients and normal loads, the PI gains, the force limit
 //! and the allocation `pinv(force_map)`.
 //!
-//! A steered robot's functions take its angles (and the bias and the
-//! accelerations its steering rates): its `Sigma`, mass matrix and force
-//! map turn with them. Every robot with a `body` block and no actuated
+//! A steered robot's functions take its angles as `chassis_sim::Angles`,
+//! whose sines and cosines they read (and the bias and the accelerations its
+//! steering rates): its `Sigma`, mass matrix and force map turn with them. Every robot with a `body` block and no actuated
 //! castor gets a step, the robots `Runtime::new` accepts.
 
 use crate::emit::{given, lower, OpCounts};
