@@ -591,15 +591,17 @@ where
         }
     }
 
-    /// A steered robot's partly stuck mode at `angles`: its reduction moves
-    /// with them; `None` where the mode's own stands.
+    /// A steered robot's mode at `angles` where the reduction is read (a
+    /// stuck wheel, or a wheel sliding along its force limit, whose
+    /// accelerations go through `reduced`): it moves with them; `None`
+    /// where the mode's own stands.
     #[inline(always)]
     fn moved_reduction<const FREE: bool>(
         &self,
         mode: &Mode<F, K, NA, NC>,
         angles: &Angles<F, NB>,
     ) -> Option<Reduction<F, K, NA>> {
-        (!FREE && self.steered() && mode.ns > 0).then(|| self.reduction(mode, angles))
+        (!FREE && self.steered()).then(|| self.reduction(mode, angles))
     }
 
     /// The reduction of `mode`'s stuck set at `angles` (at the constant

@@ -360,3 +360,58 @@ fn straight_ahead_the_coordinated_wheel_steers_as_fast_as_the_steered_one() {
         max_relative = 1e-6
     );
 }
+
+/// The car with one PI channel per rear wheel (`loop = wheels`), asked for
+/// rim speeds its one mobility velocity cannot give both wheels (`[1, -1]`
+/// m/s in a turn): the right wheel's loop ends up sliding along its force
+/// limit. While it slides the car still obeys its longitudinal equation
+/// at the steering angle it has, `(m + J tan^2(delta)/L^2) v_dot =
+/// sum_i (F_i - Ffr_i) (1 +- w tan(delta)/L)`, with `v_dot` from central
+/// differences of the samples (error `O(dt^2)`).
+#[test]
+fn a_steered_wheel_loop_sliding_along_its_force_limit_obeys_newtons_law_at_its_angle() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/car.chassis");
+    let text = std::fs::read_to_string(path).unwrap();
+    let start = text.find("controller {").unwrap();
+    let end = start + text[start..].find('}').unwrap() + 1;
+    let text = format!(
+        "{}controller {{ loop = wheels, kp = 2, ki = 20, force_limit = 1.5 }}{}",
+        &text[..start],
+        &text[end..]
+    );
+    let rt = Runtime::new(&model_dsl::parse_str(&text).unwrap(), &Default::default()).unwrap();
+    let p = car::Params::default();
+    let delta = 0.3;
+    let mut scenario = coasting(car_beta(delta), Vec::new(), 0.0, true, &rt);
+    scenario.drive = Drive::ClosedLoop {
+        setpoint: vec![1.0, -1.0],
+        controller: rt.controller.clone().unwrap(),
+    };
+    let dt = 1e-4;
+    let traj = run(&rt, &scenario, &dopri(1.5, dt));
+    let slide = traj
+        .events
+        .iter()
+        .find(|e| e.kind == model_dsl::sim::EventKind::Slide)
+        .expect("a wheel slides along its limit");
+    let inside: Vec<_> = traj
+        .samples
+        .windows(3)
+        .filter(|w| {
+            w[0].t > slide.t + dt && traj.events.iter().all(|e| e.t <= slide.t || e.t > w[2].t)
+        })
+        .collect();
+    assert!(inside.len() > 100, "{} samples in the slide", inside.len());
+    for w in inside {
+        let v_dot = (body(&rt, &w[2])[0] - body(&rt, &w[0])[0]) / (2.0 * dt);
+        let s = &w[1];
+        let net = [s.force[0] - s.friction[0], s.force[1] - s.friction[1]];
+        let q = car::generalised_force(&p, net, car_delta(s));
+        assert_relative_eq!(
+            car::effective_mass(&p, car_delta(s)) * v_dot,
+            q,
+            epsilon = 1e-6,
+            max_relative = 1e-6
+        );
+    }
+}
