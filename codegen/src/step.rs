@@ -189,6 +189,23 @@ pub fn generate(
         &dynamics.bias,
         Shape::Vector(quote!([#f; K])),
     )?;
+    if steered {
+        // A step whose steering holds still reads the bias without the
+        // steering-rate terms (`chassis_sim::Plant::still_bias`).
+        let rates = &dynamics.angle_rate_names;
+        let still: Vec<Expr> = dynamics
+            .bias
+            .iter()
+            .map(|b| canonical(&b.substitute(&|s| rates.iter().any(|r| r == s).then(Expr::zero))))
+            .collect();
+        parts.function(
+            "still_bias",
+            " `bias` with the steering holding still (every steering rate 0).",
+            &[&eta, &angles],
+            &still,
+            Shape::Vector(quote!([#f; K])),
+        )?;
+    }
     let eta_col = SymMatrix::new(k, 1, dynamics.eta.iter().map(Expr::sym).collect());
     parts.function(
         "body_velocity",
@@ -472,6 +489,13 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
             const STEERED: bool = true;
         )
     });
+    let still_bias = features.steered.then(|| {
+        quote! {
+            fn still_bias(&self, eta: &[#f; K], angles: &Angles) -> [#f; K] {
+                still_bias(self.0, eta, angles)
+            }
+        }
+    });
     let coordination = features.coordinated.then(|| {
         quote! {
             fn coordination(&self, angles: &Angles) -> ([#f; NB], [#f; NB]) {
@@ -534,36 +558,24 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
     } else {
         (quote!(Input::Forces { .. }), quote!(Input::Setpoint(_)))
     };
-    let (state, drive, initial_drive) = if features.steered {
+    // A steered robot's drive starts its independent angles where the
+    // input says.
+    let (drive, initial_drive) = if features.steered {
         (
-            quote!(&mut next),
             quote!(input.drive(dt, &STEERING_SLOTS)),
             quote!(input.drive(1.0, &STEERING_SLOTS)),
         )
     } else {
-        (quote!(s), quote!(input.drive(dt)), quote!(input.drive(1.0)))
+        (quote!(input.drive(dt)), quote!(input.drive(1.0)))
     };
     // Each input kind calls the algorithm from its own site, which
     // specialises it for that drive; without a controller the algorithm
     // refuses a setpoint.
-    let calls = quote! {
+    let stepped = quote! {
         match input {
-            #forces_pattern => #sim::step(robot(p), #state, #drive, dt),
-            #setpoint_pattern => #sim::step(robot(p), #state, #drive, dt),
+            #forces_pattern => #sim::step(robot(p), s, #drive, dt),
+            #setpoint_pattern => #sim::step(robot(p), s, #drive, dt),
         }
-    };
-    // A steered robot's step starts its independent angles where the input
-    // says, on a copy that replaces the state only if the step succeeds.
-    let stepped = if features.steered {
-        quote! {
-            let mut next = *s;
-            next.angles = input.start_angles(next.angles, &STEERING_SLOTS);
-            #calls?;
-            *s = next;
-            Ok(())
-        }
-    } else {
-        calls
     };
     // The independent angles start where the input says, and a coordinated
     // wheel's search for its root where its plane parallels the first one.
@@ -614,6 +626,7 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
                 acceleration(self.0, eta, net #s)
             }
             #angle_rates
+            #still_bias
             #coordination
             #speed
         }

@@ -15,6 +15,7 @@
 //   mass_matrix_inverse: 4 add, 10 mul, 1 div, 0 neg
 //   force_map: 2 add, 8 mul, 0 div, 0 neg
 //   bias: 3 add, 20 mul, 0 div, 0 neg
+//   still_bias: 0 add, 0 mul, 0 div, 0 neg
 //   body_velocity: 1 add, 5 mul, 0 div, 0 neg
 //   rim_speeds: 2 add, 12 mul, 0 div, 0 neg
 //   acceleration: 11 add, 38 mul, 1 div, 0 neg
@@ -45,6 +46,7 @@
 //! - `mass_matrix_inverse`: 4 add, 10 mul, 1 div, 0 neg
 //! - `force_map`: 2 add, 8 mul, 0 div, 0 neg
 //! - `bias`: 3 add, 20 mul, 0 div, 0 neg
+//! - `still_bias`: 0 add, 0 mul, 0 div, 0 neg
 //! - `body_velocity`: 1 add, 5 mul, 0 div, 0 neg
 //! - `rim_speeds`: 2 add, 12 mul, 0 div, 0 neg
 //! - `acceleration`: 11 add, 38 mul, 1 div, 0 neg
@@ -859,6 +861,12 @@ pub fn bias(
     ]
 }
 
+/// `bias` with the steering holding still (every steering rate 0).
+#[must_use]
+pub fn still_bias(_p: &Params, _eta: &[f64; K], _angles: &Angles) -> [f64; K] {
+    [0.0]
+}
+
 /// The robot-frame velocity `[x_dot_L, y_dot_L, phi_dot] = Sigma eta`.
 #[must_use]
 pub fn body_velocity(p: &Params, eta: &[f64; K], angles: &Angles) -> [f64; 3] {
@@ -1041,6 +1049,9 @@ impl chassis_sim::Plant<f64, K, NA, NB> for Dynamics<'_> {
     ) -> [f64; NB] {
         angle_rates(self.0, eta, angles, steering)
     }
+    fn still_bias(&self, eta: &[f64; K], angles: &Angles) -> [f64; K] {
+        still_bias(self.0, eta, angles)
+    }
     fn coordination(&self, angles: &Angles) -> ([f64; NB], [f64; NB]) {
         let [g, slope] = coordination(self.0, angles);
         (g, slope)
@@ -1129,16 +1140,12 @@ pub fn step(
     input: &Input,
     dt: f64,
 ) -> Result<(), chassis_sim::Error<f64>> {
-    let mut next = *s;
-    next.angles = input.start_angles(next.angles, &STEERING_SLOTS);
     match input {
         Input::Forces { .. } => {
-            chassis_sim::step(robot(p), &mut next, input.drive(dt, &STEERING_SLOTS), dt)
+            chassis_sim::step(robot(p), s, input.drive(dt, &STEERING_SLOTS), dt)
         }
         Input::Setpoint { .. } => {
-            chassis_sim::step(robot(p), &mut next, input.drive(dt, &STEERING_SLOTS), dt)
+            chassis_sim::step(robot(p), s, input.drive(dt, &STEERING_SLOTS), dt)
         }
-    }?;
-    *s = next;
-    Ok(())
+    }
 }

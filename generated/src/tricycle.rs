@@ -15,6 +15,7 @@
 //   mass_matrix_inverse: 2 add, 5 mul, 1 div, 0 neg
 //   force_map: 0 add, 0 mul, 0 div, 1 neg
 //   bias: 1 add, 10 mul, 0 div, 0 neg
+//   still_bias: 0 add, 0 mul, 0 div, 0 neg
 //   body_velocity: 0 add, 3 mul, 0 div, 1 neg
 //   rim_speeds: 0 add, 1 mul, 0 div, 1 neg
 //   acceleration: 4 add, 15 mul, 1 div, 0 neg
@@ -43,6 +44,7 @@
 //! - `mass_matrix_inverse`: 2 add, 5 mul, 1 div, 0 neg
 //! - `force_map`: 0 add, 0 mul, 0 div, 1 neg
 //! - `bias`: 1 add, 10 mul, 0 div, 0 neg
+//! - `still_bias`: 0 add, 0 mul, 0 div, 0 neg
 //! - `body_velocity`: 0 add, 3 mul, 0 div, 1 neg
 //! - `rim_speeds`: 0 add, 1 mul, 0 div, 1 neg
 //! - `acceleration`: 4 add, 15 mul, 1 div, 0 neg
@@ -551,6 +553,12 @@ pub fn bias(
     ]
 }
 
+/// `bias` with the steering holding still (every steering rate 0).
+#[must_use]
+pub fn still_bias(_p: &Params, _eta: &[f64; K], _angles: &Angles) -> [f64; K] {
+    [0.0]
+}
+
 /// The robot-frame velocity `[x_dot_L, y_dot_L, phi_dot] = Sigma eta`.
 #[must_use]
 pub fn body_velocity(p: &Params, eta: &[f64; K], angles: &Angles) -> [f64; 3] {
@@ -681,6 +689,9 @@ impl chassis_sim::Plant<f64, K, NA, NB> for Dynamics<'_> {
     ) -> [f64; NB] {
         angle_rates(self.0, eta, angles, steering)
     }
+    fn still_bias(&self, eta: &[f64; K], angles: &Angles) -> [f64; K] {
+        still_bias(self.0, eta, angles)
+    }
     fn forward_speed(&self, angles: &Angles) -> Option<(f64, [f64; NB])> {
         let s = forward_speed(self.0, angles);
         Some((s[0], core::array::from_fn(|i| s[1 + i])))
@@ -764,16 +775,12 @@ pub fn step(
     input: &Input,
     dt: f64,
 ) -> Result<(), chassis_sim::Error<f64>> {
-    let mut next = *s;
-    next.angles = input.start_angles(next.angles, &STEERING_SLOTS);
     match input {
         Input::Forces { .. } => {
-            chassis_sim::step(robot(p), &mut next, input.drive(dt, &STEERING_SLOTS), dt)
+            chassis_sim::step(robot(p), s, input.drive(dt, &STEERING_SLOTS), dt)
         }
         Input::Setpoint { .. } => {
-            chassis_sim::step(robot(p), &mut next, input.drive(dt, &STEERING_SLOTS), dt)
+            chassis_sim::step(robot(p), s, input.drive(dt, &STEERING_SLOTS), dt)
         }
-    }?;
-    *s = next;
-    Ok(())
+    }
 }

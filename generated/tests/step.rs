@@ -254,3 +254,59 @@ fn a_step_with_held_steering_matches_a_stepper_that_does_not_hold() {
         "held and stepped differ by {deviation:e}"
     );
 }
+
+/// A held step leaves its angles with their sines and cosines in
+/// `State::settled`, and the next step, starting at them, takes those
+/// instead of new ones. That changes no bit: a car stepped with `settled`
+/// cleared before every step, so that each step takes them again, stays
+/// equal to the one stepped as it is, from rest into the turn.
+#[test]
+fn settled_angles_change_no_bit_of_the_next_step() {
+    use generated::car;
+    let p = car::Params::default();
+    let beta = verify::reference::car::front_wheel_angles(&Default::default(), 0.2)[0];
+    let input = car::Input::Setpoint {
+        setpoint: [-0.5 / (2.0 * 3f64.sqrt() * 0.1)],
+        steering: car::Steering {
+            start: [beta],
+            end: [beta],
+        },
+    };
+    let mut settled = car::initial_state(&p, [0.0; 3], [0.0; car::K], &input);
+    let mut taken = settled;
+    for _ in 0..500 {
+        car::step(&p, &mut settled, &input, DT).expect("the step succeeds");
+        taken.settled = None;
+        car::step(&p, &mut taken, &input, DT).expect("the step succeeds");
+        assert_eq!(settled, taken);
+    }
+    let held = settled.settled.expect("a held step settles its angles");
+    assert_eq!(held.value, settled.angles);
+    assert!(settled.eta[0] < -1.0, "the loop drives the car");
+}
+
+/// A car step that fails leaves the state as it was, its angles included,
+/// though the input starts the steering elsewhere: a bad `dt`, and a
+/// steering angle that is not finite.
+#[test]
+fn a_failed_car_step_leaves_the_angles_where_they_were() {
+    use generated::car;
+    let p = car::Params::default();
+    let input = |beta: f64| car::Input::Setpoint {
+        setpoint: [-1.0],
+        steering: car::Steering {
+            start: [beta],
+            end: [beta],
+        },
+    };
+    let beta = verify::reference::car::front_wheel_angles(&Default::default(), 0.2)[0];
+    let mut s0 = car::initial_state(&p, [0.0; 3], [0.0; car::K], &input(beta));
+    for _ in 0..10 {
+        car::step(&p, &mut s0, &input(beta), DT).expect("the step succeeds");
+    }
+    let mut s = s0;
+    car::step(&p, &mut s, &input(beta + 0.1), -DT).expect_err("a bad step is an error");
+    assert_eq!(s, s0);
+    let err = car::step(&p, &mut s, &input(f64::NAN), DT).expect_err("no finite angle");
+    assert_eq!(format!("{s:?}"), format!("{s0:?}"), "{err}");
+}

@@ -23,6 +23,13 @@ pub trait Inputs<F: Real, const NA: usize, const NB: usize> {
     fn steering_holds(&self) -> bool {
         false
     }
+
+    /// `angles` with the independent steered wheels' angles where these
+    /// inputs start them; the default leaves the state's.
+    #[inline(always)]
+    fn start_angles(&self, angles: [F; NB]) -> [F; NB] {
+        angles
+    }
 }
 
 /// Forces linear in time from `start` at `t = 0` to `end` at `t = duration`:
@@ -65,6 +72,9 @@ pub struct SteeredRamp<F, const NA: usize, const NB: usize> {
     pub forces: Ramp<F, NA>,
     /// The steering rates in the independent steered wheels' slots.
     pub steering: [F; NB],
+    /// The independent steered wheels' angles at the start, in their
+    /// slots; `None` in every other slot.
+    pub start: [Option<F>; NB],
 }
 
 impl<F: Real, const NA: usize, const NB: usize> Inputs<F, NA, NB> for SteeredRamp<F, NA, NB> {
@@ -81,6 +91,15 @@ impl<F: Real, const NA: usize, const NB: usize> Inputs<F, NA, NB> for SteeredRam
     #[inline(always)]
     fn steering_holds(&self) -> bool {
         self.steering.iter().all(|rate| *rate == F::ZERO)
+    }
+    #[inline(always)]
+    fn start_angles(&self, mut angles: [F; NB]) -> [F; NB] {
+        for (angle, start) in angles.iter_mut().zip(self.start) {
+            if let Some(start) = start {
+                *angle = start;
+            }
+        }
+        angles
     }
 }
 
@@ -220,14 +239,17 @@ impl<F: Real, const NA: usize, const NC: usize, const NS: usize> SteeredStepInpu
     ) -> Drive<SteeredRamp<F, NA, NB>, F, K, NC> {
         let steering = self.steering();
         let mut rates = [F::ZERO; NB];
+        let mut start = [None; NB];
         for (j, &slot) in slots.iter().enumerate() {
             rates[slot] = (steering.end[j] - steering.start[j]) / dt;
+            start[slot] = Some(steering.start[j]);
         }
         let Drive { inputs, control } = self.unsteered().drive::<K>(dt);
         Drive {
             inputs: SteeredRamp {
                 forces: inputs,
                 steering: rates,
+                start,
             },
             control,
         }

@@ -81,14 +81,18 @@ use crate::state::{Full, Reduced, Sizes};
 
 /// The robot with its friction, its controller and its drive, and the
 /// constant matrices of its dynamics read once (a steered robot's at its
-/// angles when they are needed).
+/// angles when they are needed, or once at the angles it holds).
 #[derive(Clone, Debug)]
 pub(crate) struct System<F, P, S, const K: usize, const NA: usize, const NC: usize, const NB: usize>
 {
     pub plant: P,
+    /// The mass matrix, its inverse and the force map; the last two a
+    /// steered robot's at its held angles ([`System::frozen`]).
     mass: [[F; K]; K],
     mass_inv: [[F; K]; K],
     map: [[F; NA]; K],
+    /// A steered robot's `mass_matrix^-1 force_map` at its held angles.
+    held_gain: [[F; NA]; K],
     radius: [F; NA],
     kinds: [AngleKind; NB],
     /// The angles of a step over which none moves ([`System::hold`]).
@@ -291,6 +295,7 @@ where
             mass: plant.mass_matrix(&rest),
             mass_inv: plant.mass_matrix_inverse(&rest),
             map: plant.force_map(&rest),
+            held_gain: [[F::ZERO; NA]; K],
             radius: plant.wheel_radii(),
             kinds: plant.angle_kinds(),
             held,
@@ -338,18 +343,48 @@ where
     /// Holds `angles` for one step over which none moves: the steering
     /// holds still and no angle is a castor's (a coordinated wheel follows
     /// steering that holds). Their sines and cosines (`known`, if taken
-    /// already) and a steered body loop's allocation are then taken once,
-    /// and no angle rate or coordination is evaluated. `angles` must be on
-    /// their coordination conditions.
+    /// already), a steered robot's matrices and its body loop's allocation
+    /// are then taken once, and no angle rate or coordination is
+    /// evaluated. `angles` must be on their coordination conditions.
     #[inline(always)]
     fn hold(&mut self, angles: &[F; NB], known: Option<Angles<F, NB>>) {
         let n = self.plant.angles();
         let castor = self.kinds.iter().take(n).any(|k| *k == AngleKind::Castor);
         if n > 0 && !castor && self.drive.inputs.steering_holds() {
             let held = known.unwrap_or_else(|| Angles::first(*angles, n));
-            self.held_alloc = self.moving_alloc(&held);
+            if self.steered() {
+                self.mass_inv = self.plant.mass_matrix_inverse(&held);
+                self.map = self.plant.force_map(&held);
+                if self.steered_body_loop() {
+                    self.held_alloc = Some(least_squares(&self.map, self.k(), self.n()));
+                }
+                for r in 0..self.k() {
+                    for i in 0..self.n() {
+                        let mut g = F::ZERO;
+                        for c in 0..self.k() {
+                            g += self.mass_inv[r][c] * self.map[c][i];
+                        }
+                        self.held_gain[r][i] = g;
+                    }
+                }
+            }
             self.held = Some(held);
         }
+    }
+
+    /// The angles [`System::hold`] holds, and with them the sines and
+    /// cosines a step that starts at them can take as they are.
+    #[inline(always)]
+    pub fn held(&self) -> Option<Angles<F, NB>> {
+        self.held
+    }
+
+    /// Whether a steered robot holds its angles over this step: its
+    /// matrices are then the stored ones, as a robot's without steering
+    /// are.
+    #[inline(always)]
+    fn frozen(&self) -> bool {
+        self.steered() && self.held.is_some()
     }
 
     #[inline(always)]
@@ -360,7 +395,7 @@ where
     /// The force map at `angles`.
     #[inline(always)]
     fn map_at(&self, angles: &Angles<F, NB>) -> [[F; NA]; K] {
-        if self.steered() {
+        if self.steered() && !self.frozen() {
             self.plant.force_map(angles)
         } else {
             self.map
@@ -372,8 +407,7 @@ where
     /// is constant.
     #[inline(always)]
     fn moving_alloc(&self, angles: &Angles<F, NB>) -> Option<[[F; NC]; NA]> {
-        let c = self.controller.as_ref()?;
-        if !(self.steered() && c.measured == Measured::Body) {
+        if !self.steered_body_loop() {
             return None;
         }
         if self.held.is_some() {
@@ -384,6 +418,15 @@ where
             self.k(),
             self.n(),
         ))
+    }
+
+    #[inline(always)]
+    fn steered_body_loop(&self) -> bool {
+        self.steered()
+            && self
+                .controller
+                .as_ref()
+                .is_some_and(|c| c.measured == Measured::Body)
     }
 
     /// The closed loop at `angles`: the controller with its allocation
@@ -464,10 +507,26 @@ where
     /// `stuck` wheels.
     #[inline(always)]
     pub fn rim_speeds(&self, eta: &[F; K], angles: &Angles<F, NB>, stuck: &[bool; NA]) -> [F; NA] {
-        let mut rim = self.plant.rim_speeds(eta, angles);
+        let mut rim = self.free_rim_speeds(eta, angles);
         for i in 0..self.n() {
             if stuck[i] {
                 rim[i] = F::ZERO;
+            }
+        }
+        rim
+    }
+
+    /// The rim speeds `force_map^T eta` at `angles`: the plant's closed
+    /// forms, or a frozen robot's stored map.
+    #[inline(always)]
+    fn free_rim_speeds(&self, eta: &[F; K], angles: &Angles<F, NB>) -> [F; NA] {
+        if !self.frozen() {
+            return self.plant.rim_speeds(eta, angles);
+        }
+        let mut rim = [F::ZERO; NA];
+        for (i, v) in rim.iter_mut().enumerate().take(self.n()) {
+            for r in 0..self.k() {
+                *v += self.map[r][i] * eta[r];
             }
         }
         rim
@@ -783,7 +842,7 @@ where
         let stuck = if FREE { [false; NA] } else { mode.stuck };
         let eta = self.eta_of::<FREE>(mode, r, y);
         let rim = if FREE {
-            self.plant.rim_speeds(&eta, angles)
+            self.free_rim_speeds(&eta, angles)
         } else {
             self.rim_speeds(&eta, angles, &stuck)
         };
@@ -833,13 +892,31 @@ where
         for i in 0..n {
             net[i] = p.force[i] - p.friction[i];
         }
-        if FREE {
+        let k = self.k();
+        if FREE && !self.frozen() {
             p.general = self.plant.acceleration(&p.eta, &net, angles, steering);
             return p;
         }
-        let k = self.k();
+        let bias = if self.frozen() {
+            self.plant.still_bias(&p.eta, angles)
+        } else {
+            self.plant.bias(&p.eta, angles, steering)
+        };
+        if FREE {
+            // `mass_matrix^-1 (force_map net - bias)` at the held angles.
+            for r in 0..k {
+                let mut a = F::ZERO;
+                for i in 0..n {
+                    a += self.held_gain[r][i] * net[i];
+                }
+                for c in 0..k {
+                    a -= self.mass_inv[r][c] * bias[c];
+                }
+                p.general[r] = a;
+            }
+            return p;
+        }
         let map = self.map_at(angles);
-        let bias = self.plant.bias(&p.eta, angles, steering);
         for r in 0..k {
             p.general[r] = -bias[r];
         }
@@ -1069,7 +1146,7 @@ where
     #[inline(always)]
     pub fn coordinate(&self, angles: &mut [F; NB], t: F) -> Result<(), Error<F>> {
         if self.held.is_none() && self.coordinated() {
-            self.newton(angles, t)?;
+            self.newton(angles, None, t)?;
         }
         Ok(())
     }
@@ -1080,24 +1157,40 @@ where
     }
 
     /// [`System::coordinate`] at a step's start, and then [`System::hold`]
-    /// with the sines and cosines Newton's method took last.
+    /// with the sines and cosines Newton's method took last. `settled` are
+    /// the angles the last step held, with their sines and cosines: where
+    /// they are `angles`, those are not taken again.
     #[inline(always)]
-    pub fn coordinate_and_hold(&mut self, angles: &mut [F; NB], t: F) -> Result<(), Error<F>> {
+    pub fn coordinate_and_hold(
+        &mut self,
+        angles: &mut [F; NB],
+        settled: Option<Angles<F, NB>>,
+        t: F,
+    ) -> Result<(), Error<F>> {
+        let settled = settled.filter(|s| s.value == *angles);
         let known = if self.coordinated() {
-            Some(self.newton(angles, t)?)
+            Some(self.newton(angles, settled, t)?)
         } else {
-            None
+            settled
         };
         self.hold(angles, known);
         Ok(())
     }
 
-    /// [`System::coordinate`]'s iterations, and the angles where they
-    /// stopped with their sines and cosines. A step below rounding is not
-    /// taken, so those are the angles' own.
-    fn newton(&self, angles: &mut [F; NB], t: F) -> Result<Angles<F, NB>, Error<F>> {
+    /// [`System::coordinate`]'s iterations from `angles` (whose sines and
+    /// cosines are `known`, if taken), and the angles where they stopped
+    /// with their sines and cosines. A step below rounding is not taken, so
+    /// those are the angles' own.
+    fn newton(
+        &self,
+        angles: &mut [F; NB],
+        mut known: Option<Angles<F, NB>>,
+        t: F,
+    ) -> Result<Angles<F, NB>, Error<F>> {
         for _ in 0..COORDINATION_ITERATIONS {
-            let at = Angles::first(*angles, self.plant.angles());
+            let at = known
+                .take()
+                .unwrap_or_else(|| Angles::first(*angles, self.plant.angles()));
             let (g, slope) = self.plant.coordination(&at);
             let mut done = true;
             let mut next = *angles;

@@ -129,6 +129,14 @@ pub trait Plant<F: Real, const K: usize, const NA: usize, const NB: usize> {
     /// v)`, and for a steered robot `Sigma^T M (dSigma/dbeta_s zeta) eta`.
     fn bias(&self, eta: &[F; K], angles: &Angles<F, NB>, steering: &[F; NB]) -> [F; K];
 
+    /// [`Plant::bias`] with the steering holding still (every steering
+    /// rate 0), what a step whose angles hold reads: a plant with closed
+    /// forms writes it out without the rate terms.
+    #[inline(always)]
+    fn still_bias(&self, eta: &[F; K], angles: &Angles<F, NB>) -> [F; K] {
+        self.bias(eta, angles, &[F::ZERO; NB])
+    }
+
     /// The robot-frame velocity `[x_dot_L, y_dot_L, phi_dot] = Sigma eta`.
     fn body_velocity(&self, eta: &[F; K], angles: &Angles<F, NB>) -> [F; 3];
 

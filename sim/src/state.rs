@@ -2,6 +2,7 @@
 //! reduced to the mode's coordinates (`Reduced`).
 
 use crate::pi_loop::PiMode;
+use crate::plant::Angles;
 use crate::real::Real;
 
 /// The robot between steps: the pose, the mobility velocities, the wheels'
@@ -36,6 +37,11 @@ pub struct State<F, const K: usize, const NA: usize, const NC: usize, const NB: 
     /// The PI loop's saturation, hold and slide state (all linear in open
     /// loop).
     pub pi: PiMode<F, NA, NC>,
+    /// The angles a generated `step` held still, with their sines and
+    /// cosines: the next step, if it starts at these same angles, takes
+    /// them from here instead of again. `None` where none were held (and
+    /// for a state written by hand).
+    pub settled: Option<Angles<F, NB>>,
 }
 
 /// The state in full coordinates.

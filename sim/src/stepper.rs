@@ -135,7 +135,8 @@ where
         Stepper { system, run }
     }
 
-    /// The robot under `drive` from `state` (its mode included) at time `t`.
+    /// The robot under `drive` from `state` (its mode included) at time `t`
+    /// (the independent steered wheels where `drive`'s inputs start them).
     pub fn resume(
         robot: Robot<P, F, NA, NC>,
         drive: Drive<S, F, K, NC>,
@@ -247,7 +248,8 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
         }
     }
 
-    /// A run of `system` from `state` (its mode included) at time `t`.
+    /// A run of `system` from `state` (its mode included) at time `t`, the
+    /// independent steered wheels at the angles the drive starts them at.
     #[inline(always)]
     fn resume<P, S>(
         system: &System<F, P, S, K, NA, NC, NB>,
@@ -259,14 +261,14 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
         P: Plant<F, K, NA, NB>,
         S: Inputs<F, NA, NB>,
     {
-        let mut mode =
-            system.build_mode(state.stuck, state.slip_direction, state.pi, &state.angles);
+        let angles = system.drive.inputs.start_angles(state.angles);
+        let mut mode = system.build_mode(state.stuck, state.slip_direction, state.pi, &angles);
         mode.rim_offset = state.rim_offset;
         let full = Full {
             pose: state.pose,
             eta: state.eta,
             theta: state.wheel_angle,
-            angles: state.angles,
+            angles,
             integral: state.integral,
         };
         Run {
@@ -297,6 +299,7 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
             slip_direction: self.mode.dir,
             rim_offset: self.mode.rim_offset,
             pi: self.mode.pi,
+            settled: system.held(),
         }
     }
 
@@ -507,7 +510,7 @@ where
     // A coordinated wheel the last step (or the start) left off its
     // condition is moved onto it, or the step fails; angles that do not
     // move over this one step are held.
-    system.coordinate_and_hold(&mut run.y.angles, F::ZERO)?;
+    system.coordinate_and_hold(&mut run.y.angles, state.settled, F::ZERO)?;
     run.advance_to(&system, dt, &mut |_| {})?;
     *state = run.state(&system);
     Ok(())

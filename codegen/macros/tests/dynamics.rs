@@ -35,3 +35,61 @@ fn a_push_above_breakaway_follows_eq_21() {
     assert!((s.eta[0] - v).abs() < 1e-9, "{} against {v}", s.eta[0]);
     assert_eq!(s.eta[1], 0.0, "equal pushes do not turn it");
 }
+
+codegen_macros::robot! {
+    // A car whose right front wheel sits `c` from the rear axle's midpoint:
+    // `c` moves it along its ray, which changes the Ackermann condition (a
+    // uniform scale of the car, `w`, would not).
+    robot Stretched {
+        params { r = 0.05, w = 0.1, c = 2*w, m = 1, J = 0.02 }
+        wheels {
+            rear_right: fixed { alpha = -pi/2, beta = pi, l = w, radius = r },
+            rear_left: fixed { alpha = pi/2, beta = 0, l = w, radius = r },
+            front_right: steered { alpha = -pi/6, l = c, radius = r, actuated = false },
+            front_left: steered { alpha = pi/6, l = 2*w, radius = r, actuated = false },
+        }
+        body { mass = m, inertia = J }
+    }
+}
+
+/// A held step leaves its angles in `State::settled` with their sines and
+/// cosines, which the next step takes instead of again. They do not let it
+/// skip the coordination: carried to parameters with another Ackermann
+/// condition, the next step moves the coordinated wheel onto that one.
+#[test]
+fn settled_angles_carried_to_other_parameters_are_coordinated_again() {
+    use stretched::{coordination, Angles, Input, Params, Steering};
+    let p = Params::default();
+    // 0.2 rad to the left of straight ahead (`pi/2 - alpha`).
+    let beta = std::f64::consts::FRAC_PI_2 + std::f64::consts::FRAC_PI_6 - 0.2;
+    let input = Input::Forces {
+        start: [0.1; 2],
+        end: [0.1; 2],
+        steering: Steering {
+            start: [beta],
+            end: [beta],
+        },
+    };
+    let mut s = stretched::initial_state(&p, [0.0; 3], [0.0], &input);
+    for _ in 0..10 {
+        stretched::step(&p, &mut s, &input, 1e-3).expect("the step succeeds");
+    }
+    let settled = s.settled.expect("a held step settles its angles");
+    assert_eq!(settled.value, s.angles);
+    let residual = |p: &Params, angles: [f64; 2]| {
+        let [g, _] = coordination(p, &Angles::new(angles));
+        g.iter().fold(0.0f64, |m, g| m.max(g.abs()))
+    };
+    assert!(residual(&p, s.angles) < 1e-12);
+    let q = Params { c: 0.25, ..p };
+    assert!(
+        residual(&q, s.angles) > 1e-3,
+        "the condition moves with `c`"
+    );
+    stretched::step(&q, &mut s, &input, 1e-3).expect("the step succeeds");
+    assert!(
+        residual(&q, s.angles) < 1e-12,
+        "coordinated again: {:e}",
+        residual(&q, s.angles)
+    );
+}
