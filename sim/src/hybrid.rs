@@ -93,6 +93,8 @@ pub(crate) struct System<F, P, S, const K: usize, const NA: usize, const NC: usi
     map: [[F; NA]; K],
     /// A steered robot's `mass_matrix^-1 force_map` at its held angles.
     held_gain: [[F; NA]; K],
+    /// Whether a steered robot holds its angles ([`System::frozen`]).
+    frozen: bool,
     radius: [F; NA],
     kinds: [AngleKind; NB],
     /// The angles of a step over which none moves ([`System::hold`]).
@@ -296,6 +298,7 @@ where
             mass_inv: plant.mass_matrix_inverse(&rest),
             map: plant.force_map(&rest),
             held_gain: [[F::ZERO; NA]; K],
+            frozen: false,
             radius: plant.wheel_radii(),
             kinds: plant.angle_kinds(),
             held,
@@ -367,6 +370,7 @@ where
                         self.held_gain[r][i] = g;
                     }
                 }
+                self.frozen = true;
             }
             self.held = Some(held);
         }
@@ -384,7 +388,7 @@ where
     /// are.
     #[inline(always)]
     fn frozen(&self) -> bool {
-        self.steered() && self.held.is_some()
+        P::STEERED && self.frozen
     }
 
     #[inline(always)]
