@@ -202,6 +202,19 @@ fn mecanum4_open_loop_with_sticking_matches_the_evaluator() {
     assert!(deviation < 1e-9, "max deviation {deviation:e}");
 }
 
+/// The car's PI loop at 0.5 m/s with its steering held at the bicycle angle
+/// 0.2 rad (a left turn).
+fn car_turning() -> generated::car::Input {
+    let beta = verify::reference::car::front_wheel_angles(&Default::default(), 0.2)[0];
+    generated::car::Input::Setpoint {
+        setpoint: [-0.5 / (2.0 * 3f64.sqrt() * 0.1)],
+        steering: generated::car::Steering {
+            start: [beta],
+            end: [beta],
+        },
+    }
+}
+
 /// A step whose steering holds still holds the car's angles: their sines and
 /// cosines and its body loop's allocation are taken once, at the step's start
 /// (`chassis_sim::step`). A `chassis_sim::Stepper`, which takes them at every
@@ -212,14 +225,7 @@ fn mecanum4_open_loop_with_sticking_matches_the_evaluator() {
 fn a_step_with_held_steering_matches_a_stepper_that_does_not_hold() {
     use generated::car;
     let p = car::Params::default();
-    let beta = verify::reference::car::front_wheel_angles(&Default::default(), 0.2)[0];
-    let input = car::Input::Setpoint {
-        setpoint: [-0.5 / (2.0 * 3f64.sqrt() * 0.1)],
-        steering: car::Steering {
-            start: [beta],
-            end: [beta],
-        },
-    };
+    let input = car_turning();
     let mut held = car::initial_state(&p, [0.0; 3], [0.0; car::K], &input);
     let config = chassis_sim::Config {
         integrator: chassis_sim::Integrator::Rk4 { step: DT },
@@ -264,14 +270,7 @@ fn a_step_with_held_steering_matches_a_stepper_that_does_not_hold() {
 fn settled_angles_change_no_bit_of_the_next_step() {
     use generated::car;
     let p = car::Params::default();
-    let beta = verify::reference::car::front_wheel_angles(&Default::default(), 0.2)[0];
-    let input = car::Input::Setpoint {
-        setpoint: [-0.5 / (2.0 * 3f64.sqrt() * 0.1)],
-        steering: car::Steering {
-            start: [beta],
-            end: [beta],
-        },
-    };
+    let input = car_turning();
     let mut settled = car::initial_state(&p, [0.0; 3], [0.0; car::K], &input);
     let mut taken = settled;
     for _ in 0..500 {
