@@ -167,6 +167,18 @@ impl<'a> Bounded<'a> {
     }
 }
 
+/// `sum_{j < k} a_j b_j`, added in order from `-0.0` as the evaluated
+/// plant's sums are: written out per `k`, not as a loop of run-time
+/// length.
+fn dot(a: &[f64; MOBILITY], b: &[f64; MOBILITY], k: usize) -> f64 {
+    match k {
+        0 => -0.0,
+        1 => a[0] * b[0],
+        2 => a[0] * b[0] + a[1] * b[1],
+        _ => a[0] * b[0] + a[1] * b[1] + a[2] * b[2],
+    }
+}
+
 fn identity() -> [[f64; MOBILITY]; MOBILITY] {
     let mut m = [[0.0; MOBILITY]; MOBILITY];
     for (i, row) in m.iter_mut().enumerate() {
@@ -305,7 +317,7 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
     fn body_velocity(&self, eta: &[f64; MOBILITY], angles: &Angles<f64, MAX_ANGLES>) -> [f64; 3] {
         if let Some(sigma) = &self.sigma {
             // The evaluated plant's sum, in its order.
-            return sigma.map(|row| (0..self.k).map(|j| row[j] * eta[j]).sum());
+            return sigma.map(|row| dot(&row, eta, self.k));
         }
         self.plant
             .body_velocity_at(&eta[..self.k], &angles.value[..self.nb])
