@@ -657,14 +657,15 @@ where
     /// A steered robot's mode at `angles` where the reduction is read (a
     /// stuck wheel, or a wheel sliding along its force limit, whose
     /// accelerations go through `reduced`): it moves with them; `None`
-    /// where the mode's own stands.
+    /// where the mode's own stands (a frozen robot's modes are built at the
+    /// angles it holds).
     #[inline(always)]
     fn moved_reduction<const FREE: bool>(
         &self,
         mode: &Mode<F, K, NA, NC>,
         angles: &Angles<F, NB>,
     ) -> Option<Reduction<F, K, NA>> {
-        (!FREE && self.steered()).then(|| self.reduction(mode, angles))
+        (!FREE && self.steered() && !self.frozen()).then(|| self.reduction(mode, angles))
     }
 
     /// The reduction of `mode`'s stuck set at `angles` (at the constant

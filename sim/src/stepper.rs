@@ -145,7 +145,8 @@ where
         config: Config<F>,
     ) -> Self {
         let system = System::new(robot.plant, robot.friction, robot.controller, drive);
-        let run = Run::resume(&system, state, t, config);
+        let angles = system.drive.inputs.start_angles(state.angles);
+        let run = Run::resume(&system, state, angles, t, config);
         Stepper { system, run }
     }
 
@@ -249,11 +250,12 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
     }
 
     /// A run of `system` from `state` (its mode included) at time `t`, the
-    /// independent steered wheels at the angles the drive starts them at.
+    /// angle states at `angles`.
     #[inline(always)]
     fn resume<P, S>(
         system: &System<F, P, S, K, NA, NC, NB>,
         state: &State<F, K, NA, NC, NB>,
+        angles: [F; NB],
         t: F,
         config: Config<F>,
     ) -> Self
@@ -261,7 +263,6 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
         P: Plant<F, K, NA, NB>,
         S: Inputs<F, NA, NB>,
     {
-        let angles = system.drive.inputs.start_angles(state.angles);
         let mut mode = system.build_mode(state.stuck, state.slip_direction, state.pi, &angles);
         mode.rim_offset = state.rim_offset;
         let full = Full {
@@ -506,11 +507,13 @@ where
         locate_events: true,
     };
     let mut system = System::new(robot.plant, robot.friction, robot.controller, drive);
-    let mut run = Run::resume(&system, state, F::ZERO, config);
     // A coordinated wheel the last step (or the start) left off its
     // condition is moved onto it, or the step fails; angles that do not
-    // move over this one step are held.
-    system.coordinate_and_hold(&mut run.y.angles, state.settled, F::ZERO)?;
+    // move over this one step are held. The mode is then built at the
+    // angles the step starts at.
+    let mut angles = system.drive.inputs.start_angles(state.angles);
+    system.coordinate_and_hold(&mut angles, state.settled, F::ZERO)?;
+    let mut run = Run::resume(&system, state, angles, F::ZERO, config);
     run.advance_to(&system, dt, &mut |_| {})?;
     *state = run.state(&system);
     Ok(())
