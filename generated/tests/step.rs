@@ -309,3 +309,35 @@ fn a_failed_car_step_leaves_the_angles_where_they_were() {
     let err = car::step(&p, &mut s, &input(f64::NAN), DT).expect_err("no finite angle");
     assert_eq!(format!("{s:?}"), format!("{s0:?}"), "{err}");
 }
+
+/// A `chassis_sim::Stepper` resumed under a drive that starts the steering
+/// elsewhere starts there: the independent wheel at the drive's angle, the
+/// coordinated one moved onto its condition at it.
+#[test]
+fn a_stepper_resumed_under_new_steering_starts_coordinated_there() {
+    use generated::car;
+    let p = car::Params::default();
+    let s = car::initial_state(&p, [0.0; 3], [0.0; car::K], &car_turning());
+    let car::Input::Setpoint { setpoint, steering } = car_turning() else {
+        unreachable!("the turning input is a setpoint")
+    };
+    let turned = steering.start[0] + 0.1;
+    let input = car::Input::Setpoint {
+        setpoint,
+        steering: car::Steering {
+            start: [turned],
+            end: [turned],
+        },
+    };
+    let config = chassis_sim::Config {
+        integrator: chassis_sim::Integrator::Rk4 { step: DT },
+        first_step: DT,
+        locate_events: true,
+    };
+    let drive = input.drive(DT, &car::STEERING_SLOTS);
+    let stepper = chassis_sim::Stepper::resume(car::robot(&p), drive, &s, 0.0, config);
+    let angles = stepper.state().angles;
+    assert_eq!(angles[car::STEERING_SLOTS[0]], turned);
+    let [g, _] = car::coordination(&p, &car::Angles::new(angles));
+    assert!(g.iter().all(|g| g.abs() < 1e-12), "residual {g:?}");
+}

@@ -135,8 +135,10 @@ where
         Stepper { system, run }
     }
 
-    /// The robot under `drive` from `state` (its mode included) at time `t`
-    /// (the independent steered wheels where `drive`'s inputs start them).
+    /// The robot under `drive` from `state` (its mode included) at time `t`:
+    /// the independent steered wheels where `drive`'s inputs start them, a
+    /// coordinated wheel moved onto its condition (left where it is if its
+    /// condition has no root near it, as [`Stepper::new`] does).
     pub fn resume(
         robot: Robot<P, F, NA, NC>,
         drive: Drive<S, F, K, NC>,
@@ -145,7 +147,11 @@ where
         config: Config<F>,
     ) -> Self {
         let system = System::new(robot.plant, robot.friction, robot.controller, drive);
-        let angles = system.drive.inputs.start_angles(state.angles);
+        let start = system.drive.inputs.start_angles(state.angles);
+        let mut angles = start;
+        if system.coordinate(&mut angles, t).is_err() {
+            angles = start;
+        }
         let run = Run::resume(&system, state, angles, t, config);
         Stepper { system, run }
     }
