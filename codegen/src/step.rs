@@ -584,11 +584,18 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
             .coordinated
             .then(|| quote!(let angles = coordination_start(p, &angles);));
         quote! {
-            let angles = input.start_angles([0.0; NB], &STEERING_SLOTS);
+            let drive = #initial_drive;
+            let angles = #sim::Inputs::start_angles(&drive.inputs, [0.0; NB]);
             #coordinate
         }
     } else {
         quote!(let angles = [0.0; NB];)
+    };
+    // A steered robot's drive is bound above, where its start angles are read.
+    let initial_drive_arg = if features.steered {
+        quote!(drive)
+    } else {
+        initial_drive
     };
     quote! {
         /// The dynamics at the parameters as the stepping algorithm
@@ -659,7 +666,7 @@ fn stepping(target: Target, features: &Features) -> TokenStream {
         #[must_use]
         pub fn initial_state(p: &Params, pose: [#f; 3], eta: [#f; K], input: &Input) -> State {
             #initial_angles
-            #sim::initial_state(robot(p), #initial_drive, #sim::Initial { pose, eta, angles })
+            #sim::initial_state(robot(p), #initial_drive_arg, #sim::Initial { pose, eta, angles })
         }
 
         /// Advances `s` by `dt` seconds under `input`: one RK4 step of the hybrid

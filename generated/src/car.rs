@@ -1116,11 +1116,12 @@ pub type Input = chassis_sim::SteeredStepInput<f64, NA, NC, NS>;
 /// at rest sticks unless holding it needs more than static friction.
 #[must_use]
 pub fn initial_state(p: &Params, pose: [f64; 3], eta: [f64; K], input: &Input) -> State {
-    let angles = input.start_angles([0.0; NB], &STEERING_SLOTS);
+    let drive = input.drive(1.0, &STEERING_SLOTS);
+    let angles = chassis_sim::Inputs::start_angles(&drive.inputs, [0.0; NB]);
     let angles = coordination_start(p, &angles);
     chassis_sim::initial_state(
         robot(p),
-        input.drive(1.0, &STEERING_SLOTS),
+        drive,
         chassis_sim::Initial {
             pose,
             eta,

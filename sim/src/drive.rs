@@ -214,23 +214,8 @@ impl<F: Real, const NA: usize, const NC: usize, const NS: usize> SteeredStepInpu
         }
     }
 
-    /// `angles` with the independent steered wheels' angles, in their
-    /// `slots` of the angle states, at the step's start.
-    #[inline(always)]
-    pub fn start_angles<const NB: usize>(
-        &self,
-        mut angles: [F; NB],
-        slots: &[usize; NS],
-    ) -> [F; NB] {
-        let start = self.steering().start;
-        for (j, &slot) in slots.iter().enumerate() {
-            angles[slot] = start[j];
-        }
-        angles
-    }
-
-    /// The drive over a step of `dt` seconds, the steering rates in the
-    /// independent wheels' `slots` of the angle states.
+    /// The drive over a step of `dt` seconds, the steering rates and the
+    /// start angles in the independent wheels' `slots` of the angle states.
     #[inline(always)]
     pub fn drive<const K: usize, const NB: usize>(
         &self,
