@@ -279,12 +279,13 @@ fn omni_bias_keeps_the_world_velocity() {
 }
 
 /// Omni robots with friction coast to a stop and stay exactly there, with
-/// three wheels (stuck rows independent) and four (the four stuck rows are
-/// redundant for three mobility coordinates: the holding forces come from
-/// least squares and nothing moves).
+/// three wheels (stuck rows independent) and four or six (the stuck rows
+/// are redundant for three mobility coordinates: the holding forces come
+/// from least squares and nothing moves). Six wheels take the simulator's
+/// largest capacity.
 #[test]
 fn omni_coast_down_stops_for_good() {
-    for wheels in [3, 4] {
+    for wheels in [3, 4, 6] {
         let plant = omni(wheels);
         let law = model_dsl::sim::FrictionLaw {
             normal: plant.m * G / wheels as f64,

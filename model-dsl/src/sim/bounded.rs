@@ -1,8 +1,13 @@
 //! A [`Plant`] of run-time sizes as the stepping algorithm's plant of fixed
 //! capacity: at most [`MOBILITY`] mobility velocities (there are never
-//! more), [`MAX_WHEELS`] actuated wheels and [`MAX_ANGLES`] angle states,
-//! the arrays padded with zeros and the mass matrices with the identity, so
-//! that nothing padded moves.
+//! more), and `C` actuated wheels, controller channels and angle states
+//! each, the arrays padded with zeros and the mass matrices with the
+//! identity, so that nothing padded moves.
+//!
+//! The capacity is the smallest of 2, 4 and [`MAX_WHEELS`] that holds the
+//! robot ([`size`]): the algorithm zeroes, copies and checks its arrays
+//! whole, so that a robot of two wheels stepped at a capacity of eight
+//! would pay for eight in every stage.
 
 use super::plant::AngleKind;
 use super::{Plant, SimError};
@@ -12,36 +17,43 @@ use nalgebra::DMatrix;
 /// The capacity for mobility velocities: `delta_m <= 3`.
 pub const MOBILITY: usize = 3;
 
-/// The most actuated wheels a model file's robot may have to be simulated.
+/// The most actuated wheels, and the most steered and castor wheels, a
+/// model file's robot may have to be simulated: the largest capacity.
 pub const MAX_WHEELS: usize = 8;
 
-/// The most steered and castor wheels a model file's robot may have to be
-/// simulated.
-pub const MAX_ANGLES: usize = 8;
+/// The most entries any of `plant`'s arrays needs: its actuated wheels, its
+/// angle states, its mobility velocities (a body loop's channels). The
+/// simulator runs it at the smallest capacity that holds as many.
+pub(crate) fn size(plant: &dyn Plant) -> usize {
+    plant
+        .wheels()
+        .max(plant.angle_kinds().len())
+        .max(plant.mobility())
+}
 
 /// `plant` with its constant matrices read and checked once.
 #[derive(Clone)]
-pub(crate) struct Bounded<'a> {
+pub(crate) struct Bounded<'a, const C: usize> {
     plant: &'a dyn Plant,
     k: usize,
     n: usize,
     nb: usize,
-    kinds: [AngleKind; MAX_ANGLES],
+    kinds: [AngleKind; C],
     steered: bool,
     mass: [[f64; MOBILITY]; MOBILITY],
     mass_inv: [[f64; MOBILITY]; MOBILITY],
-    map: [[f64; MAX_WHEELS]; MOBILITY],
-    radius: [f64; MAX_WHEELS],
+    map: [[f64; C]; MOBILITY],
+    radius: [f64; C],
     /// The bias where it is constant ([`Plant::constant_bias`]).
     bias: Option<[f64; MOBILITY]>,
     /// `Sigma` where it is constant ([`Plant::constant_sigma`]).
     sigma: Option<[[f64; MOBILITY]; 3]>,
 }
 
-impl<'a> Bounded<'a> {
+impl<'a, const C: usize> Bounded<'a, C> {
     /// Checks the plant's matrices: shapes, a symmetric positive definite
     /// mass matrix, a finite force map, positive radii.
-    pub fn new(plant: &'a dyn Plant) -> Result<Bounded<'a>, SimError> {
+    pub fn new(plant: &'a dyn Plant) -> Result<Bounded<'a, C>, SimError> {
         let k = plant.mobility();
         let n = plant.wheels();
         if k > MOBILITY {
@@ -49,20 +61,20 @@ impl<'a> Bounded<'a> {
                 "the plant has {k} mobility velocities; a planar body has at most {MOBILITY}"
             )));
         }
-        if n > MAX_WHEELS {
+        if n > C {
             return Err(SimError::new(format!(
-                "the robot has {n} actuated wheels; the simulator takes at most {MAX_WHEELS}"
+                "the robot has {n} actuated wheels; the simulator takes at most {C}"
             )));
         }
         let angle_kinds = plant.angle_kinds();
         let nb = angle_kinds.len();
-        if nb > MAX_ANGLES {
+        if nb > C {
             return Err(SimError::new(format!(
                 "the robot has {nb} steered and castor wheels; the simulator takes at most \
-                 {MAX_ANGLES}"
+                 {C}"
             )));
         }
-        let mut kinds = [AngleKind::Castor; MAX_ANGLES];
+        let mut kinds = [AngleKind::Castor; C];
         kinds[..nb].copy_from_slice(&angle_kinds);
         let mass = plant.mass_matrix();
         let force_map = plant.force_map();
@@ -104,8 +116,8 @@ impl<'a> Bounded<'a> {
             steered,
             mass: identity(),
             mass_inv: identity(),
-            map: [[0.0; MAX_WHEELS]; MOBILITY],
-            radius: [1.0; MAX_WHEELS],
+            map: [[0.0; C]; MOBILITY],
+            radius: [1.0; C],
             bias: plant.constant_bias().filter(|b| b.len() == k).map(|b| {
                 let mut padded = [0.0; MOBILITY];
                 padded[..k].copy_from_slice(&b);
@@ -157,7 +169,7 @@ impl<'a> Bounded<'a> {
     /// The plant's force map at `angles`, `k x n`.
     pub fn force_map_at(&self, angles: &[f64]) -> DMatrix<f64> {
         let map = if self.steered {
-            let mut padded = [0.0; MAX_ANGLES];
+            let mut padded = [0.0; C];
             padded[..angles.len()].copy_from_slice(angles);
             self.moving(&padded).2
         } else {
@@ -167,16 +179,67 @@ impl<'a> Bounded<'a> {
     }
 }
 
-/// `sum_{j < k} a_j b_j`, added in order from `-0.0` as the evaluated
-/// plant's sums are: written out per `k`, not as a loop of run-time
-/// length.
-fn dot(a: &[f64; MOBILITY], b: &[f64; MOBILITY], k: usize) -> f64 {
-    match k {
-        0 => -0.0,
-        1 => a[0] * b[0],
-        2 => a[0] * b[0] + a[1] * b[1],
-        _ => a[0] * b[0] + a[1] * b[1] + a[2] * b[2],
+/// `$f::<K, C>($args)` with the plant's mobility count `$k` as the
+/// constant `K`: the sums over the mobility velocities then unroll rather
+/// than loop to a length known only at run time.
+macro_rules! at_mobility {
+    ($k:expr, $f:ident($($arg:expr),*)) => {
+        match $k {
+            0 => $f::<0, C>($($arg),*),
+            1 => $f::<1, C>($($arg),*),
+            2 => $f::<2, C>($($arg),*),
+            _ => $f::<MOBILITY, C>($($arg),*),
+        }
+    };
+}
+
+/// `sum_{j < K} a(j) b(j)`, added in order from `-0.0` as the evaluated
+/// plant's sums are.
+#[inline(always)]
+fn dot<const K: usize>(a: impl Fn(usize) -> f64, b: impl Fn(usize) -> f64) -> f64 {
+    (0..K).map(|j| a(j) * b(j)).sum()
+}
+
+/// `Sigma eta` for a constant `Sigma`.
+fn sigma_eta<const K: usize, const C: usize>(
+    sigma: &[[f64; MOBILITY]; 3],
+    eta: &[f64; MOBILITY],
+) -> [f64; 3] {
+    sigma.map(|row| dot::<K>(|j| row[j], |j| eta[j]))
+}
+
+/// The first `n` rim speeds `force_map^T eta`.
+fn rims<const K: usize, const C: usize>(
+    map: &[[f64; C]; MOBILITY],
+    eta: &[f64; MOBILITY],
+    n: usize,
+) -> [f64; C] {
+    let mut rim = [0.0; C];
+    for (i, v) in rim.iter_mut().enumerate().take(n) {
+        *v = dot::<K>(|r| map[r][i], |r| eta[r]);
     }
+    rim
+}
+
+/// `mass_inv (force_map net - bias)` over the first `n` wheels.
+fn accelerate<const K: usize, const C: usize>(
+    mass_inv: &[[f64; MOBILITY]; MOBILITY],
+    map: &[[f64; C]; MOBILITY],
+    bias: [f64; MOBILITY],
+    net: &[f64; C],
+    n: usize,
+) -> [f64; MOBILITY] {
+    let mut general = bias.map(|b| -b);
+    for (i, &f) in net.iter().enumerate().take(n) {
+        for r in 0..K {
+            general[r] += map[r][i] * f;
+        }
+    }
+    let mut eta_dot = [0.0; MOBILITY];
+    for j in 0..K {
+        eta_dot[j] = dot::<K>(|r| mass_inv[j][r], |r| general[r]);
+    }
+    eta_dot
 }
 
 fn identity() -> [[f64; MOBILITY]; MOBILITY] {
@@ -188,16 +251,16 @@ fn identity() -> [[f64; MOBILITY]; MOBILITY] {
 }
 
 /// The padded matrices of a steered robot at its angles.
-type Moving = (
+type Moving<const C: usize> = (
     [[f64; MOBILITY]; MOBILITY],
     [[f64; MOBILITY]; MOBILITY],
-    [[f64; MAX_WHEELS]; MOBILITY],
+    [[f64; C]; MOBILITY],
 );
 
-impl Bounded<'_> {
+impl<const C: usize> Bounded<'_, C> {
     /// A steered robot's mass matrix, its inverse and its force map at
     /// `angles`, padded.
-    fn moving(&self, angles: &[f64; MAX_ANGLES]) -> Moving {
+    fn moving(&self, angles: &[f64; C]) -> Moving<C> {
         let (k, n) = (self.k, self.n);
         let mut mass = [0.0; MOBILITY * MOBILITY];
         let mut inverse = [0.0; MOBILITY * MOBILITY];
@@ -208,7 +271,7 @@ impl Bounded<'_> {
             &mut inverse[..k * k],
             &mut map[..k * n],
         );
-        let mut out = (identity(), identity(), [[0.0; MAX_WHEELS]; MOBILITY]);
+        let mut out = (identity(), identity(), [[0.0; C]; MOBILITY]);
         for r in 0..k {
             for c in 0..k {
                 out.0[r][c] = mass[r * k + c];
@@ -220,29 +283,9 @@ impl Bounded<'_> {
         }
         out
     }
-
-    /// `-bias + force_map net` at the angles and steering rates.
-    fn general(
-        &self,
-        eta: &[f64; MOBILITY],
-        net: &[f64; MAX_WHEELS],
-        map: &[[f64; MAX_WHEELS]; MOBILITY],
-        (angles, steering): (&Angles<f64, MAX_ANGLES>, &[f64; MAX_ANGLES]),
-    ) -> [f64; MOBILITY] {
-        let mut general = chassis_sim::Plant::bias(self, eta, angles, steering);
-        for g in general.iter_mut() {
-            *g = -*g;
-        }
-        for (i, &f) in net.iter().enumerate().take(self.n) {
-            for (r, g) in general.iter_mut().enumerate().take(self.k) {
-                *g += map[r][i] * f;
-            }
-        }
-        general
-    }
 }
 
-impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
+impl<const C: usize> chassis_sim::Plant<f64, MOBILITY, C, C> for Bounded<'_, C> {
     const BOUNDED: bool = true;
     const STEERED: bool = true;
 
@@ -262,11 +305,11 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
         self.steered
     }
 
-    fn angle_kinds(&self) -> [AngleKind; MAX_ANGLES] {
+    fn angle_kinds(&self) -> [AngleKind; C] {
         self.kinds
     }
 
-    fn mass_matrix(&self, angles: &Angles<f64, MAX_ANGLES>) -> [[f64; MOBILITY]; MOBILITY] {
+    fn mass_matrix(&self, angles: &Angles<f64, C>) -> [[f64; MOBILITY]; MOBILITY] {
         if self.steered {
             self.moving(&angles.value).0
         } else {
@@ -274,7 +317,7 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
         }
     }
 
-    fn mass_matrix_inverse(&self, angles: &Angles<f64, MAX_ANGLES>) -> [[f64; MOBILITY]; MOBILITY] {
+    fn mass_matrix_inverse(&self, angles: &Angles<f64, C>) -> [[f64; MOBILITY]; MOBILITY] {
         if self.steered {
             self.moving(&angles.value).1
         } else {
@@ -282,7 +325,7 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
         }
     }
 
-    fn force_map(&self, angles: &Angles<f64, MAX_ANGLES>) -> [[f64; MAX_WHEELS]; MOBILITY] {
+    fn force_map(&self, angles: &Angles<f64, C>) -> [[f64; C]; MOBILITY] {
         if self.steered {
             self.moving(&angles.value).2
         } else {
@@ -290,15 +333,16 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
         }
     }
 
-    fn wheel_radii(&self) -> [f64; MAX_WHEELS] {
+    fn wheel_radii(&self) -> [f64; C] {
         self.radius
     }
 
+    #[inline(always)]
     fn bias(
         &self,
         eta: &[f64; MOBILITY],
-        angles: &Angles<f64, MAX_ANGLES>,
-        steering: &[f64; MAX_ANGLES],
+        angles: &Angles<f64, C>,
+        steering: &[f64; C],
     ) -> [f64; MOBILITY] {
         if let Some(bias) = self.bias {
             return bias;
@@ -314,20 +358,18 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
         out
     }
 
-    fn body_velocity(&self, eta: &[f64; MOBILITY], angles: &Angles<f64, MAX_ANGLES>) -> [f64; 3] {
+    #[inline(always)]
+    fn body_velocity(&self, eta: &[f64; MOBILITY], angles: &Angles<f64, C>) -> [f64; 3] {
         if let Some(sigma) = &self.sigma {
             // The evaluated plant's sum, in its order.
-            return sigma.map(|row| dot(&row, eta, self.k));
+            return at_mobility!(self.k, sigma_eta(sigma, eta));
         }
         self.plant
             .body_velocity_at(&eta[..self.k], &angles.value[..self.nb])
     }
 
-    fn rim_speeds(
-        &self,
-        eta: &[f64; MOBILITY],
-        angles: &Angles<f64, MAX_ANGLES>,
-    ) -> [f64; MAX_WHEELS] {
+    #[inline(always)]
+    fn rim_speeds(&self, eta: &[f64; MOBILITY], angles: &Angles<f64, C>) -> [f64; C] {
         // The fixed map by reference: a copy at the bounded size would cost
         // more than the product.
         let moved;
@@ -337,19 +379,16 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
         } else {
             &self.map
         };
-        let mut rim = [0.0; MAX_WHEELS];
-        for (i, v) in rim.iter_mut().enumerate().take(self.n) {
-            *v = (0..self.k).map(|r| map[r][i] * eta[r]).sum();
-        }
-        rim
+        at_mobility!(self.k, rims(map, eta, self.n))
     }
 
+    #[inline(always)]
     fn acceleration(
         &self,
         eta: &[f64; MOBILITY],
-        net: &[f64; MAX_WHEELS],
-        angles: &Angles<f64, MAX_ANGLES>,
-        steering: &[f64; MAX_ANGLES],
+        net: &[f64; C],
+        angles: &Angles<f64, C>,
+        steering: &[f64; C],
     ) -> [f64; MOBILITY] {
         let moved;
         let (mass_inv, map) = if self.steered {
@@ -358,21 +397,17 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
         } else {
             (&self.mass_inv, &self.map)
         };
-        let general = self.general(eta, net, map, (angles, steering));
-        let mut eta_dot = [0.0; MOBILITY];
-        for (j, a) in eta_dot.iter_mut().enumerate().take(self.k) {
-            *a = (0..self.k).map(|r| mass_inv[j][r] * general[r]).sum();
-        }
-        eta_dot
+        let bias = chassis_sim::Plant::bias(self, eta, angles, steering);
+        at_mobility!(self.k, accelerate(mass_inv, map, bias, net, self.n))
     }
 
     fn angle_rates(
         &self,
         eta: &[f64; MOBILITY],
-        angles: &Angles<f64, MAX_ANGLES>,
-        steering: &[f64; MAX_ANGLES],
-    ) -> [f64; MAX_ANGLES] {
-        let mut out = [0.0; MAX_ANGLES];
+        angles: &Angles<f64, C>,
+        steering: &[f64; C],
+    ) -> [f64; C] {
+        let mut out = [0.0; C];
         let (k, nb) = (self.k, self.nb);
         self.plant.angle_rates(
             &eta[..k],
@@ -383,20 +418,17 @@ impl chassis_sim::Plant<f64, MOBILITY, MAX_WHEELS, MAX_ANGLES> for Bounded<'_> {
         out
     }
 
-    fn coordination(
-        &self,
-        angles: &Angles<f64, MAX_ANGLES>,
-    ) -> ([f64; MAX_ANGLES], [f64; MAX_ANGLES]) {
-        let mut residual = [0.0; MAX_ANGLES];
-        let mut slope = [1.0; MAX_ANGLES];
+    fn coordination(&self, angles: &Angles<f64, C>) -> ([f64; C], [f64; C]) {
+        let mut residual = [0.0; C];
+        let mut slope = [1.0; C];
         let nb = self.nb;
         self.plant
             .coordination(&angles.value[..nb], &mut residual[..nb], &mut slope[..nb]);
         (residual, slope)
     }
 
-    fn forward_speed(&self, angles: &Angles<f64, MAX_ANGLES>) -> Option<(f64, [f64; MAX_ANGLES])> {
-        let mut gradient = [0.0; MAX_ANGLES];
+    fn forward_speed(&self, angles: &Angles<f64, C>) -> Option<(f64, [f64; C])> {
+        let mut gradient = [0.0; C];
         let nb = self.nb;
         let s = self
             .plant

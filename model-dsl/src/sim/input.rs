@@ -1,7 +1,6 @@
 //! Inputs given in time: a traction force per wheel and a steering angle
 //! per independent steered wheel, piecewise linear.
 
-use super::bounded::{MAX_ANGLES, MAX_WHEELS};
 use super::SimError;
 
 /// A force (or a steering angle) through knots `(t, F)` (s, N or rad),
@@ -86,21 +85,21 @@ impl PiecewiseLinear {
 /// piecewise-linear force per actuated wheel, and the steering rates of the
 /// stretch being stepped (constant: a stretch ends at every steering knot).
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Knots {
+pub(crate) struct Knots<const C: usize> {
     pub forces: Vec<PiecewiseLinear>,
-    pub steering: [f64; MAX_ANGLES],
+    pub steering: [f64; C],
 }
 
-impl chassis_sim::Inputs<f64, MAX_WHEELS, MAX_ANGLES> for Knots {
-    fn forces(&self, t: f64) -> [f64; MAX_WHEELS] {
-        let mut force = [0.0; MAX_WHEELS];
+impl<const C: usize> chassis_sim::Inputs<f64, C, C> for Knots<C> {
+    fn forces(&self, t: f64) -> [f64; C] {
+        let mut force = [0.0; C];
         for (f, input) in force.iter_mut().zip(&self.forces) {
             *f = input.at(t);
         }
         force
     }
 
-    fn steering(&self, _t: f64) -> [f64; MAX_ANGLES] {
+    fn steering(&self, _t: f64) -> [f64; C] {
         self.steering
     }
 }

@@ -3,7 +3,6 @@
 //! loop's allocation `pinv(force_map)`. The loop itself (conditional
 //! integration, the slide along the force limit) is `chassis_sim::pi_loop`.
 
-use super::bounded::MAX_WHEELS;
 use super::SimError;
 use crate::model::LoopKind;
 use chassis_sim::{Controller, Measured};
@@ -27,10 +26,10 @@ pub struct PiConfig {
 
 /// The numeric controller of `config` for a plant with the given
 /// `force_map` (`k x wheels`).
-pub(crate) fn controller(
+pub(crate) fn controller<const C: usize>(
     config: &PiConfig,
     force_map: &DMatrix<f64>,
-) -> Result<Controller<f64, MAX_WHEELS, MAX_WHEELS>, SimError> {
+) -> Result<Controller<f64, C, C>, SimError> {
     let (k, n) = force_map.shape();
     let channels = match config.loop_kind {
         LoopKind::Body => k,
@@ -54,10 +53,10 @@ pub(crate) fn controller(
             LoopKind::Wheels => Measured::Wheels,
         },
         channels,
-        kp: [0.0; MAX_WHEELS],
-        ki: [0.0; MAX_WHEELS],
+        kp: [0.0; C],
+        ki: [0.0; C],
         limit: config.force_limit,
-        alloc: [[0.0; MAX_WHEELS]; MAX_WHEELS],
+        alloc: [[0.0; C]; C],
     };
     c.kp[..channels].copy_from_slice(&kp);
     c.ki[..channels].copy_from_slice(&ki);
@@ -70,11 +69,11 @@ pub(crate) fn controller(
 }
 
 /// Checks a setpoint for a loop of `channels` channels measuring `what`.
-pub(crate) fn check_setpoint(
+pub(crate) fn check_setpoint<const C: usize>(
     setpoint: &[f64],
     channels: usize,
     what: &str,
-) -> Result<[f64; MAX_WHEELS], SimError> {
+) -> Result<[f64; C], SimError> {
     if setpoint.len() != channels {
         return Err(SimError::new(format!(
             "the setpoint has {} values; the loop needs one per channel ({channels} {what})",
@@ -86,7 +85,7 @@ pub(crate) fn check_setpoint(
             "setpoint value {bad} is not a finite number"
         )));
     }
-    let mut w = [0.0; MAX_WHEELS];
+    let mut w = [0.0; C];
     w[..channels].copy_from_slice(setpoint);
     Ok(w)
 }

@@ -1,6 +1,6 @@
 //! The simulation API: configuration, inputs, initial state, trajectory.
 
-use super::bounded::{Bounded, MAX_ANGLES, MAX_WHEELS, MOBILITY};
+use super::bounded::{Bounded, MOBILITY};
 use super::input::{Knots, PiecewiseLinear};
 use super::pi_loop::{self, channel_names, check_setpoint, pseudo_inverse, PiConfig};
 use super::plant::AngleKind;
@@ -189,34 +189,28 @@ pub fn simulate_each(
     each: &mut dyn FnMut(&Sample),
 ) -> Result<Vec<Event>, SimError> {
     check_config(config)?;
-    let prepared = prepare(plant, scenario)?;
-    let breakpoints = prepared.breakpoints.clone();
-    stepping::run(
-        Stepper::start(prepared, config)?,
-        config,
-        &breakpoints,
-        each,
-    )
+    let (stepper, breakpoints) = Stepper::prepared(plant, scenario, config)?;
+    stepping::run(stepper, config, &breakpoints, each)
 }
 
 /// What `scenario` makes of `plant`: the robot and its drive for the
 /// stepping algorithm, the initial state, the setpoint schedule, the
-/// open-loop inputs' breakpoints.
-pub(crate) struct Prepared<'a> {
-    pub robot: Robot<Bounded<'a>, f64, MAX_WHEELS, MAX_WHEELS>,
-    pub drive: chassis_sim::Drive<Knots, f64, MOBILITY, MAX_WHEELS>,
-    pub initial: Initial<f64, MOBILITY, MAX_ANGLES>,
+/// open-loop inputs' breakpoints, at the capacity `C`.
+pub(crate) struct Prepared<'a, const C: usize> {
+    pub robot: Robot<Bounded<'a, C>, f64, C, C>,
+    pub drive: chassis_sim::Drive<Knots<C>, f64, MOBILITY, C>,
+    pub initial: Initial<f64, MOBILITY, C>,
     /// A piecewise-constant setpoint's knots; empty for a constant one.
-    pub setpoints: Vec<(f64, [f64; MAX_WHEELS])>,
+    pub setpoints: Vec<(f64, [f64; C])>,
     /// Per angle state, its steering profile (`None`: not steered).
     pub steering: Vec<Option<PiecewiseLinear>>,
     pub breakpoints: Vec<f64>,
 }
 
-pub(crate) fn prepare<'a>(
+pub(crate) fn prepare<'a, const C: usize>(
     plant: &'a dyn Plant,
     scenario: &Scenario,
-) -> Result<Prepared<'a>, SimError> {
+) -> Result<Prepared<'a, C>, SimError> {
     let k = plant.mobility();
     let n = plant.wheels();
     let bounded = Bounded::new(plant)?;
@@ -330,7 +324,7 @@ pub(crate) fn prepare<'a>(
                 mu_v: 0.0,
                 c_s: 0.0,
                 normal: 0.0,
-            }; MAX_WHEELS];
+            }; C];
             for (p, law) in padded.iter_mut().zip(laws) {
                 law.validate()?;
                 *p = *law;
@@ -339,7 +333,7 @@ pub(crate) fn prepare<'a>(
         }
     };
     let initial = initial_state(plant, &force_map, &scenario.initial, &angles)?;
-    let mut padded = [0.0; MAX_ANGLES];
+    let mut padded = [0.0; C];
     padded[..angles.len()].copy_from_slice(&angles);
     Ok(Prepared {
         robot: Robot {
@@ -350,7 +344,7 @@ pub(crate) fn prepare<'a>(
         drive: chassis_sim::Drive {
             inputs: Knots {
                 forces,
-                steering: [0.0; MAX_ANGLES],
+                steering: [0.0; C],
             },
             control,
         },
@@ -483,12 +477,12 @@ fn check_len(what: &str, values: &[f64], expected: usize, unit: &str) -> Result<
     Ok(())
 }
 
-fn initial_state(
+fn initial_state<const C: usize>(
     plant: &dyn Plant,
     force_map: &DMatrix<f64>,
     initial: &InitialState,
     angles: &[f64],
-) -> Result<Initial<f64, MOBILITY, MAX_ANGLES>, SimError> {
+) -> Result<Initial<f64, MOBILITY, C>, SimError> {
     check_len("initial pose", &initial.pose, 3, "pose coordinates")?;
     let (k, n) = force_map.shape();
     let eta = match &initial.velocity {
@@ -534,6 +528,6 @@ fn initial_state(
     Ok(Initial {
         pose: initial.pose,
         eta: padded,
-        angles: [0.0; MAX_ANGLES],
+        angles: [0.0; C],
     })
 }

@@ -3,7 +3,7 @@
 //! samples at the output times, steps ending on the open-loop inputs'
 //! knots and on the setpoint's jumps.
 
-use super::bounded::{Bounded, MAX_ANGLES, MAX_WHEELS, MOBILITY};
+use super::bounded::{size, Bounded, MAX_WHEELS, MOBILITY};
 use super::input::{Knots, PiecewiseLinear};
 use super::simulate::{check_config, prepare, Prepared, Sample, Scenario, SimConfig};
 use super::{Event, Integrator, Plant, SimError};
@@ -17,16 +17,29 @@ const MAX_STEPS_AT_ONCE: f64 = 1e9;
 /// runs one from `t = 0` to the duration; a caller that wants to time, or
 /// drive, single steps uses it directly.
 #[derive(Clone)]
-pub struct Stepper<'a> {
-    inner:
-        chassis_sim::Stepper<f64, Bounded<'a>, Knots, MOBILITY, MAX_WHEELS, MAX_WHEELS, MAX_ANGLES>,
-    /// A piecewise-constant setpoint's knots; empty for a constant one.
-    setpoints: Vec<(f64, [f64; MAX_WHEELS])>,
-    /// Per angle state, its steering profile (`None`: not steered).
-    steering: Vec<Option<PiecewiseLinear>>,
-    closed_loop: bool,
-    integrator: Integrator,
-    events: Vec<Event>,
+pub struct Stepper<'a>(Sized<'a>);
+
+/// The run at the smallest capacity that holds the robot
+/// ([`size`](super::bounded::size)).
+// A stepper holds one run and is moved once, where it is made: as large as
+// its largest capacity is what a single capacity of eight was.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone)]
+enum Sized<'a> {
+    Two(Run<'a, 2>),
+    Four(Run<'a, 4>),
+    Eight(Run<'a, MAX_WHEELS>),
+}
+
+/// `$body` with `$run` bound to the run of whichever capacity `$sized` has.
+macro_rules! each {
+    ($sized:expr, $run:ident => $body:expr) => {
+        match $sized {
+            Sized::Two($run) => $body,
+            Sized::Four($run) => $body,
+            Sized::Eight($run) => $body,
+        }
+    };
 }
 
 impl<'a> Stepper<'a> {
@@ -41,13 +54,98 @@ impl<'a> Stepper<'a> {
         config: &SimConfig,
     ) -> Result<Stepper<'a>, SimError> {
         check_config(config)?;
-        Stepper::start(prepare(plant, scenario)?, config)
+        Ok(Stepper::prepared(plant, scenario, config)?.0)
     }
 
-    pub(crate) fn start(
-        prepared: Prepared<'a>,
+    /// [`Stepper::new`] without checking `config`, with the open-loop
+    /// inputs' breakpoints.
+    pub(crate) fn prepared(
+        plant: &'a dyn Plant,
+        scenario: &Scenario,
         config: &SimConfig,
-    ) -> Result<Stepper<'a>, SimError> {
+    ) -> Result<(Stepper<'a>, Vec<f64>), SimError> {
+        match size(plant) {
+            0..=2 => Stepper::at(plant, scenario, config, Sized::Two),
+            3..=4 => Stepper::at(plant, scenario, config, Sized::Four),
+            _ => Stepper::at(plant, scenario, config, Sized::Eight),
+        }
+    }
+
+    /// [`Stepper::prepared`] at the capacity `C`.
+    fn at<const C: usize>(
+        plant: &'a dyn Plant,
+        scenario: &Scenario,
+        config: &SimConfig,
+        sized: fn(Run<'a, C>) -> Sized<'a>,
+    ) -> Result<(Stepper<'a>, Vec<f64>), SimError> {
+        let mut prepared = prepare(plant, scenario)?;
+        let breakpoints = std::mem::take(&mut prepared.breakpoints);
+        Ok((Stepper(sized(Run::start(prepared, config)?)), breakpoints))
+    }
+
+    /// Advances the simulation by `dt` seconds: RK4 in equal steps no
+    /// longer than its `step` (one step for `dt <= step`), Dormand-Prince
+    /// with step-size control to exactly `t + dt`; mode switches inside are
+    /// located and handled as in `simulate`, and a step ends at each jump of
+    /// a piecewise-constant setpoint. Errors when `dt` is not a positive
+    /// finite number that advances the time, and as `simulate` does
+    /// (chattering modes, a state no longer finite). An open-loop force's
+    /// knots should fall on step ends, which `simulate` ensures by stopping
+    /// there: RK4 across a kink loses its order.
+    pub fn step(&mut self, dt: f64) -> Result<(), SimError> {
+        each!(&mut self.0, run => run.step(dt))
+    }
+
+    /// The time in s.
+    pub fn time(&self) -> f64 {
+        each!(&self.0, run => run.inner.time())
+    }
+
+    /// The state now.
+    pub fn sample(&self) -> Sample {
+        let mut sample = Sample::default();
+        self.sample_into(&mut sample);
+        sample
+    }
+
+    /// [`Stepper::sample`] into `out`, reusing its buffers, so that
+    /// sampling allocates nothing once `out` has been filled once.
+    pub fn sample_into(&self, out: &mut Sample) {
+        each!(&self.0, run => run.sample_into(out))
+    }
+
+    /// Every mode switch so far, in time order.
+    pub fn events(&self) -> &[Event] {
+        each!(&self.0, run => &run.events)
+    }
+
+    /// Steps to exactly `stop > t` (see `step`).
+    pub(crate) fn advance_to(&mut self, stop: f64) -> Result<(), SimError> {
+        each!(&mut self.0, run => run.advance_to(stop))
+    }
+
+    /// The events so far, taken out.
+    pub(crate) fn into_events(self) -> Vec<Event> {
+        each!(self.0, run => run.events)
+    }
+}
+
+/// A [`Stepper`] at the capacity `C`: the stepping algorithm's run over the
+/// bounded plant, with the output schedule around it.
+#[derive(Clone)]
+struct Run<'a, const C: usize> {
+    inner: chassis_sim::Stepper<f64, Bounded<'a, C>, Knots<C>, MOBILITY, C, C, C>,
+    /// A piecewise-constant setpoint's knots; empty for a constant one.
+    setpoints: Vec<(f64, [f64; C])>,
+    /// Per angle state, its steering profile (`None`: not steered).
+    steering: Vec<Option<PiecewiseLinear>>,
+    closed_loop: bool,
+    integrator: Integrator,
+    events: Vec<Event>,
+}
+
+impl<'a, const C: usize> Run<'a, C> {
+    fn start(prepared: Prepared<'a, C>, config: &SimConfig) -> Result<Run<'a, C>, SimError> {
         let closed_loop = matches!(
             prepared.drive.control,
             Control::Setpoint(_) | Control::Speed(_)
@@ -68,7 +166,7 @@ impl<'a> Stepper<'a> {
             )?;
         }
         let inner = chassis_sim::Stepper::new(prepared.robot, drive, prepared.initial, settings);
-        Ok(Stepper {
+        Ok(Run {
             inner,
             setpoints: prepared.setpoints,
             steering: prepared.steering,
@@ -78,17 +176,9 @@ impl<'a> Stepper<'a> {
         })
     }
 
-    /// Advances the simulation by `dt` seconds: RK4 in equal steps no
-    /// longer than its `step` (one step for `dt <= step`), Dormand-Prince
-    /// with step-size control to exactly `t + dt`; mode switches inside are
-    /// located and handled as in `simulate`, and a step ends at each jump of
-    /// a piecewise-constant setpoint. Errors when `dt` is not a positive
-    /// finite number that advances the time, and as `simulate` does
-    /// (chattering modes, a state no longer finite). An open-loop force's
-    /// knots should fall on step ends, which `simulate` ensures by stopping
-    /// there: RK4 across a kink loses its order.
-    pub fn step(&mut self, dt: f64) -> Result<(), SimError> {
-        let t = self.time();
+    /// [`Stepper::step`].
+    fn step(&mut self, dt: f64) -> Result<(), SimError> {
+        let t = self.inner.time();
         let stop = t + dt;
         if !(dt.is_finite() && dt > 0.0 && stop > t) {
             return Err(chassis_sim::Error::BadStep { dt, t }.into());
@@ -104,21 +194,8 @@ impl<'a> Stepper<'a> {
         self.advance_to(stop)
     }
 
-    /// The time in s.
-    pub fn time(&self) -> f64 {
-        self.inner.time()
-    }
-
-    /// The state now.
-    pub fn sample(&self) -> Sample {
-        let mut sample = Sample::default();
-        self.sample_into(&mut sample);
-        sample
-    }
-
-    /// [`Stepper::sample`] into `out`, reusing its buffers, so that
-    /// sampling allocates nothing once `out` has been filled once.
-    pub fn sample_into(&self, out: &mut Sample) {
+    /// [`Stepper::sample_into`].
+    fn sample_into(&self, out: &mut Sample) {
         let o = self.inner.observe();
         let k = chassis_sim::Plant::mobility(self.inner.plant());
         let n = chassis_sim::Plant::wheels(self.inner.plant());
@@ -136,17 +213,12 @@ impl<'a> Stepper<'a> {
         refill(&mut out.command, &o.command[..commands]);
     }
 
-    /// Every mode switch so far, in time order.
-    pub fn events(&self) -> &[Event] {
-        &self.events
-    }
-
     /// Steps to exactly `stop > t` (see `step`), ending a step at every
     /// jump of a piecewise-constant setpoint and every steering knot on the
     /// way.
     fn advance_to(&mut self, stop: f64) -> Result<(), SimError> {
-        while self.time() < stop {
-            let t = self.time();
+        while self.inner.time() < stop {
+            let t = self.inner.time();
             let next = self.setpoints.partition_point(|&(ti, _)| ti <= t);
             let mut end = stop;
             if let Some(&(jump, _)) = self.setpoints.get(next) {
@@ -174,22 +246,21 @@ impl<'a> Stepper<'a> {
         }
         Ok(())
     }
-
-    /// The events so far, taken out.
-    pub(crate) fn into_events(self) -> Vec<Event> {
-        self.events
-    }
 }
 
 /// The steering rates of the stretch that starts at `t` into `rates`.
-fn set_steering(rates: &mut [f64; MAX_ANGLES], steering: &[Option<PiecewiseLinear>], t: f64) {
+fn set_steering<const C: usize>(
+    rates: &mut [f64; C],
+    steering: &[Option<PiecewiseLinear>],
+    t: f64,
+) {
     for (rate, profile) in rates.iter_mut().zip(steering) {
         *rate = profile.as_ref().map_or(0.0, |p| p.slope_after(t));
     }
 }
 
 /// The simulator's error, a coordination failure naming its wheel.
-fn named(plant: &Bounded, e: chassis_sim::Error) -> SimError {
+fn named<const C: usize>(plant: &Bounded<C>, e: chassis_sim::Error) -> SimError {
     match e {
         chassis_sim::Error::Coordination { angle, t } => SimError::new(format!(
             "coordinated wheel `{}` loses its coordination condition at t = {t} s: Newton's method finds no root near its angle",
@@ -203,11 +274,11 @@ fn named(plant: &Bounded, e: chassis_sim::Error) -> SimError {
 /// `s(beta)`: an error where `s` reaches 0 on the stretch `[t0, t1]` that
 /// starts at `angles` and steers at `rates`, naming the moving wheel, its
 /// angle and the time (found by bisection, the angles linear in time).
-fn check_speed_conversion(
-    plant: &Bounded,
-    angles: &[f64; MAX_ANGLES],
+fn check_speed_conversion<const C: usize>(
+    plant: &Bounded<C>,
+    angles: &[f64; C],
     (t0, t1): (f64, f64),
-    rates: &[f64; MAX_ANGLES],
+    rates: &[f64; C],
 ) -> Result<(), SimError> {
     let at = |t: f64| {
         let mut a = *angles;
@@ -299,4 +370,57 @@ fn schedule(config: &SimConfig, breakpoints: &[f64]) -> (Vec<f64>, Vec<f64>) {
     }
     stops.sort_by(f64::total_cmp);
     (samples, stops)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::runtime::Runtime;
+    use crate::sim::{Drive, InitialState};
+    use std::collections::BTreeMap;
+
+    /// Padding is inert: the paper's robot, and the same with a castor (an
+    /// angle state), run in closed loop from rest through the PI loop's
+    /// saturation, breakaway and the castor's swing, give the same bits at
+    /// the smallest capacity and at the largest.
+    #[test]
+    fn the_capacity_changes_no_bit_of_a_run() {
+        for source in [
+            include_str!("../../../models/paper_diff_drive.chassis"),
+            include_str!("../../../models/paper_diff_drive_castor.chassis"),
+        ] {
+            let model = crate::parse_str(source).unwrap();
+            let rt = Runtime::new(&model, &BTreeMap::new()).unwrap();
+            let scenario = Scenario {
+                drive: Drive::ClosedLoop {
+                    setpoint: vec![0.5, 0.5],
+                    controller: rt.controller.clone().unwrap(),
+                },
+                friction: rt.friction.clone(),
+                initial: InitialState::default(),
+                angles: Default::default(),
+            };
+            let config = SimConfig {
+                duration: 1.0,
+                dt: 1e-3,
+                integrator: Integrator::Rk4 { step: 1e-3 },
+                locate_events: true,
+            };
+            let (mut small, _) = Stepper::at(&rt.plant, &scenario, &config, Sized::Two).unwrap();
+            let (mut large, _) = Stepper::at(&rt.plant, &scenario, &config, Sized::Eight).unwrap();
+            for _ in 0..1000 {
+                small.step(1e-3).unwrap();
+                large.step(1e-3).unwrap();
+                assert_eq!(
+                    format!("{:?}", small.sample()),
+                    format!("{:?}", large.sample())
+                );
+            }
+            assert!(small.events().len() >= 2, "{:?}", small.events());
+            assert_eq!(
+                format!("{:?}", small.events()),
+                format!("{:?}", large.events())
+            );
+        }
+    }
 }
