@@ -179,16 +179,28 @@ impl<'a, const C: usize> Bounded<'a, C> {
     }
 }
 
-/// `$f::<K, C>($args)` with the plant's mobility count `$k` as the
-/// constant `K`: the sums over the mobility velocities then unroll rather
-/// than loop to a length known only at run time.
+/// `$body` with the plant's mobility count `$k` as the constant `K`: the
+/// sums over the mobility velocities then unroll rather than loop to a
+/// length known only at run time.
 macro_rules! at_mobility {
-    ($k:expr, $f:ident($($arg:expr),*)) => {
+    ($k:expr, $body:expr) => {
         match $k {
-            0 => $f::<0, C>($($arg),*),
-            1 => $f::<1, C>($($arg),*),
-            2 => $f::<2, C>($($arg),*),
-            _ => $f::<MOBILITY, C>($($arg),*),
+            0 => {
+                const K: usize = 0;
+                $body
+            }
+            1 => {
+                const K: usize = 1;
+                $body
+            }
+            2 => {
+                const K: usize = 2;
+                $body
+            }
+            _ => {
+                const K: usize = MOBILITY;
+                $body
+            }
         }
     };
 }
@@ -201,10 +213,7 @@ fn dot<const K: usize>(a: impl Fn(usize) -> f64, b: impl Fn(usize) -> f64) -> f6
 }
 
 /// `Sigma eta` for a constant `Sigma`.
-fn sigma_eta<const K: usize, const C: usize>(
-    sigma: &[[f64; MOBILITY]; 3],
-    eta: &[f64; MOBILITY],
-) -> [f64; 3] {
+fn sigma_eta<const K: usize>(sigma: &[[f64; MOBILITY]; 3], eta: &[f64; MOBILITY]) -> [f64; 3] {
     sigma.map(|row| dot::<K>(|j| row[j], |j| eta[j]))
 }
 
@@ -362,7 +371,7 @@ impl<const C: usize> chassis_sim::Plant<f64, MOBILITY, C, C> for Bounded<'_, C> 
     fn body_velocity(&self, eta: &[f64; MOBILITY], angles: &Angles<f64, C>) -> [f64; 3] {
         if let Some(sigma) = &self.sigma {
             // The evaluated plant's sum, in its order.
-            return at_mobility!(self.k, sigma_eta(sigma, eta));
+            return at_mobility!(self.k, sigma_eta::<K>(sigma, eta));
         }
         self.plant
             .body_velocity_at(&eta[..self.k], &angles.value[..self.nb])
@@ -379,7 +388,7 @@ impl<const C: usize> chassis_sim::Plant<f64, MOBILITY, C, C> for Bounded<'_, C> 
         } else {
             &self.map
         };
-        at_mobility!(self.k, rims(map, eta, self.n))
+        at_mobility!(self.k, rims::<K, C>(map, eta, self.n))
     }
 
     #[inline(always)]
@@ -398,7 +407,7 @@ impl<const C: usize> chassis_sim::Plant<f64, MOBILITY, C, C> for Bounded<'_, C> 
             (&self.mass_inv, &self.map)
         };
         let bias = chassis_sim::Plant::bias(self, eta, angles, steering);
-        at_mobility!(self.k, accelerate(mass_inv, map, bias, net, self.n))
+        at_mobility!(self.k, accelerate::<K, C>(mass_inv, map, bias, net, self.n))
     }
 
     fn angle_rates(
