@@ -256,7 +256,7 @@ fn simulate(dataset: &Dataset, prepared: &Prepared, k: u64) -> Result<Simulated,
         Ok((scenario, config)) => {
             let mut each = |s: &Sample| {
                 let body = crate::run::body_velocity(&runtime, s);
-                samples.push(columns, s, &body);
+                samples.push(s, &body);
             };
             match simulate_each(&runtime.plant, &scenario, &config, &mut each) {
                 Ok(_) => "ok".to_string(),

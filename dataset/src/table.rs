@@ -5,7 +5,7 @@
 
 use crate::dataset::Dataset;
 use crate::draw::Draw;
-use crate::run::Column;
+use crate::run::{Column, Quantity};
 use crate::Error;
 use arrow_array::builder::{Float64Builder, ListBuilder};
 use arrow_array::{ArrayRef, BooleanArray, Float64Array, RecordBatch, StringArray, UInt64Array};
@@ -14,7 +14,7 @@ use model_dsl::sim::Sample;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::ArrowWriter;
 use parquet::basic::{Compression, Encoding};
-use parquet::file::properties::WriterProperties;
+use parquet::file::properties::{EnabledStatistics, WriterProperties};
 use parquet::schema::types::ColumnPath;
 use std::collections::HashMap;
 use std::fs::File;
@@ -122,37 +122,39 @@ impl Dataset {
 }
 
 /// One trajectory's samples, column by column, in the order of
-/// [`Dataset::sample_columns`]: numbers and flags apart.
+/// [`Dataset::sample_columns`]: numbers and flags apart, each with the
+/// quantity it holds.
 #[derive(Clone, Debug, Default)]
 pub struct SampleColumns {
     pub rows: usize,
-    numbers: Vec<Vec<f64>>,
-    flags: Vec<Vec<bool>>,
+    numbers: Vec<(Quantity, Vec<f64>)>,
+    flags: Vec<(Quantity, Vec<bool>)>,
 }
 
 impl SampleColumns {
     /// Empty columns for `columns`, with room for `rows` samples.
     pub fn new(columns: &[Column], rows: usize) -> SampleColumns {
-        let flags = columns.iter().filter(|c| c.quantity.is_flag()).count();
+        let (flags, numbers): (Vec<_>, Vec<_>) = columns.iter().partition(|c| c.quantity.is_flag());
         SampleColumns {
             rows: 0,
-            numbers: vec![Vec::with_capacity(rows); columns.len() - flags],
-            flags: vec![Vec::with_capacity(rows); flags],
+            numbers: numbers
+                .iter()
+                .map(|c| (c.quantity, Vec::with_capacity(rows)))
+                .collect(),
+            flags: flags
+                .iter()
+                .map(|c| (c.quantity, Vec::with_capacity(rows)))
+                .collect(),
         }
     }
 
     /// Appends `sample`, whose body velocity is `body`.
-    pub fn push(&mut self, columns: &[Column], sample: &Sample, body: &[f64; 3]) {
-        let (mut n, mut f) = (0, 0);
-        for c in columns {
-            let value = c.quantity.number(sample, body);
-            if c.quantity.is_flag() {
-                self.flags[f].push(value != 0.0);
-                f += 1;
-            } else {
-                self.numbers[n].push(value);
-                n += 1;
-            }
+    pub fn push(&mut self, sample: &Sample, body: &[f64; 3]) {
+        for (quantity, values) in &mut self.numbers {
+            values.push(quantity.number(sample, body));
+        }
+        for (quantity, values) in &mut self.flags {
+            values.push(quantity.number(sample, body) != 0.0);
         }
         self.rows += 1;
     }
@@ -160,8 +162,8 @@ impl SampleColumns {
     /// Drops every sample (a trajectory that failed has none).
     pub fn clear(&mut self) {
         self.rows = 0;
-        self.numbers.iter_mut().for_each(Vec::clear);
-        self.flags.iter_mut().for_each(Vec::clear);
+        self.numbers.iter_mut().for_each(|(_, v)| v.clear());
+        self.flags.iter_mut().for_each(|(_, v)| v.clear());
     }
 }
 
@@ -187,13 +189,13 @@ pub fn samples_batch(dataset: &Dataset, part: &[Simulated]) -> Result<RecordBatc
         if c.quantity.is_flag() {
             let mut values = Vec::with_capacity(rows);
             part.iter()
-                .for_each(|s| values.extend_from_slice(&s.samples.flags[f]));
+                .for_each(|s| values.extend_from_slice(&s.samples.flags[f].1));
             arrays.push(Arc::new(BooleanArray::from(values)));
             f += 1;
         } else {
             let mut values = Vec::with_capacity(rows);
             part.iter()
-                .for_each(|s| values.extend_from_slice(&s.samples.numbers[n]));
+                .for_each(|s| values.extend_from_slice(&s.samples.numbers[n].1));
             arrays.push(Arc::new(Float64Array::from(values)));
             n += 1;
         }
@@ -245,7 +247,10 @@ pub fn trajectories_batch(dataset: &Dataset, part: &[Simulated]) -> Result<Recor
 /// sign and exponent bytes, which Snappy then finds), which makes the
 /// files a fraction of the plain size for a few per cent of the time; row
 /// groups of at most 65536 rows, so a gathered trajectories table is written
-/// in bounded memory.
+/// in bounded memory. Statistics (each page's and row group's minimum and
+/// maximum) only for `trajectory` and `t`, what a reader selects rows by:
+/// for every other float column they cost as much as the byte streams and
+/// select nothing.
 fn properties(schema: &Schema) -> WriterProperties {
     let mut builder = WriterProperties::builder()
         .set_compression(Compression::SNAPPY)
@@ -254,10 +259,11 @@ fn properties(schema: &Schema) -> WriterProperties {
         .set_max_row_group_row_count(Some(1 << 16));
     for field in schema.fields() {
         if field.data_type() == &DataType::Float64 {
-            builder = builder.set_column_encoding(
-                ColumnPath::from(field.name().as_str()),
-                Encoding::BYTE_STREAM_SPLIT,
-            );
+            let column = ColumnPath::from(field.name().as_str());
+            builder = builder.set_column_encoding(column.clone(), Encoding::BYTE_STREAM_SPLIT);
+            if field.name() != "t" {
+                builder = builder.set_column_statistics_enabled(column, EnabledStatistics::None);
+            }
         }
     }
     builder.build()
