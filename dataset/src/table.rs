@@ -247,10 +247,10 @@ pub fn trajectories_batch(dataset: &Dataset, part: &[Simulated]) -> Result<Recor
 /// sign and exponent bytes, which Snappy then finds), which makes the
 /// files a fraction of the plain size for a few per cent of the time; row
 /// groups of at most 65536 rows, so a gathered trajectories table is written
-/// in bounded memory. Statistics (each page's and row group's minimum and
-/// maximum) only for `trajectory` and `t`, what a reader selects rows by:
-/// for every other float column they cost as much as the byte streams and
-/// select nothing.
+/// in bounded memory. Of the float columns only `t` has statistics (each
+/// page's and row group's minimum and maximum): a reader selects rows by it
+/// and by `trajectory`, and for every other float column they cost as much
+/// as the byte streams and select nothing.
 fn properties(schema: &Schema) -> WriterProperties {
     let mut builder = WriterProperties::builder()
         .set_compression(Compression::SNAPPY)
