@@ -611,7 +611,8 @@ fn a_killed_run_resumes_to_the_never_stopped_one() {
 }
 
 /// PyArrow reads both tables with the names, types and units that
-/// `dataset.json` states. It needs Python with `pyarrow`: `CHASSIS_PYTHON`
+/// `dataset.json` states, and finds statistics on `trajectory` and `t` but on
+/// no other float column of the samples. It needs Python with `pyarrow`: `CHASSIS_PYTHON`
 /// names the interpreter (`.ci/run` sets up `target/pyvenv` and sets it);
 /// without one the test says so and passes, except under CI (`CI` set),
 /// where a missing PyArrow is a failure.
@@ -658,6 +659,13 @@ for name, table in tables.items():
         assert unit == (column["unit"].encode() if column["unit"] else None), (column, unit)
 assert tables["trajectories"].num_rows == manifest["trajectories"]
 assert set(tables["samples"].column("trajectory").to_pylist()) == set(range(manifest["trajectories"]))
+# Of the float columns only `t` carries statistics (README, "Parts and resuming").
+import glob
+part = pq.ParquetFile(sorted(glob.glob(f"{out}/samples/part-*.parquet"))[0]).metadata.row_group(0)
+stats = {part.column(i).path_in_schema: part.column(i).is_stats_set for i in range(part.num_columns)}
+floats = [c["name"] for c in manifest["columns"]["samples"] if c["type"] == "float64"]
+assert stats["trajectory"] and stats["t"], stats
+assert not any(stats[name] for name in floats if name != "t"), stats
 print(tables["samples"].num_rows, "samples of", tables["trajectories"].num_rows, "trajectories read back")
 "#;
     let o = Command::new(&python)
