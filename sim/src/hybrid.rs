@@ -93,8 +93,6 @@ pub(crate) struct System<F, P, S, const K: usize, const NA: usize, const NC: usi
     map: [[F; NA]; K],
     /// A steered robot's `mass_matrix^-1 force_map` at its held angles.
     held_gain: [[F; NA]; K],
-    /// Whether a steered robot holds its angles ([`System::frozen`]).
-    frozen: bool,
     radius: [F; NA],
     kinds: [AngleKind; NB],
     /// The angles of a step over which none moves ([`System::hold`]).
@@ -298,7 +296,6 @@ where
             mass_inv: plant.mass_matrix_inverse(&rest),
             map: plant.force_map(&rest),
             held_gain: [[F::ZERO; NA]; K],
-            frozen: false,
             radius: plant.wheel_radii(),
             kinds: plant.angle_kinds(),
             held,
@@ -370,7 +367,6 @@ where
                         self.held_gain[r][i] = g;
                     }
                 }
-                self.frozen = true;
             }
             self.held = Some(held);
         }
@@ -383,12 +379,12 @@ where
         self.held
     }
 
-    /// Whether a steered robot holds its angles over this step: its
-    /// matrices are then the stored ones, as a robot's without steering
-    /// are.
+    /// Whether a steered robot holds its angles over this step
+    /// ([`System::hold`]): its matrices are then the stored ones, as a
+    /// robot's without steering are.
     #[inline(always)]
     fn frozen(&self) -> bool {
-        P::STEERED && self.frozen
+        self.steered() && self.held.is_some()
     }
 
     #[inline(always)]
