@@ -603,6 +603,7 @@ where
     }
 
     /// Builds the mode for the stuck set and directions at `angles`.
+    #[inline(always)]
     pub fn build_mode(
         &self,
         stuck: [bool; NA],
@@ -1182,6 +1183,7 @@ where
     /// cosines are `known`, if taken), and the angles where they stopped
     /// with their sines and cosines. A step below rounding is not taken, so
     /// those are the angles' own.
+    #[inline(always)]
     fn newton(
         &self,
         angles: &mut [F; NB],

@@ -325,6 +325,23 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
         S: Inputs<F, NA, NB>,
     {
         let grid = self.integration.grid(self.t, stop);
+        self.advance_through(system, stop, grid, record)
+    }
+
+    /// Steps to exactly `stop > t`, each RK4 step ending at the next point
+    /// of `grid` (none: Dormand-Prince, or RK4 in one step).
+    #[inline(always)]
+    fn advance_through<P, S>(
+        &mut self,
+        system: &System<F, P, S, K, NA, NC, NB>,
+        stop: F,
+        grid: Option<Grid<F>>,
+        record: &mut impl FnMut(Event<F>),
+    ) -> Result<(), Error<F>>
+    where
+        P: Plant<F, K, NA, NB>,
+        S: Inputs<F, NA, NB>,
+    {
         let mut grid_index = 1;
         while self.t < stop {
             let target = match &grid {
@@ -520,7 +537,8 @@ where
     let mut angles = system.drive.inputs.start_angles(state.angles);
     system.coordinate_and_hold(&mut angles, state.settled, F::ZERO)?;
     let mut run = Run::resume(&system, state, angles, F::ZERO, config);
-    run.advance_to(&system, dt, &mut |_| {})?;
+    // One RK4 step: the grid of `[0, dt]` would hold its end alone.
+    run.advance_through(&system, dt, None, &mut |_| {})?;
     *state = run.state(&system);
     Ok(())
 }
