@@ -215,12 +215,33 @@ fn car_turning() -> generated::car::Input {
     }
 }
 
+/// The car's steering inputs, said to move: a `chassis_sim::Stepper` driven
+/// by them never holds its angles, and takes their sines and cosines at every
+/// stage.
+struct Unheld(chassis_sim::SteeredRamp<f64, { generated::car::NA }, { generated::car::NB }>);
+
+impl chassis_sim::Inputs<f64, { generated::car::NA }, { generated::car::NB }> for Unheld {
+    fn forces(&self, t: f64) -> [f64; generated::car::NA] {
+        self.0.forces(t)
+    }
+
+    fn steering(&self, t: f64) -> [f64; generated::car::NB] {
+        chassis_sim::Inputs::<f64, { generated::car::NA }, { generated::car::NB }>::steering(
+            &self.0, t,
+        )
+    }
+
+    fn start_angles(&self, angles: [f64; generated::car::NB]) -> [f64; generated::car::NB] {
+        self.0.start_angles(angles)
+    }
+}
+
 /// A step whose steering holds still holds the car's angles: their sines and
 /// cosines and its body loop's allocation are taken once, at the step's start
-/// (`chassis_sim::step`). A `chassis_sim::Stepper`, which takes them at every
-/// stage, integrates the same equations, so the two agree to rounding (2.6e-15
-/// here), from rest under the PI loop into the turn at the bicycle angle 0.2
-/// rad.
+/// (`chassis_sim::step`). A `chassis_sim::Stepper` that does not hold them
+/// takes them at every stage and integrates the same equations, so the two
+/// agree to rounding (2.6e-15 here), from rest under the PI loop into the
+/// turn at the bicycle angle 0.2 rad.
 #[test]
 fn a_step_with_held_steering_matches_a_stepper_that_does_not_hold() {
     use generated::car;
@@ -233,6 +254,10 @@ fn a_step_with_held_steering_matches_a_stepper_that_does_not_hold() {
         locate_events: true,
     };
     let drive = input.drive(DT, &car::STEERING_SLOTS);
+    let drive = chassis_sim::Drive {
+        inputs: Unheld(drive.inputs),
+        control: drive.control,
+    };
     let mut stepper = chassis_sim::Stepper::resume(car::robot(&p), drive, &held, 0.0, config);
     let mut deviation: f64 = 0.0;
     for k in 1..=1500 {

@@ -340,18 +340,18 @@ where
         }
     }
 
-    /// Holds `angles` for one step over which none moves: the steering
-    /// holds still and no angle is a castor's (a coordinated wheel follows
-    /// steering that holds). Their sines and cosines (`known`, if taken
+    /// Holds `angles` where none moves under the drive
+    /// ([`System::holds_still`]), for one step or, in a [`Stepper`], until
+    /// [`System::release`]. Their sines and cosines (`known`, if taken
     /// already), a steered robot's matrices and its body loop's allocation
     /// are then taken once, and no angle rate or coordination is
     /// evaluated. `angles` must be on their coordination conditions.
+    ///
+    /// [`Stepper`]: crate::Stepper
     #[inline(always)]
     fn hold(&mut self, angles: &[F; NB], known: Option<Angles<F, NB>>) {
-        let n = self.plant.angles();
-        let castor = self.kinds.iter().take(n).any(|k| *k == AngleKind::Castor);
-        if n > 0 && !castor && self.drive.inputs.steering_holds() {
-            let held = known.unwrap_or_else(|| Angles::first(*angles, n));
+        if self.holds_still() {
+            let held = known.unwrap_or_else(|| Angles::first(*angles, self.plant.angles()));
             if self.steered() {
                 self.mass_inv = self.plant.mass_matrix_inverse(&held);
                 self.map = self.plant.force_map(&held);
@@ -369,6 +369,26 @@ where
                 }
             }
             self.held = Some(held);
+        }
+    }
+
+    /// Whether no angle moves under the drive: the steering holds still and
+    /// no angle is a castor's (a coordinated wheel follows steering that
+    /// holds).
+    #[inline(always)]
+    pub fn holds_still(&self) -> bool {
+        let n = self.plant.angles();
+        let castor = self.kinds.iter().take(n).any(|k| *k == AngleKind::Castor);
+        n > 0 && !castor && self.drive.inputs.steering_holds()
+    }
+
+    /// Lets the angles move again after [`System::hold`]: the drive may
+    /// steer from now on. A robot without angles holds them always.
+    #[inline(always)]
+    pub fn release(&mut self) {
+        if self.plant.angles() > 0 {
+            self.held = None;
+            self.held_alloc = None;
         }
     }
 

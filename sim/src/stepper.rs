@@ -184,11 +184,24 @@ where
         }
     }
 
+    /// The drive.
+    pub fn drive(&self) -> &Drive<S, F, K, NC> {
+        &self.system.drive
+    }
+
+    /// Closes the loop with `control` from now on (a new setpoint): the
+    /// steering stays as it was, and so do angles held still under it. The
+    /// mode is resolved as after [`Stepper::drive_mut`].
+    pub fn set_control(&mut self, control: Control<F, K, NC>) {
+        self.system.drive.control = control;
+    }
+
     /// The drive, to change from now on (a new setpoint, the steering of
     /// the next stretch). The mode is not resolved here: if the changed
     /// drive makes an event function negative, the next advance switches
-    /// first.
+    /// first. Angles held still under the old drive move again.
     pub fn drive_mut(&mut self) -> &mut Drive<S, F, K, NC> {
+        self.system.release();
         &mut self.system.drive
     }
 
@@ -199,11 +212,16 @@ where
 
     /// Steps to exactly `stop > t` with the current drive, handing every
     /// mode switch to `record`. A `stop` at or before the time does nothing.
+    /// Angles that the drive leaves still are held from here on, as a
+    /// single [`step`] holds them.
     pub fn advance_to(
         &mut self,
         stop: F,
         record: &mut impl FnMut(Event<F>),
     ) -> Result<(), Error<F>> {
+        if self.system.held().is_none() && self.system.holds_still() {
+            self.run.hold(&mut self.system);
+        }
         self.run.advance_to(&self.system, stop, record)
     }
 }
@@ -269,8 +287,30 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
         P: Plant<F, K, NA, NB>,
         S: Inputs<F, NA, NB>,
     {
-        let mut mode = system.build_mode(state.stuck, state.slip_direction, state.pi, &angles);
-        mode.rim_offset = state.rim_offset;
+        let (mode, y) = Self::in_mode(system, state, angles);
+        Run {
+            y,
+            mode,
+            t,
+            guard: SwitchGuard::default(),
+            integration: Integration::new(config),
+            locate_events: config.locate_events,
+        }
+    }
+
+    /// The mode of `state` (its stuck set, directions, offsets and
+    /// controller mode) built at `angles`, and `state` reduced in it with
+    /// those angles.
+    #[inline(always)]
+    fn in_mode<P, S>(
+        system: &System<F, P, S, K, NA, NC, NB>,
+        state: &State<F, K, NA, NC, NB>,
+        angles: [F; NB],
+    ) -> (Mode<F, K, NA, NC>, Reduced<F, K, NA, NC, NB>)
+    where
+        P: Plant<F, K, NA, NB>,
+        S: Inputs<F, NA, NB>,
+    {
         let full = Full {
             pose: state.pose,
             eta: state.eta,
@@ -278,13 +318,29 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
             angles,
             integral: state.integral,
         };
-        Run {
-            y: system.reduce(&mode, &full),
-            mode,
-            t,
-            guard: SwitchGuard::default(),
-            integration: Integration::new(config),
-            locate_events: config.locate_events,
+        let mut mode = system.build_mode(state.stuck, state.slip_direction, state.pi, &angles);
+        mode.rim_offset = state.rim_offset;
+        let y = system.reduce(&mode, &full);
+        (mode, y)
+    }
+
+    /// Holds the angles still where the drive leaves them so
+    /// ([`System::coordinate_and_hold`]), the mode built again at them: a
+    /// steered robot's matrices are then taken once for the stretch, not
+    /// at every stage. Where the coordination fails here, nothing is held,
+    /// and the step that follows reports it.
+    fn hold<P, S>(&mut self, system: &mut System<F, P, S, K, NA, NC, NB>)
+    where
+        P: Plant<F, K, NA, NB>,
+        S: Inputs<F, NA, NB>,
+    {
+        let state = self.state(system);
+        let mut angles = state.angles;
+        if system
+            .coordinate_and_hold(&mut angles, None, self.t)
+            .is_ok()
+        {
+            (self.mode, self.y) = Self::in_mode(system, &state, angles);
         }
     }
 

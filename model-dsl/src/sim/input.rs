@@ -102,4 +102,8 @@ impl<const C: usize> chassis_sim::Inputs<f64, C, C> for Knots<C> {
     fn steering(&self, _t: f64) -> [f64; C] {
         self.steering
     }
+
+    fn steering_holds(&self) -> bool {
+        self.steering.iter().all(|&rate| rate == 0.0)
+    }
 }

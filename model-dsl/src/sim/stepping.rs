@@ -229,14 +229,17 @@ impl<'a, const C: usize> Run<'a, C> {
                     end = end.min(knot);
                 }
             }
-            let steering = &self.steering;
-            let drive = self.inner.drive_mut();
             if let Some(&(_, w)) = self.setpoints.get(next.saturating_sub(1)) {
-                drive.control = Control::Setpoint(w);
+                self.inner.set_control(Control::Setpoint(w));
             }
-            set_steering(&mut drive.inputs.steering, steering, t);
-            if let Control::Speed(_) = drive.control {
-                let rates = drive.inputs.steering;
+            // The steering changes only where it does: a change lets angles
+            // held still under the old one move again.
+            let mut rates = self.inner.drive().inputs.steering;
+            set_steering(&mut rates, &self.steering, t);
+            if rates != self.inner.drive().inputs.steering {
+                self.inner.drive_mut().inputs.steering = rates;
+            }
+            if let Control::Speed(_) = self.inner.drive().control {
                 let angles = self.inner.state().angles;
                 check_speed_conversion(self.inner.plant(), &angles, (t, end), &rates)?;
             }
