@@ -73,6 +73,7 @@
 use crate::drive::{Control, Drive, Inputs};
 use crate::error::Error;
 use crate::friction::{self, FrictionLaw};
+use crate::heading::Heading;
 use crate::linalg::{dot, invert, orthonormal_basis};
 use crate::pi_loop::{held_rates, saturation_value, Controller, Loop, Measured, PiMode};
 use crate::plant::{AngleKind, Angles, Plant};
@@ -1056,14 +1057,16 @@ where
 
     /// `y'` in `mode` at `(t, y)`: the pose rate from `Sigma eta`, the
     /// reduced dynamics, the rolling rates, the angles' rates and the
-    /// integrators.
+    /// integrators. `start` is the heading where the step began.
     #[inline(always)]
     pub fn derivative<const FREE: bool>(
         &self,
         mode: &Mode<F, K, NA, NC>,
         t: F,
         y: &Reduced<F, K, NA, NC, NB>,
+        start: &Heading<F>,
     ) -> Reduced<F, K, NA, NC, NB> {
+        let (sin, cos) = start.sin_cos(y.pose[2]);
         let steering = &self.steering(t);
         let mut fresh = None;
         let angles = self.angles(&y.angles, &mut fresh);
@@ -1080,7 +1083,6 @@ where
         let p = self.evaluate_in::<FREE>(mode, reduction, moving.as_ref(), &at, y, true);
         let mut rate = Reduced::ZERO;
         let [vx, vy, w] = self.plant.body_velocity(&p.eta, angles);
-        let (sin, cos) = y.pose[2].sin_cos();
         rate.pose = [cos * vx - sin * vy, sin * vx + cos * vy, w];
         if !self.kinematic() {
             rate.z = self.z_rates::<FREE>(reduction, &p);

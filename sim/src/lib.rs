@@ -91,6 +91,7 @@ pub mod drive;
 pub mod error;
 pub mod event;
 pub mod friction;
+mod heading;
 mod hybrid;
 mod linalg;
 pub mod pi_loop;

@@ -15,6 +15,7 @@ use crate::dopri::dopri_step;
 use crate::drive::{Control, Drive, Inputs};
 use crate::error::Error;
 use crate::event::{Event, EventKind};
+use crate::heading::Heading;
 use crate::hybrid::{Fired, Mode, Origin, System};
 use crate::plant::Plant;
 use crate::real::Real;
@@ -381,13 +382,15 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
         S: Inputs<F, NA, NB>,
     {
         let grid = self.integration.grid(self.t, stop);
-        self.advance_through(system, stop, grid, record)
+        self.advance_through::<false, P, S>(system, stop, grid, record)
     }
 
     /// Steps to exactly `stop > t`, each RK4 step ending at the next point
-    /// of `grid` (none: Dormand-Prince, or RK4 in one step).
+    /// of `grid` (none: Dormand-Prince, or RK4 in one step). `RK4` promises
+    /// the classical RK4, and the code for it leaves Dormand-Prince out (a
+    /// single `step` stays small enough for the compiler to specialise).
     #[inline(always)]
-    fn advance_through<P, S>(
+    fn advance_through<const RK4: bool, P, S>(
         &mut self,
         system: &System<F, P, S, K, NA, NC, NB>,
         stop: F,
@@ -410,9 +413,9 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
                 None => stop,
             };
             let switch = if self.mode.is_free() {
-                self.advance::<true, P, S>(system, target)?
+                self.advance::<true, RK4, P, S>(system, target)?
             } else {
-                self.advance_held(system, target)?
+                self.advance_held::<RK4, P, S>(system, target)?
             };
             if switch {
                 self.switch_mode(system, record)?;
@@ -426,7 +429,7 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
     /// along its force limit: kept out of line, so that the free mode's loop
     /// around it stays small.
     #[inline(never)]
-    fn advance_held<P, S>(
+    fn advance_held<const RK4: bool, P, S>(
         &mut self,
         system: &System<F, P, S, K, NA, NC, NB>,
         target: F,
@@ -435,15 +438,16 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
         P: Plant<F, K, NA, NB>,
         S: Inputs<F, NA, NB>,
     {
-        self.advance::<false, P, S>(system, target)
+        self.advance::<false, RK4, P, S>(system, target)
     }
 
     /// Steps from `t` in the mode towards `target`: `true` when the mode
     /// must switch at the new `t` first (an event function is negative
     /// there, or one was located inside the step, which then ends at the
-    /// event). `FREE` promises a free mode (`Mode::is_free`).
+    /// event). `FREE` promises a free mode (`Mode::is_free`), `RK4` the
+    /// classical RK4.
     #[inline(always)]
-    fn advance<const FREE: bool, P, S>(
+    fn advance<const FREE: bool, const RK4: bool, P, S>(
         &mut self,
         system: &System<F, P, S, K, NA, NC, NB>,
         target: F,
@@ -459,7 +463,7 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
         }
         let (h, mut y_end) = self
             .integration
-            .step::<FREE, P, S, K, NA, NC, NB>(system, mode, t, &self.y, target)?;
+            .step::<FREE, RK4, P, S, K, NA, NC, NB>(system, mode, t, &self.y, target)?;
         let end = if h == target - t { target } else { t + h };
         system.coordinate(&mut y_end.angles, end)?;
         let events = system.events::<FREE>(mode, end, &y_end);
@@ -472,14 +476,14 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
         if self.locate_events {
             let integrator = self.integration.integrator;
             let fired = events.negative();
-            let tau = locate::<FREE, _, _, _, K, NA, NC, NB>(
+            let tau = locate::<FREE, RK4, _, _, _, K, NA, NC, NB>(
                 system, mode, integrator, t, &self.y, h, &fired,
             )?;
             if tau >= h {
                 self.t = end;
                 self.y = y_end;
             } else {
-                self.y = fixed_step::<FREE, _, _, _, K, NA, NC, NB>(
+                self.y = fixed_step::<FREE, RK4, _, _, _, K, NA, NC, NB>(
                     integrator, system, mode, t, &self.y, tau,
                 );
                 self.t = (t + tau).min(end);
@@ -594,7 +598,7 @@ where
     system.coordinate_and_hold(&mut angles, state.settled, F::ZERO)?;
     let mut run = Run::resume(&system, state, angles, F::ZERO, config);
     // One RK4 step: the grid of `[0, dt]` would hold its end alone.
-    run.advance_through(&system, dt, None, &mut |_| {})?;
+    run.advance_through::<true, _, _>(&system, dt, None, &mut |_| {})?;
     *state = run.state(&system);
     Ok(())
 }
@@ -658,7 +662,8 @@ fn check_finite<F: Real, const K: usize, const NA: usize, const NC: usize, const
     }
 }
 
-/// The rates of `system` in `mode` (`FREE`: a free mode).
+/// The rates of `system` in `mode` (`FREE`: a free mode) over a step from
+/// the heading `start`.
 struct InMode<
     'a,
     const FREE: bool,
@@ -672,6 +677,7 @@ struct InMode<
 > {
     system: &'a System<F, P, S, K, NA, NC, NB>,
     mode: &'a Mode<F, K, NA, NC>,
+    start: Heading<F>,
 }
 
 impl<
@@ -691,14 +697,16 @@ where
 {
     #[inline(always)]
     fn at(&self, t: F, y: &Reduced<F, K, NA, NC, NB>) -> Reduced<F, K, NA, NC, NB> {
-        self.system.derivative::<FREE>(self.mode, t, y)
+        self.system.derivative::<FREE>(self.mode, t, y, &self.start)
     }
 }
 
-/// One step of size `tau` without error control (for event location).
+/// One step of size `tau` without error control (for event location);
+/// `RK4` promises the classical RK4.
 #[inline(always)]
 fn fixed_step<
     const FREE: bool,
+    const RK4: bool,
     F,
     P,
     S,
@@ -719,12 +727,16 @@ where
     P: Plant<F, K, NA, NB>,
     S: Inputs<F, NA, NB>,
 {
-    let f = InMode::<FREE, _, _, _, K, NA, NC, NB> { system, mode };
+    let f = InMode::<FREE, _, _, _, K, NA, NC, NB> {
+        system,
+        mode,
+        start: Heading::at(y.pose[2]),
+    };
     match integrator {
-        Integrator::Rk4 { .. } => rk4_step(&f, t, y, tau, system.combined(mode)),
-        Integrator::DormandPrince { rtol, atol } => {
+        Integrator::DormandPrince { rtol, atol } if !RK4 => {
             dopri_step(&f, t, y, tau, rtol, atol, system.sizes(mode)).0
         }
+        _ => rk4_step(&f, t, y, tau, system.combined(mode)),
     }
 }
 
@@ -734,6 +746,7 @@ where
 #[allow(clippy::too_many_arguments)]
 fn locate<
     const FREE: bool,
+    const RK4: bool,
     F,
     P,
     S,
@@ -756,7 +769,8 @@ where
     S: Inputs<F, NA, NB>,
 {
     let g = |tau: F| {
-        let y_tau = fixed_step::<FREE, _, _, _, K, NA, NC, NB>(integrator, system, mode, t, y, tau);
+        let y_tau =
+            fixed_step::<FREE, RK4, _, _, _, K, NA, NC, NB>(integrator, system, mode, t, y, tau);
         system.events::<FREE>(mode, t + tau, &y_tau).least(fired)
     };
     let (mut a, mut fa) = (F::ZERO, g(F::ZERO));
@@ -865,9 +879,11 @@ impl<F: Real> Integration<F> {
     /// One step from `t` in `mode` that ends at or before `target`: RK4
     /// exactly to `target`; Dormand-Prince with step-size control (rejected
     /// steps are retried smaller). Returns the step size and the state.
+    /// `RK4` promises RK4.
     #[inline(always)]
     fn step<
         const FREE: bool,
+        const RK4: bool,
         P,
         S,
         const K: usize,
@@ -886,13 +902,13 @@ impl<F: Real> Integration<F> {
         P: Plant<F, K, NA, NB>,
         S: Inputs<F, NA, NB>,
     {
-        let f = InMode::<FREE, _, _, _, K, NA, NC, NB> { system, mode };
+        let f = InMode::<FREE, _, _, _, K, NA, NC, NB> {
+            system,
+            mode,
+            start: Heading::at(y.pose[2]),
+        };
         match self.integrator {
-            Integrator::Rk4 { .. } => {
-                let h = target - t;
-                Ok((h, rk4_step(&f, t, y, h, system.combined(mode))))
-            }
-            Integrator::DormandPrince { rtol, atol } => loop {
+            Integrator::DormandPrince { rtol, atol } if !RK4 => loop {
                 let remaining = target - t;
                 let clamped = self.h >= remaining * (F::ONE - F::of(1e-9));
                 let h = if clamped { remaining } else { self.h };
@@ -919,6 +935,10 @@ impl<F: Real> Integration<F> {
                     return Err(Error::StepUnderflow { t });
                 }
             },
+            _ => {
+                let h = target - t;
+                Ok((h, rk4_step(&f, t, y, h, system.combined(mode))))
+            }
         }
     }
 
