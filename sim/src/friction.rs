@@ -158,11 +158,127 @@ impl<F: Real> Forces<F> {
     /// Eq. (28) along the direction `dir` ([`FrictionLaw::sliding_along`]).
     #[inline(always)]
     pub fn sliding_along(&self, dir: F, v: F) -> F {
+        self.sliding_from(dir, v, &Decay::NONE)
+    }
+
+    /// [`Forces::sliding_along`] with the Stribeck factor taken from
+    /// `start`'s, the factor at the step's start.
+    #[inline(always)]
+    pub(crate) fn sliding_from(&self, dir: F, v: F, start: &Decay<F>) -> F {
         let level = if self.drop == F::ZERO {
             self.f_k
         } else {
-            self.f_k + self.drop * (-self.c_s * (dir * v).abs()).exp()
+            self.f_k + self.drop * start.exp(self.decay_exponent(dir, v))
         };
         dir * level + self.mu_v * v
+    }
+
+    /// The exponent `-c_s |v|` of the Stribeck factor, eq. (28).
+    #[inline(always)]
+    fn decay_exponent(&self, dir: F, v: F) -> F {
+        -self.c_s * (dir * v).abs()
+    }
+
+    /// The Stribeck factor at rim speed `v` along `dir`, at a step's start
+    /// (none without a Stribeck drop).
+    #[inline(always)]
+    pub(crate) fn decay(&self, dir: F, v: F) -> Decay<F> {
+        if self.drop == F::ZERO {
+            Decay::NONE
+        } else {
+            Decay::at(self.decay_exponent(dir, v))
+        }
+    }
+}
+
+/// The Stribeck factor `exp(x)` of eq. (28) at a step's start. A stage's
+/// exponent lies close to it (the rim speed moves little within a step),
+/// so the stage's factor is the start's times `exp(d)` of the small
+/// difference `d`, whose Taylor series is exact to rounding while
+/// `|d| <= 1/32` (it leaves out `d^8 / 8! <= 2.2e-17`). Farther away, or
+/// without a start (`Decay::NONE`), the factor is taken afresh.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Decay<F> {
+    x: F,
+    value: F,
+}
+
+impl<F: Real> Decay<F> {
+    pub const NONE: Decay<F> = Decay {
+        x: F::INFINITY,
+        value: F::ZERO,
+    };
+
+    #[inline(always)]
+    fn at(x: F) -> Self {
+        Decay { x, value: x.exp() }
+    }
+
+    /// `exp(x)` for a stage's exponent `x`.
+    #[inline(always)]
+    fn exp(&self, x: F) -> F {
+        // Exact while `x` and the start's are within a factor of 2 of each
+        // other (Sterbenz); an exponent is never positive.
+        let d = x - self.x;
+        if d == F::ZERO {
+            return self.value;
+        }
+        if d.abs() <= F::of(SMALL_DECAY_STEP) {
+            let mut p = F::of(1.0 / 5040.0);
+            for c in [1.0 / 720.0, 1.0 / 120.0, 1.0 / 24.0, 1.0 / 6.0, 0.5, 1.0] {
+                p = p * d + F::of(c);
+            }
+            // `exp(d) - 1`, so that the stage adds a small correction to the
+            // start's factor.
+            return self.value + self.value * (p * d);
+        }
+        x.exp()
+    }
+}
+
+/// The largest exponent difference [`Decay`] takes by its series.
+const SMALL_DECAY_STEP: f64 = 1.0 / 32.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A stage's factor against its own `exp`: within rounding of the
+    /// result, near and far from the start's exponent, on both sides, and
+    /// past the series' range.
+    #[test]
+    fn a_stage_takes_its_stribeck_factor_from_the_start() {
+        for x0 in [0.0, -1e-9, -0.3, -2.0, -10.5, -40.0] {
+            let start = Decay::at(x0);
+            assert_eq!(start.exp(x0), f64::exp(x0));
+            for d in [1e-14, -2e-9, 4e-4, -1e-3, 0.01, -0.03, 0.03125, -0.05, 0.4] {
+                let x: f64 = (x0 + d).min(0.0);
+                let (got, want) = (start.exp(x), x.exp());
+                assert!(
+                    (got - want).abs() <= 2.0 * f64::EPSILON * want,
+                    "exp({x}) from {x0}: {got} vs {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn without_a_start_the_factor_is_taken_afresh() {
+        let law = FrictionLaw {
+            mu_k: 0.05,
+            mu_s: 0.08,
+            mu_v: 0.1,
+            c_s: 20.0,
+            normal: 4.9,
+        };
+        let forces = law.forces();
+        for v in [1e-6, 0.01, 0.5, -0.3] {
+            let dir = v.signum();
+            let from_start = forces.sliding_from(dir, v, &forces.decay(dir, v * 1.001));
+            assert_eq!(forces.sliding_along(dir, v), law.sliding(v));
+            assert!(
+                (from_start - law.sliding(v)).abs() <= 4.0 * f64::EPSILON * law.sliding(v).abs()
+            );
+        }
     }
 }

@@ -72,7 +72,7 @@
 //! keep the integration error of the smooth pieces.
 use crate::drive::{Control, Drive, Inputs};
 use crate::error::Error;
-use crate::friction::{self, FrictionLaw};
+use crate::friction::{self, Decay, FrictionLaw};
 use crate::heading::Heading;
 use crate::linalg::{dot, invert, orthonormal_basis};
 use crate::pi_loop::{held_rates, saturation_value, Controller, Loop, Measured, PiMode};
@@ -257,11 +257,20 @@ pub(crate) struct Fired<const NA: usize, const NC: usize> {
 }
 
 /// Where an evaluation is: its time, the angles there and the steering
-/// rates then.
-struct At<'a, F, const NB: usize> {
+/// rates then, and the Stribeck factors its friction is taken from.
+struct At<'a, F, const NA: usize, const NB: usize> {
     t: F,
     angles: &'a Angles<F, NB>,
     steering: &'a [F; NB],
+    decay: &'a [Decay<F>; NA],
+}
+
+/// What the stages of a step take from its start: the heading's sine and
+/// cosine and each wheel's Stribeck factor.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Start<F, const NA: usize> {
+    heading: Heading<F>,
+    decay: [Decay<F>; NA],
 }
 
 /// Newton iterations the coordination of a steered wheel may take.
@@ -846,6 +855,7 @@ where
             t,
             angles,
             steering: &steering,
+            decay: &[Decay::NONE; NA],
         };
         self.evaluate_in::<FREE>(mode, reduction, moving.as_ref(), &at, y, forces)
     }
@@ -856,7 +866,7 @@ where
         mode: &Mode<F, K, NA, NC>,
         r: &Reduction<F, K, NA>,
         moving: Option<&[[F; NC]; NA]>,
-        at: &At<'_, F, NB>,
+        at: &At<'_, F, NA, NB>,
         y: &Reduced<F, K, NA, NC, NB>,
         forces: bool,
     ) -> Point<F, K, NA, NC> {
@@ -907,7 +917,7 @@ where
         if let Some(laws) = &self.friction {
             for i in 0..n {
                 if !stuck[i] {
-                    p.friction[i] = laws[i].sliding_along(mode.dir[i], p.rim[i]);
+                    p.friction[i] = laws[i].sliding_from(mode.dir[i], p.rim[i], &at.decay[i]);
                 }
             }
         }
@@ -1055,18 +1065,42 @@ where
         }
     }
 
+    /// What the stages of a step from `(t, y)` in `mode` take from its start
+    /// (the friction's Stribeck factors where a wheel slides).
+    #[inline(always)]
+    pub fn start<const FREE: bool>(
+        &self,
+        mode: &Mode<F, K, NA, NC>,
+        t: F,
+        y: &Reduced<F, K, NA, NC, NB>,
+    ) -> Start<F, NA> {
+        let mut decay = [Decay::NONE; NA];
+        if let Some(laws) = &self.friction {
+            let p = self.evaluate::<FREE>(mode, t, y, false);
+            for i in 0..self.n() {
+                if FREE || !mode.stuck[i] {
+                    decay[i] = laws[i].decay(mode.dir[i], p.rim[i]);
+                }
+            }
+        }
+        Start {
+            heading: Heading::at(y.pose[2]),
+            decay,
+        }
+    }
+
     /// `y'` in `mode` at `(t, y)`: the pose rate from `Sigma eta`, the
     /// reduced dynamics, the rolling rates, the angles' rates and the
-    /// integrators. `start` is the heading where the step began.
+    /// integrators, at a stage of the step that began at `start`.
     #[inline(always)]
     pub fn derivative<const FREE: bool>(
         &self,
         mode: &Mode<F, K, NA, NC>,
         t: F,
         y: &Reduced<F, K, NA, NC, NB>,
-        start: &Heading<F>,
+        start: &Start<F, NA>,
     ) -> Reduced<F, K, NA, NC, NB> {
-        let (sin, cos) = start.sin_cos(y.pose[2]);
+        let (sin, cos) = start.heading.sin_cos(y.pose[2]);
         let steering = &self.steering(t);
         let mut fresh = None;
         let angles = self.angles(&y.angles, &mut fresh);
@@ -1079,6 +1113,7 @@ where
             t,
             angles,
             steering,
+            decay: &start.decay,
         };
         let p = self.evaluate_in::<FREE>(mode, reduction, moving.as_ref(), &at, y, true);
         let mut rate = Reduced::ZERO;

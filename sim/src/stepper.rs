@@ -15,8 +15,7 @@ use crate::dopri::dopri_step;
 use crate::drive::{Control, Drive, Inputs};
 use crate::error::Error;
 use crate::event::{Event, EventKind};
-use crate::heading::Heading;
-use crate::hybrid::{Fired, Mode, Origin, System};
+use crate::hybrid::{Fired, Mode, Origin, Start, System};
 use crate::plant::Plant;
 use crate::real::Real;
 use crate::rk4::{rk4_step, Rates};
@@ -662,8 +661,8 @@ fn check_finite<F: Real, const K: usize, const NA: usize, const NC: usize, const
     }
 }
 
-/// The rates of `system` in `mode` (`FREE`: a free mode) over a step from
-/// the heading `start`.
+/// The rates of `system` in `mode` (`FREE`: a free mode) over a step that
+/// began at `start`.
 struct InMode<
     'a,
     const FREE: bool,
@@ -677,7 +676,7 @@ struct InMode<
 > {
     system: &'a System<F, P, S, K, NA, NC, NB>,
     mode: &'a Mode<F, K, NA, NC>,
-    start: Heading<F>,
+    start: Start<F, NA>,
 }
 
 impl<
@@ -730,7 +729,7 @@ where
     let f = InMode::<FREE, _, _, _, K, NA, NC, NB> {
         system,
         mode,
-        start: Heading::at(y.pose[2]),
+        start: system.start::<FREE>(mode, t, y),
     };
     match integrator {
         Integrator::DormandPrince { rtol, atol } if !RK4 => {
@@ -905,7 +904,7 @@ impl<F: Real> Integration<F> {
         let f = InMode::<FREE, _, _, _, K, NA, NC, NB> {
             system,
             mode,
-            start: Heading::at(y.pose[2]),
+            start: system.start::<FREE>(mode, t, y),
         };
         match self.integrator {
             Integrator::DormandPrince { rtol, atol } if !RK4 => loop {
