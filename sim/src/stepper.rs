@@ -460,9 +460,12 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
         if system.events::<FREE>(mode, t, &self.y).any_negative() {
             return Ok(true);
         }
+        // What every step from `(t, y)` takes from there, event location's
+        // trial steps included.
+        let start = system.start::<FREE>(mode, t, &self.y);
         let (h, mut y_end) = self
             .integration
-            .step::<FREE, RK4, P, S, K, NA, NC, NB>(system, mode, t, &self.y, target)?;
+            .step::<FREE, RK4, P, S, K, NA, NC, NB>(system, mode, t, &self.y, &start, target)?;
         let end = if h == target - t { target } else { t + h };
         system.coordinate(&mut y_end.angles, end)?;
         let events = system.events::<FREE>(mode, end, &y_end);
@@ -476,14 +479,14 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
             let integrator = self.integration.integrator;
             let fired = events.negative();
             let tau = locate::<FREE, RK4, _, _, _, K, NA, NC, NB>(
-                system, mode, integrator, t, &self.y, h, &fired,
+                system, mode, integrator, t, &self.y, &start, h, &fired,
             )?;
             if tau >= h {
                 self.t = end;
                 self.y = y_end;
             } else {
                 self.y = fixed_step::<FREE, RK4, _, _, _, K, NA, NC, NB>(
-                    integrator, system, mode, t, &self.y, tau,
+                    integrator, system, mode, t, &self.y, &start, tau,
                 );
                 self.t = (t + tau).min(end);
                 system.coordinate(&mut self.y.angles, self.t)?;
@@ -719,6 +722,7 @@ fn fixed_step<
     mode: &Mode<F, K, NA, NC>,
     t: F,
     y: &Reduced<F, K, NA, NC, NB>,
+    start: &Start<F, NA>,
     tau: F,
 ) -> Reduced<F, K, NA, NC, NB>
 where
@@ -729,7 +733,7 @@ where
     let f = InMode::<FREE, _, _, _, K, NA, NC, NB> {
         system,
         mode,
-        start: system.start::<FREE>(mode, t, y),
+        start: *start,
     };
     match integrator {
         Integrator::DormandPrince { rtol, atol } if !RK4 => {
@@ -759,6 +763,7 @@ fn locate<
     integrator: Integrator<F>,
     t: F,
     y: &Reduced<F, K, NA, NC, NB>,
+    start: &Start<F, NA>,
     h: F,
     fired: &Fired<NA, NC>,
 ) -> Result<F, Error<F>>
@@ -768,8 +773,9 @@ where
     S: Inputs<F, NA, NB>,
 {
     let g = |tau: F| {
-        let y_tau =
-            fixed_step::<FREE, RK4, _, _, _, K, NA, NC, NB>(integrator, system, mode, t, y, tau);
+        let y_tau = fixed_step::<FREE, RK4, _, _, _, K, NA, NC, NB>(
+            integrator, system, mode, t, y, start, tau,
+        );
         system.events::<FREE>(mode, t + tau, &y_tau).least(fired)
     };
     let (mut a, mut fa) = (F::ZERO, g(F::ZERO));
@@ -895,6 +901,7 @@ impl<F: Real> Integration<F> {
         mode: &Mode<F, K, NA, NC>,
         t: F,
         y: &Reduced<F, K, NA, NC, NB>,
+        start: &Start<F, NA>,
         target: F,
     ) -> Result<(F, Reduced<F, K, NA, NC, NB>), Error<F>>
     where
@@ -904,7 +911,7 @@ impl<F: Real> Integration<F> {
         let f = InMode::<FREE, _, _, _, K, NA, NC, NB> {
             system,
             mode,
-            start: system.start::<FREE>(mode, t, y),
+            start: *start,
         };
         match self.integrator {
             Integrator::DormandPrince { rtol, atol } if !RK4 => loop {
