@@ -15,7 +15,7 @@ use crate::dopri::dopri_step;
 use crate::drive::{Control, Drive, Inputs};
 use crate::error::Error;
 use crate::event::{Event, EventKind};
-use crate::hybrid::{Fired, Mode, Origin, Start, System};
+use crate::hybrid::{Events, Fired, Mode, Origin, Start, System};
 use crate::plant::Plant;
 use crate::real::Real;
 use crate::rk4::{rk4_step, Rates};
@@ -475,18 +475,43 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
             self.integration.accept();
             return Ok(false);
         }
+        self.end_at_event::<FREE, RK4, P, S>(system, &start, h, end, y_end, &events)
+    }
+
+    /// The step from `(t, y)` of length `h` to `y_end` at `end`, where
+    /// `events` fired: it ends at the first of them, located in time (or at
+    /// `end` without event location). Out of line and cold: a step that
+    /// fires nothing never comes here, and without this path (event location
+    /// inlines a second RK4 step) the step that does not fire is smaller.
+    #[cold]
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn end_at_event<const FREE: bool, const RK4: bool, P, S>(
+        &mut self,
+        system: &System<F, P, S, K, NA, NC, NB>,
+        start: &Start<F, NA>,
+        h: F,
+        end: F,
+        y_end: Reduced<F, K, NA, NC, NB>,
+        events: &Events<F, NA, NC>,
+    ) -> Result<bool, Error<F>>
+    where
+        P: Plant<F, K, NA, NB>,
+        S: Inputs<F, NA, NB>,
+    {
+        let (mode, t) = (&self.mode, self.t);
         if self.locate_events {
             let integrator = self.integration.integrator;
             let fired = events.negative();
             let tau = locate::<FREE, RK4, _, _, _, K, NA, NC, NB>(
-                system, mode, integrator, t, &self.y, &start, h, &fired,
+                system, mode, integrator, t, &self.y, start, h, &fired,
             )?;
             if tau >= h {
                 self.t = end;
                 self.y = y_end;
             } else {
                 self.y = fixed_step::<FREE, RK4, _, _, _, K, NA, NC, NB>(
-                    integrator, system, mode, t, &self.y, &start, tau,
+                    integrator, system, mode, t, &self.y, start, tau,
                 );
                 self.t = (t + tau).min(end);
                 system.coordinate(&mut self.y.angles, self.t)?;
