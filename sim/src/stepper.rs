@@ -287,41 +287,46 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
         P: Plant<F, K, NA, NB>,
         S: Inputs<F, NA, NB>,
     {
-        let (mode, y) = Self::in_mode(system, state, angles);
-        Run {
-            y,
-            mode,
+        let mut run = Run {
+            mode: system.build_mode(state.stuck, state.slip_direction, state.pi, &angles),
+            y: Reduced::ZERO,
             t,
             guard: SwitchGuard::default(),
             integration: Integration::new(config),
             locate_events: config.locate_events,
-        }
+        };
+        run.take(system, state, angles);
+        run
     }
 
-    /// The mode of `state` (its stuck set, directions, offsets and
-    /// controller mode) built at `angles`, and `state` reduced in it with
-    /// those angles.
+    /// Takes `state` into the run, whose mode was just built from `state`'s
+    /// stuck set, directions and controller mode at `angles`: the mode takes
+    /// `state`'s offsets, and `y` is `state` reduced in it. In place: the
+    /// step's set-up copies the mode less.
     #[inline(always)]
-    fn in_mode<P, S>(
+    fn take<P, S>(
+        &mut self,
         system: &System<F, P, S, K, NA, NC, NB>,
         state: &State<F, K, NA, NC, NB>,
         angles: [F; NB],
-    ) -> (Mode<F, K, NA, NC>, Reduced<F, K, NA, NC, NB>)
-    where
+    ) where
         P: Plant<F, K, NA, NB>,
         S: Inputs<F, NA, NB>,
     {
-        let full = Full {
+        self.mode.rim_offset = state.rim_offset;
+        self.y = system.reduce(&self.mode, &Self::full(state, angles));
+    }
+
+    /// `state` in full coordinates, the angle states at `angles`.
+    #[inline(always)]
+    fn full(state: &State<F, K, NA, NC, NB>, angles: [F; NB]) -> Full<F, K, NA, NC, NB> {
+        Full {
             pose: state.pose,
             eta: state.eta,
             theta: state.wheel_angle,
             angles,
             integral: state.integral,
-        };
-        let mut mode = system.build_mode(state.stuck, state.slip_direction, state.pi, &angles);
-        mode.rim_offset = state.rim_offset;
-        let y = system.reduce(&mode, &full);
-        (mode, y)
+        }
     }
 
     /// Holds the angles still where the drive leaves them so
@@ -340,7 +345,8 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
             .coordinate_and_hold(&mut angles, None, self.t)
             .is_ok()
         {
-            (self.mode, self.y) = Self::in_mode(system, &state, angles);
+            self.mode = system.build_mode(state.stuck, state.slip_direction, state.pi, &angles);
+            self.take(system, &state, angles);
         }
     }
 
