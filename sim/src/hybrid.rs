@@ -870,16 +870,28 @@ where
         y: &Reduced<F, K, NA, NC, NB>,
         forces: bool,
     ) -> Point<F, K, NA, NC> {
-        let n = self.n();
-        let (t, angles, steering) = (at.t, at.angles, at.steering);
-        let stuck = if FREE { [false; NA] } else { mode.stuck };
+        let mut p = self.point::<FREE>(mode, r, at, y);
+        self.fill::<FREE>(&mut p, mode, r, moving, at, y, forces);
+        p
+    }
+
+    /// The point's velocities at `y`: `eta` and the rim speeds, the rest
+    /// at 0 for [`System::fill`].
+    #[inline(always)]
+    fn point<const FREE: bool>(
+        &self,
+        mode: &Mode<F, K, NA, NC>,
+        r: &Reduction<F, K, NA>,
+        at: &At<'_, F, NA, NB>,
+        y: &Reduced<F, K, NA, NC, NB>,
+    ) -> Point<F, K, NA, NC> {
         let eta = self.eta_of::<FREE>(mode, r, y);
         let rim = if FREE {
-            self.free_rim_speeds(&eta, angles)
+            self.free_rim_speeds(&eta, at.angles)
         } else {
-            self.rim_speeds(&eta, angles, &stuck)
+            self.rim_speeds(&eta, at.angles, &mode.stuck)
         };
-        let mut p = Point {
+        Point {
             eta,
             rim,
             force: [F::ZERO; NA],
@@ -890,11 +902,31 @@ where
             slide: [(F::ZERO, F::ZERO); NA],
             lambda: [F::ZERO; NA],
             limit: F::INFINITY,
-        };
+        }
+    }
+
+    /// The controller's, the friction's and the dynamics' part of `p`
+    /// (from [`System::point`]), in place: a stage reads it where it was
+    /// filled, with no copy of the point on the way.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn fill<const FREE: bool>(
+        &self,
+        p: &mut Point<F, K, NA, NC>,
+        mode: &Mode<F, K, NA, NC>,
+        r: &Reduction<F, K, NA>,
+        moving: Option<&[[F; NC]; NA]>,
+        at: &At<'_, F, NA, NB>,
+        y: &Reduced<F, K, NA, NC, NB>,
+        forces: bool,
+    ) {
+        let n = self.n();
+        let (t, angles, steering) = (at.t, at.angles, at.steering);
+        let stuck = if FREE { [false; NA] } else { mode.stuck };
         match self.drive.control {
             Control::Open => {
                 if !forces {
-                    return p;
+                    return;
                 }
                 p.force = self.drive.inputs.forces(t);
             }
@@ -904,15 +936,15 @@ where
                     p.commands = pi.commands(&p.err, &y.integral);
                     p.limit = pi.c.limit;
                     if !forces {
-                        return p;
+                        return;
                     }
                     p.force = pi.forces(&p.commands, &mode.pi);
                 }
             }
-            Control::Kinematic(_) => return p,
+            Control::Kinematic(_) => return,
         }
         if !forces {
-            return p;
+            return;
         }
         if let Some(laws) = &self.friction {
             for i in 0..n {
@@ -928,7 +960,7 @@ where
         let k = self.k();
         if FREE && !self.frozen() {
             p.general = self.plant.acceleration(&p.eta, &net, angles, steering);
-            return p;
+            return;
         }
         let bias = if self.frozen() {
             self.plant.still_bias(&p.eta, angles)
@@ -947,7 +979,7 @@ where
                 }
                 p.general[r] = a;
             }
-            return p;
+            return;
         }
         let map = self.map_at(angles);
         for r in 0..k {
@@ -983,8 +1015,7 @@ where
                 p.friction[i] = if independent { p.force[i] + v } else { v };
             }
         }
-        self.sliding(mode, r, moving, angles, steering, &mut p);
-        p
+        self.sliding(mode, r, moving, angles, steering, p);
     }
 
     /// The reduced accelerations `z_dot` at `p`.
@@ -1115,7 +1146,8 @@ where
             steering,
             decay: &start.decay,
         };
-        let p = self.evaluate_in::<FREE>(mode, reduction, moving.as_ref(), &at, y, true);
+        let mut p = self.point::<FREE>(mode, reduction, &at, y);
+        self.fill::<FREE>(&mut p, mode, reduction, moving.as_ref(), &at, y, true);
         let mut rate = Reduced::ZERO;
         let [vx, vy, w] = self.plant.body_velocity(&p.eta, angles);
         rate.pose = [cos * vx - sin * vy, sin * vx + cos * vy, w];
