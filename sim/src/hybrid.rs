@@ -857,21 +857,8 @@ where
             steering: &steering,
             decay: &[Decay::NONE; NA],
         };
-        self.evaluate_in::<FREE>(mode, reduction, moving.as_ref(), &at, y, forces)
-    }
-
-    #[inline(always)]
-    fn evaluate_in<const FREE: bool>(
-        &self,
-        mode: &Mode<F, K, NA, NC>,
-        r: &Reduction<F, K, NA>,
-        moving: Option<&[[F; NC]; NA]>,
-        at: &At<'_, F, NA, NB>,
-        y: &Reduced<F, K, NA, NC, NB>,
-        forces: bool,
-    ) -> Point<F, K, NA, NC> {
-        let mut p = self.point::<FREE>(mode, r, at, y);
-        self.fill::<FREE>(&mut p, mode, r, moving, at, y, forces);
+        let mut p = self.point::<FREE>(mode, reduction, &at, y);
+        self.fill::<FREE>(&mut p, mode, reduction, moving.as_ref(), &at, y, forces);
         p
     }
 
