@@ -136,12 +136,29 @@ pub(crate) struct Mode<F, const K: usize, const NA: usize, const NC: usize> {
     /// The stuck wheels, `ns` of them.
     stuck_idx: [usize; NA],
     pub ns: usize,
-    /// At the angles the mode began at; a steered robot's are worked out
-    /// again at each evaluation's angles.
-    pub reduction: Reduction<F, K, NA>,
+    /// The reduced coordinates `z` it integrates: `k` less the rank of the
+    /// stuck rows (0 under a kinematic drive).
+    pub m: usize,
+    /// With stuck wheels, at the angles the mode began at (a steered
+    /// robot's are worked out again at each evaluation's angles). A mode
+    /// without carries none (`N = I`): the step's set-up builds and copies
+    /// less.
+    reduction: Option<Reduction<F, K, NA>>,
 }
 
 impl<F: Real, const K: usize, const NA: usize, const NC: usize> Mode<F, K, NA, NC> {
+    /// A free mode's shell, for [`System::build_mode_in`] to fill.
+    pub const EMPTY: Mode<F, K, NA, NC> = Mode {
+        stuck: [false; NA],
+        dir: [F::ZERO; NA],
+        rim_offset: [F::ZERO; NA],
+        pi: PiMode::LINEAR,
+        stuck_idx: [0; NA],
+        ns: 0,
+        m: 0,
+        reduction: None,
+    };
+
     /// No stuck wheel and no wheel sliding along its force limit: the mode
     /// of code specialised without their branches.
     #[inline(always)]
@@ -508,7 +525,7 @@ where
     #[inline(always)]
     pub fn sizes(&self, mode: &Mode<F, K, NA, NC>) -> Sizes {
         Sizes {
-            m: mode.reduction.m,
+            m: mode.m,
             n: self.n(),
             angles: self.plant.angles(),
             channels: if self.closed_loop() { self.nc() } else { 0 },
@@ -570,18 +587,17 @@ where
     ) -> Reduced<F, K, NA, NC, NB> {
         let mut y = Reduced::ZERO;
         y.pose = full.pose;
-        let r = &mode.reduction;
-        if self.kinematic() {
-        } else if mode.ns == 0 {
-            y.z = full.eta;
-        } else {
-            let k = self.k();
-            for c in 0..r.m {
-                let mut z = -F::ZERO;
-                for row in 0..k {
-                    z += r.basis[row][c] * full.eta[row];
+        match &mode.reduction {
+            _ if self.kinematic() => {}
+            None => y.z = full.eta,
+            Some(r) => {
+                for c in 0..r.m {
+                    let mut z = -F::ZERO;
+                    for row in 0..self.k() {
+                        z += r.basis[row][c] * full.eta[row];
+                    }
+                    y.z[c] = z;
                 }
-                y.z[c] = z;
             }
         }
         y.theta = full.theta;
@@ -598,29 +614,29 @@ where
     ) -> Full<F, K, NA, NC, NB> {
         Full {
             pose: y.pose,
-            eta: self.eta_of::<false>(mode, &mode.reduction, y),
+            eta: self.eta_of::<false>(mode, mode.reduction.as_ref(), y),
             theta: y.theta,
             angles: y.angles,
             integral: y.integral,
         }
     }
 
-    /// `eta = N_S z`; `+ 0.0` turns the `-0.0` of an empty sum (a fully
-    /// stuck robot) into 0. `FREE` promises a mode without stuck wheels
-    /// (`N_S = I`).
+    /// `eta = N_S z` in `mode`, `N_S` from `r` (none: `N_S = I`); `+ 0.0`
+    /// turns the `-0.0` of an empty sum (a fully stuck robot) into 0. `FREE`
+    /// promises a mode without stuck wheels.
     #[inline(always)]
     fn eta_of<const FREE: bool>(
         &self,
         mode: &Mode<F, K, NA, NC>,
-        r: &Reduction<F, K, NA>,
+        r: Option<&Reduction<F, K, NA>>,
         y: &Reduced<F, K, NA, NC, NB>,
     ) -> [F; K] {
         if let Control::Kinematic(w) = &self.drive.control {
             return *w;
         }
-        if FREE || mode.ns == 0 {
+        let Some(r) = r.filter(|_| !FREE && mode.ns > 0) else {
             return y.z;
-        }
+        };
         let mut eta = [F::ZERO; K];
         for (row, e) in eta.iter_mut().enumerate().take(self.k()) {
             let mut s = -F::ZERO;
@@ -641,15 +657,30 @@ where
         pi: PiMode<F, NA, NC>,
         angles: &[F; NB],
     ) -> Mode<F, K, NA, NC> {
-        let mut mode = Mode {
-            stuck,
-            dir,
-            rim_offset: [F::ZERO; NA],
-            pi,
-            stuck_idx: [0; NA],
-            ns: 0,
-            reduction: self.free_reduction(),
-        };
+        let mut mode = Mode::EMPTY;
+        self.build_mode_in(&mut mode, stuck, dir, pi, angles);
+        mode
+    }
+
+    /// [`System::build_mode`] into `mode`, its offsets at 0: built where
+    /// it is kept, the mode is not copied there (a copy that reads what
+    /// was just stored field by field stalls the step's set-up).
+    #[inline(always)]
+    pub fn build_mode_in(
+        &self,
+        mode: &mut Mode<F, K, NA, NC>,
+        stuck: [bool; NA],
+        dir: [F; NA],
+        pi: PiMode<F, NA, NC>,
+        angles: &[F; NB],
+    ) {
+        mode.stuck = stuck;
+        mode.dir = dir;
+        mode.rim_offset = [F::ZERO; NA];
+        mode.pi = pi;
+        mode.ns = 0;
+        mode.m = self.k();
+        mode.reduction = None;
         for i in 0..self.n() {
             if stuck[i] {
                 mode.stuck_idx[mode.ns] = i;
@@ -657,11 +688,12 @@ where
             }
         }
         if self.kinematic() {
-            mode.reduction.m = 0;
+            mode.m = 0;
         } else if mode.ns > 0 {
-            mode.reduction = self.reduction(&mode, self.angles(angles, &mut None));
+            let reduction = self.reduction(mode, self.angles(angles, &mut None));
+            mode.m = reduction.m;
+            mode.reduction = Some(reduction);
         }
-        mode
     }
 
     /// The reduction of a mode without stuck wheels: `N = I`.
@@ -681,18 +713,26 @@ where
         }
     }
 
-    /// A steered robot's mode at `angles` where the reduction is read (a
-    /// stuck wheel, or a wheel sliding along its force limit, whose
-    /// accelerations go through `reduced`): it moves with them; `None`
-    /// where the mode's own stands (a frozen robot's modes are built at the
-    /// angles it holds).
+    /// The reduction an evaluation of `mode` at `angles` reads, taken into
+    /// `slot` unless it is the mode's own. A steered robot's moves with the
+    /// angles where the reduction is read (a stuck wheel, or a wheel sliding
+    /// along its force limit, whose accelerations go through `reduced`); a
+    /// frozen robot's modes are built at the angles it holds. A free mode
+    /// reads none: `FREE` code drops it.
     #[inline(always)]
-    fn moved_reduction<const FREE: bool>(
+    fn reduction_in<'a, const FREE: bool>(
         &self,
-        mode: &Mode<F, K, NA, NC>,
+        mode: &'a Mode<F, K, NA, NC>,
         angles: &Angles<F, NB>,
-    ) -> Option<Reduction<F, K, NA>> {
-        (!FREE && self.steered() && !self.frozen()).then(|| self.reduction(mode, angles))
+        slot: &'a mut Option<Reduction<F, K, NA>>,
+    ) -> &'a Reduction<F, K, NA> {
+        if !FREE && self.steered() && !self.frozen() {
+            return slot.insert(self.reduction(mode, angles));
+        }
+        match &mode.reduction {
+            Some(r) => r,
+            None => slot.insert(self.free_reduction()),
+        }
     }
 
     /// The reduction of `mode`'s stuck set at `angles` (at the constant
@@ -848,8 +888,8 @@ where
         let steering = self.steering(t);
         let mut fresh = None;
         let angles = self.angles(&y.angles, &mut fresh);
-        let moved = self.moved_reduction::<FREE>(mode, angles);
-        let reduction = moved.as_ref().unwrap_or(&mode.reduction);
+        let mut slot = None;
+        let reduction = self.reduction_in::<FREE>(mode, angles, &mut slot);
         let moving = self.moving_alloc(angles);
         let at = At {
             t,
@@ -872,7 +912,7 @@ where
         at: &At<'_, F, NA, NB>,
         y: &Reduced<F, K, NA, NC, NB>,
     ) -> Point<F, K, NA, NC> {
-        let eta = self.eta_of::<FREE>(mode, r, y);
+        let eta = self.eta_of::<FREE>(mode, Some(r), y);
         let rim = if FREE {
             self.free_rim_speeds(&eta, at.angles)
         } else {
@@ -1122,8 +1162,8 @@ where
         let steering = &self.steering(t);
         let mut fresh = None;
         let angles = self.angles(&y.angles, &mut fresh);
-        let moved = self.moved_reduction::<FREE>(mode, angles);
-        let reduction = moved.as_ref().unwrap_or(&mode.reduction);
+        let mut slot = None;
+        let reduction = self.reduction_in::<FREE>(mode, angles, &mut slot);
         // A steered body loop's allocation at the angles, once for the
         // forces and the integrators' rates.
         let moving = self.moving_alloc(angles);

@@ -152,8 +152,12 @@ where
         if system.coordinate(&mut angles, t).is_err() {
             angles = start;
         }
-        let run = Run::resume(&system, state, angles, t, config);
-        Stepper { system, run }
+        let mut stepper = Stepper {
+            system,
+            run: Run::empty(t, config),
+        };
+        stepper.run.take(&stepper.system, state, angles);
+        stepper
     }
 
     /// The time in s.
@@ -273,36 +277,24 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
         }
     }
 
-    /// A run of `system` from `state` (its mode included) at time `t`, the
-    /// angle states at `angles`.
+    /// A run at time `t` that holds no state yet: [`Run::take`] gives it
+    /// one. Its caller keeps it where it was made, and the mode and the
+    /// state are built there, not copied there.
     #[inline(always)]
-    fn resume<P, S>(
-        system: &System<F, P, S, K, NA, NC, NB>,
-        state: &State<F, K, NA, NC, NB>,
-        angles: [F; NB],
-        t: F,
-        config: Config<F>,
-    ) -> Self
-    where
-        P: Plant<F, K, NA, NB>,
-        S: Inputs<F, NA, NB>,
-    {
-        let mut run = Run {
-            mode: system.build_mode(state.stuck, state.slip_direction, state.pi, &angles),
+    fn empty(t: F, config: Config<F>) -> Self {
+        Run {
+            mode: Mode::EMPTY,
             y: Reduced::ZERO,
             t,
             guard: SwitchGuard::default(),
             integration: Integration::new(config),
             locate_events: config.locate_events,
-        };
-        run.take(system, state, angles);
-        run
+        }
     }
 
-    /// Takes `state` into the run, whose mode was just built from `state`'s
-    /// stuck set, directions and controller mode at `angles`: the mode takes
-    /// `state`'s offsets, and `y` is `state` reduced in it. In place: the
-    /// step's set-up copies the mode less.
+    /// Takes `state` into the run: the mode of `state`'s stuck set,
+    /// directions, offsets and controller mode at `angles`, and `y`, `state`
+    /// reduced in it, both built where the run is kept.
     #[inline(always)]
     fn take<P, S>(
         &mut self,
@@ -313,6 +305,13 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
         P: Plant<F, K, NA, NB>,
         S: Inputs<F, NA, NB>,
     {
+        system.build_mode_in(
+            &mut self.mode,
+            state.stuck,
+            state.slip_direction,
+            state.pi,
+            &angles,
+        );
         self.mode.rim_offset = state.rim_offset;
         self.y = system.reduce(&self.mode, &Self::full(state, angles));
     }
@@ -345,7 +344,6 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
             .coordinate_and_hold(&mut angles, None, self.t)
             .is_ok()
         {
-            self.mode = system.build_mode(state.stuck, state.slip_direction, state.pi, &angles);
             self.take(system, &state, angles);
         }
     }
@@ -629,7 +627,8 @@ where
     // angles the step starts at.
     let mut angles = system.drive.inputs.start_angles(state.angles);
     system.coordinate_and_hold(&mut angles, state.settled, F::ZERO)?;
-    let mut run = Run::resume(&system, state, angles, F::ZERO, config);
+    let mut run = Run::empty(F::ZERO, config);
+    run.take(&system, state, angles);
     // One RK4 step: the grid of `[0, dt]` would hold its end alone.
     run.advance_through::<true, _, _>(&system, dt, None, &mut |_| {})?;
     *state = run.state(&system);
