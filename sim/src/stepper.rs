@@ -313,19 +313,14 @@ impl<F: Real, const K: usize, const NA: usize, const NC: usize, const NB: usize>
             &angles,
         );
         self.mode.rim_offset = state.rim_offset;
-        self.y = system.reduce(&self.mode, &Self::full(state, angles));
-    }
-
-    /// `state` in full coordinates, the angle states at `angles`.
-    #[inline(always)]
-    fn full(state: &State<F, K, NA, NC, NB>, angles: [F; NB]) -> Full<F, K, NA, NC, NB> {
-        Full {
+        let full = Full {
             pose: state.pose,
             eta: state.eta,
             theta: state.wheel_angle,
             angles,
             integral: state.integral,
-        }
+        };
+        self.y = system.reduce(&self.mode, &full);
     }
 
     /// Holds the angles still where the drive leaves them so
