@@ -119,7 +119,5 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
 
 /// Reads a model file and parses it, errors rendered with the file's positions.
 pub fn load_model(path: &std::path::Path) -> Result<model_dsl::Model, String> {
-    let src = std::fs::read_to_string(path)
-        .map_err(|e| format!("error: cannot read `{}`: {e}", path.display()))?;
-    model_dsl::parse_str(&src).map_err(|e| e.render(&path.display().to_string()))
+    chassis_runtime::load(path).map_err(|e| crate::error::message(&e))
 }

@@ -10,7 +10,8 @@ use crate::experiment::{path_series, run_one, save_csv, time_series, Report, SAM
 use crate::plot::{line_plot_with_legend, Series};
 use crate::simulate::write_atomically;
 use crate::table::fixed;
-use dataset::run::{body_velocity, Input, Run};
+use chassis_runtime::columns::body_velocity;
+use chassis_runtime::{Input, Run};
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{Integrator, Sample, Trajectory};
 use nalgebra::{Matrix3, Vector3};
@@ -58,7 +59,9 @@ pub fn run(runtime: &Runtime, dir: &Path, integrator: Integrator) -> Result<Repo
         .position(|b| *b == format!("beta_{WHEEL}"))
         .ok_or_else(|| format!("error: the car's model has no steered wheel `{WHEEL}`"))?;
     let simulate = |friction| {
-        let (scenario, config) = plan(straight, friction, integrator).plan(runtime)?;
+        let (scenario, config) = plan(straight, friction, integrator)
+            .plan(runtime)
+            .map_err(|e| crate::error::message(&e))?;
         run_one(runtime, &scenario, &config)
     };
     let free = simulate(false)?;

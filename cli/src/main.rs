@@ -7,6 +7,7 @@ mod car_turn;
 mod codegen;
 mod dataset;
 mod derive;
+mod error;
 mod experiment;
 mod jacobians;
 mod paper;

@@ -1,9 +1,12 @@
 //! `chassis simulate FILE [options] --out FILE.csv` (cli.md).
 
 use crate::at::{parse_assignments, parse_number};
-use dataset::run::{columns, quoted, Input, Knots, Named, Run};
-use model_dsl::runtime::{Prepared, Runtime};
-use model_dsl::sim::{simulate, Integrator, Trajectory};
+use crate::error::message;
+use chassis_runtime::columns::{body_velocity, columns};
+use chassis_runtime::file::AtomicFile;
+use chassis_runtime::run::stream;
+use chassis_runtime::{csv, Input, Knots, Named, Prepared, Run, Runtime};
+use model_dsl::sim::{Integrator, Trajectory};
 use std::path::{Path, PathBuf};
 
 /// Which integrator `--integrator` names.
@@ -74,33 +77,32 @@ pub struct SimulateArgs {
     pub out: PathBuf,
 }
 
-/// Runs the simulation and writes the CSV; returns a one-line summary.
+/// Runs the simulation and writes the CSV as the samples come; returns a
+/// one-line summary.
 pub fn run(args: &SimulateArgs) -> Result<String, String> {
+    let origin = args.file.display().to_string();
     let model = crate::args::load_model(&args.file)?;
     let overrides = parse_assignments(&args.at, "--at")?;
-    let prepared = Prepared::new(&model).map_err(|e| e.render(&args.file.display().to_string()))?;
-    let known = prepared.value_names();
-    if let Some(bad) = overrides.keys().find(|k| !known.contains(k)) {
-        return Err(format!(
-            "error: `--at {bad}=..`: `{bad}` is not a value of `{}`; its values are {}",
-            model.name,
-            quoted(&known)
-        ));
-    }
-    let runtime = prepared
-        .runtime(&overrides)
-        .map_err(|e| e.render(&args.file.display().to_string()))?;
+    let prepared = Prepared::new(&model).map_err(|e| e.render(&origin))?;
+    let runtime = chassis_runtime::at(&prepared, &origin, &overrides).map_err(|e| message(&e))?;
     let run = plan(args)?;
-    let (scenario, config) = run.plan(&runtime)?;
-    let trajectory = simulate(&runtime.plant, &scenario, &config)
-        .map_err(|e| format!("error: {}", e.message))?;
-    let csv = to_csv(&runtime, &trajectory);
-    write_atomically(&args.out, &csv)?;
+    let (scenario, config) = run.plan(&runtime).map_err(|e| message(&e))?;
+    let columns = run.columns(&runtime);
+    let mut file = AtomicFile::create(&args.out).map_err(|e| message(&e))?;
+    let mut written = csv::write_header(file.writer(), &columns);
+    let streamed = stream(&runtime, &scenario, &config, &mut |s, body| {
+        if written.is_ok() {
+            written = csv::write_row(file.writer(), &columns, s, body);
+        }
+    });
+    let summary = streamed.map_err(|e| message(&e))?;
+    written.map_err(|e| message(&file.error(&e)))?;
+    file.commit().map_err(|e| message(&e))?;
     Ok(format!(
         "wrote {} ({} samples, {} events)\n",
         args.out.display(),
-        trajectory.samples.len(),
-        trajectory.events.len()
+        summary.samples,
+        summary.events.len()
     ))
 }
 
@@ -208,44 +210,22 @@ fn wheel_knots(flag: &str, value: &str, args: &[String]) -> Result<Vec<(String, 
     Ok(knots)
 }
 
-/// The CSV of cli.md, with the columns of [`dataset::run::columns`]; flags
-/// as `1` and `0`, numbers in Rust's shortest round-trip form.
+/// The CSV of cli.md for `trajectory`, a run of `runtime` ([`csv`]).
 pub fn to_csv(runtime: &Runtime, trajectory: &Trajectory) -> String {
     let closed = trajectory.samples.iter().any(|s| !s.command.is_empty());
     let columns = columns(runtime, closed);
-    let header: Vec<&str> = columns.iter().map(|c| c.name.as_str()).collect();
-    let mut out = header.join(",");
-    out.push('\n');
-    for s in &trajectory.samples {
-        let body = dataset::run::body_velocity(runtime, s);
-        for (i, c) in columns.iter().enumerate() {
-            if i > 0 {
-                out.push(',');
-            }
-            let value = c.quantity.number(s, &body);
-            if c.quantity.is_flag() {
-                out.push(if value != 0.0 { '1' } else { '0' });
-            } else {
-                out.push_str(&value.to_string());
-            }
-        }
-        out.push('\n');
-    }
-    out
+    let mut out = Vec::new();
+    let rows = csv::write_header(&mut out, &columns).and_then(|()| {
+        trajectory
+            .samples
+            .iter()
+            .try_for_each(|s| csv::write_row(&mut out, &columns, s, &body_velocity(runtime, s)))
+    });
+    rows.expect("writing to memory cannot fail");
+    String::from_utf8(out).expect("the CSV is text")
 }
 
-/// Writes `contents` to a temporary file beside `path` and renames it, so a
-/// failure leaves nothing half-written.
+/// Writes `contents` to `path` whole or not at all.
 pub fn write_atomically(path: &Path, contents: &str) -> Result<(), String> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| format!("error: cannot create `{}`: {e}", dir.display()))?;
-    }
-    let tmp = path.with_extension("partial");
-    std::fs::write(&tmp, contents)
-        .map_err(|e| format!("error: cannot write `{}`: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        format!("error: cannot write `{}`: {e}", path.display())
-    })
+    chassis_runtime::file::write_atomically(path, contents.as_bytes()).map_err(|e| message(&e))
 }

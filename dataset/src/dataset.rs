@@ -1,8 +1,8 @@
 //! A spec opened against its model: every name checked, the columns known.
 
-use crate::run::{self, Column};
 use crate::spec::{Entry, InputSpec, Position, Spec};
 use crate::Error;
+use chassis_runtime::{columns, names, quoted, Column};
 use model_dsl::runtime::{Prepared, Runtime};
 use model_dsl::Model;
 use sha2::{Digest, Sha256};
@@ -71,7 +71,7 @@ impl Dataset {
             model_name: model.name.clone(),
             model_sha256: hex(&Sha256::digest(&bytes)),
             wheels: nominal.wheels().to_vec(),
-            sample_columns: run::columns(&nominal, closed),
+            sample_columns: columns::columns(&nominal, closed),
             spec,
             spec_path: spec_path.to_path_buf(),
             model_path,
@@ -155,12 +155,12 @@ fn check_names(
                     "`{}` is not a value of model `{}`; its values are {}",
                     e.name,
                     model.name,
-                    run::quoted(&values)
+                    quoted(&values)
                 ),
             ));
         }
     }
-    let initial = run::initial_names(nominal);
+    let initial = names::initial_names(nominal);
     unknown(&spec.initial, &initial, "an initial value", &mut errors);
     let rims = |e: &&Entry| e.name.starts_with("v_") && nominal.eta().iter().all(|n| *n != e.name);
     let etas = |e: &&Entry| nominal.eta().contains(&e.name);
@@ -173,13 +173,13 @@ fn check_names(
             format!(
                 "`{}`: give the initial velocities either as mobility velocities ({}) or as rim speeds, not both",
                 rim.name,
-                run::quoted(nominal.eta())
+                quoted(nominal.eta())
             ),
         ));
     }
     if let Some(InputSpec::Setpoints { setpoint, .. }) = &spec.input {
-        match run::setpoint_names(nominal) {
-            Ok(names) => unknown(setpoint, names, "a setpoint component", &mut errors),
+        match names::setpoint_names(nominal) {
+            Ok(names) => unknown(setpoint, &names, "a setpoint component", &mut errors),
             Err(_) => errors.push((
                 setpoint.first().map_or(Position { line: 1, column: 1 }, |e| e.at),
                 format!(
@@ -189,7 +189,7 @@ fn check_names(
             )),
         }
     }
-    let steered = run::steered_wheels(nominal);
+    let steered = names::steered_wheels(nominal);
     match spec.steer.first() {
         Some(e) if steered.is_empty() => errors.push((
             e.at,
@@ -226,7 +226,7 @@ fn unknown(entries: &[Entry], known: &[String], what: &str, errors: &mut Vec<(Po
                 format!(
                     "`{}` is not {what} of this robot; expected one of {}",
                     e.name,
-                    run::quoted(known)
+                    quoted(known)
                 ),
             ));
         }

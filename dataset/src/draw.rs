@@ -11,9 +11,9 @@
 //! `steer`'s order, knot after knot. A fixed number draws nothing.
 
 use crate::dataset::Dataset;
-use crate::run::{Input, Run};
 use crate::spec::{Entry, InputSpec, IntegratorSpec};
 use crate::Error;
+use chassis_runtime::{Input, Run};
 use model_dsl::runtime::{Prepared, Runtime};
 use model_dsl::sim::Integrator;
 use rand_chacha::ChaCha12Rng;

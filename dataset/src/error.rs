@@ -35,3 +35,9 @@ impl From<String> for Error {
         Error::new(message)
     }
 }
+
+impl From<chassis_runtime::Error> for Error {
+    fn from(e: chassis_runtime::Error) -> Error {
+        Error::new(format!("error: {e}"))
+    }
+}

@@ -14,6 +14,7 @@ use crate::progress::{Progress, Reporter};
 use crate::shard::Shard;
 use crate::table::{self, Simulated};
 use crate::Error;
+use chassis_runtime::file::write_atomically;
 use model_dsl::runtime::Prepared;
 use model_dsl::sim::{simulate_each, Sample};
 use rayon::prelude::*;
@@ -155,17 +156,15 @@ pub fn generate(dataset: &Dataset, options: &Options) -> Result<Summary, Error> 
         threads.spawn(|| {
             for (p, trajectories, samples) in from_pool {
                 let written_files =
-                    table::write_atomically(&part_file(out, "trajectories", p), &trajectories)
-                        .and_then(|()| {
-                            table::write_atomically(&part_file(out, "samples", p), &samples)
-                        });
+                    write_atomically(&part_file(out, "trajectories", p), &trajectories)
+                        .and_then(|()| write_atomically(&part_file(out, "samples", p), &samples));
                 match written_files {
                     Ok(()) => {
                         let mut n = written.lock().expect("not poisoned");
                         *n += 1;
                         reporter.part_written(p, *n);
                     }
-                    Err(e) => fail(e),
+                    Err(e) => fail(e.into()),
                 }
                 part_left();
             }
@@ -252,10 +251,10 @@ fn simulate(dataset: &Dataset, prepared: &Prepared, k: u64) -> Result<Simulated,
     let rows = ((spec.duration / spec.dt).floor() as usize).saturating_add(2);
     let mut samples = table::SampleColumns::new(columns, rows);
     let status = match dataset.run(&draw).plan(&runtime) {
-        Err(e) => e.trim_start_matches("error: ").to_string(),
+        Err(e) => e.to_string(),
         Ok((scenario, config)) => {
             let mut each = |s: &Sample| {
-                let body = crate::run::body_velocity(&runtime, s);
+                let body = chassis_runtime::columns::body_velocity(&runtime, s);
                 samples.push(s, &body);
             };
             match simulate_each(&runtime.plant, &scenario, &config, &mut each) {

@@ -42,8 +42,8 @@
 //!
 //! Trajectory `k` draws its numbers from a generator seeded by `(seed, k)`
 //! alone ([`draw`]), so any shard, part, thread count or machine produces
-//! the same trajectory, and it runs through [`run`], the same scenario
-//! building as `chassis simulate`: every trajectory equals `chassis
+//! the same trajectory, and it runs through [`chassis_runtime::Run`], the
+//! same run as `chassis simulate`'s: every trajectory equals `chassis
 //! simulate` with its values. [`generate`] simulates a part's trajectories
 //! in parallel and writes each part under a temporary name renamed when
 //! complete, so a stopped run leaves no part that looks complete and
@@ -56,7 +56,6 @@ mod error;
 mod generate;
 mod manifest;
 mod progress;
-pub mod run;
 mod shard;
 pub mod spec;
 pub mod table;

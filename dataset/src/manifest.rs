@@ -105,16 +105,12 @@ pub fn check_folder(dataset: &Dataset, manifest: &Value, out: &Path) -> Result<b
     Ok(true)
 }
 
-/// Writes `manifest` as `out/dataset.json`, under a temporary name first.
+/// Writes `manifest` as `out/dataset.json`, whole or not at all.
 pub fn write(out: &Path, manifest: &Value) -> Result<(), Error> {
-    let path = out.join(FILE);
-    let tmp = crate::table::temporary(&path);
     let mut text = serde_json::to_string_pretty(manifest).expect("a JSON value");
     text.push('\n');
-    std::fs::write(&tmp, text)
-        .and_then(|()| std::fs::rename(&tmp, &path))
-        .map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            Error::new(format!("error: cannot write `{}`: {e}", path.display()))
-        })
+    Ok(chassis_runtime::file::write_atomically(
+        &out.join(FILE),
+        text.as_bytes(),
+    )?)
 }

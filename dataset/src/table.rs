@@ -5,11 +5,12 @@
 
 use crate::dataset::Dataset;
 use crate::draw::Draw;
-use crate::run::{Column, Quantity};
 use crate::Error;
 use arrow_array::builder::{Float64Builder, ListBuilder};
 use arrow_array::{ArrayRef, BooleanArray, Float64Array, RecordBatch, StringArray, UInt64Array};
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
+use chassis_runtime::file::AtomicFile;
+use chassis_runtime::{Column, Quantity};
 use model_dsl::sim::Sample;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::ArrowWriter;
@@ -18,7 +19,7 @@ use parquet::file::properties::{EnabledStatistics, WriterProperties};
 use parquet::schema::types::ColumnPath;
 use std::collections::HashMap;
 use std::fs::File;
-use std::io::{BufWriter, Write};
+
 use std::path::Path;
 use std::sync::Arc;
 
@@ -269,42 +270,25 @@ fn properties(schema: &Schema) -> WriterProperties {
     builder.build()
 }
 
-/// Writes `batches` to a hidden temporary file beside `path`, then renames
-/// it to `path`: a file under its final name is always complete.
+/// Writes `batches` to `path` whole or not at all
+/// ([`chassis_runtime::file::AtomicFile`]).
 pub fn write_parquet(
     path: &Path,
     schema: SchemaRef,
     batches: impl IntoIterator<Item = Result<RecordBatch, Error>>,
 ) -> Result<(), Error> {
-    let tmp = temporary(path);
-    let result = write_to(&tmp, schema, batches).and_then(|()| {
-        std::fs::rename(&tmp, path)
-            .map_err(|e| Error::new(format!("error: cannot write `{}`: {e}", path.display())))
-    });
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
-}
-
-fn write_to(
-    tmp: &Path,
-    schema: SchemaRef,
-    batches: impl IntoIterator<Item = Result<RecordBatch, Error>>,
-) -> Result<(), Error> {
+    let mut file = AtomicFile::create(path)?;
     let cannot = |e: &dyn std::fmt::Display| {
-        Error::new(format!("error: cannot write `{}`: {e}", tmp.display()))
+        Error::new(format!("error: cannot write `{}`: {e}", path.display()))
     };
-    let file = File::create(tmp).map_err(|e| cannot(&e))?;
     let properties = properties(&schema);
-    let mut writer = ArrowWriter::try_new(BufWriter::new(file), schema, Some(properties))
-        .map_err(|e| cannot(&e))?;
+    let mut writer =
+        ArrowWriter::try_new(file.writer(), schema, Some(properties)).map_err(|e| cannot(&e))?;
     for batch in batches {
         writer.write(&batch?).map_err(|e| cannot(&e))?;
     }
-    let mut out = writer.into_inner().map_err(|e| cannot(&e))?;
-    out.flush().map_err(|e| cannot(&e))?;
-    out.get_ref().sync_all().map_err(|e| cannot(&e))
+    writer.close().map_err(|e| cannot(&e))?;
+    Ok(file.commit()?)
 }
 
 /// `batch` as the bytes of a Parquet file, encoded in memory (CPU work
@@ -317,32 +301,6 @@ pub fn encode(batch: &RecordBatch) -> Result<Vec<u8>, Error> {
         .map_err(|e| cannot(&e))?;
     writer.write(batch).map_err(|e| cannot(&e))?;
     writer.into_inner().map_err(|e| cannot(&e))
-}
-
-/// Writes `bytes` to a hidden temporary file beside `path`, flushed to the
-/// disk, then renames it to `path`.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    let tmp = temporary(path);
-    let result = File::create(&tmp)
-        .and_then(|mut file| {
-            file.write_all(bytes)?;
-            file.sync_all()
-        })
-        .and_then(|()| std::fs::rename(&tmp, path));
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::new(format!("error: cannot write `{}`: {e}", path.display()))
-    })
-}
-
-/// The temporary name of `path` while it is written: hidden (a leading
-/// dot), so that readers of a folder of parts (PyArrow, DuckDB's globs)
-/// skip it, and ending in `.partial`.
-pub fn temporary(path: &Path) -> std::path::PathBuf {
-    let name = path
-        .file_name()
-        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-    path.with_file_name(format!(".{name}.partial"))
 }
 
 /// Copies the rows of the trajectories files `parts`, in order, into one

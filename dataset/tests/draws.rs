@@ -2,9 +2,9 @@
 //! their distributions, and reach the run as `chassis simulate` would take
 //! them; the shipped example spec opens and draws around the paper's values.
 
+use chassis_runtime::Input;
 use dataset::distribution::Distribution;
 use dataset::draw::generator;
-use dataset::run::Input;
 use dataset::{with_prepared, Dataset};
 use std::path::{Path, PathBuf};
 

@@ -146,6 +146,11 @@ impl Prepared {
         })
     }
 
+    /// The robot's name.
+    pub fn robot(&self) -> &str {
+        &self.derivation.robot
+    }
+
     /// Every name a run may override: the parameters in declaration order,
     /// then the block values (`body.mass`, `friction.mu_k`, ...,
     /// `controller.kp` for every channel's gain and `controller.kp.<channel>`

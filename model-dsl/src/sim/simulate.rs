@@ -69,6 +69,12 @@ pub enum Drive {
     /// the setpoint of `eta` is the speed converted through `Sigma(beta)` at
     /// each instant.
     Speed { speed: f64, controller: PiConfig },
+    /// [`Drive::Speed`] tracking a piecewise-constant forward speed: knots
+    /// `(t_i, v_i)` as [`Drive::ClosedLoopSchedule`]'s.
+    SpeedSchedule {
+        speeds: Vec<(f64, f64)>,
+        controller: PiConfig,
+    },
     /// The ideal kinematic model: `eta = setpoint` from `t = 0`, no forces,
     /// no friction.
     Kinematic { setpoint: Vec<f64> },
@@ -264,17 +270,7 @@ pub(crate) fn prepare<'a, const C: usize>(
             };
             let (c, w) = closed_loop(config, first)?;
             for (i, (t, w)) in knots.iter().enumerate() {
-                if !t.is_finite() {
-                    return Err(SimError::new(format!(
-                        "setpoint knot {i} is at t = {t}; times must be finite"
-                    )));
-                }
-                if i > 0 && *t <= knots[i - 1].0 {
-                    return Err(SimError::new(format!(
-                        "setpoint knots are not increasing in time: knot {i} at t = {t} follows t = {}",
-                        knots[i - 1].0
-                    )));
-                }
+                knot_time(i, *t, i.checked_sub(1).map(|j| knots[j].0))?;
                 let w = check_setpoint(w, c.channels, channel_names(config.loop_kind))?;
                 setpoints.push((*t, w));
             }
@@ -286,21 +282,26 @@ pub(crate) fn prepare<'a, const C: usize>(
             speed,
             controller: config,
         } => {
-            if config.loop_kind != LoopKind::Body || k != 1 {
-                return Err(SimError::new(format!(
-                    "a speed setpoint needs a body loop on one mobility velocity; the robot has {k} \
-                     and a loop on its {}",
-                    channel_names(config.loop_kind)
-                )));
-            }
-            if !speed.is_finite() {
-                return Err(SimError::new(format!(
-                    "the speed setpoint {speed} is not a finite number"
-                )));
-            }
-            let (c, _) = closed_loop(config, &[0.0])?;
-            controller = Some(c);
+            controller = Some(speed_loop(config, k, *speed, &closed_loop)?);
             Control::Speed(*speed)
+        }
+        Drive::SpeedSchedule {
+            speeds,
+            controller: config,
+        } => {
+            let Some(&(_, first)) = speeds.first() else {
+                return Err(SimError::new("the speed schedule has no knot"));
+            };
+            controller = Some(speed_loop(config, k, first, &closed_loop)?);
+            for (i, &(t, v)) in speeds.iter().enumerate() {
+                knot_time(i, t, speeds.get(i.wrapping_sub(1)).map(|k| k.0))?;
+                finite_speed(v)?;
+                let mut w = [0.0; C];
+                w[0] = v;
+                setpoints.push((t, w));
+            }
+            breakpoints.extend(speeds.iter().map(|&(t, _)| t));
+            Control::Speed(first)
         }
         Drive::Kinematic { setpoint } => {
             check_len("kinematic setpoint", setpoint, k, "mobility velocities")?;
@@ -530,4 +531,48 @@ fn initial_state<const C: usize>(
         eta: padded,
         angles: [0.0; C],
     })
+}
+
+/// Refuses a setpoint knot `i` at a time that is not finite or does not
+/// follow the previous knot's.
+fn knot_time(i: usize, t: f64, previous: Option<f64>) -> Result<(), SimError> {
+    if !t.is_finite() {
+        return Err(SimError::new(format!(
+            "setpoint knot {i} is at t = {t}; times must be finite"
+        )));
+    }
+    match previous {
+        Some(before) if t <= before => Err(SimError::new(format!(
+            "setpoint knots are not increasing in time: knot {i} at t = {t} follows t = {before}"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// The controller of a forward-speed loop, checked: a body loop on one
+/// mobility velocity, a finite speed.
+fn speed_loop<Cl, W>(
+    config: &PiConfig,
+    k: usize,
+    speed: f64,
+    closed_loop: &impl Fn(&PiConfig, &[f64]) -> Result<(Cl, W), SimError>,
+) -> Result<Cl, SimError> {
+    if config.loop_kind != LoopKind::Body || k != 1 {
+        return Err(SimError::new(format!(
+            "a speed setpoint needs a body loop on one mobility velocity; the robot has {k} \
+             and a loop on its {}",
+            channel_names(config.loop_kind)
+        )));
+    }
+    finite_speed(speed)?;
+    Ok(closed_loop(config, &[0.0])?.0)
+}
+
+fn finite_speed(speed: f64) -> Result<(), SimError> {
+    match speed.is_finite() {
+        true => Ok(()),
+        false => Err(SimError::new(format!(
+            "the speed setpoint {speed} is not a finite number"
+        ))),
+    }
 }

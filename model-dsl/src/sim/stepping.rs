@@ -230,7 +230,12 @@ impl<'a, const C: usize> Run<'a, C> {
                 }
             }
             if let Some(&(_, w)) = self.setpoints.get(next.saturating_sub(1)) {
-                self.inner.set_control(Control::Setpoint(w));
+                // A forward-speed schedule's knots hold the speed first.
+                let control = match self.inner.drive().control {
+                    Control::Speed(_) => Control::Speed(w[0]),
+                    _ => Control::Setpoint(w),
+                };
+                self.inner.set_control(control);
             }
             // The steering changes only where it does: a change lets angles
             // held still under the old one move again.
