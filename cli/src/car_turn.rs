@@ -82,7 +82,7 @@ pub fn run(runtime: &Runtime, dir: &Path, integrator: Integrator) -> Result<Repo
 /// The run, as `chassis simulate models/car.chassis --setpoint v=0.5 --steer
 /// front_right=0:S,2:S,2.5:T,5:T,5.5:S --duration 8` (with `--no-friction`
 /// for `friction = false`), `S` the straight-ahead angle and `T = S + 0.3`
-/// (README.md, "The car's turn", and a test check the two agree).
+/// (docs/experiments.md, "The car's turn", and a test check the two agree).
 fn plan(straight: f64, friction: bool, integrator: Integrator) -> Run {
     let turn = straight + TURN;
     Run {

@@ -1032,7 +1032,7 @@ fn car_turn_writes_its_files_and_is_listed() {
     );
     let svg = std::fs::read_to_string(dir.join("car_turn_path.svg")).unwrap();
     assert!(svg.contains("predicted circle"));
-    // Each run is the `chassis simulate` command README.md gives for it.
+    // Each run is the `chassis simulate` command docs/experiments.md gives for it.
     let (s, t) = ("2.0943951023931957", "2.3943951023931957");
     let steer = format!("front_right=0:{s},2:{s},2.5:{t},5:{t},5.5:{s}");
     for (file, extra) in [

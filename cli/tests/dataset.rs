@@ -659,7 +659,7 @@ for name, table in tables.items():
         assert unit == (column["unit"].encode() if column["unit"] else None), (column, unit)
 assert tables["trajectories"].num_rows == manifest["trajectories"]
 assert set(tables["samples"].column("trajectory").to_pylist()) == set(range(manifest["trajectories"]))
-# Of the float columns only `t` carries statistics (README, "Parts and resuming").
+# Of the float columns only `t` carries statistics (docs/datasets.md, "Parts and resuming").
 import glob
 part = pq.ParquetFile(sorted(glob.glob(f"{out}/samples/part-*.parquet"))[0]).metadata.row_group(0)
 stats = {part.column(i).path_in_schema: part.column(i).is_stats_set for i in range(part.num_columns)}
