@@ -1,7 +1,10 @@
 //! `chassis derive FILE [--at NAME=VALUE,...] [--json]` (cli.md).
 
 use crate::at;
+use crate::error::message;
+use chassis_runtime::names;
 use model_dsl::derive::{Derivation, Labeled};
+use model_dsl::Model;
 use serde_json::{json, Map, Value};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -23,6 +26,31 @@ pub fn run(path: &Path, at_args: &[String], extras: Extras) -> Result<String, St
 }
 
 /// The report for the model text `src`; `origin` names it in error messages.
+/// The forward speed `--at v=..` names for a robot with one mobility
+/// velocity (cli.md, as `chassis simulate` takes it), taken out of
+/// `overrides`; `v` given with the mobility velocity itself is an error.
+fn forward_speed(
+    model: &Model,
+    derivation: &Derivation,
+    overrides: &mut BTreeMap<String, f64>,
+) -> Result<Option<f64>, String> {
+    let eta = &derivation.sigma.cols;
+    let parameter = model.params.iter().any(|p| p.name == names::SPEED);
+    if parameter || !names::speed_of(eta) {
+        return Ok(None);
+    }
+    let Some(v) = overrides.remove(names::SPEED) else {
+        return Ok(None);
+    };
+    if overrides.contains_key(&eta[0]) {
+        return Err(format!(
+            "error: `--at`: give the robot's velocity as its forward speed `v` or as `{}`, one of them",
+            eta[0]
+        ));
+    }
+    Ok(Some(v))
+}
+
 pub fn report(
     src: &str,
     origin: &str,
@@ -42,9 +70,15 @@ pub fn report(
         .iter()
         .filter_map(|n| overrides.remove_entry(n))
         .collect();
+    let speed = forward_speed(&model, &derivation, &mut overrides)?;
     let mut values = at::evaluation_point(&model, &overrides, &inputs)?;
     for name in &inputs {
         values.insert(name.clone(), named_inputs.get(name).copied().unwrap_or(0.0));
+    }
+    if let Some(v) = speed {
+        let eta = names::eta_of_speed(&derivation, &values, v).map_err(|e| message(&e))?;
+        values.insert(derivation.sigma.cols[0].clone(), eta);
+        values.insert(names::SPEED.into(), v);
     }
     for warning in coordination_warnings(&derivation, &values) {
         eprintln!("warning: {warning}");

@@ -56,6 +56,7 @@ pub fn message(e: &Error) -> String {
         Error::SpeedNeedsBodyLoop { robot } => format!(
             "error: `--setpoint v=..`: the forward speed is a setpoint of a body loop; `{robot}` has `loop = wheels`"
         ),
+        Error::SpeedUndetermined { .. } => format!("error: `--at v=..`: {e}"),
         Error::InitialForms { speed: true } => "error: `--initial`: give the velocity as the forward speed `v`, a mobility velocity or rim speeds, one of them".into(),
         Error::InitialForms { speed: false } => "error: `--initial`: give the velocities either as mobility velocities or as rim speeds, not both".into(),
         Error::Io { .. } | Error::Unreachable { .. } | Error::Simulation(_) => {

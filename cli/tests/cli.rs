@@ -1066,3 +1066,101 @@ fn car_turn_writes_its_files_and_is_listed() {
     assert_error(&chassis(&["experiment", "nope"]), "car-turn");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// `derive --at v=..` takes a car's forward speed as `simulate --setpoint
+/// v=..` does (issue 30): the same numbers as `--at eta_1=` the speed over
+/// the kinematic model's `x_dot` entry at the same steering, heading 0.
+#[test]
+fn derive_takes_a_cars_forward_speed_as_simulate_does() {
+    let steering = "beta_front_right=2.0,beta_front_left=1.1";
+    let derive = |at: &str| {
+        json(&chassis(&[
+            "derive",
+            "models/car.chassis",
+            "--json",
+            "--jacobians",
+            "--at",
+            &format!("{steering},{at}"),
+        ]))
+    };
+    let x_dot = derive("eta_1=1")["kinematic_model"]["numeric"][0][0]
+        .as_f64()
+        .unwrap();
+    let by_speed = derive("v=0.5");
+    let by_eta = derive(&format!("eta_1={}", 0.5 / x_dot));
+    let eta = by_speed["at"]["eta_1"].as_f64().unwrap();
+    assert!((eta * x_dot - 0.5).abs() < 1e-15, "eta_1 = {eta}");
+    assert_eq!(by_speed["at"]["v"].as_f64(), Some(0.5), "`at` echoes `v`");
+    let numbers = |v: &serde_json::Value| -> Vec<f64> {
+        let mut out = Vec::new();
+        for block in ["kinematic", "dynamics"] {
+            for m in ["A", "B"] {
+                let rows = &v["jacobians"][block][m]["numeric"];
+                for row in rows.as_array().unwrap_or(&Vec::new()) {
+                    out.extend(row.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()));
+                }
+            }
+        }
+        out
+    };
+    let (a, b) = (numbers(&by_speed), numbers(&by_eta));
+    assert!(!a.is_empty());
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() <= 1e-12 * (1.0 + y.abs()), "{x} against {y}");
+    }
+}
+
+/// Where the forward row of `Sigma(beta)` vanishes (the car's `x_dot =
+/// -4 w sin(beta_front_right) eta_1` at `beta_front_right = 0` or `pi`), a
+/// forward speed does not determine the motion: `derive` refuses the point,
+/// `simulate` names the time its steering gets there.
+#[test]
+fn a_forward_speed_where_it_does_not_determine_the_motion_is_an_error() {
+    let o = chassis(&[
+        "derive",
+        "models/car.chassis",
+        "--json",
+        "--at",
+        "beta_front_right=0,v=0.5",
+    ]);
+    assert_error(
+        &o,
+        "error: `--at v=..`: the forward speed `v = 0.5` does not determine the motion here",
+    );
+
+    let dir = scratch("car-singular");
+    let out = dir.join("car.csv");
+    let o = chassis(&[
+        "simulate",
+        "models/car.chassis",
+        "--setpoint",
+        "0:v=0.5",
+        "--setpoint",
+        "0.5:v=0.3",
+        "--initial",
+        "beta_front_right=2.0943951023931953",
+        "--steer",
+        "front_right=0:2.0943951023931953,1:3.3",
+        "--duration",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_error(
+        &o,
+        "where the forward speed no longer determines the motion",
+    );
+    let message = stderr(&o);
+    let t: f64 = message
+        .split("at t = ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("the error names the time: {message}"));
+    // Linear steering from 2 pi / 3 to 3.3 in 1 s reaches pi at
+    // t = (pi / 3) / (3.3 - 2 pi / 3).
+    let expected = std::f64::consts::FRAC_PI_3 / (3.3 - 2.0943951023931953);
+    assert!((t - expected).abs() < 1e-9, "t = {t}, expected {expected}");
+    assert!(!out.exists(), "no output file on an error");
+}

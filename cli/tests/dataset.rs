@@ -439,9 +439,9 @@ setpoint = { v = [-0.3, 0.3], v_y = [-0.3, 0.3], omega = [-0.5, 0.5] }
 "#,
         ),
     ];
-    for (model, body) in cases {
-        let spec = spec(&dir, &format!("{model}.toml"), model, body);
-        let out = dir.join(model);
+    for (i, (model, body)) in cases.into_iter().enumerate() {
+        let spec = spec(&dir, &format!("{model}-{i}.toml"), model, body);
+        let out = dir.join(format!("{model}-{i}"));
         ok(run(&spec, &out, &[]));
         let manifest = manifest(&out);
         let names: Vec<&str> = manifest["columns"]["samples"]
@@ -487,6 +487,23 @@ steer = { front_right = [1.8, 2.4] }
 "#,
         ),
         (
+            "car",
+            r#"
+trajectories = 4
+seed = 11
+duration = 1.0
+dt = 0.02
+part_size = 4
+[initial]
+v = { uniform = [0.2, 0.4] }
+[input]
+kind = "setpoints"
+knot_interval = 0.5
+setpoint = { v = [0.2, 0.8] }
+steer = { front_right = [1.8, 2.4] }
+"#,
+        ),
+        (
             "tricycle",
             r#"
 trajectories = 4
@@ -504,9 +521,9 @@ steer = { front = [1.2, 1.9] }
 "#,
         ),
     ];
-    for (model, body) in cases {
-        let spec = spec(&dir, &format!("{model}.toml"), model, body);
-        let out = dir.join(model);
+    for (i, (model, body)) in cases.into_iter().enumerate() {
+        let spec = spec(&dir, &format!("{model}-{i}.toml"), model, body);
+        let out = dir.join(format!("{model}-{i}"));
         ok(run(&spec, &out, &[]));
         let manifest = manifest(&out);
         let unit = manifest["columns"]["trajectories"]
@@ -516,6 +533,16 @@ steer = { front = [1.2, 1.9] }
             .find(|c| c["name"].as_str().unwrap().starts_with("beta_"))
             .map(|c| c["unit"].as_str().unwrap().to_string());
         assert_eq!(unit.as_deref(), Some("rad"), "the steering knots' column");
+        if body.contains("setpoint = { v =") {
+            // The car's forward speed, recorded under the spec's name (issue 30).
+            let names: Vec<&str> = manifest["columns"]["trajectories"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|c| c["name"].as_str().unwrap())
+                .collect();
+            assert!(names.contains(&"setpoint_v"), "{names:?}");
+        }
         assert_reproduced(&out, pick(4));
     }
 }

@@ -81,6 +81,8 @@ pub enum Error {
     SpeedWithOthers { name: String, eta: Vec<String> },
     /// The forward speed `v` as the setpoint of a wheel loop.
     SpeedNeedsBodyLoop { robot: String },
+    /// A forward speed at a point where it does not determine the motion.
+    SpeedUndetermined { speed: f64, reason: String },
     /// The initial velocity given in more than one form.
     InitialForms { speed: bool },
     /// A setpoint whose steady state needs more traction than the force
@@ -201,6 +203,10 @@ impl fmt::Display for Error {
             Error::SpeedNeedsBodyLoop { robot } => write!(
                 f,
                 "the forward speed `v` is a setpoint of a body loop; `{robot}` has `loop = wheels`"
+            ),
+            Error::SpeedUndetermined { speed, reason } => write!(
+                f,
+                "the forward speed `v = {speed}` does not determine the motion here: {reason}"
             ),
             Error::InitialForms { speed: true } => f.write_str(
                 "give the initial velocity as the forward speed `v`, a mobility velocity or rim speeds, one of them",

@@ -7,6 +7,8 @@ use model_dsl::dynamics::AngleKind;
 use model_dsl::model::LoopKind;
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::PiConfig;
+use model_dsl::Derivation;
+use std::collections::BTreeMap;
 
 use crate::Error;
 
@@ -17,7 +19,41 @@ pub const SPEED: &str = "v";
 /// robot with one mobility velocity not itself called `v` (a car's is
 /// `eta_1`, in the basis that stays finite at every steering angle).
 pub fn takes_speed(runtime: &Runtime) -> bool {
-    runtime.eta().len() == 1 && runtime.eta()[0] != SPEED
+    speed_of(runtime.eta())
+}
+
+/// [`takes_speed`] of a robot whose mobility velocities are `eta`.
+pub fn speed_of(eta: &[String]) -> bool {
+    eta.len() == 1 && eta[0] != SPEED
+}
+
+/// The mobility velocity `eta_1` of a robot with one ([`speed_of`]) that
+/// moves its reference point forward at `speed`, at the point `values`
+/// (its parameters and steering angles): `speed / s(beta)`, `s` the
+/// forward row of `Sigma(beta)` (conventions.md). An error where `s` is 0
+/// and the speed does not determine the motion.
+pub fn eta_of_speed(
+    derivation: &Derivation,
+    values: &BTreeMap<String, f64>,
+    speed: f64,
+) -> Result<f64, Error> {
+    let s = derivation
+        .sigma
+        .matrix
+        .get(0, 0)
+        .eval(&|name| values.get(name).copied())
+        .map_err(|e| Error::SpeedUndetermined {
+            speed,
+            reason: e.to_string(),
+        })?;
+    let eta = speed / s;
+    match s != 0.0 && eta.is_finite() {
+        true => Ok(eta),
+        false => Err(Error::SpeedUndetermined {
+            speed,
+            reason: format!("the forward row of Sigma is {s} at these steering angles"),
+        }),
+    }
 }
 
 /// The names a setpoint of `runtime` takes: the mobility velocities (and
