@@ -5,8 +5,9 @@ use crate::error::message;
 use chassis_runtime::columns::{body_velocity, columns};
 use chassis_runtime::file::AtomicFile;
 use chassis_runtime::run::stream;
-use chassis_runtime::{csv, Input, Knots, Named, Prepared, Run, Runtime};
-use model_dsl::sim::{Integrator, Trajectory};
+use chassis_runtime::{csv, Column, Input, Knots, Named, Prepared, Run, Runtime};
+use dataset::SamplesFile;
+use model_dsl::sim::{Integrator, Sample, Trajectory};
 use std::path::{Path, PathBuf};
 
 /// Which integrator `--integrator` names.
@@ -72,9 +73,111 @@ pub struct SimulateArgs {
     /// Dormand-Prince's absolute tolerance.
     #[arg(long, default_value_t = 1e-12)]
     pub atol: f64,
-    /// The CSV file to write.
+    /// The file to write: CSV, or Parquet for a name ending in `.parquet`.
     #[arg(long)]
     pub out: PathBuf,
+    /// The output's format where `--out`'s extension says neither.
+    #[arg(long, value_enum)]
+    pub format: Option<Format>,
+}
+
+/// What `--out` holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// cli.md's CSV.
+    Csv,
+    /// The same columns as Parquet, with a dataset's types and units.
+    Parquet,
+}
+
+impl Format {
+    /// `--format`, else the extension of `--out`, else CSV; a `--format`
+    /// that the extension contradicts is an error.
+    fn of(args: &SimulateArgs) -> Result<Format, String> {
+        let by_name = match args.out.extension().and_then(|e| e.to_str()) {
+            Some("csv") => Some(Format::Csv),
+            Some("parquet") => Some(Format::Parquet),
+            _ => None,
+        };
+        match (args.format, by_name) {
+            (Some(given), Some(named)) if given != named => Err(format!(
+                "error: `--format {}` contradicts `--out {}`; drop one",
+                given.name(),
+                args.out.display()
+            )),
+            (Some(format), _) | (None, Some(format)) => Ok(format),
+            (None, None) => Ok(Format::Csv),
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Format::Csv => "csv",
+            Format::Parquet => "parquet",
+        }
+    }
+}
+
+/// Where the samples go as they come.
+enum Output {
+    Csv {
+        file: AtomicFile,
+        columns: Vec<Column>,
+        written: std::io::Result<()>,
+    },
+    Parquet(Result<Box<SamplesFile>, String>),
+}
+
+impl Output {
+    fn create(path: &Path, format: Format, columns: Vec<Column>) -> Result<Output, String> {
+        Ok(match format {
+            Format::Csv => {
+                let mut file = AtomicFile::create(path).map_err(|e| message(&e))?;
+                let written = csv::write_header(&mut file, &columns);
+                Output::Csv {
+                    file,
+                    columns,
+                    written,
+                }
+            }
+            Format::Parquet => Output::Parquet(Ok(Box::new(
+                SamplesFile::create(path, &columns).map_err(|e| e.to_string())?,
+            ))),
+        })
+    }
+
+    /// Writes `sample`; the first write error is kept for [`Output::finish`].
+    fn push(&mut self, sample: &Sample, body: &[f64; 3]) {
+        match self {
+            Output::Csv {
+                file,
+                columns,
+                written,
+            } => {
+                if written.is_ok() {
+                    *written = csv::write_row(file, columns, sample, body);
+                }
+            }
+            Output::Parquet(out) => {
+                if let Ok(file) = out {
+                    if let Err(e) = file.push(sample, body) {
+                        *out = Err(e.to_string());
+                    }
+                }
+            }
+        }
+    }
+
+    /// The file under its name, or the first write error (and no file).
+    fn finish(self) -> Result<(), String> {
+        match self {
+            Output::Csv { file, written, .. } => {
+                written.map_err(|e| message(&file.error(&e)))?;
+                file.commit().map_err(|e| message(&e))
+            }
+            Output::Parquet(out) => out?.finish().map_err(|e| e.to_string()),
+        }
+    }
 }
 
 /// Runs the simulation and writes the CSV as the samples come; returns a
@@ -87,17 +190,13 @@ pub fn run(args: &SimulateArgs) -> Result<String, String> {
     let runtime = chassis_runtime::at(&prepared, &origin, &overrides).map_err(|e| message(&e))?;
     let run = plan(args)?;
     let (scenario, config) = run.plan(&runtime).map_err(|e| message(&e))?;
-    let columns = run.columns(&runtime);
-    let mut file = AtomicFile::create(&args.out).map_err(|e| message(&e))?;
-    let mut written = csv::write_header(file.writer(), &columns);
+    let format = Format::of(args)?;
+    let mut output = Output::create(&args.out, format, run.columns(&runtime))?;
     let streamed = stream(&runtime, &scenario, &config, &mut |s, body| {
-        if written.is_ok() {
-            written = csv::write_row(file.writer(), &columns, s, body);
-        }
+        output.push(s, body)
     });
     let summary = streamed.map_err(|e| message(&e))?;
-    written.map_err(|e| message(&file.error(&e)))?;
-    file.commit().map_err(|e| message(&e))?;
+    output.finish()?;
     Ok(format!(
         "wrote {} ({} samples, {} events)\n",
         args.out.display(),

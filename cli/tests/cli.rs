@@ -1164,3 +1164,182 @@ fn a_forward_speed_where_it_does_not_determine_the_motion_is_an_error() {
     assert!((t - expected).abs() < 1e-9, "t = {t}, expected {expected}");
     assert!(!out.exists(), "no output file on an error");
 }
+
+/// The Python that has PyArrow (`.ci/run` sets `CHASSIS_PYTHON`), or `None`
+/// outside CI when there is none (the caller then skips, saying so).
+fn pyarrow_python() -> Option<String> {
+    let python = std::env::var("CHASSIS_PYTHON").unwrap_or_else(|_| {
+        root()
+            .join("target/pyvenv/bin/python")
+            .display()
+            .to_string()
+    });
+    let has_pyarrow = Command::new(&python)
+        .args(["-c", "import pyarrow"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !has_pyarrow {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI needs `{python}` with pyarrow (set CHASSIS_PYTHON; .ci/run installs it)"
+        );
+        eprintln!("SKIPPED: no pyarrow at `{python}`; set CHASSIS_PYTHON to a Python that has it");
+        return None;
+    }
+    Some(python)
+}
+
+/// `--out FILE.parquet` (issue 28) holds the CSV's columns value for value,
+/// read back by PyArrow: float64 (bit for bit the CSV's shortest
+/// round-trip numbers), `stuck_*` as bool, each unit in its field's
+/// metadata, as a dataset's samples; runs with stiction (open loop) and a
+/// steered closed loop, longer than one row group.
+#[test]
+fn simulate_writes_parquet_equal_to_its_csv() {
+    let Some(python) = pyarrow_python() else {
+        return;
+    };
+    let dir = scratch("parquet");
+    let runs: [&[&str]; 2] = [
+        &[
+            "models/paper_diff_drive.chassis",
+            "--force",
+            "right=0:0,1:0.4,2:0",
+            "--force",
+            "left=0:0,1:0.2",
+            "--duration",
+            "70",
+            "--integrator",
+            "rk4",
+        ],
+        &[
+            "models/car.chassis",
+            "--setpoint",
+            "v=0.5",
+            "--initial",
+            "beta_front_right=2.0943951023931953",
+            "--steer",
+            "front_right=0:2.0943951023931953,1:2.3",
+            "--duration",
+            "2",
+        ],
+    ];
+    for (i, run) in runs.iter().enumerate() {
+        let csv = dir.join(format!("run{i}.csv"));
+        let parquet = dir.join(format!("run{i}.parquet"));
+        for out in [&csv, &parquet] {
+            let mut args = vec!["simulate"];
+            args.extend_from_slice(run);
+            args.extend(["--out", out.to_str().unwrap()]);
+            let o = chassis(&args);
+            assert!(o.status.success(), "{}", stderr(&o));
+        }
+        let script = r#"
+import csv, sys
+import pyarrow.parquet as pq
+table = pq.read_table(sys.argv[2])
+rows = list(csv.reader(open(sys.argv[1])))
+header, body = rows[0], rows[1:]
+assert table.schema.names == header, (table.schema.names, header)
+assert table.num_rows == len(body), (table.num_rows, len(body))
+units = {"t": "s", "x": "m", "phi": "rad", "v": "m/s", "omega": "rad/s"}
+for j, name in enumerate(header):
+    field = table.schema.field(name)
+    column = table.column(name).to_pylist()
+    if name.startswith("stuck_"):
+        assert str(field.type) == "bool", (name, field.type)
+        assert column == [r[j] == "1" for r in body], name
+        assert field.metadata is None or b"unit" not in field.metadata, name
+    else:
+        assert str(field.type) == "double", (name, field.type)
+        assert column == [float(r[j]) for r in body], name
+        unit = field.metadata[b"unit"].decode()
+        assert unit == units.get(name, unit), (name, unit)
+        if name.startswith("F_"):
+            assert unit == "N", (name, unit)
+print(table.num_rows, table.num_columns, pq.ParquetFile(sys.argv[2]).num_row_groups)
+"#;
+        let o = Command::new(&python)
+            .args([
+                "-c",
+                script,
+                csv.to_str().unwrap(),
+                parquet.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "run {i}: {}", stderr(&o));
+        if i == 0 {
+            let groups: usize = stdout(&o)
+                .split_whitespace()
+                .nth(2)
+                .unwrap()
+                .parse()
+                .unwrap();
+            assert!(groups >= 2, "70,001 samples are more than one row group");
+        }
+    }
+}
+
+/// `--format` names the format where the extension says neither, and
+/// contradicting the extension is an error.
+#[test]
+fn simulate_format_follows_the_flag_or_the_extension() {
+    let dir = scratch("format");
+    let base = [
+        "simulate",
+        "models/paper_diff_drive.chassis",
+        "--setpoint",
+        "v=0.2,omega=0",
+        "--duration",
+        "0.1",
+    ];
+    let run = |out: &Path, format: Option<&str>| {
+        let mut args = base.to_vec();
+        args.extend(["--out", out.to_str().unwrap()]);
+        if let Some(f) = format {
+            args.extend(["--format", f]);
+        }
+        chassis(&args)
+    };
+    let data = dir.join("run.data");
+    assert!(run(&data, Some("parquet")).status.success());
+    assert_eq!(&std::fs::read(&data).unwrap()[..4], b"PAR1");
+    let text = dir.join("run.log");
+    assert!(run(&text, None).status.success());
+    assert!(std::fs::read_to_string(&text)
+        .unwrap()
+        .starts_with("t,x,y,phi,"));
+    let csv = dir.join("run.csv");
+    assert_error(
+        &run(&csv, Some("parquet")),
+        "error: `--format parquet` contradicts `--out",
+    );
+    assert!(!csv.exists());
+}
+
+/// A write that fails mid-run (here the file-size limit, `ulimit -f`, with
+/// its signal ignored, as a full disk fails a write) is an error naming the
+/// file, and leaves neither the output nor its temporary file (issue 28).
+#[test]
+fn a_write_error_mid_run_leaves_no_file() {
+    for name in ["run.csv", "run.parquet"] {
+        let dir = scratch(&format!("write-error-{name}"));
+        let out = dir.join(name);
+        // 64 blocks of 512 bytes: the 2 s run's CSV is about 600 kB.
+        let command = format!(
+            "trap '' XFSZ; ulimit -f 64; exec \"$0\" simulate models/paper_diff_drive.chassis \
+             --setpoint v=0.5,omega=0.5 --duration 20 --out '{}'",
+            out.display()
+        );
+        let o = Command::new("sh")
+            .args(["-c", &command, env!("CARGO_BIN_EXE_chassis")])
+            .current_dir(root())
+            .output()
+            .unwrap();
+        assert_error(&o, &format!("cannot write `{}`", out.display()));
+        assert!(stderr(&o).contains("File too large"), "{}", stderr(&o));
+        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+        assert!(left.is_empty(), "{name}: {left:?} left behind");
+    }
+}

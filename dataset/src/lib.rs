@@ -66,3 +66,4 @@ pub use generate::{generate, with_prepared, Options, Summary};
 pub use progress::Progress;
 pub use shard::Shard;
 pub use spec::Spec;
+pub use table::SamplesFile;

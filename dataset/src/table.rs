@@ -33,6 +33,19 @@ pub struct ColumnInfo {
 }
 
 impl ColumnInfo {
+    /// A samples column: float64, or bool for a flag, with its unit.
+    pub fn of_sample(c: &Column) -> ColumnInfo {
+        ColumnInfo {
+            name: c.name.clone(),
+            kind: if c.quantity.is_flag() {
+                "bool"
+            } else {
+                "float64"
+            },
+            unit: (!c.unit.is_empty()).then_some(c.unit),
+        }
+    }
+
     fn field(&self) -> Field {
         let data_type = match self.kind {
             "uint64" => DataType::UInt64,
@@ -65,15 +78,7 @@ impl Dataset {
             kind: "uint64",
             unit: None,
         }];
-        columns.extend(self.sample_columns.iter().map(|c| ColumnInfo {
-            name: c.name.clone(),
-            kind: if c.quantity.is_flag() {
-                "bool"
-            } else {
-                "float64"
-            },
-            unit: (!c.unit.is_empty()).then_some(c.unit),
-        }));
+        columns.extend(self.sample_columns.iter().map(ColumnInfo::of_sample));
         columns
     }
 
@@ -185,24 +190,107 @@ pub fn samples_batch(dataset: &Dataset, part: &[Simulated]) -> Result<RecordBatc
         trajectory.extend(std::iter::repeat_n(s.draw.trajectory, s.samples.rows));
     }
     let mut arrays: Vec<ArrayRef> = vec![Arc::new(UInt64Array::from(trajectory))];
+    let parts: Vec<&SampleColumns> = part.iter().map(|s| &s.samples).collect();
+    arrays.extend(sample_arrays(&dataset.sample_columns, &parts));
+    RecordBatch::try_new(schema(&dataset.samples_columns()), arrays)
+        .map_err(|e| Error::new(format!("error: cannot assemble the samples: {e}")))
+}
+
+/// The arrays of `columns` holding the samples of `parts`, one after the
+/// other.
+fn sample_arrays(columns: &[Column], parts: &[&SampleColumns]) -> Vec<ArrayRef> {
+    let rows: usize = parts.iter().map(|s| s.rows).sum();
     let (mut n, mut f) = (0, 0);
-    for c in &dataset.sample_columns {
+    let mut arrays: Vec<ArrayRef> = Vec::with_capacity(columns.len());
+    for c in columns {
         if c.quantity.is_flag() {
             let mut values = Vec::with_capacity(rows);
-            part.iter()
-                .for_each(|s| values.extend_from_slice(&s.samples.flags[f].1));
+            parts
+                .iter()
+                .for_each(|s| values.extend_from_slice(&s.flags[f].1));
             arrays.push(Arc::new(BooleanArray::from(values)));
             f += 1;
         } else {
             let mut values = Vec::with_capacity(rows);
-            part.iter()
-                .for_each(|s| values.extend_from_slice(&s.samples.numbers[n].1));
+            parts
+                .iter()
+                .for_each(|s| values.extend_from_slice(&s.numbers[n].1));
             arrays.push(Arc::new(Float64Array::from(values)));
             n += 1;
         }
     }
-    RecordBatch::try_new(schema(&dataset.samples_columns()), arrays)
-        .map_err(|e| Error::new(format!("error: cannot assemble the samples: {e}")))
+    arrays
+}
+
+/// Rows a [`SamplesFile`] gathers before it hands them to the Parquet
+/// writer, which writes a row group whenever 65536 rows have come.
+const BATCH_ROWS: usize = 8192;
+
+/// One run's samples streamed into a Parquet file (`chassis simulate --out
+/// FILE.parquet`): `chassis simulate`'s columns with the types and units of
+/// a dataset's samples (dataset.md), written whole or not at all.
+pub struct SamplesFile {
+    writer: ArrowWriter<AtomicFile>,
+    schema: SchemaRef,
+    columns: Vec<Column>,
+    batch: SampleColumns,
+    path: std::path::PathBuf,
+}
+
+impl SamplesFile {
+    /// Starts the file at `path` for samples of `columns`.
+    pub fn create(path: &Path, columns: &[Column]) -> Result<SamplesFile, Error> {
+        let file = AtomicFile::create(path)?;
+        let info: Vec<ColumnInfo> = columns.iter().map(ColumnInfo::of_sample).collect();
+        let schema = schema(&info);
+        let properties = properties(&schema);
+        let writer = ArrowWriter::try_new(file, Arc::clone(&schema), Some(properties))
+            .map_err(|e| cannot_write(path, &e))?;
+        Ok(SamplesFile {
+            writer,
+            schema,
+            columns: columns.to_vec(),
+            batch: SampleColumns::new(columns, BATCH_ROWS),
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// Appends `sample`, whose body velocity is `body`.
+    pub fn push(&mut self, sample: &Sample, body: &[f64; 3]) -> Result<(), Error> {
+        self.batch.push(sample, body);
+        if self.batch.rows == BATCH_ROWS {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Writes the last rows, closes the file and renames it to its path.
+    pub fn finish(mut self) -> Result<(), Error> {
+        self.flush()?;
+        let file = self
+            .writer
+            .into_inner()
+            .map_err(|e| cannot_write(&self.path, &e))?;
+        Ok(file.commit()?)
+    }
+
+    fn flush(&mut self) -> Result<(), Error> {
+        if self.batch.rows == 0 {
+            return Ok(());
+        }
+        let arrays = sample_arrays(&self.columns, &[&self.batch]);
+        let batch = RecordBatch::try_new(Arc::clone(&self.schema), arrays)
+            .map_err(|e| cannot_write(&self.path, &e))?;
+        self.writer
+            .write(&batch)
+            .map_err(|e| cannot_write(&self.path, &e))?;
+        self.batch.clear();
+        Ok(())
+    }
+}
+
+fn cannot_write(path: &Path, e: &dyn std::fmt::Display) -> Error {
+    Error::new(format!("error: cannot write `{}`: {e}", path.display()))
 }
 
 /// The rows of a part's trajectories as one batch.

@@ -62,6 +62,18 @@ impl AtomicFile {
     }
 }
 
+/// Writes go to the temporary file; an encoder that owns its output (a
+/// Parquet writer) can own an `AtomicFile` and hand it back to be committed.
+impl Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.writer().write(buf)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.writer().flush()
+    }
+}
+
 impl Drop for AtomicFile {
     fn drop(&mut self) {
         if self.writer.take().is_some() {
