@@ -1,7 +1,6 @@
 //! The command line of `../shared/spec/cli.md`: names, flags and defaults.
 
 use clap::{Parser, Subcommand};
-use std::io::Write;
 use std::path::PathBuf;
 
 /// Derive, simulate and generate code for wheeled mobile robots.
@@ -30,9 +29,9 @@ pub enum Command {
         jacobians: bool,
     },
     /// Simulate the dynamics with friction and the internal loop; writes a CSV.
-    Simulate(crate::simulate::SimulateArgs),
+    Simulate(SimulateArgs),
     /// Simulate many trajectories with sampled values and inputs; writes Parquet.
-    Dataset(crate::dataset::DatasetArgs),
+    Dataset(DatasetArgs),
     /// Emit the model's self-contained Rust code (kinematics, dynamics, step).
     Codegen {
         /// The model file (`*.chassis`).
@@ -45,7 +44,7 @@ pub enum Command {
         no_std: bool,
         /// The floating-point type of the emitted code.
         #[arg(long, value_enum, default_value = "f64")]
-        float: crate::codegen::FloatName,
+        float: FloatName,
     },
     /// The seed paper end to end: derivation, experiments, code, verification.
     Paper {
@@ -57,7 +56,7 @@ pub enum Command {
     Experiment {
         /// Which experiment.
         #[arg(value_enum)]
-        name: crate::experiment::Experiment,
+        name: Experiment,
         /// The directory for the CSV files and plots (default `out/<name>`).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -65,7 +64,7 @@ pub enum Command {
         /// 1e-12`) or `rk4` (classical RK4 at the 1 ms sample interval), to
         /// compare the two.
         #[arg(long, value_enum, default_value = "dopri", hide_possible_values = true)]
-        integrator: crate::simulate::IntegratorName,
+        integrator: IntegratorName,
     },
     /// Check derived models against the hand-written references; non-zero exit on any failure.
     Verify {
@@ -77,47 +76,145 @@ pub enum Command {
     },
 }
 
-/// Runs a parsed command line, writing its report to `out`. An `Err` is the
-/// message for stderr; nothing has been written to `out` then, except by
-/// `verify`, which prints its table before reporting failed checks.
-pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
-    let report = match cli.command {
-        Command::Derive {
-            file,
-            at,
-            json,
-            jacobians,
-        } => crate::derive::run(&file, &at, crate::derive::Extras { json, jacobians })?,
-        Command::Simulate(args) => crate::simulate::run(&args)?,
-        Command::Dataset(args) => crate::dataset::run(&args)?,
-        Command::Paper { out } => crate::paper::run(&out)?,
-        Command::Codegen {
-            file,
-            out,
-            no_std,
-            float,
-        } => crate::codegen::run(&file, out.as_ref(), no_std, float)?,
-        Command::Experiment {
-            name,
-            out,
-            integrator,
-        } => {
-            let dir = out.unwrap_or_else(|| PathBuf::from("out").join(name.name()));
-            let report = crate::experiment::run(name, &dir, integrator)?;
-            let mut text = report.table;
-            text.push_str("\nwrote:\n");
-            for f in &report.files {
-                text.push_str(&format!("  {}\n", f.display()));
-            }
-            text
-        }
-        Command::Verify { files, json } => return crate::verify::run(&files, json, out),
-    };
-    out.write_all(report.as_bytes())
-        .map_err(|e| format!("error: cannot write the report: {e}"))
+/// Which integrator `--integrator` names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum IntegratorName {
+    /// Fixed-step classical Runge-Kutta (step `--step`, default `--dt`).
+    Rk4,
+    /// Adaptive Dormand-Prince 5(4) (tolerances `--rtol`, `--atol`).
+    Dopri,
 }
 
-/// Reads a model file and parses it, errors rendered with the file's positions.
-pub fn load_model(path: &std::path::Path) -> Result<model_dsl::Model, String> {
-    chassis_runtime::load(path).map_err(|e| crate::error::message(&e))
+/// The options of one simulation, as parsed from the command line.
+#[derive(Clone, Debug, clap::Args)]
+pub struct SimulateArgs {
+    /// The model file (`*.chassis`).
+    pub file: PathBuf,
+    /// Simulated seconds.
+    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
+    pub duration: f64,
+    /// Output sample interval in seconds.
+    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
+    pub dt: f64,
+    /// Open loop: a wheel's traction force through `T:F` knots, repeat per wheel.
+    #[arg(long, value_name = "WHEEL=T:F,T:F,...", allow_hyphen_values = true)]
+    pub force: Vec<String>,
+    /// Closed loop: `v=V,omega=W` (`loop = body`) or `WHEEL=SPEED,...` (`loop = wheels`);
+    /// a piecewise-constant setpoint as knots `T:v=V,omega=W`, repeated, each held from
+    /// its time `T` to the next knot's (the first also before it).
+    #[arg(long, value_name = "[T:]NAME=VALUE,...", allow_hyphen_values = true)]
+    pub setpoint: Vec<String>,
+    /// Initial state: `x, y, phi`, the mobility velocities (`v, omega`) or rim speeds
+    /// `v_<wheel>`, the steered and castor wheels' angles `beta_<wheel>`; a robot with one
+    /// mobility velocity (a car) also takes its forward speed `v`.
+    #[arg(long, value_name = "NAME=VALUE,...", allow_hyphen_values = true)]
+    pub initial: Vec<String>,
+    /// A steered robot: an independent steered wheel's angle in rad through `T:ANGLE`
+    /// knots, piecewise linear, held after the last; repeat per wheel.
+    #[arg(
+        long,
+        value_name = "WHEEL=T:ANGLE,T:ANGLE,...",
+        allow_hyphen_values = true
+    )]
+    pub steer: Vec<String>,
+    /// Drop the model's friction block.
+    #[arg(long)]
+    pub no_friction: bool,
+    /// The ideal kinematic model driven by the setpoint, no dynamics.
+    #[arg(long)]
+    pub kinematic: bool,
+    /// Values replacing the model's: parameters, or `block.key` for a value of the
+    /// `body`, `friction` or `controller` block (`friction.mu_k=0.03`, `controller.kp.v=8`).
+    #[arg(long, value_name = "NAME=VALUE,...", allow_hyphen_values = true)]
+    pub at: Vec<String>,
+    /// The integrator.
+    #[arg(long, value_enum, default_value = "dopri")]
+    pub integrator: IntegratorName,
+    /// RK4's step in seconds (default: `--dt`).
+    #[arg(long, allow_hyphen_values = true)]
+    pub step: Option<f64>,
+    /// Dormand-Prince's relative tolerance.
+    #[arg(long, default_value_t = 1e-9)]
+    pub rtol: f64,
+    /// Dormand-Prince's absolute tolerance.
+    #[arg(long, default_value_t = 1e-12)]
+    pub atol: f64,
+    /// The file to write: CSV, or Parquet for a name ending in `.parquet`.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// The output's format where `--out`'s extension says neither.
+    #[arg(long, value_enum)]
+    pub format: Option<Format>,
+}
+
+/// What `--out` holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// cli.md's CSV.
+    Csv,
+    /// The same columns as Parquet, with a dataset's types and units.
+    Parquet,
+}
+
+impl Format {
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Csv => "csv",
+            Format::Parquet => "parquet",
+        }
+    }
+}
+
+/// The options of `chassis dataset`.
+#[derive(Clone, Debug, clap::Args)]
+pub struct DatasetArgs {
+    /// The spec file (TOML, `../shared/spec/dataset.md`).
+    pub spec: PathBuf,
+    /// The output folder.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Write only shard I of N (`0 <= I < N`): the parts P with P mod N = I. `auto` takes I
+    /// and N from a Slurm array task (`SLURM_ARRAY_TASK_ID`, `SLURM_ARRAY_TASK_COUNT`);
+    /// `auto/N` takes I from Slurm or a Kubernetes indexed Job (`JOB_COMPLETION_INDEX`).
+    #[arg(long, value_name = "I/N|auto|auto/N")]
+    pub shard: Option<String>,
+    /// Worker threads (default: every core).
+    #[arg(long, value_name = "J")]
+    pub jobs: Option<usize>,
+    /// Finish a stopped run in `--out`: skip its complete parts (refused if the spec or the
+    /// model changed).
+    #[arg(long)]
+    pub resume: bool,
+    /// No progress on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// The floating-point type `--float` names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum FloatName {
+    F64,
+    F32,
+}
+
+/// The experiments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Experiment {
+    /// Fig. 7, 8: a trapezoid force, with and without friction.
+    OpenLoop,
+    /// Fig. 9, 10: the PI loop on the unit circle, kinematic vs dynamic models.
+    ClosedLoop,
+    /// The car's PI loop to a cruising speed, a turn and out again, with and
+    /// without friction.
+    CarTurn,
+}
+
+impl Experiment {
+    pub fn name(self) -> &'static str {
+        match self {
+            Experiment::OpenLoop => "open-loop",
+            Experiment::ClosedLoop => "closed-loop",
+            Experiment::CarTurn => "car-turn",
+        }
+    }
 }

@@ -1,15 +1,9 @@
 //! `chassis codegen FILE [--out FILE.rs] [--no-std] [--float f32]`: the
 //! model's self-contained Rust step code.
 
+use crate::args::FloatName;
 use codegen::{Float, Math, Options, Target};
 use std::path::{Path, PathBuf};
-
-/// The floating-point type `--float` names.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum FloatName {
-    F64,
-    F32,
-}
 
 /// The emitted file for stdout, or (with `--out`) a line saying where it went.
 pub fn run(
@@ -45,7 +39,7 @@ pub fn run(
     match out {
         None => Ok(code),
         Some(path) => {
-            crate::simulate::write_atomically(path, &code)?;
+            crate::output::csv::write_atomically(path, &code)?;
             Ok(format!("wrote {}\n", path.display()))
         }
     }

@@ -1,32 +1,7 @@
 //! `chassis dataset SPEC.toml --out DIR [--shard I/N] [--jobs J] [--resume] [--quiet]` (cli.md).
 
+use crate::args::DatasetArgs;
 use dataset::{generate, Dataset, Options, Progress, Shard};
-use std::path::PathBuf;
-
-/// The options of `chassis dataset`.
-#[derive(Clone, Debug, clap::Args)]
-pub struct DatasetArgs {
-    /// The spec file (TOML, `../shared/spec/dataset.md`).
-    pub spec: PathBuf,
-    /// The output folder.
-    #[arg(long)]
-    pub out: PathBuf,
-    /// Write only shard I of N (`0 <= I < N`): the parts P with P mod N = I. `auto` takes I
-    /// and N from a Slurm array task (`SLURM_ARRAY_TASK_ID`, `SLURM_ARRAY_TASK_COUNT`);
-    /// `auto/N` takes I from Slurm or a Kubernetes indexed Job (`JOB_COMPLETION_INDEX`).
-    #[arg(long, value_name = "I/N|auto|auto/N")]
-    pub shard: Option<String>,
-    /// Worker threads (default: every core).
-    #[arg(long, value_name = "J")]
-    pub jobs: Option<usize>,
-    /// Finish a stopped run in `--out`: skip its complete parts (refused if the spec or the
-    /// model changed).
-    #[arg(long)]
-    pub resume: bool,
-    /// No progress on stderr.
-    #[arg(long)]
-    pub quiet: bool,
-}
 
 /// Generates the dataset; returns a one-line summary.
 pub fn run(args: &DatasetArgs) -> Result<String, String> {

@@ -257,7 +257,7 @@ fn human(d: &Derivation, values: &BTreeMap<String, f64>, n: &Numeric) -> String 
         .iter()
         .map(|c| format!("{c}_dot"))
         .collect();
-    out.push_str(&crate::table::render(
+    out.push_str(&crate::output::table::render(
         &cols,
         &d.constraint_matrix.rows,
         &symbolic(&d.constraint_matrix),
@@ -266,32 +266,44 @@ fn human(d: &Derivation, values: &BTreeMap<String, f64>, n: &Numeric) -> String 
         "\nkinematic model, q_dot = S(q) u (paper eq. 19 form), u = [{}]\n",
         d.kinematic_model.cols.join(", ")
     ));
-    out.push_str(&crate::table::render(
+    out.push_str(&crate::output::table::render(
         &d.kinematic_model.cols,
         &d.kinematic_model.rows,
         &symbolic(&d.kinematic_model),
     ));
     if let Some(fk) = &d.forward_kinematics {
         out.push_str("\nforward kinematics, actuated wheel speeds to global velocity\n");
-        out.push_str(&crate::table::render(&fk.cols, &fk.rows, &symbolic(fk)));
+        out.push_str(&crate::output::table::render(
+            &fk.cols,
+            &fk.rows,
+            &symbolic(fk),
+        ));
     }
     let ik = &d.inverse_kinematics;
     out.push_str("\ninverse kinematics, global velocity to wheel speeds\n");
-    out.push_str(&crate::table::render(&ik.cols, &ik.rows, &symbolic(ik)));
+    out.push_str(&crate::output::table::render(
+        &ik.cols,
+        &ik.rows,
+        &symbolic(ik),
+    ));
     let point: Vec<String> = values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
     out.push_str(&format!("\nat {}:\n", point.join(", ")));
     let fmt = |rows: &[Vec<f64>]| -> Vec<Vec<String>> {
         rows.iter()
-            .map(|r| r.iter().map(|&v| crate::table::fixed(v, 6)).collect())
+            .map(|r| {
+                r.iter()
+                    .map(|&v| crate::output::table::fixed(v, 6))
+                    .collect()
+            })
             .collect()
     };
-    out.push_str(&crate::table::render(
+    out.push_str(&crate::output::table::render(
         &cols,
         &d.constraint_matrix.rows,
         &fmt(&n.constraint_matrix),
     ));
     out.push('\n');
-    out.push_str(&crate::table::render(
+    out.push_str(&crate::output::table::render(
         &d.kinematic_model.cols,
         &d.kinematic_model.rows,
         &fmt(&n.kinematic_model),

@@ -148,16 +148,32 @@ fn human(p: &Evaluated) -> String {
     let rows: Vec<String> = p.l.state.iter().map(|s| format!("{s}_dot")).collect();
     let fmt = |m: &[Vec<f64>]| -> Vec<Vec<String>> {
         m.iter()
-            .map(|r| r.iter().map(|&v| crate::table::fixed(v, 6)).collect())
+            .map(|r| {
+                r.iter()
+                    .map(|&v| crate::output::table::fixed(v, 6))
+                    .collect()
+            })
             .collect()
     };
     let mut out = format!("\n{}\nA\n", p.heading);
-    out.push_str(&crate::table::render(&p.l.state, &rows, &symbolic(&p.l.a)));
+    out.push_str(&crate::output::table::render(
+        &p.l.state,
+        &rows,
+        &symbolic(&p.l.a),
+    ));
     out.push_str("B\n");
-    out.push_str(&crate::table::render(&p.l.inputs, &rows, &symbolic(&p.l.b)));
+    out.push_str(&crate::output::table::render(
+        &p.l.inputs,
+        &rows,
+        &symbolic(&p.l.b),
+    ));
     out.push_str("A at the point\n");
-    out.push_str(&crate::table::render(&p.l.state, &rows, &fmt(&p.a)));
+    out.push_str(&crate::output::table::render(&p.l.state, &rows, &fmt(&p.a)));
     out.push_str("B at the point\n");
-    out.push_str(&crate::table::render(&p.l.inputs, &rows, &fmt(&p.b)));
+    out.push_str(&crate::output::table::render(
+        &p.l.inputs,
+        &rows,
+        &fmt(&p.b),
+    ));
     out
 }

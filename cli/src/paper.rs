@@ -3,8 +3,10 @@
 //! runs both experiments with their plots, writes the generated step code,
 //! runs the verification, and ends with where every file went.
 
-use crate::experiment::{self, Experiment, PAPER_MODEL};
-use crate::simulate::IntegratorName;
+use crate::args::{Experiment, IntegratorName};
+use crate::experiments::{self, PAPER_MODEL};
+use crate::output::checks::table;
+use crate::output::csv::write_atomically;
 use std::path::{Path, PathBuf};
 
 const ORIGIN: &str = "models/paper_diff_drive.chassis";
@@ -24,7 +26,7 @@ pub fn run(dir: &Path) -> Result<String, String> {
 
     let mut files: Vec<PathBuf> = Vec::new();
     for e in [Experiment::OpenLoop, Experiment::ClosedLoop] {
-        let report = experiment::run(e, &dir.join(e.name()), IntegratorName::Dopri)?;
+        let report = experiments::run(e, &dir.join(e.name()), IntegratorName::Dopri)?;
         out.push('\n');
         out.push_str(&report.table);
         files.extend(report.files);
@@ -36,13 +38,13 @@ pub fn run(dir: &Path) -> Result<String, String> {
         command: format!("chassis paper --out {}", dir.display()),
     };
     let code = codegen::generate_source(PAPER_MODEL, &options).map_err(|e| e.render(ORIGIN))?;
-    crate::simulate::write_atomically(&code_path, &code)?;
+    write_atomically(&code_path, &code)?;
     files.push(code_path);
 
     let results = verify::check_source(ORIGIN, PAPER_MODEL);
-    let table = crate::verify::table(&results);
+    let table = table(&results);
     let table_path = dir.join("verification.txt");
-    crate::simulate::write_atomically(&table_path, &table)?;
+    write_atomically(&table_path, &table)?;
     files.push(table_path);
     out.push_str("\nverification against the hand-written reference\n");
     out.push_str(&table);

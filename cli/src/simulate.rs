@@ -1,120 +1,31 @@
 //! `chassis simulate FILE [options] --out FILE.csv` (cli.md).
 
+use crate::args::{Format, IntegratorName, SimulateArgs};
 use crate::at::{parse_assignments, parse_number};
 use crate::error::message;
-use chassis_runtime::columns::{body_velocity, columns};
 use chassis_runtime::file::AtomicFile;
 use chassis_runtime::run::stream;
-use chassis_runtime::{csv, Column, Input, Knots, Named, Prepared, Run, Runtime};
+use chassis_runtime::{csv, Column, Input, Knots, Named, Prepared, Run};
 use dataset::SamplesFile;
-use model_dsl::sim::{Integrator, Sample, Trajectory};
-use std::path::{Path, PathBuf};
+use model_dsl::sim::{Integrator, Sample};
+use std::path::Path;
 
-/// Which integrator `--integrator` names.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum IntegratorName {
-    /// Fixed-step classical Runge-Kutta (step `--step`, default `--dt`).
-    Rk4,
-    /// Adaptive Dormand-Prince 5(4) (tolerances `--rtol`, `--atol`).
-    Dopri,
-}
-
-/// The options of one simulation, as parsed from the command line.
-#[derive(Clone, Debug, clap::Args)]
-pub struct SimulateArgs {
-    /// The model file (`*.chassis`).
-    pub file: PathBuf,
-    /// Simulated seconds.
-    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
-    pub duration: f64,
-    /// Output sample interval in seconds.
-    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
-    pub dt: f64,
-    /// Open loop: a wheel's traction force through `T:F` knots, repeat per wheel.
-    #[arg(long, value_name = "WHEEL=T:F,T:F,...", allow_hyphen_values = true)]
-    pub force: Vec<String>,
-    /// Closed loop: `v=V,omega=W` (`loop = body`) or `WHEEL=SPEED,...` (`loop = wheels`);
-    /// a piecewise-constant setpoint as knots `T:v=V,omega=W`, repeated, each held from
-    /// its time `T` to the next knot's (the first also before it).
-    #[arg(long, value_name = "[T:]NAME=VALUE,...", allow_hyphen_values = true)]
-    pub setpoint: Vec<String>,
-    /// Initial state: `x, y, phi`, the mobility velocities (`v, omega`) or rim speeds
-    /// `v_<wheel>`, the steered and castor wheels' angles `beta_<wheel>`; a robot with one
-    /// mobility velocity (a car) also takes its forward speed `v`.
-    #[arg(long, value_name = "NAME=VALUE,...", allow_hyphen_values = true)]
-    pub initial: Vec<String>,
-    /// A steered robot: an independent steered wheel's angle in rad through `T:ANGLE`
-    /// knots, piecewise linear, held after the last; repeat per wheel.
-    #[arg(
-        long,
-        value_name = "WHEEL=T:ANGLE,T:ANGLE,...",
-        allow_hyphen_values = true
-    )]
-    pub steer: Vec<String>,
-    /// Drop the model's friction block.
-    #[arg(long)]
-    pub no_friction: bool,
-    /// The ideal kinematic model driven by the setpoint, no dynamics.
-    #[arg(long)]
-    pub kinematic: bool,
-    /// Values replacing the model's: parameters, or `block.key` for a value of the
-    /// `body`, `friction` or `controller` block (`friction.mu_k=0.03`, `controller.kp.v=8`).
-    #[arg(long, value_name = "NAME=VALUE,...", allow_hyphen_values = true)]
-    pub at: Vec<String>,
-    /// The integrator.
-    #[arg(long, value_enum, default_value = "dopri")]
-    pub integrator: IntegratorName,
-    /// RK4's step in seconds (default: `--dt`).
-    #[arg(long, allow_hyphen_values = true)]
-    pub step: Option<f64>,
-    /// Dormand-Prince's relative tolerance.
-    #[arg(long, default_value_t = 1e-9)]
-    pub rtol: f64,
-    /// Dormand-Prince's absolute tolerance.
-    #[arg(long, default_value_t = 1e-12)]
-    pub atol: f64,
-    /// The file to write: CSV, or Parquet for a name ending in `.parquet`.
-    #[arg(long)]
-    pub out: PathBuf,
-    /// The output's format where `--out`'s extension says neither.
-    #[arg(long, value_enum)]
-    pub format: Option<Format>,
-}
-
-/// What `--out` holds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Format {
-    /// cli.md's CSV.
-    Csv,
-    /// The same columns as Parquet, with a dataset's types and units.
-    Parquet,
-}
-
-impl Format {
-    /// `--format`, else the extension of `--out`, else CSV; a `--format`
-    /// that the extension contradicts is an error.
-    fn of(args: &SimulateArgs) -> Result<Format, String> {
-        let by_name = match args.out.extension().and_then(|e| e.to_str()) {
-            Some("csv") => Some(Format::Csv),
-            Some("parquet") => Some(Format::Parquet),
-            _ => None,
-        };
-        match (args.format, by_name) {
-            (Some(given), Some(named)) if given != named => Err(format!(
-                "error: `--format {}` contradicts `--out {}`; drop one",
-                given.name(),
-                args.out.display()
-            )),
-            (Some(format), _) | (None, Some(format)) => Ok(format),
-            (None, None) => Ok(Format::Csv),
-        }
-    }
-
-    fn name(self) -> &'static str {
-        match self {
-            Format::Csv => "csv",
-            Format::Parquet => "parquet",
-        }
+/// `--format`, else the extension of `--out`, else CSV; a `--format` that
+/// the extension contradicts is an error.
+fn format_of(args: &SimulateArgs) -> Result<Format, String> {
+    let by_name = match args.out.extension().and_then(|e| e.to_str()) {
+        Some("csv") => Some(Format::Csv),
+        Some("parquet") => Some(Format::Parquet),
+        _ => None,
+    };
+    match (args.format, by_name) {
+        (Some(given), Some(named)) if given != named => Err(format!(
+            "error: `--format {}` contradicts `--out {}`; drop one",
+            given.name(),
+            args.out.display()
+        )),
+        (Some(format), _) | (None, Some(format)) => Ok(format),
+        (None, None) => Ok(Format::Csv),
     }
 }
 
@@ -184,13 +95,13 @@ impl Output {
 /// one-line summary.
 pub fn run(args: &SimulateArgs) -> Result<String, String> {
     let origin = args.file.display().to_string();
-    let model = crate::args::load_model(&args.file)?;
+    let model = crate::load::load_model(&args.file)?;
     let overrides = parse_assignments(&args.at, "--at")?;
     let prepared = Prepared::new(&model).map_err(|e| e.render(&origin))?;
     let runtime = chassis_runtime::at(&prepared, &origin, &overrides).map_err(|e| message(&e))?;
     let run = plan(args)?;
     let (scenario, config) = run.plan(&runtime).map_err(|e| message(&e))?;
-    let format = Format::of(args)?;
+    let format = format_of(args)?;
     let mut output = Output::create(&args.out, format, run.columns(&runtime))?;
     let streamed = stream(&runtime, &scenario, &config, &mut |s, body| {
         output.push(s, body)
@@ -307,24 +218,4 @@ fn wheel_knots(flag: &str, value: &str, args: &[String]) -> Result<Vec<(String, 
         knots.push((wheel.trim().to_string(), list_knots));
     }
     Ok(knots)
-}
-
-/// The CSV of cli.md for `trajectory`, a run of `runtime` ([`csv`]).
-pub fn to_csv(runtime: &Runtime, trajectory: &Trajectory) -> String {
-    let closed = trajectory.samples.iter().any(|s| !s.command.is_empty());
-    let columns = columns(runtime, closed);
-    let mut out = Vec::new();
-    let rows = csv::write_header(&mut out, &columns).and_then(|()| {
-        trajectory
-            .samples
-            .iter()
-            .try_for_each(|s| csv::write_row(&mut out, &columns, s, &body_velocity(runtime, s)))
-    });
-    rows.expect("writing to memory cannot fail");
-    String::from_utf8(out).expect("the CSV is text")
-}
-
-/// Writes `contents` to `path` whole or not at all.
-pub fn write_atomically(path: &Path, contents: &str) -> Result<(), String> {
-    chassis_runtime::file::write_atomically(path, contents.as_bytes()).map_err(|e| message(&e))
 }

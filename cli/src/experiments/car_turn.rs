@@ -6,10 +6,10 @@
 //! predictions come from the hand-written bicycle model
 //! (`verify::reference::car`) and the model's friction laws.
 
-use crate::experiment::{path_series, run_one, save_csv, time_series, Report, SAMPLE_INTERVAL};
-use crate::plot::{line_plot_with_legend, Series};
-use crate::simulate::write_atomically;
-use crate::table::fixed;
+use super::common::{path_series, run_one, save_csv, time_series, Report, SAMPLE_INTERVAL};
+use crate::output::csv::write_atomically;
+use crate::output::plot::{line_plot_with_legend, Series};
+use crate::output::table::fixed;
 use chassis_runtime::columns::body_velocity;
 use chassis_runtime::{Input, Run};
 use model_dsl::runtime::Runtime;
