@@ -8,6 +8,7 @@ use chassis_runtime::run::stream;
 use chassis_runtime::{csv, Column, Input, Knots, Named, Prepared, Run};
 use dataset::SamplesFile;
 use model_dsl::sim::{Integrator, Sample};
+use std::io::Write as _;
 use std::path::Path;
 
 /// `--format`, else the extension of `--out`, else CSV; a `--format` that
@@ -29,11 +30,16 @@ fn format_of(args: &SimulateArgs) -> Result<Format, String> {
     }
 }
 
+/// Bytes of CSV rows gathered before they go to the file.
+const CSV_BLOCK: usize = 1 << 16;
+
 /// Where the samples go as they come.
 enum Output {
     Csv {
         file: AtomicFile,
         columns: Vec<Column>,
+        /// Rows not yet handed to the file, written a block at a time.
+        rows: Vec<u8>,
         written: std::io::Result<()>,
     },
     Parquet(Result<Box<SamplesFile>, String>),
@@ -43,12 +49,14 @@ impl Output {
     fn create(path: &Path, format: Format, columns: Vec<Column>) -> Result<Output, String> {
         Ok(match format {
             Format::Csv => {
-                let mut file = AtomicFile::create(path).map_err(|e| message(&e))?;
-                let written = csv::write_header(&mut file, &columns);
+                let file = AtomicFile::create(path).map_err(|e| message(&e))?;
+                let mut rows = Vec::with_capacity(2 * CSV_BLOCK);
+                csv::header(&mut rows, &columns);
                 Output::Csv {
                     file,
                     columns,
-                    written,
+                    rows,
+                    written: Ok(()),
                 }
             }
             Format::Parquet => Output::Parquet(Ok(Box::new(
@@ -63,10 +71,15 @@ impl Output {
             Output::Csv {
                 file,
                 columns,
+                rows,
                 written,
             } => {
-                if written.is_ok() {
-                    *written = csv::write_row(file, columns, sample, body);
+                csv::row(rows, columns, sample, body);
+                if rows.len() >= CSV_BLOCK {
+                    if written.is_ok() {
+                        *written = file.write_all(rows);
+                    }
+                    rows.clear();
                 }
             }
             Output::Parquet(out) => {
@@ -82,8 +95,15 @@ impl Output {
     /// The file under its name, or the first write error (and no file).
     fn finish(self) -> Result<(), String> {
         match self {
-            Output::Csv { file, written, .. } => {
-                written.map_err(|e| message(&file.error(&e)))?;
+            Output::Csv {
+                mut file,
+                rows,
+                written,
+                ..
+            } => {
+                written
+                    .and_then(|()| file.write_all(&rows))
+                    .map_err(|e| message(&file.error(&e)))?;
                 file.commit().map_err(|e| message(&e))
             }
             Output::Parquet(out) => out?.finish().map_err(|e| e.to_string()),

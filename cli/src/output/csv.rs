@@ -12,13 +12,10 @@ pub fn to_csv(runtime: &Runtime, trajectory: &Trajectory) -> String {
     let closed = trajectory.samples.iter().any(|s| !s.command.is_empty());
     let columns = columns(runtime, closed);
     let mut out = Vec::new();
-    let rows = csv::write_header(&mut out, &columns).and_then(|()| {
-        trajectory
-            .samples
-            .iter()
-            .try_for_each(|s| csv::write_row(&mut out, &columns, s, &body_velocity(runtime, s)))
-    });
-    rows.expect("writing to memory cannot fail");
+    csv::header(&mut out, &columns);
+    for s in &trajectory.samples {
+        csv::row(&mut out, &columns, s, &body_velocity(runtime, s));
+    }
     String::from_utf8(out).expect("the CSV is text")
 }
 
