@@ -130,7 +130,7 @@ impl<F: Real> FrictionLaw<F> {
     /// Eq. (29) for one isolated wheel with excitation force `f_e`: the
     /// excitation itself while it is within `F_s` and the wheel is at rest,
     /// `F_s sgn(F_e)` beyond, and eq. (28) while moving. Coupled wheels are
-    /// solved jointly by the hybrid modes (`system.rs`); this form is the
+    /// solved jointly by the hybrid modes (`hybrid/`); this form is the
     /// law's reference statement.
     pub fn force(&self, v: F, f_e: F) -> F {
         if v != F::ZERO {

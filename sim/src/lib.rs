@@ -4,7 +4,7 @@
 //! friction law of the seed paper (Coulomb, viscous, stiction, Stribeck;
 //! eq. 25-29, [`friction`]), the stuck and slipping modes of every wheel
 //! solved jointly through the body's dynamics (Fig. 6, generalised;
-//! `hybrid.rs`), the internal PI loop with force saturation, conditional
+//! `hybrid/`), the internal PI loop with force saturation, conditional
 //! integration and the Filippov slide along the limit (Fig. 1, 4,
 //! [`pi_loop`]), and the classical RK4 and Dormand-Prince integrators with
 //! every mode switch located in time ([`Stepper`]). `chassis simulate` runs

@@ -7,7 +7,7 @@
 //! Unlike back-calculation it needs no extra tracking gain, and it keeps the
 //! loop's right-hand side piecewise smooth: the saturation of each wheel and
 //! the sign of each channel's error are part of the simulator's mode, and
-//! their switches are events located in time (see `system.rs`).
+//! their switches are events located in time (see `hybrid/events.rs`).
 //!
 //! **Sliding along the limit.** A saturated wheel can sit where neither
 //! choice is consistent: with its channels held its command falls back

@@ -2,9 +2,9 @@
 //! switches located in time by root finding on the step size.
 //!
 //! A step from `t` of size `h` is taken in the current mode; if some event
-//! function (`hybrid.rs`) is negative at its end, the earliest zero of their
-//! minimum `g(tau)`, each value taken after a step of size `tau` from `t`
-//! with the same method, is bracketed by the Illinois method to
+//! function (`hybrid/events.rs`) is negative at its end, the earliest zero
+//! of their minimum `g(tau)`, each value taken after a step of size `tau`
+//! from `t` with the same method, is bracketed by the Illinois method to
 //! `1e-13 h` (`Real::EVENT_TOL`); the step is redone to the bracket's far
 //! end (where the switching condition holds strictly), the mode is
 //! re-resolved there, and the remainder of the step follows in the new
