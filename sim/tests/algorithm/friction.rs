@@ -1,7 +1,7 @@
 //! The friction law of eq. (25)-(29) as the stepper runs it on one wheel:
 //! a coast-down to rest, a hold below `F_s = mu_s N`, and a breakaway at it.
 
-use crate::plant::{advance, cart, coulomb_viscous, open, open_loop, rk4};
+use crate::plant::{advance, cart, coulomb_viscous, only_event, open, open_loop, rk4};
 use chassis_sim::{
     initial_state, step, EventKind, FrictionLaw, Initial, Ramp, State, StepInput, Stepper,
 };
@@ -40,12 +40,10 @@ fn coulomb_coast_down_decays_linearly_and_stops_at_m_v0_over_f_k() {
         assert!(!o.stuck[0]);
     }
     advance(&mut run, 2.0, &mut events);
-    assert_eq!(events.len(), 1, "{events:?}");
-    assert_eq!((events[0].kind, events[0].index), (EventKind::Stick, 0));
+    let t = only_event(&events, EventKind::Stick);
     assert!(
-        (events[0].t - t_stop).abs() <= 1e-12,
-        "stopped at {} instead of t* = {t_stop}",
-        events[0].t
+        (t - t_stop).abs() <= 1e-12,
+        "stopped at {t} instead of t* = {t_stop}"
     );
     let o = run.observe();
     assert!(o.stuck[0]);
@@ -84,12 +82,10 @@ fn viscous_coast_down_decays_exponentially_and_stops_at_the_closed_form_time() {
         assert!((o.friction[0] - (f_k + mu_v * v)).abs() <= 1e-12);
     }
     advance(&mut run, 3.0, &mut events);
-    assert_eq!(events.len(), 1, "{events:?}");
-    assert_eq!((events[0].kind, events[0].index), (EventKind::Stick, 0));
+    let t = only_event(&events, EventKind::Stick);
     assert!(
-        (events[0].t - t_stop).abs() <= 1e-11,
-        "stopped at {} instead of t* = {t_stop}",
-        events[0].t
+        (t - t_stop).abs() <= 1e-11,
+        "stopped at {t} instead of t* = {t_stop}"
     );
     let o = run.observe();
     assert!(o.stuck[0]);
@@ -215,12 +211,10 @@ fn a_force_ramp_breaks_the_wheel_away_at_mu_s_n_over_k() {
         assert_eq!(o.friction[0], o.force[0]);
         assert!((o.force[0] - k * 0.6).abs() <= 1e-15);
         advance(&mut run, duration, &mut events);
-        assert_eq!(events.len(), 1, "{events:?}");
-        assert_eq!((events[0].kind, events[0].index), (EventKind::Breakaway, 0));
+        let t = only_event(&events, EventKind::Breakaway);
         assert!(
-            (events[0].t - t_b).abs() <= 1e-13,
-            "broke away at {} instead of {t_b}",
-            events[0].t
+            (t - t_b).abs() <= 1e-13,
+            "broke away at {t} instead of {t_b}"
         );
         assert!(!run.observe().stuck[0]);
     }

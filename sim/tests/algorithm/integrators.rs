@@ -2,7 +2,7 @@
 //! a located stick/slip switch, and Dormand-Prince's step-size control
 //! trades steps for accuracy as its tolerance asks.
 
-use crate::plant::{advance, coulomb_viscous, open_loop, rk4};
+use crate::plant::{advance, coulomb_viscous, only_event, open_loop, rk4};
 use chassis_sim::{Config, EventKind, Inputs, Integrator, Ramp};
 use std::cell::RefCell;
 
@@ -25,7 +25,7 @@ fn reversal(t: f64) -> (f64, f64) {
 }
 
 /// The errors in `x` and `v` at `T = 1.5 s` of the reversal stepped by
-/// `config`, and the time of its one event, a reversal.
+/// `config`; its one event is the reversal.
 fn reversal_errors(config: Config) -> (f64, f64) {
     let push = Ramp {
         start: [-3.0],
@@ -35,8 +35,7 @@ fn reversal_errors(config: Config) -> (f64, f64) {
     let mut run = open_loop(1.0, coulomb_viscous(0.1, 2.0, 10.0), push, 2.0, config);
     let mut events = Vec::new();
     advance(&mut run, 1.5, &mut events);
-    assert_eq!(events.len(), 1, "{events:?}");
-    assert_eq!(events[0].kind, EventKind::Reverse);
+    only_event(&events, EventKind::Reverse);
     let (x, v) = reversal(1.5);
     let o = run.observe();
     ((o.pose[0] - x).abs(), (o.eta[0] - v).abs())

@@ -5,8 +5,8 @@
 //! `m v_dot = F - F_fr` (eq. 21 with one velocity, no bias).
 
 use chassis_sim::{
-    AngleKind, Angles, Config, Control, Controller, Drive, Event, FrictionLaw, Initial, Inputs,
-    Integrator, Plant, Robot, Stepper,
+    AngleKind, Angles, Config, Control, Controller, Drive, Event, EventKind, FrictionLaw, Initial,
+    Inputs, Integrator, Plant, Robot, Stepper,
 };
 
 /// One wheel and the body it carries.
@@ -112,6 +112,14 @@ pub fn open_loop<S: Inputs<f64, 1, 0>>(
     config: Config,
 ) -> Stepper<f64, Cart, S, 1, 1, 1, 0> {
     Stepper::new(cart(m, law), open(inputs), moving(v0), config)
+}
+
+/// The time of the one event in `events`, which must be `kind` on the
+/// wheel.
+pub fn only_event(events: &[Event], kind: EventKind) -> f64 {
+    assert_eq!(events.len(), 1, "{events:?}");
+    assert_eq!((events[0].kind, events[0].index), (kind, 0));
+    events[0].t
 }
 
 /// Advances `run` to `t`, collecting its events.
