@@ -342,42 +342,113 @@ pub(crate) fn run(
     breakpoints: &[f64],
     each: &mut dyn FnMut(&Sample),
 ) -> Result<Vec<Event>, SimError> {
-    let (sample_times, stops) = schedule(config, breakpoints);
     let mut sample = Sample::default();
     stepper.sample_into(&mut sample);
     each(&sample);
-    let mut next_sample = 1;
-    for &stop in &stops[1..] {
+    for (stop, output) in Schedule::new(config, breakpoints).skip(1) {
         stepper.advance_to(stop)?;
-        if next_sample < sample_times.len() && sample_times[next_sample] == stop {
+        if output {
             stepper.sample_into(&mut sample);
             each(&sample);
-            next_sample += 1;
         }
     }
     Ok(stepper.into_events())
 }
 
-/// Output times `0, dt, 2 dt, .. <= duration` plus the duration itself, and
-/// the stops: those with the breakpoints inside `(0, duration)`, sorted.
-fn schedule(config: &SimConfig, breakpoints: &[f64]) -> (Vec<f64>, Vec<f64>) {
-    let count = (config.duration / config.dt + 1e-9).floor() as usize;
-    let mut samples: Vec<f64> = (0..=count).map(|i| i as f64 * config.dt).collect();
-    let last = *samples.last().unwrap_or(&0.0);
-    if config.duration - last > 1e-9 * config.dt {
-        samples.push(config.duration);
-    } else if let Some(l) = samples.last_mut() {
-        *l = l.min(config.duration);
+/// A run's stops in time order, each with whether it is an output time: the
+/// output times `0, dt, 2 dt, .. <= duration` and the duration itself, and
+/// the breakpoints inside `(0, duration)` that fall on none of them. They
+/// are made as the run reaches them, so its memory does not grow with its
+/// duration.
+struct Schedule {
+    dt: f64,
+    duration: f64,
+    /// Output times `i dt` for `i <= count`.
+    count: usize,
+    /// Whether the duration is an output time of its own after them.
+    extra: bool,
+    /// The breakpoints kept, sorted.
+    breakpoints: Vec<f64>,
+    next_output: usize,
+    next_breakpoint: usize,
+}
+
+impl Schedule {
+    fn new(config: &SimConfig, breakpoints: &[f64]) -> Schedule {
+        let count = (config.duration / config.dt + 1e-9).floor() as usize;
+        let last = count as f64 * config.dt;
+        let mut schedule = Schedule {
+            dt: config.dt,
+            duration: config.duration,
+            count,
+            extra: config.duration - last > 1e-9 * config.dt,
+            breakpoints: Vec::new(),
+            next_output: 0,
+            next_breakpoint: 0,
+        };
+        // A breakpoint within `merge` of an output time or of a breakpoint
+        // kept before it is that stop already.
+        let merge = 1e-12 * config.dt.max(config.duration);
+        let outputs = schedule.outputs();
+        for &b in breakpoints {
+            if !(b > 0.0 && b < config.duration) {
+                continue;
+            }
+            let near = (b / config.dt).floor() as usize;
+            let on_output = [near.saturating_sub(1), near, near + 1, outputs - 1]
+                .iter()
+                .filter(|&&i| i < outputs)
+                .any(|&i| (schedule.output(i) - b).abs() <= merge);
+            let on_kept = schedule.breakpoints.iter().any(|&k| (k - b).abs() <= merge);
+            if !on_output && !on_kept {
+                schedule.breakpoints.push(b);
+            }
+        }
+        schedule.breakpoints.sort_by(f64::total_cmp);
+        schedule
     }
-    let mut stops = samples.clone();
-    let merge = 1e-12 * config.dt.max(config.duration);
-    for &b in breakpoints {
-        if b > 0.0 && b < config.duration && stops.iter().all(|&s| (s - b).abs() > merge) {
-            stops.push(b);
+
+    /// How many output times there are.
+    fn outputs(&self) -> usize {
+        self.count + 1 + usize::from(self.extra)
+    }
+
+    /// Output time `i`: `i dt`, the last of them no later than the
+    /// duration, or the duration itself.
+    fn output(&self, i: usize) -> f64 {
+        if i > self.count {
+            return self.duration;
+        }
+        let t = i as f64 * self.dt;
+        match i == self.count && !self.extra {
+            true => t.min(self.duration),
+            false => t,
         }
     }
-    stops.sort_by(f64::total_cmp);
-    (samples, stops)
+}
+
+impl Iterator for Schedule {
+    type Item = (f64, bool);
+
+    fn next(&mut self) -> Option<(f64, bool)> {
+        let output = (self.next_output < self.outputs()).then(|| self.output(self.next_output));
+        let breakpoint = self.breakpoints.get(self.next_breakpoint).copied();
+        match (output, breakpoint) {
+            (Some(t), Some(b)) if b.total_cmp(&t).is_lt() => {
+                self.next_breakpoint += 1;
+                Some((b, false))
+            }
+            (Some(t), _) => {
+                self.next_output += 1;
+                Some((t, true))
+            }
+            (None, Some(b)) => {
+                self.next_breakpoint += 1;
+                Some((b, false))
+            }
+            (None, None) => None,
+        }
+    }
 }
 
 #[cfg(test)]
@@ -386,6 +457,65 @@ mod tests {
     use crate::runtime::Runtime;
     use crate::sim::{Drive, InitialState};
     use std::collections::BTreeMap;
+
+    /// The schedule made as the run goes is the one of every output time and
+    /// breakpoint listed, merged and sorted (the list it replaced): random
+    /// durations, intervals and breakpoints, some on output times.
+    #[test]
+    fn the_schedule_is_the_sorted_list_of_stops() {
+        let listed = |config: &SimConfig, breakpoints: &[f64]| {
+            let count = (config.duration / config.dt + 1e-9).floor() as usize;
+            let mut samples: Vec<f64> = (0..=count).map(|i| i as f64 * config.dt).collect();
+            let last = *samples.last().unwrap();
+            if config.duration - last > 1e-9 * config.dt {
+                samples.push(config.duration);
+            } else if let Some(l) = samples.last_mut() {
+                *l = l.min(config.duration);
+            }
+            let mut stops: Vec<(f64, bool)> = samples.iter().map(|&t| (t, true)).collect();
+            let merge = 1e-12 * config.dt.max(config.duration);
+            for &b in breakpoints {
+                if b > 0.0
+                    && b < config.duration
+                    && stops.iter().all(|&(s, _)| (s - b).abs() > merge)
+                {
+                    stops.push((b, false));
+                }
+            }
+            stops.sort_by(|a, b| a.0.total_cmp(&b.0));
+            stops
+        };
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut uniform = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..500 {
+            let dt = [1e-3, 0.01, 0.1, 0.3][(uniform() * 4.0) as usize];
+            let duration = (uniform() * 3.0 * 1e3).round() / 1e3;
+            let config = SimConfig {
+                duration,
+                dt,
+                integrator: Integrator::Rk4 { step: dt },
+                locate_events: true,
+            };
+            let breakpoints: Vec<f64> = (0..(uniform() * 8.0) as usize)
+                .map(|_| match uniform() < 0.3 {
+                    true => (uniform() * duration / dt).floor() * dt,
+                    false => (uniform() * 1.2 - 0.1) * duration,
+                })
+                .collect();
+            let made: Vec<(f64, bool)> = Schedule::new(&config, &breakpoints).collect();
+            let expected = listed(&config, &breakpoints);
+            assert_eq!(made.len(), expected.len(), "{config:?} {breakpoints:?}");
+            for (m, e) in made.iter().zip(&expected) {
+                assert_eq!(m.0.to_bits(), e.0.to_bits(), "{config:?} {breakpoints:?}");
+                assert_eq!(m.1, e.1, "{config:?} {breakpoints:?}");
+            }
+        }
+    }
 
     /// Padding is inert: the paper's robot, and the same with a castor (an
     /// angle state), run in closed loop from rest through the PI loop's
