@@ -1,6 +1,8 @@
 //! The `chassis` binary against its contract (`../shared/spec/cli.md`):
 //! names, fields, columns, exit codes, and nothing on stdout on an error.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -1165,30 +1167,6 @@ fn a_forward_speed_where_it_does_not_determine_the_motion_is_an_error() {
     assert!(!out.exists(), "no output file on an error");
 }
 
-/// The Python that has PyArrow (`.ci/run` sets `CHASSIS_PYTHON`), or `None`
-/// outside CI when there is none (the caller then skips, saying so).
-fn pyarrow_python() -> Option<String> {
-    let python = std::env::var("CHASSIS_PYTHON").unwrap_or_else(|_| {
-        root()
-            .join("target/pyvenv/bin/python")
-            .display()
-            .to_string()
-    });
-    let has_pyarrow = Command::new(&python)
-        .args(["-c", "import pyarrow"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !has_pyarrow {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI needs `{python}` with pyarrow (set CHASSIS_PYTHON; .ci/run installs it)"
-        );
-        eprintln!("SKIPPED: no pyarrow at `{python}`; set CHASSIS_PYTHON to a Python that has it");
-        return None;
-    }
-    Some(python)
-}
-
 /// `--out FILE.parquet` (issue 28) holds the CSV's columns value for value,
 /// read back by PyArrow: float64 (bit for bit the CSV's shortest
 /// round-trip numbers), `stuck_*` as bool, each unit in its field's
@@ -1196,7 +1174,7 @@ fn pyarrow_python() -> Option<String> {
 /// steered closed loop, longer than one row group.
 #[test]
 fn simulate_writes_parquet_equal_to_its_csv() {
-    let Some(python) = pyarrow_python() else {
+    let Some(python) = common::pyarrow_python(&root()) else {
         return;
     };
     let dir = scratch("parquet");

@@ -4,6 +4,8 @@
 //! to the never-stopped one, PyArrow reads what `dataset.json` states, and
 //! bad input is an error that writes nothing that looks complete.
 
+mod common;
+
 use arrow_array::cast::AsArray;
 use arrow_array::types::{Float64Type, UInt64Type};
 use arrow_array::{Array, RecordBatch};
@@ -645,24 +647,9 @@ fn a_killed_run_resumes_to_the_never_stopped_one() {
 /// where a missing PyArrow is a failure.
 #[test]
 fn pyarrow_reads_the_columns_dataset_json_states() {
-    let python = std::env::var("CHASSIS_PYTHON").unwrap_or_else(|_| {
-        root()
-            .join("target/pyvenv/bin/python")
-            .display()
-            .to_string()
-    });
-    let has_pyarrow = Command::new(&python)
-        .args(["-c", "import pyarrow"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !has_pyarrow {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI needs `{python}` with pyarrow (set CHASSIS_PYTHON; .ci/run installs it)"
-        );
-        eprintln!("SKIPPED: no pyarrow at `{python}`; set CHASSIS_PYTHON to a Python that has it");
+    let Some(python) = common::pyarrow_python(&root()) else {
         return;
-    }
+    };
     let dir = scratch("pyarrow");
     let spec = spec(&dir, "spec.toml", "paper_diff_drive", PAPER);
     let out = dir.join("out");
