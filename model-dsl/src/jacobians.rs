@@ -52,11 +52,11 @@ use crate::derive::{rotation, Derivation};
 use crate::dynamics::{self, Dynamics};
 use crate::expr::{Expr, ExprKind};
 use crate::model::{LoopKind, Model};
-use crate::sym::build::{add, mul};
-use crate::sym::diff::{jacobian, sgn};
+use crate::sym::build::{add, mul, sub};
+use crate::sym::diff::{derivative, jacobian, sgn};
 use crate::sym::normal::canonical;
 use crate::sym::{polish_all, SymMatrix};
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 
 /// A right-hand side `x_dot = f(x, u)` with its Jacobians `A = df/dx`,
 /// `B = df/du`, row-major: `A[i][j] = d x_dot_i / d x_j`.
@@ -215,21 +215,51 @@ impl Stage {
 /// The dynamics of a robot in the slipping mode, open and closed loop.
 #[derive(Clone, Debug)]
 pub struct SlippingMode {
-    /// State `[x, y, phi, eta]`, inputs the traction forces `F_<wheel>`.
+    /// State `[x, y, phi, eta, beta_s]` (`beta_s` the independent steering
+    /// angles, none without steered wheels), inputs the traction forces
+    /// `F_<wheel>` and then the steering rates `beta_s_dot`.
     pub open_loop: Linearisation,
     /// With the model's controller and no wheel saturated: state `[x, y,
-    /// phi, eta, int_<c>]`, inputs the setpoints `<c>_w` (`c` a channel:
-    /// a mobility velocity for `loop = body`, a rim speed `v_<wheel>` for
-    /// `loop = wheels`). `None` without a controller, or where its gains or
-    /// allocation do not fit the robot (the simulator refuses that loop too).
+    /// phi, eta, beta_s, int_<c>]`, inputs the setpoints `<c>_w` and then the
+    /// steering rates (`c` a channel: a mobility velocity for `loop = body`,
+    /// a rim speed `v_<wheel>` for `loop = wheels`). `None` without a
+    /// controller, or where its gains or allocation do not fit the robot (the
+    /// simulator refuses that loop too).
     pub closed_loop: Option<ClosedLoop>,
     /// The actuated wheels, in the order of the forces.
     pub wheels: Vec<String>,
-    /// Each actuated wheel's rim speed `force_map^T eta`, in the eta symbols.
+    /// Each actuated wheel's rim speed `force_map^T eta`, in the eta symbols
+    /// (and the steering angles).
     pub rim_speeds: Vec<Expr>,
     /// Whether the model has friction. Without it the formulas hold at every
     /// point; with it the mode needs every rim speed non-zero.
     pub friction: bool,
+    /// The independent steering angles `beta_s`, the last entries of the
+    /// open loop's state.
+    pub steering: Vec<String>,
+    /// The coordinated steered wheels, whose angles follow from `beta_s`.
+    pub coordinated: Vec<Coordinated>,
+    /// One mobility velocity: `s(beta)`, with `s eta_1` the forward speed of
+    /// the reference point.
+    pub forward_speed: Option<Expr>,
+}
+
+/// A coordinated steered wheel: its angle is the root of its condition
+/// `g(beta_s, beta_k) = 0` nearest where its search starts, as in the
+/// simulator, and it moves with `beta_s` by the implicit function theorem.
+#[derive(Clone, Debug)]
+pub struct Coordinated {
+    /// Its angle `beta_k`, a symbol of the Jacobians' entries.
+    pub angle: String,
+    /// `g`, and `dg/dbeta_k`.
+    pub condition: Expr,
+    pub slope: Expr,
+    /// Where the search for its root starts: its plane parallel to the first
+    /// independent steered wheel's.
+    pub start: Expr,
+    /// `dbeta_k/dbeta_s = -(dg/dbeta_s) / (dg/dbeta_k)`, one per independent
+    /// angle.
+    pub by_steering: Vec<Expr>,
 }
 
 /// The closed loop's linearisation and what its mode needs.
@@ -241,6 +271,10 @@ pub struct ClosedLoop {
     pub commands: Vec<Expr>,
     pub force_limit: Expr,
 }
+
+/// Newton iterations on a coordination condition, as many as the
+/// simulator's.
+const COORDINATION_ITERATIONS: usize = 32;
 
 impl SlippingMode {
     /// The first actuated wheel whose rim speed is 0 where `env` gives the
@@ -261,35 +295,144 @@ impl SlippingMode {
         }
         Ok(None)
     }
+
+    /// Puts every coordinated wheel's angle into `values` (which give the
+    /// parameters and `beta_s`): the root of its condition nearest
+    /// `values`' own angle for the wheels in `given`, nearest its
+    /// [`Coordinated::start`] for the others, by Newton's method as the
+    /// simulator finds it. An error naming the wheel where the condition has
+    /// no root there (or its slope `dg/dbeta_k` vanishes, so that the wheel
+    /// does not follow `beta_s`).
+    pub fn coordinate(
+        &self,
+        values: &mut BTreeMap<String, f64>,
+        given: &dyn Fn(&str) -> bool,
+    ) -> Result<(), String> {
+        for c in &self.coordinated {
+            let cannot = |e: crate::expr::EvalError| {
+                format!("cannot evaluate the coordination of `{}`: {e}", c.angle)
+            };
+            let start = match values.get(&c.angle) {
+                Some(&v) if given(&c.angle) => v,
+                _ => c.start.eval_map(values).map_err(cannot)?,
+            };
+            let mut beta = start;
+            let mut converged = false;
+            for _ in 0..COORDINATION_ITERATIONS {
+                values.insert(c.angle.clone(), beta);
+                let g = c.condition.eval_map(values).map_err(cannot)?;
+                let step = g / c.slope.eval_map(values).map_err(cannot)?;
+                if !step.is_finite() {
+                    break;
+                }
+                beta -= step;
+                if step.abs() <= 4.0 * f64::EPSILON * (1.0 + beta.abs()) {
+                    converged = true;
+                    break;
+                }
+            }
+            if !converged {
+                let wheel = c.angle.strip_prefix("beta_").unwrap_or(&c.angle);
+                let steering = self
+                    .steering
+                    .iter()
+                    .map(|b| format!("{b} = {}", values.get(b).copied().unwrap_or(f64::NAN)))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                return Err(format!(
+                    "coordinated wheel `{wheel}` has no root of its coordination condition                      `{} = 0` near {} = {start} rad at {steering}: Newton's method does not                      converge, so the wheel's angle does not follow the steering there",
+                    c.condition, c.angle
+                ));
+            }
+            values.insert(c.angle.clone(), beta);
+        }
+        Ok(())
+    }
+
+    /// The point of a steady turn at the forward speed `speed` (m/s) of the
+    /// reference point, for a robot with one mobility velocity: `values`
+    /// (parameters, pose, `beta_s`) with the coordinated angles
+    /// ([`SlippingMode::coordinate`], from their starts), `eta_1 = speed /
+    /// s(beta)` and every steering rate 0. An error where the forward speed
+    /// does not determine the motion (`s(beta) = 0`: Sigma's `x_dot_L` row
+    /// vanishes, as for a car whose front wheel's axle passes through the
+    /// rear axle's midpoint), naming the wheel and its angle.
+    pub fn turn_point(
+        &self,
+        values: &BTreeMap<String, f64>,
+        speed: f64,
+    ) -> Result<BTreeMap<String, f64>, String> {
+        let (Some(s), [eta]) = (&self.forward_speed, &self.open_loop.state[3..4]) else {
+            return Err(format!(
+                "a forward speed needs a robot with one mobility velocity; this one has {}",
+                self.open_loop.state.len() - 3 - self.steering.len()
+            ));
+        };
+        let mut point = values.clone();
+        self.coordinate(&mut point, &|_| false)?;
+        let s_value = s
+            .eval_map(&point)
+            .map_err(|e| format!("cannot evaluate the forward speed: {e}"))?;
+        // `s` is a sum of products of lengths and unit trigonometry: below
+        // rounding of the robot's size it is 0.
+        let size = self
+            .rim_speeds
+            .iter()
+            .chain([s])
+            .filter_map(|e| derivative(e, eta).eval_map(&point).ok())
+            .fold(0.0_f64, |m, v| m.max(v.abs()));
+        if s_value.abs() <= 1e-12 * size.max(f64::MIN_POSITIVE) {
+            let at = self
+                .steering
+                .iter()
+                .map(|b| {
+                    let wheel = b.strip_prefix("beta_").unwrap_or(b);
+                    format!("steered wheel `{wheel}` at beta = {} rad", point[b])
+                })
+                .collect::<Vec<_>>()
+                .join(", ");
+            return Err(format!(
+                "{at}: the forward speed does not determine the motion there (Sigma's x_dot_L \
+                 row is 0, the robot turns about its reference point); give the mobility \
+                 velocity `{eta}` instead"
+            ));
+        }
+        point.insert(eta.clone(), speed / s_value);
+        for b in &self.steering {
+            point.insert(format!("{b}_dot"), 0.0);
+        }
+        Ok(point)
+    }
 }
 
 /// The slipping-mode dynamics of `model` (`conventions.md`, linearisation),
-/// or `None` when it has no dynamics (no `body` block, a steered wheel, an
-/// actuated castor).
+/// or `None` when it has no dynamics (no `body` block, an actuated castor).
+///
+/// A steered robot's state ends with its independent steering angles
+/// `beta_s`, whose rates are inputs (steering is kinematic, conventions.md
+/// "Dynamics of steered and castor robots"); a coordinated wheel's angle
+/// stays a symbol of the entries, and every derivative by `beta_s` takes
+/// its motion in, `d/dbeta_s + dbeta_k/dbeta_s d/dbeta_k` with
+/// `dbeta_k/dbeta_s` from its condition (implicit function theorem). A
+/// castor's angle enters neither `Sigma` nor an actuated wheel's rolling
+/// direction, so it is no state of the dynamics.
 pub fn slipping_mode(model: &Model, derivation: &Derivation) -> syn::Result<Option<SlippingMode>> {
-    let steered = model
-        .wheels
-        .iter()
-        .any(|w| matches!(w.kind, crate::model::WheelKind::Steered));
-    if model.body.is_none() || steered || dynamics::check_supported(model).is_err() {
+    if model.body.is_none() || dynamics::check_supported(model).is_err() {
         return Ok(None);
     }
-    let wheels: Vec<String> = model.actuated_wheels().map(|w| w.name.clone()).collect();
-    let d = dynamics::derive_dynamics(
-        model,
-        &derivation.sigma.matrix,
-        &derivation.sigma.cols,
-        &derivation.rolling_rows.matrix,
-        &wheels,
-    )?;
+    let d = dynamics::dynamics_of(model, derivation)?;
+    let wheels = d.wheels.clone();
     let forces: Vec<String> = wheels
         .iter()
         .map(|w| dynamics::net_force_symbol(w))
         .collect();
+    let steering = Steering::of(&d);
     let mut state: Vec<String> = ["x", "y", "phi"].map(String::from).to_vec();
     state.extend(d.eta.iter().cloned());
+    state.extend(steering.angles.iter().cloned());
     check_names(model, &state, "state")?;
     check_names(model, &forces, "force input")?;
+    check_names(model, &steering.rates, "steering rate")?;
     let eta: Vec<Expr> = d.eta.iter().map(Expr::sym).collect();
     let rim_speeds: Vec<Expr> = d
         .force_map
@@ -299,24 +442,116 @@ pub fn slipping_mode(model: &Model, derivation: &Derivation) -> syn::Result<Opti
         .iter()
         .map(canonical)
         .collect();
-    let friction = friction_forces(model, &d, &rim_speeds);
+    let friction = Friction::of(model, &d);
     let pose_rates = pose_rates(&d, &eta);
     let traction: Vec<Expr> = forces.iter().map(Expr::sym).collect();
+    let mut inputs = forces.clone();
+    inputs.extend(steering.rates.iter().cloned());
     let open_loop = linearise(
-        state.clone(),
-        forces.clone(),
+        (state.clone(), inputs),
         &pose_rates,
-        &accelerations(&d, &forces, &traction, &friction),
-        &[],
+        &Velocity {
+            d: &d,
+            traction: &traction,
+            friction: &friction,
+            rim_speeds: &rim_speeds,
+        },
+        &steering.rate_symbols(),
+        &steering,
     );
-    let closed_loop = closed_loop(model, &d, &state, &rim_speeds, &pose_rates, &friction)?;
+    let closed_loop = closed_loop(
+        model,
+        &d,
+        &state,
+        &rim_speeds,
+        &pose_rates,
+        &friction,
+        &steering,
+    )?;
     Ok(Some(SlippingMode {
         open_loop,
         closed_loop,
         wheels,
         rim_speeds,
         friction: model.friction.is_some(),
+        steering: steering.angles.clone(),
+        coordinated: steering.coordinated,
+        forward_speed: d.forward_speed.map(|(s, _)| s),
     }))
+}
+
+/// The steering of a robot's dynamics: the independent angles, their rates
+/// (inputs) and the coordinated wheels that follow them.
+struct Steering {
+    angles: Vec<String>,
+    rates: Vec<String>,
+    coordinated: Vec<Coordinated>,
+}
+
+impl Steering {
+    fn of(d: &Dynamics) -> Steering {
+        let mut steering = Steering {
+            angles: Vec::new(),
+            rates: Vec::new(),
+            coordinated: Vec::new(),
+        };
+        for (i, kind) in d.angle_kinds.iter().enumerate() {
+            if *kind == dynamics::AngleKind::Steered {
+                steering.angles.push(d.angles[i].clone());
+                steering.rates.push(d.angle_rate_names[i].clone());
+            }
+        }
+        for (i, kind) in d.angle_kinds.iter().enumerate() {
+            if *kind == dynamics::AngleKind::Coordinated {
+                // The coordinated rate is linear in the steering rates, its
+                // coefficients the implicit function theorem's.
+                let by_steering = steering
+                    .rates
+                    .iter()
+                    .map(|zeta| canonical(&derivative(&d.angle_rates[i], zeta)))
+                    .collect();
+                let (condition, slope) = d.coordination[i].clone();
+                steering.coordinated.push(Coordinated {
+                    angle: d.angles[i].clone(),
+                    condition,
+                    slope,
+                    start: d.coordination_start[i].clone(),
+                    by_steering,
+                });
+            }
+        }
+        steering
+    }
+
+    /// `beta_s_dot`: the steering angles' rates are their inputs.
+    fn rate_symbols(&self) -> Vec<Expr> {
+        self.rates.iter().map(Expr::sym).collect()
+    }
+
+    /// `d outputs_i / d vars_j`, total: a derivative by an independent
+    /// steering angle adds the coordinated angles' motion with it. Without
+    /// coordinated wheels this is [`jacobian`].
+    fn jacobian(&self, outputs: &[Expr], vars: &[String]) -> SymMatrix {
+        if self.coordinated.is_empty() {
+            return jacobian(outputs, vars);
+        }
+        let entries: Vec<Expr> = outputs
+            .iter()
+            .flat_map(|e| {
+                vars.iter().map(move |v| {
+                    let own = derivative(e, v);
+                    let total = match self.angles.iter().position(|b| b == v) {
+                        None => own,
+                        Some(s) => self.coordinated.iter().fold(own, |acc, c| {
+                            add(&acc, &mul(&derivative(e, &c.angle), &c.by_steering[s]))
+                        }),
+                    };
+                    canonical(&total)
+                })
+            })
+            .collect();
+        SymMatrix::new(outputs.len(), vars.len(), entries).polished()
+    }
 }
 
 /// `[x_dot, y_dot, phi_dot] = R(phi) Sigma eta`.
@@ -329,54 +564,173 @@ fn pose_rates(d: &Dynamics, eta: &[Expr]) -> Vec<Expr> {
         .collect()
 }
 
-/// Each actuated wheel's friction while it slips, eq. (28) with the sign:
-/// `sgn(v) (F_k + (F_s - F_k) exp(-c_s |v|)) + mu_v v`, with `F_k = mu_k
-/// F_N`, `F_s = mu_s F_N`; zero without a `friction` block.
-fn friction_forces(model: &Model, d: &Dynamics, rim_speeds: &[Expr]) -> Vec<Expr> {
-    let Some(fr) = &model.friction else {
-        return vec![Expr::zero(); rim_speeds.len()];
-    };
-    rim_speeds
-        .iter()
-        .zip(&d.normal_loads)
-        .map(|(v, load)| {
-            let f_k = fr.mu_k.clone() * load.clone();
-            let f_s = fr.mu_s.clone() * load.clone();
-            let stribeck = (-(fr.c_s.clone() * v.abs())).exp();
-            sgn(v) * (f_k.clone() + (f_s - f_k) * stribeck) + fr.mu_v.clone() * v.clone()
-        })
-        .collect()
+/// Each actuated wheel's friction while it slips, eq. (28) with the sign,
+/// as a law of a symbol of its own rim speed `v[<wheel>]` (brackets keep it
+/// apart from every name a model can declare): `sgn(v) (F_k + (F_s - F_k)
+/// exp(-c_s |v|)) + mu_v v`, with `F_k = mu_k F_N`, `F_s = mu_s F_N`; zero
+/// without a `friction` block.
+struct Friction {
+    speeds: Vec<String>,
+    laws: Vec<Expr>,
+}
+
+impl Friction {
+    fn of(model: &Model, d: &Dynamics) -> Friction {
+        let speeds: Vec<String> = d.wheels.iter().map(|w| format!("v[{w}]")).collect();
+        let laws = match &model.friction {
+            None => vec![Expr::zero(); speeds.len()],
+            Some(fr) => speeds
+                .iter()
+                .zip(&d.normal_loads)
+                .map(|(v, load)| {
+                    let v = Expr::sym(v);
+                    let f_k = fr.mu_k.clone() * load.clone();
+                    let f_s = fr.mu_s.clone() * load.clone();
+                    let stribeck = (-(fr.c_s.clone() * v.abs())).exp();
+                    sgn(&v) * (f_k.clone() + (f_s - f_k) * stribeck) + fr.mu_v.clone() * v
+                })
+                .collect(),
+        };
+        Friction { speeds, laws }
+    }
+
+    /// `exprs` with each rim speed symbol replaced by the wheel's rim speed.
+    fn at(&self, exprs: &[Expr], rim_speeds: &[Expr]) -> Vec<Expr> {
+        let map: HashMap<&str, Expr> = self
+            .speeds
+            .iter()
+            .map(String::as_str)
+            .zip(rim_speeds.iter().cloned())
+            .collect();
+        let mut at = Substitution::new(&map);
+        exprs.iter().map(|e| at.apply(e)).collect()
+    }
+
+    /// Each law's slope `dF_fr/dv` on its smooth branch.
+    fn slopes(&self) -> Vec<Expr> {
+        self.laws
+            .iter()
+            .zip(&self.speeds)
+            .map(|(f, v)| canonical(&derivative(f, v)))
+            .collect()
+    }
 }
 
 /// `eta_dot` with each wheel's net force `traction - friction` in place of
-/// the net force symbol `forces[i]` of [`Dynamics::acceleration`].
-fn accelerations(
-    d: &Dynamics,
-    forces: &[String],
-    traction: &[Expr],
-    friction: &[Expr],
-) -> Vec<Expr> {
-    let net: HashMap<&str, Expr> = forces
-        .iter()
-        .map(String::as_str)
-        .zip(traction.iter().zip(friction).map(|(t, f)| t - f))
-        .collect();
-    let mut at = Substitution::new(&net);
-    d.acceleration.iter().map(|e| at.apply(e)).collect()
+/// the net force symbol of [`Dynamics::acceleration`], friction at the rim
+/// speeds: what the linearisation's velocity rows differentiate.
+struct Velocity<'a> {
+    d: &'a Dynamics,
+    traction: &'a [Expr],
+    friction: &'a Friction,
+    rim_speeds: &'a [Expr],
 }
 
-/// The [`Linearisation`] of the rates `pose ++ velocity ++ extra`.
+impl Velocity<'_> {
+    /// Each net force symbol `F_<wheel>` of [`Dynamics::acceleration`] and
+    /// its value, `traction - friction(rim speed)`.
+    fn net(&self) -> Vec<(String, Expr)> {
+        let friction = self.friction.at(&self.friction.laws, self.rim_speeds);
+        self.d
+            .wheels
+            .iter()
+            .zip(self.traction.iter().zip(&friction))
+            .map(|(w, (t, f))| (dynamics::net_force_symbol(w), t - f))
+            .collect()
+    }
+
+    /// `exprs` with each net force symbol replaced by `value(symbol, its
+    /// value)`.
+    fn at_net(&self, exprs: &[Expr], value: impl Fn(&str, Expr) -> Expr) -> Vec<Expr> {
+        let net = self.net();
+        let map: HashMap<&str, Expr> = net
+            .iter()
+            .map(|(name, v)| (name.as_str(), value(name, v.clone())))
+            .collect();
+        let mut at = Substitution::new(&map);
+        exprs.iter().map(|e| at.apply(e)).collect()
+    }
+
+    fn rates(&self) -> Vec<Expr> {
+        self.at_net(&self.d.acceleration, |_, v| v)
+    }
+
+    /// `d eta_dot / d vars` by the chain rule through the net forces `F_i'`,
+    /// each factor simplified on its own: `d acc/dz + sum_i d acc/dF_i'
+    /// (dT_i/dz - F_fr,i'(v_i) dv_i/dz)`, the derivatives by the steering
+    /// angles total. A steered robot's entries, simplified whole, would
+    /// expand into polynomials of high degree in the angles' sines and
+    /// cosines.
+    fn jacobian(&self, vars: &[String], steering: &Steering) -> Vec<Vec<Expr>> {
+        // The net forces under names of their own: an open loop's inputs
+        // `F_<wheel>` are the traction forces.
+        let held = |name: &str| format!("{name}[net]");
+        let acc = self.at_net(&self.d.acceleration, |name, _| Expr::sym(held(name)));
+        let names: Vec<String> = self.net().iter().map(|(n, _)| held(n)).collect();
+        let values: HashMap<String, Expr> =
+            self.net().into_iter().map(|(n, v)| (held(&n), v)).collect();
+        let map: HashMap<&str, Expr> = values
+            .iter()
+            .map(|(n, v)| (n.as_str(), v.clone()))
+            .collect();
+        let mut at = Substitution::new(&map);
+        let own = at.matrix(&steering.jacobian(&acc, vars));
+        let by_net = jacobian(&acc, &names);
+        let traction = steering.jacobian(self.traction, vars);
+        let rims = steering.jacobian(self.rim_speeds, vars);
+        let slopes = self.friction.at(&self.friction.slopes(), self.rim_speeds);
+        (0..acc.len())
+            .map(|r| {
+                (0..vars.len())
+                    .map(|j| {
+                        (0..slopes.len()).fold(own.get(r, j).clone(), |sum, i| {
+                            let moved = sub(traction.get(i, j), &mul(&slopes[i], rims.get(i, j)));
+                            add(&sum, &mul(by_net.get(r, i), &moved))
+                        })
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+/// The [`Linearisation`] of the rates `pose ++ velocity ++ extra` in
+/// `(state, inputs)`, derivatives by the steering angles total. A robot
+/// without steering has its entries simplified whole; a steered one's
+/// velocity rows are composed by [`Velocity::jacobian`].
 fn linearise(
-    state: Vec<String>,
-    inputs: Vec<String>,
+    (state, inputs): (Vec<String>, Vec<String>),
     pose: &[Expr],
-    velocity: &[Expr],
+    velocity: &Velocity,
     extra: &[Expr],
+    steering: &Steering,
 ) -> Linearisation {
-    let rates: Vec<Expr> = pose.iter().chain(velocity).chain(extra).cloned().collect();
+    let accelerations = velocity.rates();
+    let rates: Vec<Expr> = pose
+        .iter()
+        .chain(&accelerations)
+        .chain(extra)
+        .cloned()
+        .collect();
+    let derivatives = |vars: &[String]| {
+        if steering.angles.is_empty() {
+            return jacobian(&rates, vars);
+        }
+        let rows = velocity.jacobian(vars, steering);
+        let pose = steering.jacobian(pose, vars);
+        let extra = steering.jacobian(extra, vars);
+        let entries = pose
+            .entries()
+            .iter()
+            .cloned()
+            .chain(rows.into_iter().flatten())
+            .chain(extra.entries().iter().cloned())
+            .collect();
+        SymMatrix::new(rates.len(), vars.len(), entries)
+    };
     Linearisation {
-        a: jacobian(&rates, &state),
-        b: jacobian(&rates, &inputs),
+        a: derivatives(&state),
+        b: derivatives(&inputs),
         state,
         inputs,
         rates,
@@ -393,7 +747,8 @@ fn closed_loop(
     open_state: &[String],
     rim_speeds: &[Expr],
     pose_rates: &[Expr],
-    friction: &[Expr],
+    friction: &Friction,
+    steering: &Steering,
 ) -> syn::Result<Option<ClosedLoop>> {
     let Some(c) = &model.controller else {
         return Ok(None);
@@ -437,19 +792,23 @@ fn closed_loop(
         .iter()
         .map(canonical)
         .collect();
-    let forces: Vec<String> = d
-        .wheels
-        .iter()
-        .map(|w| dynamics::net_force_symbol(w))
-        .collect();
     let mut state = open_state.to_vec();
     state.extend(integrals);
+    let mut inputs = setpoints;
+    inputs.extend(steering.rates.iter().cloned());
+    let mut extra = steering.rate_symbols();
+    extra.extend(errors);
     let linearisation = linearise(
-        state,
-        setpoints,
+        (state, inputs),
         pose_rates,
-        &accelerations(d, &forces, &commands, friction),
-        &errors,
+        &Velocity {
+            d,
+            traction: &commands,
+            friction,
+            rim_speeds,
+        },
+        &extra,
+        steering,
     );
     Ok(Some(ClosedLoop {
         linearisation,

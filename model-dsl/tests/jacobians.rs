@@ -114,21 +114,25 @@ fn every_shipped_model_linearises() {
         assert_eq!(rk4.q_next.len(), n);
         assert_eq!((rk4.f.nrows(), rk4.g.ncols()), (n, k.inputs.len()));
         let mode = slipping_mode(&model, &d).unwrap();
-        // A steered robot's slipping mode would need its steering angles in
-        // the state: its dynamics have no linearisation (yet).
-        let steered = model
-            .wheels
-            .iter()
-            .any(|w| matches!(w.kind, model_dsl::model::WheelKind::Steered));
-        let simulated = model.body.is_some() && check_supported(&model).is_ok() && !steered;
+        let simulated = model.body.is_some() && check_supported(&model).is_ok();
         assert_eq!(mode.is_some(), simulated, "{stem}");
         if let Some(mode) = mode {
-            let nx = 3 + d.sigma.cols.len();
+            // The independent steering angles close the state, their rates
+            // the inputs.
+            let nx = 3 + d.sigma.cols.len() + d.independent_steering.len();
             assert_eq!(
                 (mode.open_loop.a.nrows(), mode.open_loop.a.ncols()),
-                (nx, nx)
+                (nx, nx),
+                "{stem}"
             );
-            assert_eq!(mode.open_loop.b.ncols(), mode.wheels.len());
+            assert_eq!(
+                mode.open_loop.state[nx - mode.steering.len()..],
+                d.independent_steering
+            );
+            assert_eq!(
+                mode.open_loop.b.ncols(),
+                mode.wheels.len() + d.independent_steering.len()
+            );
         }
         eprintln!("{stem}: {:?}", started.elapsed());
     }
