@@ -10,7 +10,10 @@
 //! - for a robot with dynamics, `dynamics_jacobians(p, pose, eta, forces)`,
 //!   the slipping mode's `A = dx_dot/dx`, `B = dx_dot/dF` for the state
 //!   `[x, y, phi, eta]`, and with a controller `closed_loop_jacobians`; both
-//!   `None` where the mode does not hold.
+//!   `None` where the mode does not hold. A steered robot's take its angle
+//!   states and steering rates too, `dynamics_jacobians(p, pose, eta,
+//!   angles, forces, steering)`, for the state `[x, y, phi, eta, beta_s]`
+//!   and the inputs `[F, beta_s_dot]`.
 
 use crate::emit::{lower, OpCounts};
 use crate::function::Arg;
@@ -105,10 +108,31 @@ pub fn generate(
             Vec::new()
         };
         let open = &mode.open_loop;
-        let k = open.state.len() - 3;
+        let ns = mode.steering.len();
+        let k = open.state.len() - 3 - ns;
+        let na = mode.wheels.len();
         let pose = || Arg::array("pose", quote!(3), &open.state[..3], target);
         let k_lit = lit(k);
-        let eta = || Arg::array("eta", quote!(#k_lit), &open.state[3..], target);
+        let eta = || Arg::array("eta", quote!(#k_lit), &open.state[3..3 + k], target);
+        // A steered robot's functions read every angle state, as its step's
+        // state holds them, and the steering rates.
+        let angle_names: Vec<String> = model
+            .wheels
+            .iter()
+            .filter(|w| w.kind.has_beta_state())
+            .map(|w| w.beta_state())
+            .collect();
+        let nb_lit = lit(angle_names.len());
+        let ns_lit = lit(ns);
+        let angles = || Arg::array("angles", quote!(#nb_lit), &angle_names, target);
+        let steering = |l: &Linearisation| {
+            Arg::array(
+                "steering",
+                quote!(#ns_lit),
+                &l.inputs[l.inputs.len() - ns..],
+                target,
+            )
+        };
         let square = |l: &Linearisation| {
             let (n, m) = (lit(l.state.len()), lit(l.inputs.len()));
             (
@@ -117,52 +141,86 @@ pub fn generate(
             )
         };
         let (a, b) = square(open);
-        out.function(Function {
-            name: "dynamics_jacobians",
-            doc: " `Some((A, B))` of the dynamics in the slipping mode (every actuated wheel \
+        let forces = Arg::array("forces", quote!(NA), &open.inputs[..na], target);
+        let (doc, args, alias_doc) = if ns == 0 {
+            (
+                " `Some((A, B))` of the dynamics in the slipping mode (every actuated wheel \
                   slips in the direction of its rim speed): state `x = [x, y, phi, eta]`, input \
                   the traction forces `F` (N), `A = dx_dot/dx`, `B = dx_dot/dF`, row-major, with \
                   the smooth branch of the friction law (eq. 28 with the sign). `None` where an \
                   actuated wheel's rim speed is exactly 0 (with friction): its slipping \
                   direction, and so the mode, is undefined there.",
-            args: vec![
-                pose(),
-                eta(),
-                Arg::array("forces", quote!(NA), &open.inputs, target),
-            ],
-            outputs: vec![a, b],
-            guard: Guard::Stopped(rims.clone()),
-            alias: Some((
-                "DynamicsJacobians",
+                vec![pose(), eta(), forces],
                 " `(A, B)` of `dynamics_jacobians`: `A` is `(3 + K) x (3 + K)`, `B` is \
                  `(3 + K) x NA`, row-major.",
-            )),
+            )
+        } else {
+            (
+                " `Some((A, B))` of the dynamics in the slipping mode (every actuated wheel \
+                  slips in the direction of its rim speed) of the steered robot: state `x = [x, \
+                  y, phi, eta, beta_s]` (`beta_s` the independent steering angles, rad), input \
+                  `[F, beta_s_dot]` (the traction forces in N, then the steering rates in rad/s), \
+                  `A = dx_dot/dx`, `B = dx_dot/du`, row-major, with the smooth branch of the \
+                  friction law (eq. 28 with the sign); a coordinated wheel's angle moves with \
+                  `beta_s` as its condition makes it (implicit function theorem). `angles` are \
+                  every angle state, as the step's state holds them: the coordinated ones on \
+                  their conditions. `None` where an actuated wheel's rim speed is exactly 0 \
+                  (with friction): its slipping direction, and so the mode, is undefined there.",
+                vec![pose(), eta(), angles(), forces, steering(open)],
+                " `(A, B)` of `dynamics_jacobians`: `A` is `(3 + K + NS) x (3 + K + NS)`, `B` \
+                 is `(3 + K + NS) x (NA + NS)`, row-major.",
+            )
+        };
+        out.function(Function {
+            name: "dynamics_jacobians",
+            doc,
+            args,
+            outputs: vec![a, b],
+            guard: Guard::Stopped(rims.clone()),
+            alias: Some(("DynamicsJacobians", alias_doc)),
         })?;
         if let Some(closed) = &mode.closed_loop {
             let l = &closed.linearisation;
-            let nc = lit(l.inputs.len());
+            let nc = l.inputs.len() - ns;
+            let nc_lit = lit(nc);
             let (a, b) = square(l);
             let abs: Vec<Expr> = closed.commands.iter().map(Expr::abs).collect();
-            out.function(Function {
-                name: "closed_loop_jacobians",
-                doc: " `Some((A, B))` of the closed loop with the internal PI controller, no \
+            let integrals =
+                Arg::array("integrals", quote!(#nc_lit), &l.state[3 + k + ns..], target);
+            let setpoint = Arg::array("setpoint", quote!(#nc_lit), &l.inputs[..nc], target);
+            let (doc, args, alias_doc) = if ns == 0 {
+                (
+                    " `Some((A, B))` of the closed loop with the internal PI controller, no \
                       wheel saturated and every actuated wheel slipping: state `[x, y, phi, eta, \
                       integrals]` (the integrals of the channels' errors), input the setpoint, \
                       `A = dx_dot/dx`, `B = dx_dot/dw`, row-major. `None` where a wheel's command \
                       reaches the force limit or (with friction) a rim speed is exactly 0.",
-                args: vec![
-                    pose(),
-                    eta(),
-                    Arg::array("integrals", quote!(#nc), &l.state[3 + k..], target),
-                    Arg::array("setpoint", quote!(#nc), &l.inputs, target),
-                ],
-                outputs: vec![a, b],
-                guard: Guard::StoppedOrSaturated(rims, abs, closed.force_limit.clone()),
-                alias: Some((
-                    "ClosedLoopJacobians",
+                    vec![pose(), eta(), integrals, setpoint],
                     " `(A, B)` of `closed_loop_jacobians`: `A` is `(3 + K + NC) x (3 + K + NC)`, \
                      `B` is `(3 + K + NC) x NC`, row-major.",
-                )),
+                )
+            } else {
+                (
+                    " `Some((A, B))` of the closed loop with the internal PI controller, no \
+                      wheel saturated and every actuated wheel slipping, of the steered robot: \
+                      state `[x, y, phi, eta, beta_s, integrals]` (the independent steering \
+                      angles, then the integrals of the channels' errors), input `[w, \
+                      beta_s_dot]` (the setpoint, then the steering rates in rad/s), `A = \
+                      dx_dot/dx`, `B = dx_dot/du`, row-major; `angles` as for \
+                      `dynamics_jacobians`. `None` where a wheel's command reaches the force \
+                      limit or (with friction) a rim speed is exactly 0.",
+                    vec![pose(), eta(), angles(), integrals, setpoint, steering(l)],
+                    " `(A, B)` of `closed_loop_jacobians`: `A` is `(3 + K + NS + NC) x (3 + K + \
+                     NS + NC)`, `B` is `(3 + K + NS + NC) x (NC + NS)`, row-major.",
+                )
+            };
+            out.function(Function {
+                name: "closed_loop_jacobians",
+                doc,
+                args,
+                outputs: vec![a, b],
+                guard: Guard::StoppedOrSaturated(rims, abs, closed.force_limit.clone()),
+                alias: Some(("ClosedLoopJacobians", alias_doc)),
             })?;
         }
     }

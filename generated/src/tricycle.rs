@@ -11,6 +11,8 @@
 //   kinematic_jacobians: 4 add, 18 mul, 6 div, 2 neg, 2 sin, 2 cos
 //   discrete_kinematics: 29 add, 47 mul, 9 div, 1 neg, 7 sin, 7 cos
 //   discrete_kinematics_jacobians: 88 add, 158 mul, 27 div, 3 neg, 7 sin, 7 cos
+//   dynamics_jacobians: 18 add, 65 mul, 5 div, 10 neg, 2 sin, 2 cos, 2 exp, 1 abs
+//   closed_loop_jacobians: 21 add, 75 mul, 9 div, 10 neg, 2 sin, 2 cos, 2 exp, 2 abs
 //   mass_matrix: 2 add, 5 mul, 0 div, 0 neg
 //   mass_matrix_inverse: 2 add, 5 mul, 1 div, 0 neg
 //   force_map: 0 add, 0 mul, 0 div, 1 neg
@@ -40,6 +42,8 @@
 //! - `kinematic_jacobians`: 4 add, 18 mul, 6 div, 2 neg, 2 sin, 2 cos
 //! - `discrete_kinematics`: 29 add, 47 mul, 9 div, 1 neg, 7 sin, 7 cos
 //! - `discrete_kinematics_jacobians`: 88 add, 158 mul, 27 div, 3 neg, 7 sin, 7 cos
+//! - `dynamics_jacobians`: 18 add, 65 mul, 5 div, 10 neg, 2 sin, 2 cos, 2 exp, 1 abs
+//! - `closed_loop_jacobians`: 21 add, 75 mul, 9 div, 10 neg, 2 sin, 2 cos, 2 exp, 2 abs
 //! - `mass_matrix`: 2 add, 5 mul, 0 div, 0 neg
 //! - `mass_matrix_inverse`: 2 add, 5 mul, 1 div, 0 neg
 //! - `force_map`: 0 add, 0 mul, 0 div, 1 neg
@@ -500,6 +504,169 @@ pub fn discrete_kinematics_jacobians(
             [0.0, h],
         ],
     )
+}
+
+/// `(A, B)` of `dynamics_jacobians`: `A` is `(3 + K + NS) x (3 + K + NS)`, `B` is `(3 + K + NS) x (NA + NS)`, row-major.
+pub type DynamicsJacobians = ([[f64; 5]; 5], [[f64; 2]; 5]);
+
+/// `Some((A, B))` of the dynamics in the slipping mode (every actuated wheel slips in the direction of its rim speed) of the steered robot: state `x = [x, y, phi, eta, beta_s]` (`beta_s` the independent steering angles, rad), input `[F, beta_s_dot]` (the traction forces in N, then the steering rates in rad/s), `A = dx_dot/dx`, `B = dx_dot/du`, row-major, with the smooth branch of the friction law (eq. 28 with the sign); a coordinated wheel's angle moves with `beta_s` as its condition makes it (implicit function theorem). `angles` are every angle state, as the step's state holds them: the coordinated ones on their conditions. `None` where an actuated wheel's rim speed is exactly 0 (with friction): its slipping direction, and so the mode, is undefined there.
+#[must_use]
+pub fn dynamics_jacobians(
+    p: &Params,
+    pose: &[f64; 3],
+    eta: &[f64; 1],
+    angles: &[f64; 1],
+    forces: &[f64; NA],
+    steering: &[f64; 1],
+) -> Option<DynamicsJacobians> {
+    let t0 = p.L * eta[0];
+    let t1 = -t0;
+    let t2 = angles[0].sin();
+    let t3 = t0 * t2;
+    let t4 = pose[2].sin();
+    let t5 = p.L * t2;
+    let t6 = pose[2].cos();
+    let t7 = angles[0].cos();
+    let t8 = p.L * p.L;
+    let t9 = t8 * p.m;
+    let t10 = t9 - p.J;
+    let t11 = t7 * t7;
+    let t12 = t11 * t10 - t9;
+    let t13 = p.L / t12;
+    let t14 = p.g * p.m;
+    let t15 = t1.abs();
+    let t16 = t8 * p.J;
+    let t17 = p.J * p.J;
+    let t18 = t8 * t8;
+    let t19 = p.m * p.m;
+    let t20 = steering[0] * t18 * eta[0] * t19;
+    let t21 = t14 * 0.5;
+    let t22 = 0.03 * t21;
+    let t23 = 2.0
+        * (forces[0]
+            - (-(t0 / t15 * (t22 + (0.05 * t21 - t22) * (-(20.0 * t15)).exp()))
+                - 0.2 * t0));
+    let t24 = t18 * t19;
+    let t25 = p.m * (2.0 * t16);
+    if t1 == 0.0 {
+        return None;
+    }
+    Some((
+        [
+            [0.0, 0.0, t3 * t4, -(t5 * t6), -(t0 * t7 * t6)],
+            [0.0, 0.0, -(t3 * t6), -(t5 * t4), -(t0 * t4 * t7)],
+            [0.0, 0.0, 0.0, t7, -(eta[0] * t2)],
+            [
+                0.0,
+                0.0,
+                0.0,
+                t2 * (t7 * (steering[0] * t10)) / t12
+                    + t13 * ((0.2 - t14 * (-20.0 * t15).exp() * 0.2) * p.L),
+                -((steering[0] * (p.m * (eta[0] * t16) - t11 * (eta[0] * t17))
+                    + (t11 * t20 - t20
+                        + t2
+                            * (t7 * (p.L * (p.J * t23))
+                                - p.m * (t23 * (t8 * p.L)) * t7)))
+                    / (t24
+                        + (t11 * t11 * (t17 + (t24 - t25)) - t11 * (2.0 * t24)
+                            + t11 * t25))),
+            ],
+            [0.0, 0.0, 0.0, 0.0, 0.0],
+        ],
+        [
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [t13, t2 * (t7 * (eta[0] * t10)) / t12],
+            [0.0, 1.0],
+        ],
+    ))
+}
+
+/// `(A, B)` of `closed_loop_jacobians`: `A` is `(3 + K + NS + NC) x (3 + K + NS + NC)`, `B` is `(3 + K + NS + NC) x (NC + NS)`, row-major.
+pub type ClosedLoopJacobians = ([[f64; 6]; 6], [[f64; 2]; 6]);
+
+/// `Some((A, B))` of the closed loop with the internal PI controller, no wheel saturated and every actuated wheel slipping, of the steered robot: state `[x, y, phi, eta, beta_s, integrals]` (the independent steering angles, then the integrals of the channels' errors), input `[w, beta_s_dot]` (the setpoint, then the steering rates in rad/s), `A = dx_dot/dx`, `B = dx_dot/du`, row-major; `angles` as for `dynamics_jacobians`. `None` where a wheel's command reaches the force limit or (with friction) a rim speed is exactly 0.
+#[must_use]
+pub fn closed_loop_jacobians(
+    p: &Params,
+    pose: &[f64; 3],
+    eta: &[f64; 1],
+    angles: &[f64; 1],
+    integrals: &[f64; 1],
+    setpoint: &[f64; 1],
+    steering: &[f64; 1],
+) -> Option<ClosedLoopJacobians> {
+    let t0 = p.L * eta[0];
+    let t1 = -t0;
+    let t2 = 20.0
+        * (eta[0] * p.m_eta - setpoint[0] * p.m_eta - 5.0 * integrals[0] * p.m_eta)
+        / p.L;
+    let t3 = angles[0].sin();
+    let t4 = t0 * t3;
+    let t5 = pose[2].sin();
+    let t6 = p.L * t3;
+    let t7 = pose[2].cos();
+    let t8 = angles[0].cos();
+    let t9 = p.L * p.L;
+    let t10 = t9 * p.m;
+    let t11 = t10 - p.J;
+    let t12 = t8 * t8;
+    let t13 = t12 * t11 - t10;
+    let t14 = p.L / t13;
+    let t15 = p.g * p.m;
+    let t16 = t1.abs();
+    let t17 = t9 * p.J;
+    let t18 = p.J * p.J;
+    let t19 = t9 * t9;
+    let t20 = p.m * p.m;
+    let t21 = steering[0] * t19 * eta[0] * t20;
+    let t22 = t15 * 0.5;
+    let t23 = 0.03 * t22;
+    let t24 = 2.0
+        * (t2
+            - (-(t0 / t16 * (t23 + (0.05 * t22 - t23) * (-(20.0 * t16)).exp()))
+                - 0.2 * t0));
+    let t25 = t19 * t20;
+    let t26 = p.m * (2.0 * t17);
+    if t1 == 0.0 || t2.abs() >= 3.0 {
+        return None;
+    }
+    Some((
+        [
+            [0.0, 0.0, t4 * t5, -(t6 * t7), -(t0 * t8 * t7), 0.0],
+            [0.0, 0.0, -(t4 * t7), -(t6 * t5), -(t0 * t5 * t8), 0.0],
+            [0.0, 0.0, 0.0, t8, -(eta[0] * t3), 0.0],
+            [
+                0.0,
+                0.0,
+                0.0,
+                t3 * (t8 * (steering[0] * t11)) / t13
+                    + t14
+                        * (20.0 * p.m_eta / p.L
+                            + (0.2 - t15 * (-20.0 * t16).exp() * 0.2) * p.L),
+                -((steering[0] * (p.m * (eta[0] * t17) - t12 * (eta[0] * t18))
+                    + (t12 * t21 - t21
+                        + t3
+                            * (t8 * (p.L * (p.J * t24))
+                                - p.m * (t24 * (t9 * p.L)) * t8)))
+                    / (t25
+                        + (t12 * t12 * (t18 + (t25 - t26)) - t12 * (2.0 * t25)
+                            + t12 * t26))),
+                t14 * (-100.0 * p.m_eta / p.L),
+            ],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, -1.0, 0.0, 0.0],
+        ],
+        [
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [t14 * (-20.0 * p.m_eta / p.L), t3 * (t8 * (eta[0] * t11)) / t13],
+            [0.0, 1.0],
+            [1.0, 0.0],
+        ],
+    ))
 }
 
 /// The number of mobility velocities `eta` (`delta_m`).

@@ -47,7 +47,14 @@ fn every_shipped_model_gets_its_jacobian_checks_and_passes_them() {
         for c in every {
             assert!(checks.contains(&c), "{model} lacks {c}: {checks:?}");
         }
-        let with_dynamics = ["Mecanum4", "Omni3", "PaperDiffDrive", "DiffDriveWithCastor"];
+        let with_dynamics = [
+            "Car",
+            "Mecanum4",
+            "Omni3",
+            "PaperDiffDrive",
+            "DiffDriveWithCastor",
+            "Tricycle",
+        ];
         for c in dynamics {
             assert_eq!(
                 checks.contains(&c),

@@ -3,13 +3,14 @@
 //! functions themselves: `kinematic_jacobians` of `kinematic_model`,
 //! `discrete_kinematics_jacobians` of `discrete_kinematics` (and its
 //! `q_next` equal to it), and for the models with dynamics
-//! `dynamics_jacobians` and `closed_loop_jacobians` of the simulator's plant.
+//! `dynamics_jacobians` and `closed_loop_jacobians` of the simulator's plant
+//! (for the car and the tricycle at their steering angles and rates too).
 //! As for the shipped step, a check applies only to the model its module
 //! was emitted from.
 
 use super::jacobians::{
-    against_plant, central_differences, closed_loop_rates, slipping_rates, DIFFERENCE_TOLERANCE,
-    JACOBIAN_POINTS, STEP,
+    against_plant, angle_states, central_differences, closed_loop_rates, slipping_rates,
+    DIFFERENCE_TOLERANCE, JACOBIAN_POINTS, STEP,
 };
 use super::kinematics::show;
 use super::shipped::emitted_from;
@@ -119,11 +120,17 @@ kinematic_checks! {
 }
 
 macro_rules! dynamics_checks {
-    (open: [$($stem:literal => $module:ident),* $(,)?], closed: [$($cstem:literal => $cmodule:ident),* $(,)?]) => {
+    (
+        open: [$($stem:literal => $module:ident),* $(,)?],
+        closed: [$($cstem:literal => $cmodule:ident),* $(,)?],
+        steered: [$($sstem:literal => $smodule:ident),* $(,)?] $(,)?
+    ) => {
         /// `jacobian/generated-dynamics` and, with a controller,
         /// `jacobian/generated-closed-loop` for a shipped model with dynamics
         /// whose generated module is checked in, against the simulator's
-        /// plant; none for any other model.
+        /// plant; none for any other model. A steered robot's functions take
+        /// every angle state (the coordinated ones where [`angle_states`]
+        /// puts them) and the steering rates.
         pub fn generated_dynamics_jacobians(source: &str, runtime: &Runtime, rng: &mut Rng) -> Vec<CheckResult> {
             let robot = runtime.derivation.robot.as_str();
             let mut results = Vec::new();
@@ -137,7 +144,7 @@ macro_rules! dynamics_checks {
                         ("jacobian/generated-dynamics", concat!("generated::", stringify!($module), "::dynamics_jacobians against central differences of the simulator's plant")),
                         runtime,
                         rng,
-                        (k, 0, m::NA),
+                        (0, m::NA),
                         &[],
                         false,
                         &|x| {
@@ -158,7 +165,7 @@ macro_rules! dynamics_checks {
                         ("jacobian/generated-closed-loop", concat!("generated::", stringify!($cmodule), "::closed_loop_jacobians against central differences of the simulator's closed loop")),
                         runtime,
                         rng,
-                        (k, nc, nc),
+                        (nc, nc),
                         &[],
                         true,
                         &|x| {
@@ -169,6 +176,51 @@ macro_rules! dynamics_checks {
                             m::closed_loop_jacobians(&p, &pose, &eta, &integrals, &setpoint).map(|(a, b)| side_by_side(matrix(&a), matrix(&b)))
                         },
                         &|x| closed_loop_rates(runtime, &x[..3 + k + nc], &x[3 + k + nc..]).unwrap_or_default(),
+                    ));
+                }
+            )*
+            $(
+                let checked_in = include_str!(concat!("../../../generated/src/", $sstem, ".rs"));
+                if emitted_from(source, robot, $sstem, checked_in) {
+                    use generated::$smodule as m;
+                    let p = m::Params::default();
+                    let (k, ns, nc) = (m::K, m::NS, m::NC);
+                    let open = 3 + k + ns;
+                    // The state's parts: pose, eta, beta_s; every angle state
+                    // from beta_s.
+                    let parts = |x: &[f64]| -> Option<([f64; 3], [f64; m::K], [f64; m::NB])> {
+                        let angles = angle_states(runtime, &x[3 + k..open])?;
+                        Some((std::array::from_fn(|i| x[i]), std::array::from_fn(|i| x[3 + i]), std::array::from_fn(|i| angles[i])))
+                    };
+                    let steering = |x: &[f64]| -> [f64; m::NS] { std::array::from_fn(|i| x[x.len() - m::NS + i]) };
+                    results.push(against_plant(
+                        ("jacobian/generated-dynamics", concat!("generated::", stringify!($smodule), "::dynamics_jacobians against central differences of the simulator's plant")),
+                        runtime,
+                        rng,
+                        (0, m::NA + ns),
+                        &[],
+                        false,
+                        &|x| {
+                            let (pose, eta, angles) = parts(x)?;
+                            let forces = std::array::from_fn(|i| x[open + i]);
+                            m::dynamics_jacobians(&p, &pose, &eta, &angles, &forces, &steering(x)).map(|(a, b)| side_by_side(matrix(&a), matrix(&b)))
+                        },
+                        &|x| slipping_rates(runtime, &x[..open], &x[open..]),
+                    ));
+                    results.push(against_plant(
+                        ("jacobian/generated-closed-loop", concat!("generated::", stringify!($smodule), "::closed_loop_jacobians against central differences of the simulator's closed loop")),
+                        runtime,
+                        rng,
+                        (nc, nc + ns),
+                        &[],
+                        true,
+                        &|x| {
+                            let (pose, eta, angles) = parts(x)?;
+                            let integrals = std::array::from_fn(|i| x[open + i]);
+                            let setpoint = std::array::from_fn(|i| x[open + nc + i]);
+                            m::closed_loop_jacobians(&p, &pose, &eta, &angles, &integrals, &setpoint, &steering(x)).map(|(a, b)| side_by_side(matrix(&a), matrix(&b)))
+                        },
+                        &|x| closed_loop_rates(runtime, &x[..open + nc], &x[open + nc..]).unwrap_or_default(),
                     ));
                 }
             )*
@@ -189,5 +241,9 @@ dynamics_checks! {
         "omni3" => omni3,
         "paper_diff_drive" => paper_diff_drive,
         "paper_diff_drive_castor" => paper_diff_drive_castor,
-    ]
+    ],
+    steered: [
+        "car" => car,
+        "tricycle" => tricycle,
+    ],
 }

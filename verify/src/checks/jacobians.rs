@@ -22,6 +22,7 @@ use model_dsl::eval::Tape;
 use model_dsl::jacobians::{DiscreteKinematics, Linearisation, SlippingMode};
 use model_dsl::model::LoopKind;
 use model_dsl::runtime::Runtime;
+use model_dsl::sim::plant::AngleKind;
 use model_dsl::sim::Plant;
 use model_dsl::{Expr, SymMatrix};
 use nalgebra::{DMatrix, DVector};
@@ -201,22 +202,132 @@ pub fn rk4_step(f: &dyn Fn(&[f64]) -> Vec<f64>, x: &[f64], h: f64) -> Vec<f64> {
         .collect()
 }
 
-/// `[x_dot, y_dot, phi_dot, eta_dot]` of the simulator's plant with every
-/// wheel slipping, at `state = [x, y, phi, eta]` and traction `forces`:
-/// `R(phi) Sigma eta` and `M^-1 (force_map (F - F_fr(v)) - bias(eta))`,
-/// `v = force_map^T eta`, `F_fr` the simulator's friction law.
-pub fn slipping_rates(runtime: &Runtime, state: &[f64], forces: &[f64]) -> Vec<f64> {
+/// The number of independent steering angles `beta_s` of `runtime`'s robot:
+/// the last entries of its dynamics' state, their rates the last inputs.
+pub fn steering_count(runtime: &Runtime) -> usize {
+    runtime
+        .plant
+        .angle_kinds()
+        .iter()
+        .filter(|k| **k == AngleKind::Steered)
+        .count()
+}
+
+/// Newton iterations on a coordination condition before it counts as
+/// having no root.
+const NEWTON_ITERATIONS: usize = 50;
+
+/// Every angle state of `runtime`'s robot at the independent steering
+/// angles `beta_s`: those in their slots, each coordinated wheel's the root
+/// of its condition by Newton's method from where the simulator's search
+/// starts (written out here, apart from the simulator's), castors' 0 (no
+/// castor's angle enters the dynamics). `None` where a condition has no
+/// root there.
+pub fn angle_states(runtime: &Runtime, beta_s: &[f64]) -> Option<Vec<f64>> {
     let plant = &runtime.plant;
-    let eta = &state[3..];
-    let body = plant.body_velocity(eta);
+    let kinds = plant.angle_kinds();
+    let mut angles = vec![0.0; kinds.len()];
+    let mut given = beta_s.iter();
+    for (a, kind) in angles.iter_mut().zip(&kinds) {
+        if *kind == AngleKind::Steered {
+            *a = *given.next()?;
+        }
+    }
+    let mut start = vec![0.0; kinds.len()];
+    plant.coordination_start(&angles, &mut start);
+    let coordinated: Vec<usize> = (0..kinds.len())
+        .filter(|&i| kinds[i] == AngleKind::Coordinated)
+        .collect();
+    for &i in &coordinated {
+        angles[i] = start[i];
+    }
+    let (mut residual, mut slope) = (vec![0.0; kinds.len()], vec![0.0; kinds.len()]);
+    for _ in 0..NEWTON_ITERATIONS {
+        plant.coordination(&angles, &mut residual, &mut slope);
+        let mut done = true;
+        for &i in &coordinated {
+            let step = residual[i] / slope[i];
+            if !step.is_finite() {
+                return None;
+            }
+            angles[i] -= step;
+            done &= step.abs() <= 1e-15 * (1.0 + angles[i].abs());
+        }
+        if done {
+            return Some(angles);
+        }
+    }
+    None
+}
+
+/// The simulator's plant at one state: `M^-1`, the force map, `Sigma eta`
+/// and the bias, at the angles the independent steering angles `beta_s`
+/// give ([`angle_states`]) and the steering rates `zeta`; a robot without
+/// steering has them constant.
+struct PlantAt {
+    inverse: DMatrix<f64>,
+    map: DMatrix<f64>,
+    body: [f64; 3],
+    bias: Vec<f64>,
+}
+
+fn plant_at(runtime: &Runtime, eta: &[f64], beta_s: &[f64], zeta: &[f64]) -> Option<PlantAt> {
+    let plant = &runtime.plant;
+    let k = eta.len();
+    let mut bias = vec![0.0; k];
+    if !plant.steered() {
+        plant.bias(eta, &mut bias);
+        return Some(PlantAt {
+            inverse: plant.mass_matrix().try_inverse()?,
+            map: plant.force_map(),
+            body: plant.body_velocity(eta),
+            bias,
+        });
+    }
+    let angles = angle_states(runtime, beta_s)?;
+    let kinds = plant.angle_kinds();
+    let mut rates = zeta.iter();
+    let steering: Vec<f64> = kinds
+        .iter()
+        .map(|kind| match kind {
+            AngleKind::Steered => rates.next().copied().unwrap_or(f64::NAN),
+            _ => 0.0,
+        })
+        .collect();
+    let n = plant.wheels();
+    let (mut mass, mut inverse, mut map) = (vec![0.0; k * k], vec![0.0; k * k], vec![0.0; k * n]);
+    plant.matrices_at(&angles, &mut mass, &mut inverse, &mut map);
+    plant.bias_at(eta, &angles, &steering, &mut bias);
+    Some(PlantAt {
+        inverse: DMatrix::from_row_slice(k, k, &inverse),
+        map: DMatrix::from_row_slice(k, n, &map),
+        body: plant.body_velocity_at(eta, &angles),
+        bias,
+    })
+}
+
+/// `[x_dot, y_dot, phi_dot, eta_dot, beta_s_dot]` of the simulator's plant
+/// with every wheel slipping, at `state = [x, y, phi, eta, beta_s]` and
+/// `inputs = [F, zeta]` (traction forces, then steering rates): `R(phi)
+/// Sigma eta`, `M^-1 (force_map (F - F_fr(v)) - bias(eta, zeta))` with `v =
+/// force_map^T eta` and `F_fr` the simulator's friction law, and `zeta`,
+/// every matrix where the steering puts it.
+pub fn slipping_rates(runtime: &Runtime, state: &[f64], inputs: &[f64]) -> Vec<f64> {
+    let k = runtime.eta().len();
+    let (eta, beta_s) = state[3..].split_at(k);
+    let (forces, zeta) = inputs.split_at(runtime.wheels().len());
+    let nan = || vec![f64::NAN; state.len()];
+    let Some(at) = plant_at(runtime, eta, beta_s, zeta) else {
+        return nan();
+    };
+    let body = at.body;
     let (s, c) = state[2].sin_cos();
     let mut out = vec![
         c * body[0] - s * body[1],
         s * body[0] + c * body[1],
         body[2],
     ];
-    let b = plant.force_map();
-    let rim = b.transpose() * DVector::from_column_slice(eta);
+    let rim = at.map.transpose() * DVector::from_column_slice(eta);
     let net = DVector::from_iterator(
         forces.len(),
         forces.iter().enumerate().map(|(i, f)| {
@@ -226,28 +337,25 @@ pub fn slipping_rates(runtime: &Runtime, state: &[f64], forces: &[f64]) -> Vec<f
                 .map_or(0.0, |laws| laws[i].sliding(rim[i]))
         }),
     );
-    let mut bias = vec![0.0; eta.len()];
-    plant.bias(eta, &mut bias);
-    let rhs = &b * net - DVector::from_vec(bias);
-    let accel = plant
-        .mass_matrix()
-        .lu()
-        .solve(&rhs)
-        .unwrap_or_else(|| DVector::from_element(eta.len(), f64::NAN));
-    out.extend(accel.iter());
+    let rhs = &at.map * net - DVector::from_vec(at.bias);
+    out.extend((&at.inverse * rhs).iter());
+    out.extend(zeta);
     out
 }
 
-/// The closed loop's rates at `state = [x, y, phi, eta, integrals]` and
-/// `setpoint`, no wheel saturated: the errors `w - y` (`y` the mobility
-/// velocities or the rim speeds), the commands `alloc (kp e + ki integral)`
-/// with `alloc = pinv(force_map)` or the identity, into [`slipping_rates`],
-/// and the integrals' rates `e`. `None` without a controller.
-pub fn closed_loop_rates(runtime: &Runtime, state: &[f64], setpoint: &[f64]) -> Option<Vec<f64>> {
+/// The closed loop's rates at `state = [x, y, phi, eta, beta_s, integrals]`
+/// and `inputs = [setpoint, zeta]`, no wheel saturated: the errors `w - y`
+/// (`y` the mobility velocities or the rim speeds), the commands `alloc (kp
+/// e + ki integral)` with `alloc = pinv(force_map)` or the identity, where
+/// the steering puts them, into [`slipping_rates`], and the integrals'
+/// rates `e`. `None` without a controller.
+pub fn closed_loop_rates(runtime: &Runtime, state: &[f64], inputs: &[f64]) -> Option<Vec<f64>> {
     let c = runtime.controller.as_ref()?;
-    let k = runtime.eta().len();
+    let (k, ns) = (runtime.eta().len(), steering_count(runtime));
+    let open = 3 + k + ns;
     let eta = DVector::from_column_slice(&state[3..3 + k]);
-    let b = runtime.plant.force_map();
+    let (setpoint, zeta) = inputs.split_at(inputs.len() - ns);
+    let b = plant_at(runtime, eta.as_slice(), &state[3 + k..open], zeta)?.map;
     let (measured, alloc) = match c.loop_kind {
         LoopKind::Body => (eta.clone(), b.clone().pseudo_inverse(1e-12).ok()?),
         LoopKind::Wheels => (
@@ -266,10 +374,11 @@ pub fn closed_loop_rates(runtime: &Runtime, state: &[f64], setpoint: &[f64]) -> 
         errors
             .iter()
             .enumerate()
-            .map(|(i, e)| gain(&c.kp, i) * e + gain(&c.ki, i) * state[3 + k + i]),
+            .map(|(i, e)| gain(&c.kp, i) * e + gain(&c.ki, i) * state[open + i]),
     );
-    let commands = alloc * outputs;
-    let mut out = slipping_rates(runtime, &state[..3 + k], commands.as_slice());
+    let mut forces: Vec<f64> = (alloc * outputs).iter().copied().collect();
+    forces.extend(zeta);
+    let mut out = slipping_rates(runtime, &state[..open], &forces);
     out.extend(errors);
     Some(out)
 }
@@ -281,7 +390,8 @@ pub fn closed_loop_rates(runtime: &Runtime, state: &[f64], setpoint: &[f64]) -> 
 pub fn dynamics_match(runtime: &Runtime, mode: &SlippingMode, rng: &mut Rng) -> Vec<CheckResult> {
     let name = &runtime.derivation.robot;
     let values = &runtime.values;
-    let k = runtime.eta().len();
+    let (k, ns) = (runtime.eta().len(), steering_count(runtime));
+    let open_len = 3 + k + ns;
     let unevaluated = |check: &str| {
         CheckResult::failed(
             check,
@@ -293,7 +403,7 @@ pub fn dynamics_match(runtime: &Runtime, mode: &SlippingMode, rng: &mut Rng) -> 
     let open = &mode.open_loop;
     let names =
         |l: &Linearisation| -> Vec<String> { l.state.iter().chain(&l.inputs).cloned().collect() };
-    let mut results = vec![match evaluator(open, values) {
+    let mut results = vec![match point_evaluator(open, runtime) {
         None => unevaluated("jacobian/slipping-mode"),
         Some(exact) => against_plant(
             (
@@ -302,31 +412,35 @@ pub fn dynamics_match(runtime: &Runtime, mode: &SlippingMode, rng: &mut Rng) -> 
             ),
             runtime,
             rng,
-            (k, 0, mode.wheels.len()),
+            (0, open.inputs.len()),
             &names(open),
             false,
-            &|x| Some(exact(x)),
-            &|x| slipping_rates(runtime, &x[..3 + k], &x[3 + k..]),
+            &|x| exact(x).map(|(ab, _)| ab),
+            &|x| slipping_rates(runtime, &x[..open_len], &x[open_len..]),
         ),
     }];
     if let Some(closed) = &mode.closed_loop {
         let l = &closed.linearisation;
-        let nc = l.inputs.len();
+        let nc = l.state.len() - open_len;
         let limit = runtime
             .controller
             .as_ref()
             .map_or(f64::INFINITY, |c| c.force_limit);
-        let commands = Tape::compile_with_constants(&closed.commands, &names(l), values);
-        results.push(match (evaluator(l, values), commands) {
+        let commands =
+            Tape::compile_with_constants(&closed.commands, &point_names(l, runtime), values);
+        results.push(match (point_evaluator(l, runtime), commands) {
             (Some(exact), Ok(commands)) => against_plant(
                 ("jacobian/closed-loop", "[A B] of the PI loop against central differences of the simulator's closed loop"),
                 runtime,
                 rng,
-                (k, nc, nc),
+                (nc, l.inputs.len()),
                 &names(l),
                 true,
-                &|x| commands.eval_vec(x).iter().all(|u| u.abs() < limit).then(|| exact(x)),
-                &|x| closed_loop_rates(runtime, &x[..3 + k + nc], &x[3 + k + nc..]).unwrap_or_default(),
+                &|x| {
+                    let (ab, point) = exact(x)?;
+                    commands.eval_vec(&point).iter().all(|u| u.abs() < limit).then_some(ab)
+                },
+                &|x| closed_loop_rates(runtime, &x[..open_len + nc], &x[open_len + nc..]).unwrap_or_default(),
             ),
             _ => unevaluated("jacobian/closed-loop"),
         });
@@ -336,23 +450,27 @@ pub fn dynamics_match(runtime: &Runtime, mode: &SlippingMode, rng: &mut Rng) -> 
 
 /// `[A B]` (`jacobian(x)` at the point `x = state ++ inputs`, `None` where
 /// its mode does not hold) against central differences of `rates`, at up to
-/// [`JACOBIAN_POINTS`] random slipping states `[pose, eta, extra]`: pose and
-/// `eta` as [`random_state`] draws them, rim speeds at least `0.05` from 0,
-/// `extra` (closed-loop integrals) in `[-0.01, 0.01)`, inputs in `[-1, 1)`.
+/// [`JACOBIAN_POINTS`] random slipping states `[pose, eta, beta_s, extra]`:
+/// pose and `eta` as [`random_state`] draws them, the independent steering
+/// angles in `[-pi, pi)` (every one a turn but at two angles), rim speeds at
+/// least `0.05` from 0, `extra` (closed-loop integrals) in `[-0.01, 0.01)`,
+/// inputs in `[-1, 1)` (forces or setpoints, then steering rates in rad/s).
 /// A `None` at a slipping state fails unless `optional` (a closed loop's
-/// command may saturate there). `names` label the columns (indices if empty).
+/// command may saturate there). `names` label the columns (indices if
+/// empty).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn against_plant(
     (check, what): (&str, &str),
     runtime: &Runtime,
     rng: &mut Rng,
-    (k, extra, inputs): (usize, usize, usize),
+    (extra, inputs): (usize, usize),
     names: &[String],
     optional: bool,
     jacobian: &dyn Fn(&[f64]) -> Option<DMatrix<f64>>,
     rates: &dyn Fn(&[f64]) -> Vec<f64>,
 ) -> CheckResult {
     let robot = &runtime.derivation.robot;
+    let (k, ns) = (runtime.eta().len(), steering_count(runtime));
     let label = |i: usize| names.get(i).cloned().unwrap_or_else(|| format!("x[{i}]"));
     let mut worst = Worst::new(DIFFERENCE_TOLERANCE);
     let mut compared = 0;
@@ -361,7 +479,8 @@ pub(crate) fn against_plant(
             break;
         }
         let mut x = random_state(rng, k);
-        if !slipping(runtime, &x[3..]) {
+        x.extend((0..ns).map(|_| rng.uniform(-std::f64::consts::PI, std::f64::consts::PI)));
+        if !slipping(runtime, &x[3..3 + k], &x[3 + k..]) {
             continue;
         }
         x.extend(rng.vector(extra).iter().map(|v| 0.01 * v));
@@ -399,11 +518,62 @@ fn random_state(rng: &mut Rng, k: usize) -> Vec<f64> {
     state
 }
 
-/// Whether every rim speed at `eta` is at least `0.05` m/s from 0, so that
-/// the central differences stay on one smooth branch of the friction law.
-fn slipping(runtime: &Runtime, eta: &[f64]) -> bool {
-    let rim = runtime.plant.force_map().transpose() * DVector::from_column_slice(eta);
-    rim.iter().all(|v| v.abs() >= 0.05)
+/// Whether every rim speed at `eta` and the steering angles `beta_s` is at
+/// least `0.05` m/s from 0, so that the central differences stay on one
+/// smooth branch of the friction law; false where a coordination has no
+/// root.
+fn slipping(runtime: &Runtime, eta: &[f64], beta_s: &[f64]) -> bool {
+    let zeta = vec![0.0; beta_s.len()];
+    plant_at(runtime, eta, beta_s, &zeta).is_some_and(|at| {
+        let rim = at.map.transpose() * DVector::from_column_slice(eta);
+        rim.iter().all(|v| v.abs() >= 0.05)
+    })
+}
+
+/// The slots of the coordinated wheels among the angle states.
+fn coordinated_slots(runtime: &Runtime) -> Vec<usize> {
+    let kinds = runtime.plant.angle_kinds();
+    (0..kinds.len())
+        .filter(|&i| kinds[i] == AngleKind::Coordinated)
+        .collect()
+}
+
+/// The symbols of `l`'s entries at a point: its state, its inputs, and the
+/// coordinated angles.
+fn point_names(l: &Linearisation, runtime: &Runtime) -> Vec<String> {
+    let mut names: Vec<String> = l.state.iter().chain(&l.inputs).cloned().collect();
+    names.extend(
+        coordinated_slots(runtime)
+            .iter()
+            .map(|&i| runtime.dynamics.angles[i].clone()),
+    );
+    names
+}
+
+/// `[A B]` of `l` at `x = state ++ inputs`, parameters folded, with the
+/// point its symbols take there ([`point_names`]): `x` and, for a steered robot, every
+/// coordinated angle where [`angle_states`] puts it. `None` where it does
+/// not evaluate, or a coordination has no root.
+#[allow(clippy::type_complexity)]
+fn point_evaluator<'r>(
+    l: &Linearisation,
+    runtime: &'r Runtime,
+) -> Option<impl Fn(&[f64]) -> Option<(DMatrix<f64>, Vec<f64>)> + 'r> {
+    let (k, ns) = (runtime.eta().len(), steering_count(runtime));
+    let coordinated = coordinated_slots(runtime);
+    let names = point_names(l, runtime);
+    let ab = SymMatrix::hstack(&l.a, &l.b);
+    let tape = Tape::compile_with_constants(ab.entries(), &names, &runtime.values).ok()?;
+    let (rows, cols) = (ab.nrows(), ab.ncols());
+    Some(move |x: &[f64]| {
+        let mut point = x.to_vec();
+        if !coordinated.is_empty() {
+            let angles = angle_states(runtime, &x[3 + k..3 + k + ns])?;
+            point.extend(coordinated.iter().map(|&i| angles[i]));
+        }
+        let ab = DMatrix::from_row_slice(rows, cols, &tape.eval_vec(&point));
+        Some((ab, point))
+    })
 }
 
 /// `[A B]` of `l` at a point `state ++ inputs`, parameters folded.
