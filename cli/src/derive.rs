@@ -50,7 +50,8 @@ pub fn report(
         eprintln!("warning: {warning}");
     }
     let numeric = Numeric::new(&derivation, &values)?;
-    let linearised = jacobians.map(|j| j.report(&values)).transpose()?;
+    let given = |name: &str| overrides.contains_key(name);
+    let linearised = jacobians.map(|j| j.report(&values, &given)).transpose()?;
     if let Some((_, _, notes)) = &linearised {
         for note in notes {
             eprintln!("note: {note}");

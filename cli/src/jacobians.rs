@@ -1,7 +1,9 @@
 //! `chassis derive --jacobians` (cli.md): the kinematic `A`, `B`, and for a
 //! robot with dynamics the slipping mode's and the closed loop's, symbolic
-//! and at the `--at` point.
+//! and at the `--at` point (which robots have which block:
+//! `model_dsl::jacobians`). A block left out is named on stderr with why.
 
+use model_dsl::dynamics::check_supported;
 use model_dsl::jacobians::{kinematic, slipping_mode, Linearisation, SlippingMode};
 use model_dsl::{Derivation, Model, SymMatrix};
 use serde_json::{json, Value};
@@ -11,6 +13,8 @@ use std::collections::BTreeMap;
 pub struct Jacobians {
     kinematic: Linearisation,
     mode: Option<SlippingMode>,
+    /// Why the model has no dynamics blocks, or no closed loop.
+    missing: Vec<String>,
 }
 
 /// One linearisation evaluated at the point.
@@ -26,15 +30,48 @@ impl Jacobians {
     /// The linearisations; errors are rendered with `origin`'s positions.
     pub fn new(model: &Model, derivation: &Derivation, origin: &str) -> Result<Jacobians, String> {
         let render = |e: model_dsl::Error| e.render(origin);
+        let mode = slipping_mode(model, derivation).map_err(|e| render(e.into()))?;
+        let mut missing = Vec::new();
+        match &mode {
+            None if model.body.is_none() => missing.push(format!(
+                "the dynamics and closed-loop Jacobians are left out: model `{}` has no `body` \
+                 block, so no dynamics",
+                model.name
+            )),
+            None => {
+                let why = check_supported(model)
+                    .err()
+                    .map_or_else(String::new, |e| format!(": {e}"));
+                missing.push(format!(
+                    "the dynamics and closed-loop Jacobians are left out: chassis has no \
+                     dynamics for model `{}`{why}",
+                    model.name
+                ));
+            }
+            Some(m) if m.closed_loop.is_none() => missing.push(match &model.controller {
+                None => format!(
+                    "the closed-loop Jacobians are left out: model `{}` has no `controller` block",
+                    model.name
+                ),
+                Some(_) => format!(
+                    "the closed-loop Jacobians are left out: the controller's gains or allocation \
+                     do not fit the channels of model `{}`'s loop",
+                    model.name
+                ),
+            }),
+            Some(_) => {}
+        }
         Ok(Jacobians {
             kinematic: kinematic(model, derivation).map_err(|e| render(e.into()))?,
-            mode: slipping_mode(model, derivation).map_err(|e| render(e.into()))?,
+            mode,
+            missing,
         })
     }
 
-    /// The input and velocity names `--at` may set beyond the parameters and
-    /// the pose: the kinematic inputs, the mobility velocities, the wheel
-    /// forces, the controller's integrals and setpoints.
+    /// The input and velocity names `--at` may set beyond the parameters,
+    /// the pose and the steering angles: the kinematic inputs, the mobility
+    /// velocities, the wheel forces and steering rates, the controller's
+    /// integrals and setpoints, each once.
     pub fn names(&self) -> Vec<String> {
         let mut names = self.kinematic.inputs.clone();
         if let Some(mode) = &self.mode {
@@ -44,53 +81,85 @@ impl Jacobians {
                 let l = &c.linearisation;
                 names.extend(l.state[open.state.len()..].iter().chain(&l.inputs).cloned());
             }
+            names.retain(|n| !mode.steering.contains(n));
         }
+        let mut seen = std::collections::BTreeSet::new();
+        names.retain(|n| seen.insert(n.clone()));
         names
     }
 
     /// The JSON object `"jacobians"` and the text for a person, at `values`
     /// (parameters, pose, steering angles and every name of
     /// [`Jacobians::names`]); notes for stderr say what was left out and why.
+    /// The dynamics blocks take each coordinated wheel's angle on its
+    /// condition (the root nearest the angle the point gives it, where
+    /// `given` says it does, as the simulator starts it otherwise): an error
+    /// where the condition has no root.
     pub fn report(
         &self,
         values: &BTreeMap<String, f64>,
+        given: &dyn Fn(&str) -> bool,
     ) -> Result<(Value, String, Vec<String>), String> {
-        let env = |s: &str| values.get(s).copied();
-        let eval = |m: &SymMatrix| -> Result<Vec<Vec<f64>>, String> {
-            let n = m
-                .eval(&env)
-                .map_err(|e| format!("error: cannot evaluate the Jacobians: {e}"))?;
-            Ok((0..n.nrows())
-                .map(|i| (0..n.ncols()).map(|j| n[(i, j)]).collect())
-                .collect())
-        };
+        let eval =
+            |m: &SymMatrix, values: &BTreeMap<String, f64>| -> Result<Vec<Vec<f64>>, String> {
+                let n = m
+                    .eval(&|s| values.get(s).copied())
+                    .map_err(|e| format!("error: cannot evaluate the Jacobians: {e}"))?;
+                Ok((0..n.nrows())
+                    .map(|i| (0..n.ncols()).map(|j| n[(i, j)]).collect())
+                    .collect())
+            };
         let mut parts = vec![Evaluated {
             what: "kinematic",
             heading: "kinematic model, A = d(S(q) u)/dq, B = S(q)",
             l: &self.kinematic,
-            a: eval(&self.kinematic.a)?,
-            b: eval(&self.kinematic.b)?,
+            a: eval(&self.kinematic.a, values)?,
+            b: eval(&self.kinematic.b, values)?,
         }];
-        let mut notes = Vec::new();
+        let mut notes = self.missing.clone();
         if let Some(mode) = &self.mode {
+            let mut point = values.clone();
+            mode.coordinate(&mut point, given)
+                .map_err(|e| format!("error: the dynamics Jacobians: {e}"))?;
+            for c in &mode.coordinated {
+                let (asked, on) = (
+                    values.get(&c.angle).copied().unwrap_or(0.0),
+                    point[&c.angle],
+                );
+                if (asked - on).abs() > 1e-9 * (1.0 + on.abs()) {
+                    notes.push(format!(
+                        "the dynamics Jacobians take `{}` = {on} rad, on its coordination \
+                         condition, not {asked}",
+                        c.angle
+                    ));
+                }
+            }
+            let env = |s: &str| point.get(s).copied();
             let stopped = mode
                 .stopped_wheel(&env)
                 .map_err(|e| format!("error: cannot evaluate the rim speeds: {e}"))?;
             if let Some(wheel) = stopped {
-                let eta = mode.open_loop.state[3..].join(", ");
+                let eta = mode.open_loop.state[3..mode.open_loop.state.len() - mode.steering.len()]
+                    .join(", ");
                 notes.push(format!(
                     "the slipping-mode dynamics are left out: wheel `{wheel}` has rim speed 0 at this \
                      point, so its slipping direction is undefined; give the mobility velocities \
                      ({eta}) with `--at`, e.g. `--at {}=0.3`",
                     mode.open_loop.state[3]
                 ));
+                if mode.closed_loop.is_some() {
+                    notes.push(format!(
+                        "the closed-loop Jacobians are left out: wheel `{wheel}` has rim speed 0 \
+                         at this point"
+                    ));
+                }
             } else {
                 parts.push(Evaluated {
                     what: "dynamics",
-                    heading: "dynamics in the slipping mode, A = dx_dot/dx, B = dx_dot/dF",
+                    heading: "dynamics in the slipping mode, A = dx_dot/dx, B = dx_dot/du",
                     l: &mode.open_loop,
-                    a: eval(&mode.open_loop.a)?,
-                    b: eval(&mode.open_loop.b)?,
+                    a: eval(&mode.open_loop.a, &point)?,
+                    b: eval(&mode.open_loop.b, &point)?,
                 });
                 if let Some(c) = &mode.closed_loop {
                     let limit = c
@@ -110,10 +179,10 @@ impl Jacobians {
                         )),
                         None => parts.push(Evaluated {
                             what: "closed_loop",
-                            heading: "closed loop (PI, no wheel saturated), A = dx_dot/dx, B = dx_dot/dw",
+                            heading: "closed loop (PI, no wheel saturated), A = dx_dot/dx, B = dx_dot/du",
                             l: &c.linearisation,
-                            a: eval(&c.linearisation.a)?,
-                            b: eval(&c.linearisation.b)?,
+                            a: eval(&c.linearisation.a, &point)?,
+                            b: eval(&c.linearisation.b, &point)?,
                         }),
                     }
                 }

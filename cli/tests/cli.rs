@@ -696,12 +696,63 @@ fn derive_jacobians_at_rest_leaves_the_dynamics_out_with_a_note() {
 }
 
 #[test]
-fn derive_jacobians_of_a_robot_without_dynamics_are_kinematic_only() {
-    let o = chassis(&["derive", "models/car.chassis", "--json", "--jacobians"]);
+fn derive_jacobians_of_a_robot_without_dynamics_are_kinematic_only_with_a_note() {
+    let o = chassis(&[
+        "derive",
+        "models/two_steered.chassis",
+        "--json",
+        "--jacobians",
+    ]);
     let v = json(&o);
     let parts: Vec<&String> = v["jacobians"].as_object().unwrap().keys().collect();
     assert_eq!(parts, ["kinematic"]);
-    assert_eq!(stderr(&o), "");
+    assert_eq!(
+        stderr(&o),
+        "note: the dynamics and closed-loop Jacobians are left out: model `TwoSteered` has no \
+         `body` block, so no dynamics\n"
+    );
+}
+
+/// Issue 29: the car's dynamics and closed-loop Jacobians, at a point on a
+/// turn, with the steering angle in the state and its rate an input; the
+/// coordinated front left wheel is put on its condition, with a note.
+#[test]
+fn derive_jacobians_of_the_car_have_its_dynamics_and_closed_loop() {
+    let o = chassis(&[
+        "derive",
+        "models/car.chassis",
+        "--json",
+        "--jacobians",
+        "--at",
+        "beta_front_right=2.3,eta_1=-1.4,int_eta_1=0.01,eta_1_w=-1.4",
+    ]);
+    let v = json(&o);
+    let d = &v["jacobians"]["dynamics"];
+    assert_eq!(
+        d["state"],
+        serde_json::json!(["x", "y", "phi", "eta_1", "beta_front_right"])
+    );
+    assert_eq!(
+        d["inputs"],
+        serde_json::json!(["F_rear_right", "F_rear_left", "beta_front_right_dot"])
+    );
+    let c = &v["jacobians"]["closed_loop"];
+    assert_eq!(
+        c["state"],
+        serde_json::json!(["x", "y", "phi", "eta_1", "beta_front_right", "int_eta_1"])
+    );
+    assert_eq!(
+        c["inputs"],
+        serde_json::json!(["eta_1_w", "beta_front_right_dot"])
+    );
+    // The steering angle's rate is its input.
+    let b = jacobian_numeric(&v, "dynamics", "B");
+    assert_eq!(b[4], [0.0, 0.0, 1.0]);
+    assert!(
+        stderr(&o).contains("the dynamics Jacobians take `beta_front_left` ="),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]

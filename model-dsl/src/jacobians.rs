@@ -12,10 +12,29 @@
 //!   stage is built once and shared.
 //! - [`slipping_mode`]: the dynamics (eq. 21, 24 generalised, with the
 //!   friction of eq. 28 with the sign) in the mode in which every actuated
-//!   wheel slips in the direction of its rim speed: state `[x, y, phi, eta]`,
-//!   inputs the traction forces `F_<wheel>`, and, with a controller, the
-//!   closed loop with no wheel saturated: state `[x, y, phi, eta, int_<c>]`
-//!   (the integrals of the channels' errors), inputs the setpoints `<c>_w`.
+//!   wheel slips in the direction of its rim speed: state `[x, y, phi, eta,
+//!   beta_s]`, inputs the traction forces `F_<wheel>` and the steering rates
+//!   `beta_s_dot`, and, with a controller, the closed loop with no wheel
+//!   saturated: state `[x, y, phi, eta, beta_s, int_<c>]` (the integrals of
+//!   the channels' errors), inputs the setpoints `<c>_w` and the steering
+//!   rates. `beta_s` are the independent steering angles (conventions.md,
+//!   "Dynamics of steered and castor robots"), none without steered wheels.
+//!
+//! Which robots have which block (what `chassis derive --jacobians` prints,
+//! and `chassis codegen` emits):
+//!
+//! - the kinematic block (and its RK4 step): every robot that derives;
+//! - `dynamics`: every robot with a `body` block, fixed, Swedish, spherical,
+//!   castor (unactuated), steered and coordinated steered wheels alike (the
+//!   shipped car and tricycle too), at a point where no actuated wheel's rim
+//!   speed is 0 (with friction); none with an actuated castor, whose
+//!   dynamics chassis does not derive;
+//! - `closed_loop`: those of them with a `controller` whose gains fit its
+//!   channels, at a point where no wheel's command reaches the force limit.
+//!
+//! A coordinated wheel's angle is no state: it follows `beta_s` as its
+//! condition makes it, and the numbers take it on the condition
+//! ([`SlippingMode::coordinate`]).
 //!
 //! The paper's robot turns its velocity with its heading, and nothing else
 //! enters `A` (eq. 19 differentiated by `phi`):
