@@ -359,7 +359,9 @@ impl SlippingMode {
                     .collect::<Vec<_>>()
                     .join(", ");
                 return Err(format!(
-                    "coordinated wheel `{wheel}` has no root of its coordination condition                      `{} = 0` near {} = {start} rad at {steering}: Newton's method does not                      converge, so the wheel's angle does not follow the steering there",
+                    "coordinated wheel `{wheel}` has no root of its coordination condition \
+                     `{} = 0` near {} = {start} rad at {steering}: Newton's method does not \
+                     converge, so the wheel's angle does not follow the steering there",
                     c.condition, c.angle
                 ));
             }
