@@ -93,3 +93,36 @@ fn settled_angles_carried_to_other_parameters_are_coordinated_again() {
         residual(&q, s.angles)
     );
 }
+
+/// Issue 29: `robot!` of a steered robot emits its slipping-mode Jacobians
+/// with the angle states and the steering rate in the arguments. With no
+/// friction the accelerations are linear in the forces, so `B`'s force
+/// columns are the emitted `acceleration`'s differences, and the steering
+/// angle's row is the steering rate's unit row.
+#[test]
+fn the_stretched_cars_dynamics_jacobians_are_its_accelerations_slopes() {
+    use stretched::{acceleration, coordination_start, dynamics_jacobians, Angles, Params};
+    let p = Params::default();
+    let mut angles = coordination_start(&p, &[2.3, 0.0]);
+    // Newton's method onto the Ackermann condition, as the step starts it.
+    for _ in 0..20 {
+        let [g, slope] = stretched::coordination(&p, &Angles::new(angles));
+        angles[1] -= g[1] / slope[1];
+    }
+    let (pose, eta, steering) = ([0.1, -0.2, 0.4], [-1.3], [0.7]);
+    let (a, b) = dynamics_jacobians(&p, &pose, &eta, &angles, &[0.2, -0.1], &steering)
+        .expect("without friction the mode holds everywhere");
+    assert_eq!(b[4], [0.0, 0.0, 1.0]);
+    assert_eq!(a[4], [0.0; 5]);
+    let at = Angles::new(angles);
+    let slots = [steering[0], 0.0];
+    let base = acceleration(&p, &eta, &[0.0, 0.0], &at, &slots)[0];
+    for (i, unit) in [[1.0, 0.0], [0.0, 1.0]].iter().enumerate() {
+        let slope = acceleration(&p, &eta, unit, &at, &slots)[0] - base;
+        assert!(
+            (b[3][i] - slope).abs() < 1e-12,
+            "{} against {slope}",
+            b[3][i]
+        );
+    }
+}
