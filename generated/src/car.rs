@@ -11,8 +11,8 @@
 //   kinematic_jacobians: 24 add, 75 mul, 11 div, 2 neg, 4 sin, 4 cos
 //   discrete_kinematics: 59 add, 112 mul, 15 div, 1 neg, 11 sin, 15 cos
 //   discrete_kinematics_jacobians: 222 add, 443 mul, 52 div, 4 neg, 15 sin, 15 cos
-//   dynamics_jacobians: 72 add, 199 mul, 7 div, 5 neg, 2 sin, 2 cos, 4 exp, 2 abs
-//   closed_loop_jacobians: 118 add, 309 mul, 17 div, 5 neg, 2 sin, 2 cos, 4 exp, 4 abs
+//   dynamics_jacobians: 67 add, 220 mul, 7 div, 2 neg, 2 sin, 2 cos, 4 exp, 2 abs
+//   closed_loop_jacobians: 111 add, 359 mul, 17 div, 2 neg, 2 sin, 2 cos, 4 exp, 4 abs
 //   mass_matrix: 4 add, 12 mul, 0 div, 0 neg
 //   mass_matrix_inverse: 4 add, 10 mul, 1 div, 0 neg
 //   force_map: 2 add, 8 mul, 0 div, 0 neg
@@ -44,8 +44,8 @@
 //! - `kinematic_jacobians`: 24 add, 75 mul, 11 div, 2 neg, 4 sin, 4 cos
 //! - `discrete_kinematics`: 59 add, 112 mul, 15 div, 1 neg, 11 sin, 15 cos
 //! - `discrete_kinematics_jacobians`: 222 add, 443 mul, 52 div, 4 neg, 15 sin, 15 cos
-//! - `dynamics_jacobians`: 72 add, 199 mul, 7 div, 5 neg, 2 sin, 2 cos, 4 exp, 2 abs
-//! - `closed_loop_jacobians`: 118 add, 309 mul, 17 div, 5 neg, 2 sin, 2 cos, 4 exp, 4 abs
+//! - `dynamics_jacobians`: 67 add, 220 mul, 7 div, 2 neg, 2 sin, 2 cos, 4 exp, 2 abs
+//! - `closed_loop_jacobians`: 111 add, 359 mul, 17 div, 2 neg, 2 sin, 2 cos, 4 exp, 4 abs
 //! - `mass_matrix`: 4 add, 12 mul, 0 div, 0 neg
 //! - `mass_matrix_inverse`: 4 add, 10 mul, 1 div, 0 neg
 //! - `force_map`: 2 add, 8 mul, 0 div, 0 neg
@@ -807,104 +807,94 @@ pub fn dynamics_jacobians(
     forces: &[f64; NA],
     steering: &[f64; 1],
 ) -> Option<DynamicsJacobians> {
-    let t0 = angles[0].cos();
-    let t1 = angles[0].sin();
-    let t2 = 1.7320508075688772 * eta[0] * p.w * t0 - 3.0 * eta[0] * p.w * t1;
-    let t3 = -1.7320508075688772 * eta[0] * p.w * t0 - 5.0 * eta[0] * p.w * t1;
-    let t4 = pose[2].sin();
-    let t5 = -4.0 * p.w * t1;
-    let t6 = pose[2].cos();
-    let t7 = -4.0 * eta[0] * p.w;
-    let t8 = 1.7320508075688772 * t0;
-    let t9 = 1.7320508075688772 * t1;
-    let t10 = 3.4641016151377544 * p.J;
-    let t11 = t0 * t0;
-    let t12 = p.w * p.w;
-    let t13 = 2.0 * p.J;
-    let t14 = 1.7320508075688772 * p.J;
-    let t15 = 16.0 * p.m;
-    let t16 = t12 * t15;
-    let t17 = t11 * t16;
-    let t18 = t11 * t13;
-    let t19 = 3.0 * t1;
-    let t20 = t15 * t12;
-    let t21 = t1 * p.J;
-    let t22 = t20 * t11 + 2.0 * (-(t11 * p.J) - t8 * t21) - t20 - p.J;
-    let t23 = p.w * (t19 - t8) / t22;
-    let t24 = p.g * p.m;
-    let t25 = t2.abs();
-    let t26 = 0.2 - t24 * (-20.0 * t25).exp() * 0.1;
-    let t27 = p.w * (t8 + 5.0 * t1);
-    let t28 = t27 / t22;
-    let t29 = t3.abs();
-    let t30 = 0.2 - t24 * (-20.0 * t29).exp() * 0.1;
-    let t31 = p.J * p.J;
-    let t32 = 4.0 * t31;
-    let t33 = p.m * p.m;
-    let t34 = t12 * t12;
-    let t35 = 256.0 * steering[0] * eta[0] * t33 * t34;
-    let t36 = t12 * p.w;
-    let t37 = t24 * 0.25;
-    let t38 = 0.03 * t37;
-    let t39 = 0.05 * t37 - t38;
-    let t40 = forces[0] - (t2 / t25 * (t38 + t39 * (-(20.0 * t25)).exp()) + 0.2 * t2);
-    let t41 = forces[1] - (t3 / t29 * (t38 + t39 * (-(20.0 * t29)).exp()) + 0.2 * t3);
-    let t42 = t1 * t36 * (t15 * 1.7320508075688772) * (t40 - t41);
-    let t43 = t11 * t0;
-    let t44 = 80.0 * t41 + 48.0 * t40;
-    let t45 = steering[0] * eta[0];
-    let t46 = p.m * t12;
-    let t47 = t46 * t45;
-    let t48 = 32.0 * p.J;
-    let t49 = t1 * t0;
-    let t50 = 13.856406460551018 * t31;
-    let t51 = 8.0 * t31;
-    let t52 = t48 * t46;
-    let t53 = t11 * t11;
-    let t54 = t34 * (256.0 * t33);
-    let t55 = 64.0 * p.J;
-    let t56 = 1.7320508075688772 * t55;
-    if t2 == 0.0 || t3 == 0.0 {
+    let t0 = 1.7320508075688772 * eta[0] * p.w;
+    let t1 = angles[0].cos();
+    let t2 = 3.0 * eta[0] * p.w;
+    let t3 = angles[0].sin();
+    let t4 = t0 * t1 - t2 * t3;
+    let t5 = -1.7320508075688772 * eta[0];
+    let t6 = t5 * p.w;
+    let t7 = 5.0 * eta[0] * p.w;
+    let t8 = t6 * t1 - t7 * t3;
+    let t9 = pose[2].sin();
+    let t10 = -4.0 * p.w * t3;
+    let t11 = pose[2].cos();
+    let t12 = -4.0 * eta[0] * p.w;
+    let t13 = p.w * p.w;
+    let t14 = 3.4641016151377544 * p.J;
+    let t15 = t1 * t1;
+    let t16 = 2.0 * p.J;
+    let t17 = 1.7320508075688772 * p.J;
+    let t18 = 16.0 * p.m * t13;
+    let t19 = t18 * t15 - t14 * t3 * t1 - t16 * t15 - t18 - p.J;
+    let t20 = 3.0 * p.w * t3;
+    let t21 = 1.7320508075688772 * p.w * t1;
+    let t22 = (t20 - t21) / t19;
+    let t23 = p.g * p.m;
+    let t24 = t4.abs();
+    let t25 = 0.2 - t23 * (-20.0 * t24).exp() * 0.1;
+    let t26 = 5.0 * p.w * t3;
+    let t27 = (t21 + t26) / t19;
+    let t28 = t8.abs();
+    let t29 = 0.2 - t23 * (-20.0 * t28).exp() * 0.1;
+    let t30 = p.J * p.J;
+    let t31 = p.m * p.m;
+    let t32 = t13 * t13;
+    let t33 = 256.0 * steering[0] * eta[0] * t31 * t32;
+    let t34 = t23 * 0.25;
+    let t35 = 0.03 * t34;
+    let t36 = 0.05 * t34 - t35;
+    let t37 = forces[1] - (t8 / t28 * (t35 + t36 * (-(20.0 * t28)).exp()) + 0.2 * t8);
+    let t38 = t13 * p.w;
+    let t39 = 27.712812921102035 * t37 * p.m * t38 * t3;
+    let t40 = forces[0] - (t4 / t24 * (t35 + t36 * (-(20.0 * t24)).exp()) + 0.2 * t4);
+    let t41 = 27.712812921102035 * t40 * p.m * t38 * t3;
+    let t42 = 80.0 * t37 * p.m * t38;
+    let t43 = t15 * t1;
+    let t44 = 48.0 * t40 * p.m * t38;
+    let t45 = 32.0 * p.J;
+    let t46 = 13.856406460551018 * t30;
+    let t47 = 8.0 * t30;
+    let t48 = 256.0 * t31 * t32;
+    let t49 = t15 * t15;
+    let t50 = 110.85125168440814 * p.J * p.m * t13 * t3;
+    let t51 = t45 * p.m * t13;
+    if t4 == 0.0 || t8 == 0.0 {
         return None;
     }
     Some((
         [
-            [0.0, 0.0, 4.0 * eta[0] * p.w * t1 * t4, t5 * t6, t7 * t0 * t6],
-            [0.0, 0.0, t7 * t1 * t6, t5 * t4, t7 * t4 * t0],
-            [0.0, 0.0, 0.0, t8 + t1, eta[0] * (t0 - t9)],
+            [0.0, 0.0, 4.0 * eta[0] * p.w * t3 * t9, t10 * t11, t12 * t1 * t11],
+            [0.0, 0.0, t12 * t3 * t11, t10 * t9, t12 * t9 * t1],
+            [0.0, 0.0, 0.0, 1.7320508075688772 * t1 + t3, t5 * t3 + eta[0] * t1],
             [
                 0.0,
                 0.0,
                 0.0,
-                (steering[0] * t10 * t11
-                    + t0
-                        * (16.0 * steering[0] * p.m * t12 * t1
-                            - t1 * (steering[0] * t13)) - steering[0] * t14)
-                    / (t17 - t0 * (t1 * t10) - t16 - t18 - p.J)
-                    - t23 * (t26 * (p.w * (t8 - t19))) + t28 * (t30 * t27),
-                (eta[0] * (steering[0] * t32)
-                    - (t11 * (t35 + t42)
-                        + (t36 * (t43 * p.m * t44)
-                            - t0 * (t1 * (t12 * (p.m * (32.0 * (t45 * t14))))))
-                        + (t11 * (t47 * t48) - t35)
-                        - t11 * (t1 * (p.w * (p.J * (t41 * 13.856406460551018)))) + t42
-                        - t11 * (t1 * (p.w * (p.J * (t40 * 13.856406460551018))))
-                        - t49 * t45 * t50 - t43 * (p.w * (p.J * (16.0 * t41)))
-                        - t0 * (p.m * t36) * t44 + (t47 * (16.0 * p.J) - t11 * t45 * t51)
-                        + p.w
-                            * (t21 * (1.7320508075688772 * (7.0 * t40 + 9.0 * t41))
-                                + t0 * (p.J * (25.0 * t41 + 15.0 * t40)))))
-                    / (t31
-                        + (t52
-                            + (t53 * (t54 - t55 * t46) - t1 * t43 * t46 * t56
-                                - t11 * (t34 * (512.0 * t33))
-                                + (t1 * (t0 * t46 * t56 + t43 * t50) - t51 * t53)
-                                + (1.7320508075688772 * t32 * t49 + t11 * (16.0 * t31)
-                                    + (t54 + t11 * t52)))))
-                    - t23
-                        * (t26
-                            * (p.w * (eta[0] * (-(t1 * 1.7320508075688772) - 3.0 * t0))))
-                    - t28 * (t30 * (p.w * (eta[0] * (t9 - 5.0 * t0)))),
+                (16.0 * steering[0] * p.m * t13 * t3 * t1 + t14 * steering[0] * t15
+                    - t16 * steering[0] * t3 * t1 - t17 * steering[0]) / t19
+                    - t22 * (t25 * (t21 - t20))
+                    - t27 * (t29 * (-1.7320508075688772 * p.w * t1 - t26)),
+                (4.0 * t30 * steering[0] * eta[0]
+                    - (t33 * t15 - t39 * t15 + t41 * t15
+                        - 55.42562584220407 * p.J * steering[0] * eta[0] * p.m * t13 * t3
+                            * t1 + t42 * t43 + t44 * t43
+                        + t45 * steering[0] * eta[0] * p.m * t13 * t15 - t33
+                        - 13.856406460551018 * t37 * p.J * p.w * t3 * t15 - t39
+                        - 13.856406460551018 * t40 * p.J * p.w * t3 * t15 + t41
+                        - t46 * steering[0] * eta[0] * t3 * t1
+                        - 16.0 * t37 * p.J * p.w * t43 - t42 * t1 - t44 * t1
+                        - t47 * steering[0] * eta[0] * t15
+                        + 16.0 * p.J * steering[0] * eta[0] * p.m * t13
+                        + 15.588457268119894 * t37 * p.J * p.w * t3
+                        + 12.12435565298214 * t40 * p.J * p.w * t3
+                        + 25.0 * t37 * p.J * p.w * t1 + 15.0 * t40 * p.J * p.w * t1))
+                    / (t48 * t49 - t50 * t43 - 64.0 * p.J * p.m * t13 * t49
+                        - 512.0 * t31 * t32 * t15 + t46 * t3 * t43 + t50 * t1 - t47 * t49
+                        + t51 * t15 + t48 + 6.928203230275509 * t30 * t3 * t1
+                        + 16.0 * t30 * t15 + t51 + t30)
+                    - t22 * (t25 * (t6 * t3 - t2 * t1))
+                    - t27 * (t29 * (t0 * t3 - t7 * t1)),
             ],
             [0.0, 0.0, 0.0, 0.0, 0.0],
         ],
@@ -913,11 +903,10 @@ pub fn dynamics_jacobians(
             [0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0],
             [
-                t23,
-                t28,
-                (eta[0] * (1.7320508075688772 * t18 - t14)
-                    + t0 * (eta[0] * (16.0 * (p.m * (t12 * t1)) - t13 * t1)))
-                    / (t17 - t13 * (1.7320508075688772 * t49) + (-p.J - t16 - t18)),
+                t22,
+                t27,
+                (16.0 * eta[0] * p.m * t13 * t3 * t1 + t14 * eta[0] * t15
+                    - t16 * eta[0] * t3 * t1 - t17 * eta[0]) / t19,
             ],
             [0.0, 0.0, 1.0],
         ],
@@ -939,161 +928,141 @@ pub fn closed_loop_jacobians(
     steering: &[f64; 1],
 ) -> Option<ClosedLoopJacobians> {
     let t0 = 1.7320508075688772 * eta[0];
-    let t1 = angles[0].cos();
-    let t2 = 3.0 * eta[0];
-    let t3 = angles[0].sin();
-    let t4 = t0 * p.w * t1 - t2 * p.w * t3;
-    let t5 = 5.0 * eta[0];
-    let t6 = -1.7320508075688772 * eta[0] * p.w * t1 - t5 * p.w * t3;
-    let t7 = t0 * p.m_eta * t1 - 1.7320508075688772 * setpoint[0] * p.m_eta * t1
-        - 8.660254037844386 * integrals[0] * p.m_eta * t1;
-    let t8 = 3.4641016151377544 * p.w;
-    let t9 = t1 * t1;
-    let t10 = 17.0 * p.w;
-    let t11 = t8 * t3 * t1 - 14.0 * p.w * t9 + t10;
-    let t12 = -10.0
-        * (t7 - t2 * p.m_eta * t3 + 3.0 * setpoint[0] * p.m_eta * t3
-            + 15.0 * integrals[0] * p.m_eta * t3) / t11;
-    let t13 = 10.0
-        * (t7 + t5 * p.m_eta * t3 - 5.0 * setpoint[0] * p.m_eta * t3
-            - 25.0 * integrals[0] * p.m_eta * t3) / t11;
-    let t14 = pose[2].sin();
-    let t15 = -4.0 * p.w * t3;
-    let t16 = pose[2].cos();
-    let t17 = -4.0 * eta[0] * p.w;
-    let t18 = 1.7320508075688772 * t1;
-    let t19 = 1.7320508075688772 * t3;
-    let t20 = 3.4641016151377544 * p.J;
+    let t1 = t0 * p.w;
+    let t2 = angles[0].cos();
+    let t3 = 3.0 * eta[0];
+    let t4 = t3 * p.w;
+    let t5 = angles[0].sin();
+    let t6 = t1 * t2 - t4 * t5;
+    let t7 = -1.7320508075688772 * eta[0];
+    let t8 = t7 * p.w;
+    let t9 = 5.0 * eta[0];
+    let t10 = t9 * p.w;
+    let t11 = t8 * t2 - t10 * t5;
+    let t12 = t0 * p.m_eta * t2 - 1.7320508075688772 * setpoint[0] * p.m_eta * t2
+        - 8.660254037844386 * integrals[0] * p.m_eta * t2;
+    let t13 = t2 * t2;
+    let t14 = 3.4641016151377544 * p.w * t5 * t2 - 14.0 * p.w * t13 + 17.0 * p.w;
+    let t15 = -10.0
+        * (t12 - t3 * p.m_eta * t5 + 3.0 * setpoint[0] * p.m_eta * t5
+            + 15.0 * integrals[0] * p.m_eta * t5) / t14;
+    let t16 = 10.0
+        * (t12 + t9 * p.m_eta * t5 - 5.0 * setpoint[0] * p.m_eta * t5
+            - 25.0 * integrals[0] * p.m_eta * t5) / t14;
+    let t17 = pose[2].sin();
+    let t18 = -4.0 * p.w * t5;
+    let t19 = pose[2].cos();
+    let t20 = -4.0 * eta[0] * p.w;
     let t21 = p.w * p.w;
-    let t22 = 2.0 * p.J;
-    let t23 = 1.7320508075688772 * p.J;
-    let t24 = 16.0 * p.m;
-    let t25 = t21 * t24;
-    let t26 = t9 * t25;
-    let t27 = t9 * t22;
-    let t28 = 3.0 * t3;
-    let t29 = t24 * t21;
-    let t30 = t3 * p.J;
-    let t31 = t29 * t9 + 2.0 * (-(t9 * p.J) - t18 * t30) - t29 - p.J;
-    let t32 = p.w * (t28 - t18) / t31;
-    let t33 = t18 - t28;
-    let t34 = p.m_eta * t33;
-    let t35 = 14.0 * t9;
-    let t36 = t1 * (t3 * t8) + p.w * (17.0 - t35);
-    let t37 = p.g * p.m;
-    let t38 = t4.abs();
-    let t39 = 0.2 - t37 * (-20.0 * t38).exp() * 0.1;
-    let t40 = 5.0 * t3;
-    let t41 = t18 + t40;
-    let t42 = p.w * t41;
-    let t43 = t42 / t31;
-    let t44 = p.m_eta * t41;
-    let t45 = t6.abs();
-    let t46 = 0.2 - t37 * (-20.0 * t45).exp() * 0.1;
-    let t47 = p.J * p.J;
-    let t48 = 4.0 * t47;
-    let t49 = p.m * p.m;
-    let t50 = t21 * t21;
-    let t51 = 256.0 * steering[0] * eta[0] * t49 * t50;
-    let t52 = t21 * p.w;
-    let t53 = t37 * 0.25;
-    let t54 = 0.03 * t53;
-    let t55 = 0.05 * t53 - t54;
-    let t56 = t12 - (t4 / t38 * (t54 + t55 * (-(20.0 * t38)).exp()) + 0.2 * t4);
-    let t57 = t13 - (t6 / t45 * (t54 + t55 * (-(20.0 * t45)).exp()) + 0.2 * t6);
-    let t58 = t3 * t52 * (t24 * 1.7320508075688772) * (t56 - t57);
-    let t59 = t9 * t1;
-    let t60 = 80.0 * t57 + 48.0 * t56;
-    let t61 = steering[0] * eta[0];
-    let t62 = p.m * t21;
-    let t63 = t62 * t61;
-    let t64 = 32.0 * p.J;
-    let t65 = t3 * t1;
-    let t66 = 13.856406460551018 * t47;
-    let t67 = 8.0 * t47;
-    let t68 = t64 * t62;
-    let t69 = t9 * t9;
-    let t70 = t50 * (256.0 * t49);
-    let t71 = 64.0 * p.J;
-    let t72 = 1.7320508075688772 * t71;
-    let t73 = t9 * (p.m_eta * t3);
-    let t74 = eta[0] - setpoint[0];
-    let t75 = t59 * (t3 * (p.w * 96.99484522385713)) + p.w * (464.0 * t9 - 184.0 * t69)
-        - t1 * (t3 * (p.w * 117.77945491468365)) - 289.0 * p.w;
-    let t76 = p.w * (t18 * (2.0 * t3) - t35) + t10;
-    if t4 == 0.0 || t6 == 0.0 || t12.abs() >= 1.5 || t13.abs() >= 1.5 {
+    let t22 = 3.4641016151377544 * p.J;
+    let t23 = 2.0 * p.J;
+    let t24 = 1.7320508075688772 * p.J;
+    let t25 = 16.0 * p.m * t21;
+    let t26 = t25 * t13 - t22 * t5 * t2 - t23 * t13 - t25 - p.J;
+    let t27 = 3.0 * p.w * t5;
+    let t28 = 1.7320508075688772 * p.w * t2;
+    let t29 = (t27 - t28) / t26;
+    let t30 = 1.7320508075688772 * p.m_eta * t2;
+    let t31 = t30 - 3.0 * p.m_eta * t5;
+    let t32 = p.g * p.m;
+    let t33 = t6.abs();
+    let t34 = 0.2 - t32 * (-20.0 * t33).exp() * 0.1;
+    let t35 = 5.0 * p.w * t5;
+    let t36 = (t28 + t35) / t26;
+    let t37 = t30 + 5.0 * p.m_eta * t5;
+    let t38 = t11.abs();
+    let t39 = 0.2 - t32 * (-20.0 * t38).exp() * 0.1;
+    let t40 = p.J * p.J;
+    let t41 = p.m * p.m;
+    let t42 = t21 * t21;
+    let t43 = 256.0 * steering[0] * eta[0] * t41 * t42;
+    let t44 = t32 * 0.25;
+    let t45 = 0.03 * t44;
+    let t46 = 0.05 * t44 - t45;
+    let t47 = t16 - (t11 / t38 * (t45 + t46 * (-(20.0 * t38)).exp()) + 0.2 * t11);
+    let t48 = t21 * p.w;
+    let t49 = 27.712812921102035 * t47 * p.m * t48 * t5;
+    let t50 = t15 - (t6 / t33 * (t45 + t46 * (-(20.0 * t33)).exp()) + 0.2 * t6);
+    let t51 = 27.712812921102035 * t50 * p.m * t48 * t5;
+    let t52 = 80.0 * t47 * p.m * t48;
+    let t53 = t13 * t2;
+    let t54 = 48.0 * t50 * p.m * t48;
+    let t55 = 32.0 * p.J;
+    let t56 = 13.856406460551018 * t40;
+    let t57 = 8.0 * t40;
+    let t58 = 256.0 * t41 * t42;
+    let t59 = t13 * t13;
+    let t60 = 110.85125168440814 * p.J * p.m * t21 * t5;
+    let t61 = t55 * p.m * t21;
+    let t62 = 96.99484522385713 * p.w * t5 * t53 - 184.0 * p.w * t59
+        - 117.77945491468365 * p.w * t5 * t2 + 464.0 * p.w * t13 - 289.0 * p.w;
+    if t6 == 0.0 || t11 == 0.0 || t15.abs() >= 1.5 || t16.abs() >= 1.5 {
         return None;
     }
     Some((
         [
-            [0.0, 0.0, 4.0 * eta[0] * p.w * t3 * t14, t15 * t16, t17 * t1 * t16, 0.0],
-            [0.0, 0.0, t17 * t3 * t16, t15 * t14, t17 * t14 * t1, 0.0],
-            [0.0, 0.0, 0.0, t18 + t3, eta[0] * (t1 - t19), 0.0],
+            [0.0, 0.0, 4.0 * eta[0] * p.w * t5 * t17, t18 * t19, t20 * t2 * t19, 0.0],
+            [0.0, 0.0, t20 * t5 * t19, t18 * t17, t20 * t17 * t2, 0.0],
+            [0.0, 0.0, 0.0, 1.7320508075688772 * t2 + t5, t7 * t5 + eta[0] * t2, 0.0],
             [
                 0.0,
                 0.0,
                 0.0,
-                (steering[0] * t20 * t9
-                    + t1
-                        * (16.0 * steering[0] * p.m * t21 * t3
-                            - t3 * (steering[0] * t22)) - steering[0] * t23)
-                    / (t26 - t1 * (t3 * t20) - t25 - t27 - p.J)
-                    + t32 * (-10.0 * t34 / t36 - t39 * (p.w * t33))
-                    + t43 * (10.0 * t44 / t36 + t46 * t42),
-                (eta[0] * (steering[0] * t48)
-                    - (t9 * (t51 + t58)
-                        + (t52 * (t59 * p.m * t60)
-                            - t1 * (t3 * (t21 * (p.m * (32.0 * (t61 * t23))))))
-                        + (t9 * (t63 * t64) - t51)
-                        - t9 * (t3 * (p.w * (p.J * (t57 * 13.856406460551018)))) + t58
-                        - t9 * (t3 * (p.w * (p.J * (t56 * 13.856406460551018))))
-                        - t65 * t61 * t66 - t59 * (p.w * (p.J * (16.0 * t57)))
-                        - t1 * (p.m * t52) * t60 + (t63 * (16.0 * p.J) - t9 * t61 * t67)
-                        + p.w
-                            * (t30 * (1.7320508075688772 * (7.0 * t56 + 9.0 * t57))
-                                + t1 * (p.J * (25.0 * t57 + 15.0 * t56)))))
-                    / (t47
-                        + (t68
-                            + (t69 * (t70 - t71 * t62) - t3 * t59 * t62 * t72
-                                - t9 * (t50 * (512.0 * t49))
-                                + (t3 * (t1 * t62 * t72 + t59 * t66) - t67 * t69)
-                                + (1.7320508075688772 * t48 * t65 + t9 * (16.0 * t47)
-                                    + (t70 + t9 * t68)))))
-                    + t32
+                (16.0 * steering[0] * p.m * t21 * t5 * t2 + t22 * steering[0] * t13
+                    - t23 * steering[0] * t5 * t2 - t24 * steering[0]) / t26
+                    + t29 * (-10.0 * t31 / t14 - t34 * (t28 - t27))
+                    + t36
+                        * (10.0 * t37 / t14
+                            - t39 * (-1.7320508075688772 * p.w * t2 - t35)),
+                (4.0 * t40 * steering[0] * eta[0]
+                    - (t43 * t13 - t49 * t13 + t51 * t13
+                        - 55.42562584220407 * p.J * steering[0] * eta[0] * p.m * t21 * t5
+                            * t2 + t52 * t53 + t54 * t53
+                        + t55 * steering[0] * eta[0] * p.m * t21 * t13 - t43
+                        - 13.856406460551018 * t47 * p.J * p.w * t5 * t13 - t49
+                        - 13.856406460551018 * t50 * p.J * p.w * t5 * t13 + t51
+                        - t56 * steering[0] * eta[0] * t5 * t2
+                        - 16.0 * t47 * p.J * p.w * t53 - t52 * t2 - t54 * t2
+                        - t57 * steering[0] * eta[0] * t13
+                        + 16.0 * p.J * steering[0] * eta[0] * p.m * t21
+                        + 15.588457268119894 * t47 * p.J * p.w * t5
+                        + 12.12435565298214 * t50 * p.J * p.w * t5
+                        + 25.0 * t47 * p.J * p.w * t2 + 15.0 * t50 * p.J * p.w * t2))
+                    / (t58 * t59 - t60 * t53 - 64.0 * p.J * p.m * t21 * t59
+                        - 512.0 * t41 * t42 * t13 + t56 * t5 * t53 + t60 * t2 - t57 * t59
+                        + t61 * t13 + t58 + 6.928203230275509 * t40 * t5 * t2
+                        + 16.0 * t40 * t13 + t61 + t40)
+                    + t29
                         * (-10.0
-                            * (t3
-                                * (p.m_eta * (eta[0] * 39.837168574084174)
-                                    - p.m_eta
-                                        * (1.7320508075688772
-                                            * (115.0 * integrals[0] + 23.0 * setpoint[0])))
-                                + (t59
-                                    * (p.m_eta * (48.0 * eta[0])
-                                        - p.m_eta * (240.0 * integrals[0] + 48.0 * setpoint[0]))
-                                    + t73
-                                        * (1.7320508075688772 * (8.0 * t74 - 40.0 * integrals[0])))
-                                + p.m_eta * t1
-                                    * (33.0 * setpoint[0] + 165.0 * integrals[0]
-                                        - 33.0 * eta[0])) / t75
-                            - t39
-                                * (p.w
-                                    * (eta[0] * (-(t3 * 1.7320508075688772) - 3.0 * t1))))
-                    + t43
+                            * (13.856406460551018 * eta[0] * p.m_eta * t5 * t13
+                                - 13.856406460551018 * setpoint[0] * p.m_eta * t5 * t13
+                                - 69.28203230275508 * integrals[0] * p.m_eta * t5 * t13
+                                + 48.0 * eta[0] * p.m_eta * t53
+                                - 48.0 * setpoint[0] * p.m_eta * t53
+                                - 240.0 * integrals[0] * p.m_eta * t53
+                                + 39.837168574084174 * eta[0] * p.m_eta * t5
+                                - 39.837168574084174 * setpoint[0] * p.m_eta * t5
+                                - 199.18584287042088 * integrals[0] * p.m_eta * t5
+                                - 33.0 * eta[0] * p.m_eta * t2
+                                + 33.0 * setpoint[0] * p.m_eta * t2
+                                + 165.0 * integrals[0] * p.m_eta * t2) / t62
+                            - t34 * (t8 * t5 - t4 * t2))
+                    + t36
                         * (10.0
-                            * (t1
-                                * (p.m_eta * (55.0 * eta[0])
-                                    - p.m_eta * (275.0 * integrals[0] + 55.0 * setpoint[0]))
-                                + (t3
-                                    * (p.m_eta * (eta[0] * 12.12435565298214)
-                                        - p.m_eta
-                                            * (1.7320508075688772
-                                                * (35.0 * integrals[0] + 7.0 * setpoint[0])))
-                                    + (t73
-                                        * (1.7320508075688772 * (24.0 * t74 - 120.0 * integrals[0]))
-                                        + p.m_eta * t59
-                                            * (64.0 * setpoint[0] + 320.0 * integrals[0]
-                                                - 64.0 * eta[0])))) / t75
-                            - t46 * (p.w * (eta[0] * (t19 - 5.0 * t1)))),
-                t32 * (50.0 * t34 / t36) + t43 * (-50.0 * t44 / t36),
+                            * (41.569219381653056 * eta[0] * p.m_eta * t5 * t13
+                                - 41.569219381653056 * setpoint[0] * p.m_eta * t5 * t13
+                                - 207.84609690826525 * integrals[0] * p.m_eta * t5 * t13
+                                - 64.0 * eta[0] * p.m_eta * t53
+                                + 64.0 * setpoint[0] * p.m_eta * t53
+                                + 320.0 * integrals[0] * p.m_eta * t53
+                                + 12.12435565298214 * eta[0] * p.m_eta * t5
+                                - 12.12435565298214 * setpoint[0] * p.m_eta * t5
+                                - 60.6217782649107 * integrals[0] * p.m_eta * t5
+                                + 55.0 * eta[0] * p.m_eta * t2
+                                - 55.0 * setpoint[0] * p.m_eta * t2
+                                - 275.0 * integrals[0] * p.m_eta * t2) / t62
+                            - t39 * (t1 * t5 - t10 * t2)),
+                t29 * (50.0 * t31 / t14) + t36 * (-50.0 * t37 / t14),
             ],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -1.0, 0.0, 0.0],
@@ -1103,10 +1072,9 @@ pub fn closed_loop_jacobians(
             [0.0, 0.0],
             [0.0, 0.0],
             [
-                t32 * (10.0 * t34 / t76) + t43 * (-10.0 * (p.m_eta * (t40 + t18)) / t76),
-                (eta[0] * (1.7320508075688772 * t27 - t23)
-                    + t1 * (eta[0] * (16.0 * (p.m * (t21 * t3)) - t22 * t3)))
-                    / (t26 - t22 * (1.7320508075688772 * t65) + (-p.J - t25 - t27)),
+                t29 * (10.0 * t31 / t14) + t36 * (-10.0 * t37 / t14),
+                (16.0 * eta[0] * p.m * t21 * t5 * t2 + t22 * eta[0] * t13
+                    - t23 * eta[0] * t5 * t2 - t24 * eta[0]) / t26,
             ],
             [0.0, 1.0],
             [1.0, 0.0],

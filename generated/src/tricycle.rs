@@ -11,8 +11,8 @@
 //   kinematic_jacobians: 4 add, 18 mul, 6 div, 2 neg, 2 sin, 2 cos
 //   discrete_kinematics: 29 add, 47 mul, 9 div, 1 neg, 7 sin, 7 cos
 //   discrete_kinematics_jacobians: 88 add, 158 mul, 27 div, 3 neg, 7 sin, 7 cos
-//   dynamics_jacobians: 18 add, 65 mul, 5 div, 10 neg, 2 sin, 2 cos, 2 exp, 1 abs
-//   closed_loop_jacobians: 21 add, 75 mul, 9 div, 10 neg, 2 sin, 2 cos, 2 exp, 2 abs
+//   dynamics_jacobians: 20 add, 80 mul, 5 div, 10 neg, 2 sin, 2 cos, 2 exp, 1 abs
+//   closed_loop_jacobians: 23 add, 90 mul, 9 div, 10 neg, 2 sin, 2 cos, 2 exp, 2 abs
 //   mass_matrix: 2 add, 5 mul, 0 div, 0 neg
 //   mass_matrix_inverse: 2 add, 5 mul, 1 div, 0 neg
 //   force_map: 0 add, 0 mul, 0 div, 1 neg
@@ -42,8 +42,8 @@
 //! - `kinematic_jacobians`: 4 add, 18 mul, 6 div, 2 neg, 2 sin, 2 cos
 //! - `discrete_kinematics`: 29 add, 47 mul, 9 div, 1 neg, 7 sin, 7 cos
 //! - `discrete_kinematics_jacobians`: 88 add, 158 mul, 27 div, 3 neg, 7 sin, 7 cos
-//! - `dynamics_jacobians`: 18 add, 65 mul, 5 div, 10 neg, 2 sin, 2 cos, 2 exp, 1 abs
-//! - `closed_loop_jacobians`: 21 add, 75 mul, 9 div, 10 neg, 2 sin, 2 cos, 2 exp, 2 abs
+//! - `dynamics_jacobians`: 20 add, 80 mul, 5 div, 10 neg, 2 sin, 2 cos, 2 exp, 1 abs
+//! - `closed_loop_jacobians`: 23 add, 90 mul, 9 div, 10 neg, 2 sin, 2 cos, 2 exp, 2 abs
 //! - `mass_matrix`: 2 add, 5 mul, 0 div, 0 neg
 //! - `mass_matrix_inverse`: 2 add, 5 mul, 1 div, 0 neg
 //! - `force_map`: 0 add, 0 mul, 0 div, 1 neg
@@ -529,25 +529,24 @@ pub fn dynamics_jacobians(
     let t7 = angles[0].cos();
     let t8 = p.L * p.L;
     let t9 = t8 * p.m;
-    let t10 = t9 - p.J;
-    let t11 = t7 * t7;
-    let t12 = t11 * t10 - t9;
-    let t13 = p.L / t12;
-    let t14 = p.g * p.m;
-    let t15 = t1.abs();
-    let t16 = t8 * p.J;
-    let t17 = p.J * p.J;
-    let t18 = t8 * t8;
-    let t19 = p.m * p.m;
-    let t20 = steering[0] * t18 * eta[0] * t19;
-    let t21 = t14 * 0.5;
-    let t22 = 0.03 * t21;
-    let t23 = 2.0
+    let t10 = t7 * t7;
+    let t11 = t9 * t10 - p.J * t10 - t9;
+    let t12 = p.L / t11;
+    let t13 = p.g * p.m;
+    let t14 = t1.abs();
+    let t15 = t8 * t8;
+    let t16 = p.m * p.m;
+    let t17 = t15 * steering[0] * eta[0] * t16;
+    let t18 = t13 * 0.5;
+    let t19 = 0.03 * t18;
+    let t20 = 2.0
         * (forces[0]
-            - (-(t0 / t15 * (t22 + (0.05 * t21 - t22) * (-(20.0 * t15)).exp()))
+            - (-(t0 / t14 * (t19 + (0.05 * t18 - t19) * (-(20.0 * t14)).exp()))
                 - 0.2 * t0));
-    let t24 = t18 * t19;
-    let t25 = p.m * (2.0 * t16);
+    let t21 = p.J * p.J;
+    let t22 = t15 * t16;
+    let t23 = t10 * t10;
+    let t24 = 2.0 * p.J * t8 * p.m;
     if t1 == 0.0 {
         return None;
     }
@@ -560,16 +559,13 @@ pub fn dynamics_jacobians(
                 0.0,
                 0.0,
                 0.0,
-                t2 * (t7 * (steering[0] * t10)) / t12
-                    + t13 * ((0.2 - t14 * (-20.0 * t15).exp() * 0.2) * p.L),
-                -((steering[0] * (p.m * (eta[0] * t16) - t11 * (eta[0] * t17))
-                    + (t11 * t20 - t20
-                        + t2
-                            * (t7 * (p.L * (p.J * t23))
-                                - p.m * (t23 * (t8 * p.L)) * t7)))
-                    / (t24
-                        + (t11 * t11 * (t17 + (t24 - t25)) - t11 * (2.0 * t24)
-                            + t11 * t25))),
+                (t8 * steering[0] * p.m * t2 * t7 - p.J * steering[0] * t2 * t7) / t11
+                    + t12 * ((0.2 - t13 * (-20.0 * t14).exp() * 0.2) * p.L),
+                -((t17 * t10 - t17 - t20 * (t8 * p.L) * p.m * t2 * t7
+                    - t21 * steering[0] * eta[0] * t10
+                    + p.J * t8 * steering[0] * eta[0] * p.m + t20 * p.J * p.L * t2 * t7)
+                    / (t22 * t23 - t24 * t23 - 2.0 * t15 * t16 * t10 + t21 * t23
+                        + t24 * t10 + t22)),
             ],
             [0.0, 0.0, 0.0, 0.0, 0.0],
         ],
@@ -577,7 +573,7 @@ pub fn dynamics_jacobians(
             [0.0, 0.0],
             [0.0, 0.0],
             [0.0, 0.0],
-            [t13, t2 * (t7 * (eta[0] * t10)) / t12],
+            [t12, (t8 * eta[0] * p.m * t2 * t7 - p.J * eta[0] * t2 * t7) / t11],
             [0.0, 1.0],
         ],
     ))
@@ -610,25 +606,24 @@ pub fn closed_loop_jacobians(
     let t8 = angles[0].cos();
     let t9 = p.L * p.L;
     let t10 = t9 * p.m;
-    let t11 = t10 - p.J;
-    let t12 = t8 * t8;
-    let t13 = t12 * t11 - t10;
-    let t14 = p.L / t13;
-    let t15 = p.g * p.m;
-    let t16 = t1.abs();
-    let t17 = t9 * p.J;
-    let t18 = p.J * p.J;
-    let t19 = t9 * t9;
-    let t20 = p.m * p.m;
-    let t21 = steering[0] * t19 * eta[0] * t20;
-    let t22 = t15 * 0.5;
-    let t23 = 0.03 * t22;
-    let t24 = 2.0
+    let t11 = t8 * t8;
+    let t12 = t10 * t11 - p.J * t11 - t10;
+    let t13 = p.L / t12;
+    let t14 = p.g * p.m;
+    let t15 = t1.abs();
+    let t16 = t9 * t9;
+    let t17 = p.m * p.m;
+    let t18 = t16 * steering[0] * eta[0] * t17;
+    let t19 = t14 * 0.5;
+    let t20 = 0.03 * t19;
+    let t21 = 2.0
         * (t2
-            - (-(t0 / t16 * (t23 + (0.05 * t22 - t23) * (-(20.0 * t16)).exp()))
+            - (-(t0 / t15 * (t20 + (0.05 * t19 - t20) * (-(20.0 * t15)).exp()))
                 - 0.2 * t0));
-    let t25 = t19 * t20;
-    let t26 = p.m * (2.0 * t17);
+    let t22 = p.J * p.J;
+    let t23 = t16 * t17;
+    let t24 = t11 * t11;
+    let t25 = 2.0 * p.J * t9 * p.m;
     if t1 == 0.0 || t2.abs() >= 3.0 {
         return None;
     }
@@ -641,19 +636,16 @@ pub fn closed_loop_jacobians(
                 0.0,
                 0.0,
                 0.0,
-                t3 * (t8 * (steering[0] * t11)) / t13
-                    + t14
+                (t9 * steering[0] * p.m * t3 * t8 - p.J * steering[0] * t3 * t8) / t12
+                    + t13
                         * (20.0 * p.m_eta / p.L
-                            + (0.2 - t15 * (-20.0 * t16).exp() * 0.2) * p.L),
-                -((steering[0] * (p.m * (eta[0] * t17) - t12 * (eta[0] * t18))
-                    + (t12 * t21 - t21
-                        + t3
-                            * (t8 * (p.L * (p.J * t24))
-                                - p.m * (t24 * (t9 * p.L)) * t8)))
-                    / (t25
-                        + (t12 * t12 * (t18 + (t25 - t26)) - t12 * (2.0 * t25)
-                            + t12 * t26))),
-                t14 * (-100.0 * p.m_eta / p.L),
+                            + (0.2 - t14 * (-20.0 * t15).exp() * 0.2) * p.L),
+                -((t18 * t11 - t18 - t21 * (t9 * p.L) * p.m * t3 * t8
+                    - t22 * steering[0] * eta[0] * t11
+                    + p.J * t9 * steering[0] * eta[0] * p.m + t21 * p.J * p.L * t3 * t8)
+                    / (t23 * t24 - t25 * t24 - 2.0 * t16 * t17 * t11 + t22 * t24
+                        + t25 * t11 + t23)),
+                t13 * (-100.0 * p.m_eta / p.L),
             ],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -1.0, 0.0, 0.0],
@@ -662,7 +654,10 @@ pub fn closed_loop_jacobians(
             [0.0, 0.0],
             [0.0, 0.0],
             [0.0, 0.0],
-            [t14 * (-20.0 * p.m_eta / p.L), t3 * (t8 * (eta[0] * t11)) / t13],
+            [
+                t13 * (-20.0 * p.m_eta / p.L),
+                (t9 * eta[0] * p.m * t3 * t8 - p.J * eta[0] * t3 * t8) / t12,
+            ],
             [0.0, 1.0],
             [1.0, 0.0],
         ],

@@ -550,12 +550,12 @@ impl Steering {
     }
 
     /// `d outputs_i / d vars_j`, total: a derivative by an independent
-    /// steering angle adds the coordinated angles' motion with it. Without
-    /// coordinated wheels this is [`jacobian`].
+    /// steering angle adds the coordinated angles' motion with it. Each
+    /// entry is in the normal form, without the e-graph pass of
+    /// [`jacobian`]: on entries as large as a steered robot's the pass stops
+    /// at its time limit, and its result would depend on how busy the
+    /// machine is.
     fn jacobian(&self, outputs: &[Expr], vars: &[String]) -> SymMatrix {
-        if self.coordinated.is_empty() {
-            return jacobian(outputs, vars);
-        }
         let entries: Vec<Expr> = outputs
             .iter()
             .flat_map(|e| {
@@ -571,7 +571,7 @@ impl Steering {
                 })
             })
             .collect();
-        SymMatrix::new(outputs.len(), vars.len(), entries).polished()
+        SymMatrix::new(outputs.len(), vars.len(), entries)
     }
 }
 
@@ -696,7 +696,7 @@ impl Velocity<'_> {
             .collect();
         let mut at = Substitution::new(&map);
         let own = at.matrix(&steering.jacobian(&acc, vars));
-        let by_net = jacobian(&acc, &names);
+        let by_net = steering.jacobian(&acc, &names);
         let traction = steering.jacobian(self.traction, vars);
         let rims = steering.jacobian(self.rim_speeds, vars);
         let slopes = self.friction.at(&self.friction.slopes(), self.rim_speeds);

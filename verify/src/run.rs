@@ -7,9 +7,9 @@
 
 use crate::catalogue::{reference_for, Reference};
 use crate::checks::{
-    car_params, car_reference_checks, constraint_consistency, deterministic_codegen,
-    deterministic_derivation, discrete_matches, dynamics_match, dynamics_matches,
-    forward_inverse_roundtrip, forward_kinematics_matches, friction_dissipates,
+    car_params, car_reference_checks, constraint_consistency, coordinated_rate_matches,
+    deterministic_codegen, deterministic_derivation, discrete_matches, dynamics_match,
+    dynamics_matches, forward_inverse_roundtrip, forward_kinematics_matches, friction_dissipates,
     generated_dynamics_jacobians, generated_kinematic_jacobians, generated_turn_agrees,
     inverse_kinematics_matches, kinematic_model_matches, linearisation_matches,
     matches_reference_constraints, paper_implementations_agree, paper_params,
@@ -223,6 +223,7 @@ pub fn jacobian_checks(
         ));
     }
     if let Ok(runtime) = Runtime::new(model, &BTreeMap::new()) {
+        results.extend(coordinated_rate_matches(&runtime, &kinematic, &mut rng));
         match jacobians::slipping_mode(model, derivation) {
             Ok(Some(mode)) => results.extend(dynamics_match(&runtime, &mode, &mut rng)),
             Ok(None) => {}

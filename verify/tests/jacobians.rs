@@ -64,6 +64,14 @@ fn every_shipped_model_gets_its_jacobian_checks_and_passes_them() {
         }
     }
     assert!(checks_of("PaperDiffDrive").contains(&"reference-jacobian/velocity-motion-model"));
+    // Only the car has a coordinated wheel.
+    for model in ["Car", "Tricycle", "TwoSteered"] {
+        assert_eq!(
+            checks_of(model).contains(&"jacobian/coordinated-rate"),
+            model == "Car",
+            "{model}"
+        );
+    }
     let failed: Vec<_> = results
         .iter()
         .filter(|r| r.check.contains("jacobian") && !r.passed)
@@ -170,4 +178,50 @@ fn a_friction_slope_left_out_fails_the_plant_check() {
         "{}",
         wrong[0].detail
     );
+}
+
+/// Issue 29: a car driven by its front wheels, whose coordinated left
+/// wheel's angle enters the force map: its slipping-mode and closed-loop
+/// Jacobians, with the implicit function theorem's `d beta_front_left / d
+/// beta_front_right` in every derivative by the steering angle, match the
+/// simulator's plant with the coordinated angle solved at each point.
+#[test]
+fn a_front_wheel_drive_cars_jacobians_follow_its_coordinated_wheel() {
+    let src = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/car.chassis"),
+    )
+    .unwrap()
+    .replace(
+        "l = w, radius = r }",
+        "l = w, radius = r, actuated = false }",
+    )
+    .replace(
+        "radius = r, actuated = false },\n        front",
+        "radius = r },\n        front",
+    )
+    .replace(
+        "l = 2*w, radius = r, actuated = false }",
+        "l = 2*w, radius = r }",
+    );
+    let model = model_dsl::parse_str(&src).unwrap();
+    let names: Vec<&str> = model.actuated_wheels().map(|w| w.name.as_str()).collect();
+    assert_eq!(names, ["front_right", "front_left"]);
+    let derivation = model_dsl::derive(&model).unwrap();
+    let runtime = model_dsl::runtime::Runtime::new(&model, &Default::default()).unwrap();
+    assert!(runtime
+        .dynamics
+        .force_map
+        .entries()
+        .iter()
+        .any(|e| e.mentions("beta_front_left")));
+    let mode = model_dsl::jacobians::slipping_mode(&model, &derivation)
+        .unwrap()
+        .unwrap();
+    let mut rng = verify::points::Rng::new(29);
+    let results = verify::checks::dynamics_match(&runtime, &mode, &mut rng);
+    assert_eq!(results.len(), 2);
+    for r in &results {
+        assert!(r.passed, "{r:#?}");
+        assert!(r.detail.contains(" at 50 slipping states"), "{}", r.detail);
+    }
 }

@@ -689,3 +689,101 @@ pub fn velocity_motion_model_matches(
         &format!("[F - I, G] of the derived RK4 step against Thrun et al.'s G_t, V_t (h = {MOTION_MODEL_STEP} s) at {compared} points"),
     )
 }
+
+/// `jacobian/coordinated-rate`: the kinematic model's `B` (`S(q)`) in each
+/// coordinated wheel's row and each independent steering rate's column
+/// against central differences of the coordinated angle that Newton's
+/// method finds ([`angle_states`]) as the steering angle moves, at
+/// [`JACOBIAN_POINTS`] random steering angles in `[-pi, pi)`. The
+/// derivation's rate comes from the implicit function theorem; this one
+/// from the roots alone. `None` for a robot without coordinated wheels.
+pub fn coordinated_rate_matches(
+    runtime: &Runtime,
+    kinematic: &Linearisation,
+    rng: &mut Rng,
+) -> Option<CheckResult> {
+    const CHECK: &str = "jacobian/coordinated-rate";
+    let robot = &runtime.derivation.robot;
+    let coordinated = coordinated_slots(runtime);
+    if coordinated.is_empty() {
+        return None;
+    }
+    let d = &runtime.dynamics;
+    let steered: Vec<usize> = (0..d.angles.len())
+        .filter(|&i| d.angle_kinds[i] == AngleKind::Steered)
+        .collect();
+    let position = |names: &[String], name: &str| names.iter().position(|n| n == name);
+    let names: Vec<String> = kinematic
+        .state
+        .iter()
+        .chain(&kinematic.inputs)
+        .cloned()
+        .collect();
+    let tape = Tape::compile_with_constants(kinematic.b.entries(), &names, &runtime.values);
+    let (Ok(tape), Some(rows), Some(cols)) = (
+        tape,
+        coordinated
+            .iter()
+            .map(|&i| position(&kinematic.state, &d.angles[i]))
+            .collect::<Option<Vec<_>>>(),
+        steered
+            .iter()
+            .map(|&i| position(&kinematic.inputs, &d.angle_rate_names[i]))
+            .collect::<Option<Vec<_>>>(),
+    ) else {
+        return Some(CheckResult::failed(
+            CHECK,
+            robot,
+            DIFFERENCE_TOLERANCE,
+            "the kinematic model has no coordinated rate's row or no steering rate's column",
+        ));
+    };
+    let mut worst = Worst::new(DIFFERENCE_TOLERANCE);
+    let mut compared = 0;
+    for _ in 0..10 * JACOBIAN_POINTS {
+        if compared == JACOBIAN_POINTS {
+            break;
+        }
+        let beta_s: Vec<f64> = (0..steered.len())
+            .map(|_| rng.uniform(-std::f64::consts::PI, std::f64::consts::PI))
+            .collect();
+        let Some(angles) = angle_states(runtime, &beta_s) else {
+            continue;
+        };
+        let mut point = vec![0.0; names.len()];
+        for (i, beta) in d.angles.iter().enumerate() {
+            if let Some(at) = position(&kinematic.state, beta) {
+                point[at] = angles[i];
+            }
+        }
+        let b = DMatrix::from_row_slice(
+            kinematic.b.nrows(),
+            kinematic.b.ncols(),
+            &tape.eval_vec(&point),
+        );
+        let roots = |s: &[f64]| -> Vec<f64> {
+            angle_states(runtime, s).map_or_else(
+                || vec![f64::NAN; coordinated.len()],
+                |a| coordinated.iter().map(|&i| a[i]).collect(),
+            )
+        };
+        let fd = central_differences(&roots, &beta_s);
+        let exact = DMatrix::from_fn(rows.len(), cols.len(), |r, c| b[(rows[r], cols[c])]);
+        worst.compare_matrices(&exact, &fd, 1.0, |r, c| {
+            format!(
+                "d {} / d {} at {}",
+                d.angles[coordinated[r]],
+                d.angles[steered[c]],
+                show(&beta_s)
+            )
+        });
+        compared += 1;
+    }
+    Some(worst.result(
+        CHECK,
+        robot,
+        &format!(
+            "the kinematic B's coordinated rates against central differences of the coordinated roots at {compared} steering angles"
+        ),
+    ))
+}

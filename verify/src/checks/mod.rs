@@ -31,10 +31,10 @@ pub use car::{
 pub use determinism::{deterministic_codegen, deterministic_derivation};
 pub use generated_jacobians::{generated_dynamics_jacobians, generated_kinematic_jacobians};
 pub use jacobians::{
-    central_differences, closed_loop_rates, discrete_matches, dynamics_match,
-    linearisation_matches, rk4_step, slipping_rates, velocity_motion_model_matches,
-    DIFFERENCE_STEP, DIFFERENCE_TOLERANCE, JACOBIAN_POINTS, MOTION_MODEL_STEP,
-    MOTION_MODEL_TOLERANCE, STEP,
+    angle_states, central_differences, closed_loop_rates, coordinated_rate_matches,
+    discrete_matches, dynamics_match, linearisation_matches, rk4_step, slipping_rates,
+    steering_count, velocity_motion_model_matches, DIFFERENCE_STEP, DIFFERENCE_TOLERANCE,
+    JACOBIAN_POINTS, MOTION_MODEL_STEP, MOTION_MODEL_TOLERANCE, STEP,
 };
 pub use kinematics::{constraint_consistency, forward_inverse_roundtrip};
 pub use reference::{
