@@ -156,7 +156,11 @@ impl Jacobians {
             } else {
                 parts.push(Evaluated {
                     what: "dynamics",
-                    heading: "dynamics in the slipping mode, A = dx_dot/dx, B = dx_dot/du",
+                    heading: if mode.steering.is_empty() {
+                        "dynamics in the slipping mode, A = dx_dot/dx, B = dx_dot/dF"
+                    } else {
+                        "dynamics in the slipping mode, A = dx_dot/dx, B = dx_dot/du, u = [F, beta_s_dot]"
+                    },
                     l: &mode.open_loop,
                     a: eval(&mode.open_loop.a, &point)?,
                     b: eval(&mode.open_loop.b, &point)?,
@@ -179,7 +183,11 @@ impl Jacobians {
                         )),
                         None => parts.push(Evaluated {
                             what: "closed_loop",
-                            heading: "closed loop (PI, no wheel saturated), A = dx_dot/dx, B = dx_dot/du",
+                            heading: if mode.steering.is_empty() {
+                                "closed loop (PI, no wheel saturated), A = dx_dot/dx, B = dx_dot/dw"
+                            } else {
+                                "closed loop (PI, no wheel saturated), A = dx_dot/dx, B = dx_dot/du, u = [w, beta_s_dot]"
+                            },
                             l: &c.linearisation,
                             a: eval(&c.linearisation.a, &point)?,
                             b: eval(&c.linearisation.b, &point)?,

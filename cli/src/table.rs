@@ -1,5 +1,13 @@
 //! Aligned text matrices, printed the way the paper prints them.
 
+/// `s` padded with spaces to `width` characters: a format width is bounded
+/// (by `u16::MAX`), and a steered robot's symbolic entry can be longer.
+fn pad(s: &str, width: usize) -> String {
+    let mut out = s.to_string();
+    out.push_str(&" ".repeat(width.saturating_sub(s.chars().count())));
+    out
+}
+
 /// Renders `cells` (rows of strings) with a header row and a label column,
 /// every column padded to its widest entry.
 pub fn render(col_labels: &[String], row_labels: &[String], cells: &[Vec<String>]) -> String {
@@ -23,16 +31,12 @@ pub fn render(col_labels: &[String], row_labels: &[String], cells: &[Vec<String>
     let header: Vec<String> = col_labels
         .iter()
         .zip(&widths)
-        .map(|(l, w)| format!("{l:<w$}"))
+        .map(|(l, w)| pad(l, *w))
         .collect();
     out.push_str(header.join("  ").trim_end());
     out.push('\n');
     for (label, row) in row_labels.iter().zip(cells) {
-        let entries: Vec<String> = row
-            .iter()
-            .zip(&widths)
-            .map(|(c, w)| format!("{c:<w$}"))
-            .collect();
+        let entries: Vec<String> = row.iter().zip(&widths).map(|(c, w)| pad(c, *w)).collect();
         out.push_str(&format!(
             "{label:>label_width$}  [ {} ]\n",
             entries.join("  ")
