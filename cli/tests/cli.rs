@@ -755,6 +755,48 @@ fn derive_jacobians_of_the_car_have_its_dynamics_and_closed_loop() {
     );
 }
 
+/// Issue 29: where a coordinated wheel's condition has no root (a steered
+/// wheel on the fixed axle's line, the front wheel's axle through it), the
+/// dynamics Jacobians are a clear error naming the wheel, and nothing is
+/// printed.
+#[test]
+fn derive_jacobians_where_the_coordination_has_no_root_is_an_error() {
+    let path = scratch("pivot").join("pivot.chassis");
+    std::fs::write(
+        &path,
+        "robot Pivot {
+            params { r = 0.05, w = 0.1, L = 0.3, m = 1, g = 9.81 }
+            wheels {
+                front: steered { alpha = 0, l = L, radius = r },
+                rear:  fixed   { alpha = -pi/2, beta = pi, l = w, radius = r, actuated = false },
+                side:  steered { alpha = pi/2, l = w, radius = r, actuated = false },
+            }
+            body { mass = m, inertia = 0.01 }
+        }",
+    )
+    .unwrap();
+    let at = format!("beta_front={},eta_1=1", 0.1f64.atan2(-0.3));
+    let o = chassis(&["derive", path.to_str().unwrap(), "--jacobians", "--at", &at]);
+    assert_error(
+        &o,
+        "error: the dynamics Jacobians: coordinated wheel `side` has no root of its coordination condition",
+    );
+    // Away from that angle the side wheel follows and the dynamics print.
+    let o = chassis(&[
+        "derive",
+        path.to_str().unwrap(),
+        "--jacobians",
+        "--at",
+        "beta_front=2,eta_1=1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("dynamics in the slipping mode"),
+        "{}",
+        stdout(&o)
+    );
+}
+
 #[test]
 fn derive_jacobians_bad_at_input_is_an_error() {
     let bad = |at: &str, expected: &str| {
