@@ -66,7 +66,8 @@ fn each_model_gets_the_checks_that_apply_to_it() {
     // The paper's robot and the car have reference dynamics.
     assert!(checks_of("PaperDiffDrive").contains(&"reference-dynamics"));
     // The car has no kinematic reference in the catalogue: it gets the
-    // consistency, the Jacobian, the simulation and both determinism checks,
+    // consistency, the Jacobian (its dynamics' and its coordinated wheel's
+    // too, issue 29), the simulation and both determinism checks,
     // and the bicycle model's (verify::checks::car_reference_checks) with
     // the generated step's turn.
     assert_eq!(
@@ -75,6 +76,9 @@ fn each_model_gets_the_checks_that_apply_to_it() {
             "constraint-consistency",
             "jacobian/kinematic",
             "jacobian/discrete-rk4",
+            "jacobian/coordinated-rate",
+            "jacobian/slipping-mode",
+            "jacobian/closed-loop",
             "trajectory-residual/open-loop",
             "trajectory-residual/closed-loop",
             "friction-dissipates",
@@ -86,6 +90,8 @@ fn each_model_gets_the_checks_that_apply_to_it() {
             "jacobian/generated-discrete",
             "agreement/shipped-forces/generated-vs-evaluator",
             "agreement/shipped-setpoint/generated-vs-evaluator",
+            "jacobian/generated-dynamics",
+            "jacobian/generated-closed-loop",
             "agreement/turn/generated-vs-reference",
             "deterministic-derivation",
             "deterministic-codegen"
