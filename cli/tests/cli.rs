@@ -698,12 +698,105 @@ fn derive_jacobians_at_rest_leaves_the_dynamics_out_with_a_note() {
 }
 
 #[test]
-fn derive_jacobians_of_a_robot_without_dynamics_are_kinematic_only() {
-    let o = chassis(&["derive", "models/car.chassis", "--json", "--jacobians"]);
+fn derive_jacobians_of_a_robot_without_dynamics_are_kinematic_only_with_a_note() {
+    let o = chassis(&[
+        "derive",
+        "models/two_steered.chassis",
+        "--json",
+        "--jacobians",
+    ]);
     let v = json(&o);
     let parts: Vec<&String> = v["jacobians"].as_object().unwrap().keys().collect();
     assert_eq!(parts, ["kinematic"]);
-    assert_eq!(stderr(&o), "");
+    assert_eq!(
+        stderr(&o),
+        "note: the dynamics and closed-loop Jacobians are left out: model `TwoSteered` has no \
+         `body` block, so no dynamics\n"
+    );
+}
+
+/// Issue 29: the car's dynamics and closed-loop Jacobians, at a point on a
+/// turn, with the steering angle in the state and its rate an input; the
+/// coordinated front left wheel is put on its condition, with a note.
+#[test]
+fn derive_jacobians_of_the_car_have_its_dynamics_and_closed_loop() {
+    let o = chassis(&[
+        "derive",
+        "models/car.chassis",
+        "--json",
+        "--jacobians",
+        "--at",
+        "beta_front_right=2.3,eta_1=-1.4,int_eta_1=0.01,eta_1_w=-1.4",
+    ]);
+    let v = json(&o);
+    let d = &v["jacobians"]["dynamics"];
+    assert_eq!(
+        d["state"],
+        serde_json::json!(["x", "y", "phi", "eta_1", "beta_front_right"])
+    );
+    assert_eq!(
+        d["inputs"],
+        serde_json::json!(["F_rear_right", "F_rear_left", "beta_front_right_dot"])
+    );
+    let c = &v["jacobians"]["closed_loop"];
+    assert_eq!(
+        c["state"],
+        serde_json::json!(["x", "y", "phi", "eta_1", "beta_front_right", "int_eta_1"])
+    );
+    assert_eq!(
+        c["inputs"],
+        serde_json::json!(["eta_1_w", "beta_front_right_dot"])
+    );
+    // The steering angle's rate is its input.
+    let b = jacobian_numeric(&v, "dynamics", "B");
+    assert_eq!(b[4], [0.0, 0.0, 1.0]);
+    assert!(
+        stderr(&o).contains("the dynamics Jacobians take `beta_front_left` ="),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// Issue 29: where a coordinated wheel's condition has no root (a steered
+/// wheel on the fixed axle's line, the front wheel's axle through it), the
+/// dynamics Jacobians are a clear error naming the wheel, and nothing is
+/// printed.
+#[test]
+fn derive_jacobians_where_the_coordination_has_no_root_is_an_error() {
+    let path = scratch("pivot").join("pivot.chassis");
+    std::fs::write(
+        &path,
+        "robot Pivot {
+            params { r = 0.05, w = 0.1, L = 0.3, m = 1, g = 9.81 }
+            wheels {
+                front: steered { alpha = 0, l = L, radius = r },
+                rear:  fixed   { alpha = -pi/2, beta = pi, l = w, radius = r, actuated = false },
+                side:  steered { alpha = pi/2, l = w, radius = r, actuated = false },
+            }
+            body { mass = m, inertia = 0.01 }
+        }",
+    )
+    .unwrap();
+    let at = format!("beta_front={},eta_1=1", 0.1f64.atan2(-0.3));
+    let o = chassis(&["derive", path.to_str().unwrap(), "--jacobians", "--at", &at]);
+    assert_error(
+        &o,
+        "error: the dynamics Jacobians: coordinated wheel `side` has no root of its coordination condition",
+    );
+    // Away from that angle the side wheel follows and the dynamics print.
+    let o = chassis(&[
+        "derive",
+        path.to_str().unwrap(),
+        "--jacobians",
+        "--at",
+        "beta_front=2,eta_1=1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("dynamics in the slipping mode"),
+        "{}",
+        stdout(&o)
+    );
 }
 
 #[test]

@@ -11,6 +11,8 @@
 //   kinematic_jacobians: 4 add, 18 mul, 6 div, 2 neg, 2 sin, 2 cos
 //   discrete_kinematics: 29 add, 47 mul, 9 div, 1 neg, 7 sin, 7 cos
 //   discrete_kinematics_jacobians: 88 add, 158 mul, 27 div, 3 neg, 7 sin, 7 cos
+//   dynamics_jacobians: 20 add, 80 mul, 5 div, 10 neg, 2 sin, 2 cos, 2 exp, 1 abs
+//   closed_loop_jacobians: 23 add, 90 mul, 9 div, 10 neg, 2 sin, 2 cos, 2 exp, 2 abs
 //   mass_matrix: 2 add, 5 mul, 0 div, 0 neg
 //   mass_matrix_inverse: 2 add, 5 mul, 1 div, 0 neg
 //   force_map: 0 add, 0 mul, 0 div, 1 neg
@@ -40,6 +42,8 @@
 //! - `kinematic_jacobians`: 4 add, 18 mul, 6 div, 2 neg, 2 sin, 2 cos
 //! - `discrete_kinematics`: 29 add, 47 mul, 9 div, 1 neg, 7 sin, 7 cos
 //! - `discrete_kinematics_jacobians`: 88 add, 158 mul, 27 div, 3 neg, 7 sin, 7 cos
+//! - `dynamics_jacobians`: 20 add, 80 mul, 5 div, 10 neg, 2 sin, 2 cos, 2 exp, 1 abs
+//! - `closed_loop_jacobians`: 23 add, 90 mul, 9 div, 10 neg, 2 sin, 2 cos, 2 exp, 2 abs
 //! - `mass_matrix`: 2 add, 5 mul, 0 div, 0 neg
 //! - `mass_matrix_inverse`: 2 add, 5 mul, 1 div, 0 neg
 //! - `force_map`: 0 add, 0 mul, 0 div, 1 neg
@@ -500,6 +504,164 @@ pub fn discrete_kinematics_jacobians(
             [0.0, h],
         ],
     )
+}
+
+/// `(A, B)` of `dynamics_jacobians`: `A` is `(3 + K + NS) x (3 + K + NS)`, `B` is `(3 + K + NS) x (NA + NS)`, row-major.
+pub type DynamicsJacobians = ([[f64; 5]; 5], [[f64; 2]; 5]);
+
+/// `Some((A, B))` of the dynamics in the slipping mode (every actuated wheel slips in the direction of its rim speed) of the steered robot: state `x = [x, y, phi, eta, beta_s]` (`beta_s` the independent steering angles, rad), input `[F, beta_s_dot]` (the traction forces in N, then the steering rates in rad/s), `A = dx_dot/dx`, `B = dx_dot/du`, row-major, with the smooth branch of the friction law (eq. 28 with the sign); a coordinated wheel's angle moves with `beta_s` as its condition makes it (implicit function theorem). `angles` are every angle state, as the step's state holds them: the coordinated ones on their conditions. `None` where an actuated wheel's rim speed is exactly 0 (with friction): its slipping direction, and so the mode, is undefined there.
+#[must_use]
+pub fn dynamics_jacobians(
+    p: &Params,
+    pose: &[f64; 3],
+    eta: &[f64; 1],
+    angles: &[f64; 1],
+    forces: &[f64; NA],
+    steering: &[f64; 1],
+) -> Option<DynamicsJacobians> {
+    let t0 = p.L * eta[0];
+    let t1 = -t0;
+    let t2 = angles[0].sin();
+    let t3 = t0 * t2;
+    let t4 = pose[2].sin();
+    let t5 = p.L * t2;
+    let t6 = pose[2].cos();
+    let t7 = angles[0].cos();
+    let t8 = p.L * p.L;
+    let t9 = t8 * p.m;
+    let t10 = t7 * t7;
+    let t11 = t9 * t10 - p.J * t10 - t9;
+    let t12 = p.L / t11;
+    let t13 = p.g * p.m;
+    let t14 = t1.abs();
+    let t15 = t8 * t8;
+    let t16 = p.m * p.m;
+    let t17 = t15 * steering[0] * eta[0] * t16;
+    let t18 = t13 * 0.5;
+    let t19 = 0.03 * t18;
+    let t20 = 2.0
+        * (forces[0]
+            - (-(t0 / t14 * (t19 + (0.05 * t18 - t19) * (-(20.0 * t14)).exp()))
+                - 0.2 * t0));
+    let t21 = p.J * p.J;
+    let t22 = t15 * t16;
+    let t23 = t10 * t10;
+    let t24 = 2.0 * p.J * t8 * p.m;
+    if t1 == 0.0 {
+        return None;
+    }
+    Some((
+        [
+            [0.0, 0.0, t3 * t4, -(t5 * t6), -(t0 * t7 * t6)],
+            [0.0, 0.0, -(t3 * t6), -(t5 * t4), -(t0 * t4 * t7)],
+            [0.0, 0.0, 0.0, t7, -(eta[0] * t2)],
+            [
+                0.0,
+                0.0,
+                0.0,
+                (t8 * steering[0] * p.m * t2 * t7 - p.J * steering[0] * t2 * t7) / t11
+                    + t12 * ((0.2 - t13 * (-20.0 * t14).exp() * 0.2) * p.L),
+                -((t17 * t10 - t17 - t20 * (t8 * p.L) * p.m * t2 * t7
+                    - t21 * steering[0] * eta[0] * t10
+                    + p.J * t8 * steering[0] * eta[0] * p.m + t20 * p.J * p.L * t2 * t7)
+                    / (t22 * t23 - t24 * t23 - 2.0 * t15 * t16 * t10 + t21 * t23
+                        + t24 * t10 + t22)),
+            ],
+            [0.0, 0.0, 0.0, 0.0, 0.0],
+        ],
+        [
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [t12, (t8 * eta[0] * p.m * t2 * t7 - p.J * eta[0] * t2 * t7) / t11],
+            [0.0, 1.0],
+        ],
+    ))
+}
+
+/// `(A, B)` of `closed_loop_jacobians`: `A` is `(3 + K + NS + NC) x (3 + K + NS + NC)`, `B` is `(3 + K + NS + NC) x (NC + NS)`, row-major.
+pub type ClosedLoopJacobians = ([[f64; 6]; 6], [[f64; 2]; 6]);
+
+/// `Some((A, B))` of the closed loop with the internal PI controller, no wheel saturated and every actuated wheel slipping, of the steered robot: state `[x, y, phi, eta, beta_s, integrals]` (the independent steering angles, then the integrals of the channels' errors), input `[w, beta_s_dot]` (the setpoint, then the steering rates in rad/s), `A = dx_dot/dx`, `B = dx_dot/du`, row-major; `angles` as for `dynamics_jacobians`. `None` where a wheel's command reaches the force limit or (with friction) a rim speed is exactly 0.
+#[must_use]
+pub fn closed_loop_jacobians(
+    p: &Params,
+    pose: &[f64; 3],
+    eta: &[f64; 1],
+    angles: &[f64; 1],
+    integrals: &[f64; 1],
+    setpoint: &[f64; 1],
+    steering: &[f64; 1],
+) -> Option<ClosedLoopJacobians> {
+    let t0 = p.L * eta[0];
+    let t1 = -t0;
+    let t2 = 20.0
+        * (eta[0] * p.m_eta - setpoint[0] * p.m_eta - 5.0 * integrals[0] * p.m_eta)
+        / p.L;
+    let t3 = angles[0].sin();
+    let t4 = t0 * t3;
+    let t5 = pose[2].sin();
+    let t6 = p.L * t3;
+    let t7 = pose[2].cos();
+    let t8 = angles[0].cos();
+    let t9 = p.L * p.L;
+    let t10 = t9 * p.m;
+    let t11 = t8 * t8;
+    let t12 = t10 * t11 - p.J * t11 - t10;
+    let t13 = p.L / t12;
+    let t14 = p.g * p.m;
+    let t15 = t1.abs();
+    let t16 = t9 * t9;
+    let t17 = p.m * p.m;
+    let t18 = t16 * steering[0] * eta[0] * t17;
+    let t19 = t14 * 0.5;
+    let t20 = 0.03 * t19;
+    let t21 = 2.0
+        * (t2
+            - (-(t0 / t15 * (t20 + (0.05 * t19 - t20) * (-(20.0 * t15)).exp()))
+                - 0.2 * t0));
+    let t22 = p.J * p.J;
+    let t23 = t16 * t17;
+    let t24 = t11 * t11;
+    let t25 = 2.0 * p.J * t9 * p.m;
+    if t1 == 0.0 || t2.abs() >= 3.0 {
+        return None;
+    }
+    Some((
+        [
+            [0.0, 0.0, t4 * t5, -(t6 * t7), -(t0 * t8 * t7), 0.0],
+            [0.0, 0.0, -(t4 * t7), -(t6 * t5), -(t0 * t5 * t8), 0.0],
+            [0.0, 0.0, 0.0, t8, -(eta[0] * t3), 0.0],
+            [
+                0.0,
+                0.0,
+                0.0,
+                (t9 * steering[0] * p.m * t3 * t8 - p.J * steering[0] * t3 * t8) / t12
+                    + t13
+                        * (20.0 * p.m_eta / p.L
+                            + (0.2 - t14 * (-20.0 * t15).exp() * 0.2) * p.L),
+                -((t18 * t11 - t18 - t21 * (t9 * p.L) * p.m * t3 * t8
+                    - t22 * steering[0] * eta[0] * t11
+                    + p.J * t9 * steering[0] * eta[0] * p.m + t21 * p.J * p.L * t3 * t8)
+                    / (t23 * t24 - t25 * t24 - 2.0 * t16 * t17 * t11 + t22 * t24
+                        + t25 * t11 + t23)),
+                t13 * (-100.0 * p.m_eta / p.L),
+            ],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, -1.0, 0.0, 0.0],
+        ],
+        [
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [
+                t13 * (-20.0 * p.m_eta / p.L),
+                (t9 * eta[0] * p.m * t3 * t8 - p.J * eta[0] * t3 * t8) / t12,
+            ],
+            [0.0, 1.0],
+            [1.0, 0.0],
+        ],
+    ))
 }
 
 /// The number of mobility velocities `eta` (`delta_m`).
