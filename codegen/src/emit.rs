@@ -13,7 +13,7 @@
 
 use crate::target::{Float, Math, Target};
 use model_dsl::expr::rational_to_f64;
-use model_dsl::{Expr, ExprKind, Func};
+use model_dsl::{Expr, ExprKind, Func, Func2};
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -108,6 +108,7 @@ enum Node {
     Mul(usize, usize),
     Div(usize, usize),
     Func(Func, usize),
+    Func2(Func2, usize, usize),
 }
 
 /// Binding strength of emitted code, higher binds tighter.
@@ -215,6 +216,10 @@ impl Graph {
                     self.func(*f, a)
                 }
             },
+            ExprKind::Func2(f, a, b) => {
+                let (a, b) = (sub(a, self)?, sub(b, self)?);
+                self.func2(*f, a, b)
+            }
         };
         memo.insert(key, id);
         Ok(id)
@@ -395,11 +400,24 @@ impl Graph {
         self.intern(Node::Func(f, a))
     }
 
+    fn func2(&mut self, f: Func2, a: usize, b: usize) -> usize {
+        if let (Some(x), Some(y)) = (self.constant(a), self.constant(b)) {
+            if let Some(id) = self.float(f.apply(x, y)) {
+                return id;
+            }
+        }
+        self.intern(Node::Func2(f, a, b))
+    }
+
     fn children(&self, id: usize) -> Vec<usize> {
         match self.nodes[id] {
             Node::Exact(_) | Node::Float(_) | Node::Sym(_) => vec![],
             Node::Neg(a) | Node::Func(_, a) => vec![a],
-            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => vec![a, b],
+            Node::Add(a, b)
+            | Node::Sub(a, b)
+            | Node::Mul(a, b)
+            | Node::Div(a, b)
+            | Node::Func2(_, a, b) => vec![a, b],
         }
     }
 
@@ -448,6 +466,7 @@ impl Graph {
                 Node::Mul(..) => counts.mul += 1,
                 Node::Div(..) => counts.div += 1,
                 Node::Func(f, _) => counts.count_func(*f),
+                Node::Func2(f, ..) => counts.count_func2(*f),
             }
         }
         let mut emitter = Emitter {
@@ -520,6 +539,7 @@ impl Emitter<'_> {
             Node::Mul(a, b) => self.binary(*a, quote!(*), *b, PREC_MUL),
             Node::Div(a, b) => self.binary(*a, quote!(/), *b, PREC_MUL),
             Node::Func(f, a) => (self.call(*f, *a), PREC_ATOM),
+            Node::Func2(f, a, b) => (self.call2(*f, *a, *b), PREC_ATOM),
         }
     }
 
@@ -557,6 +577,26 @@ impl Emitter<'_> {
                     Float::F32 => format_ident!("{base}f"),
                 };
                 quote!(libm::#name(#arg))
+            }
+        }
+    }
+
+    /// `a.atan2(b)` with `std`, `libm::atan2(a, b)` (`atan2f` for `f32`) without.
+    fn call2(&self, f: Func2, a: usize, b: usize) -> TokenStream {
+        let (second, _) = self.render(b);
+        match self.target.math {
+            Math::Std => {
+                let recv = self.operand(a, PREC_ATOM);
+                let method = Ident::new(f.name(), Span::call_site());
+                quote!(#recv.#method(#second))
+            }
+            Math::Libm => {
+                let (first, _) = self.render(a);
+                let name = match self.target.float {
+                    Float::F64 => Ident::new(f.name(), Span::call_site()),
+                    Float::F32 => format_ident!("{}f", f.name()),
+                };
+                quote!(libm::#name(#first, #second))
             }
         }
     }
@@ -706,6 +746,35 @@ mod tests {
         assert_eq!(
             code(&l),
             "[libm :: sinf (phi + core :: f32 :: consts :: FRAC_PI_2) + libm :: fabsf (phi)]"
+        );
+    }
+
+    /// The inverse functions and `hypot` as `std` methods, and as `libm`
+    /// calls in both precisions; constant arguments fold.
+    #[test]
+    fn inverse_trigonometry_for_every_target() {
+        let (x, y) = (Expr::sym("x"), Expr::sym("y"));
+        let e = y.atan2(&x) + x.hypot(&y) * x.asin() - y.acos() / x.atan()
+            + Expr::one().atan2(&Expr::one());
+        let syms = symbols(&[("x", "x"), ("y", "y")]);
+        let text = |float, math| {
+            let l = lower(std::slice::from_ref(&e), &syms, Target { float, math }, "t").unwrap();
+            code(&l)
+        };
+        assert_eq!(
+            text(Float::F64, Math::Std),
+            "[y . atan2 (x) + x . hypot (y) * x . asin () - y . acos () / x . atan () \
+             + core :: f64 :: consts :: FRAC_PI_4]"
+        );
+        assert_eq!(
+            text(Float::F64, Math::Libm),
+            "[libm :: atan2 (y , x) + libm :: hypot (x , y) * libm :: asin (x) \
+             - libm :: acos (y) / libm :: atan (x) + core :: f64 :: consts :: FRAC_PI_4]"
+        );
+        assert_eq!(
+            text(Float::F32, Math::Libm),
+            "[libm :: atan2f (y , x) + libm :: hypotf (x , y) * libm :: asinf (x) \
+             - libm :: acosf (y) / libm :: atanf (x) + core :: f32 :: consts :: FRAC_PI_4]"
         );
     }
 

@@ -22,17 +22,23 @@ pub enum Func {
     Sqrt,
     Exp,
     Abs,
+    Atan,
+    Asin,
+    Acos,
 }
 
 impl Func {
     /// All functions, in the order the grammar lists them.
-    pub const ALL: [Func; 6] = [
+    pub const ALL: [Func; 9] = [
         Func::Sin,
         Func::Cos,
         Func::Tan,
         Func::Sqrt,
         Func::Exp,
         Func::Abs,
+        Func::Atan,
+        Func::Asin,
+        Func::Acos,
     ];
 
     /// The name as written in a model file.
@@ -44,12 +50,34 @@ impl Func {
             Func::Sqrt => "sqrt",
             Func::Exp => "exp",
             Func::Abs => "abs",
+            Func::Atan => "atan",
+            Func::Asin => "asin",
+            Func::Acos => "acos",
         }
     }
 
     /// The function a model file names `name`, if any.
     pub fn from_name(name: &str) -> Option<Func> {
         Func::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// The real domain, for the functions not defined everywhere.
+    pub fn domain(self) -> Option<&'static str> {
+        match self {
+            Func::Sqrt => Some("[0, inf)"),
+            Func::Asin | Func::Acos => Some("[-1, 1]"),
+            _ => None,
+        }
+    }
+
+    /// Whether `x` is outside the function's real domain (`asin(2)`,
+    /// `sqrt(-1)`), where [`Func::apply`] gives NaN.
+    pub fn outside_domain(self, x: f64) -> bool {
+        match self {
+            Func::Sqrt => x < 0.0,
+            Func::Asin | Func::Acos => x.abs() > 1.0,
+            _ => false,
+        }
     }
 
     /// The function applied to a float.
@@ -61,6 +89,44 @@ impl Func {
             Func::Sqrt => x.sqrt(),
             Func::Exp => x.exp(),
             Func::Abs => x.abs(),
+            Func::Atan => x.atan(),
+            Func::Asin => x.asin(),
+            Func::Acos => x.acos(),
+        }
+    }
+}
+
+/// A function of two arguments in the expression language.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Func2 {
+    /// `atan2(a, b)`: the angle of the point `(b, a)`, as libm's.
+    Atan2,
+    /// `hypot(a, b) = sqrt(a^2 + b^2)`.
+    Hypot,
+}
+
+impl Func2 {
+    /// All functions of two arguments, in the order the grammar lists them.
+    pub const ALL: [Func2; 2] = [Func2::Atan2, Func2::Hypot];
+
+    /// The name as written in a model file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Func2::Atan2 => "atan2",
+            Func2::Hypot => "hypot",
+        }
+    }
+
+    /// The function a model file names `name`, if any.
+    pub fn from_name(name: &str) -> Option<Func2> {
+        Func2::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// The function applied to two floats.
+    pub fn apply(self, a: f64, b: f64) -> f64 {
+        match self {
+            Func2::Atan2 => a.atan2(b),
+            Func2::Hypot => a.hypot(b),
         }
     }
 }
@@ -82,6 +148,7 @@ pub enum ExprKind {
     /// An integer power.
     Pow(Expr, i32),
     Func(Func, Expr),
+    Func2(Func2, Expr, Expr),
 }
 
 /// A symbolic expression (cheap to clone).
@@ -89,16 +156,24 @@ pub enum ExprKind {
 pub struct Expr(Rc<ExprKind>);
 
 /// Why an expression could not be evaluated to a number.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum EvalError {
     /// A symbol had no value.
     Unbound(String),
+    /// A function applied outside its real domain (`asin(2)`).
+    Domain { func: Func, arg: f64 },
 }
 
 impl fmt::Display for EvalError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             EvalError::Unbound(name) => write!(f, "`{name}` has no value"),
+            EvalError::Domain { func, arg } => write!(
+                f,
+                "`{}` is not defined at {arg} (its domain is {})",
+                func.name(),
+                func.domain().unwrap_or("the reals")
+            ),
         }
     }
 }
@@ -182,6 +257,32 @@ impl Expr {
         Expr::func(Func::Abs, self.clone())
     }
 
+    pub fn atan(&self) -> Expr {
+        Expr::func(Func::Atan, self.clone())
+    }
+
+    pub fn asin(&self) -> Expr {
+        Expr::func(Func::Asin, self.clone())
+    }
+
+    pub fn acos(&self) -> Expr {
+        Expr::func(Func::Acos, self.clone())
+    }
+
+    pub fn func2(f: Func2, a: Expr, b: Expr) -> Expr {
+        Expr::new(ExprKind::Func2(f, a, b))
+    }
+
+    /// `atan2(self, x)`: the angle of the point `(x, self)`.
+    pub fn atan2(&self, x: &Expr) -> Expr {
+        Expr::func2(Func2::Atan2, self.clone(), x.clone())
+    }
+
+    /// `hypot(self, b)`.
+    pub fn hypot(&self, b: &Expr) -> Expr {
+        Expr::func2(Func2::Hypot, self.clone(), b.clone())
+    }
+
     pub fn pow(&self, n: i32) -> Expr {
         Expr::new(ExprKind::Pow(self.clone(), n))
     }
@@ -217,6 +318,31 @@ impl Expr {
             ExprKind::Div(a, b) => a.eval(env)? / b.eval(env)?,
             ExprKind::Pow(a, n) => a.eval(env)?.powi(*n),
             ExprKind::Func(f, a) => f.apply(a.eval(env)?),
+            ExprKind::Func2(f, a, b) => f.apply(a.eval(env)?, b.eval(env)?),
+        })
+    }
+
+    /// Evaluates to a float like [`Expr::eval`], and refuses a function
+    /// applied outside its real domain (`asin(2)`, `sqrt(-1)`) instead of
+    /// giving NaN: the evaluation of a model's values at a point.
+    pub fn eval_checked(&self, env: &dyn Fn(&str) -> Option<f64>) -> Result<f64, EvalError> {
+        let go = |e: &Expr| e.eval_checked(env);
+        Ok(match self.kind() {
+            ExprKind::Func(f, a) => {
+                let x = go(a)?;
+                if f.outside_domain(x) {
+                    return Err(EvalError::Domain { func: *f, arg: x });
+                }
+                f.apply(x)
+            }
+            ExprKind::Neg(a) => -go(a)?,
+            ExprKind::Add(a, b) => go(a)? + go(b)?,
+            ExprKind::Sub(a, b) => go(a)? - go(b)?,
+            ExprKind::Mul(a, b) => go(a)? * go(b)?,
+            ExprKind::Div(a, b) => go(a)? / go(b)?,
+            ExprKind::Pow(a, n) => go(a)?.powi(*n),
+            ExprKind::Func2(f, a, b) => f.apply(go(a)?, go(b)?),
+            ExprKind::Num(_) | ExprKind::Pi | ExprKind::Sym(_) => self.eval(env)?,
         })
     }
 
@@ -245,7 +371,8 @@ impl Expr {
             ExprKind::Add(a, b)
             | ExprKind::Sub(a, b)
             | ExprKind::Mul(a, b)
-            | ExprKind::Div(a, b) => {
+            | ExprKind::Div(a, b)
+            | ExprKind::Func2(_, a, b) => {
                 a.collect_symbols(out);
                 b.collect_symbols(out);
             }
@@ -261,7 +388,8 @@ impl Expr {
             ExprKind::Add(a, b)
             | ExprKind::Sub(a, b)
             | ExprKind::Mul(a, b)
-            | ExprKind::Div(a, b) => a.mentions(name) || b.mentions(name),
+            | ExprKind::Div(a, b)
+            | ExprKind::Func2(_, a, b) => a.mentions(name) || b.mentions(name),
         }
     }
 
@@ -277,6 +405,7 @@ impl Expr {
             ExprKind::Div(a, b) => a.substitute(f) / b.substitute(f),
             ExprKind::Pow(a, n) => a.substitute(f).pow(*n),
             ExprKind::Func(g, a) => Expr::func(*g, a.substitute(f)),
+            ExprKind::Func2(g, a, b) => Expr::func2(*g, a.substitute(f), b.substitute(f)),
         }
     }
 
@@ -294,7 +423,8 @@ impl Expr {
             ExprKind::Add(a, b)
             | ExprKind::Sub(a, b)
             | ExprKind::Mul(a, b)
-            | ExprKind::Div(a, b) => 1 + a.op_count() + b.op_count(),
+            | ExprKind::Div(a, b)
+            | ExprKind::Func2(_, a, b) => 1 + a.op_count() + b.op_count(),
         }
     }
 }
@@ -532,6 +662,7 @@ impl fmt::Display for Expr {
                 }
             }
             ExprKind::Func(g, a) => write!(f, "{}({a})", g.name()),
+            ExprKind::Func2(g, a, b) => write!(f, "{}({a}, {b})", g.name()),
         }
     }
 }

@@ -532,6 +532,14 @@ impl<'a> Substitution<'a> {
                     Expr::func(*f, x)
                 }
             }
+            ExprKind::Func2(f, a, b) => {
+                let (x, y) = (self.apply(a), self.apply(b));
+                if same(&x, a) && same(&y, b) {
+                    e.clone()
+                } else {
+                    Expr::func2(*f, x, y)
+                }
+            }
             ExprKind::Add(a, b)
             | ExprKind::Sub(a, b)
             | ExprKind::Mul(a, b)

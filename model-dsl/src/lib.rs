@@ -48,7 +48,7 @@ pub mod wheel;
 
 pub use derive::{derive, Derivation};
 pub use error::{Diagnostic, Error};
-pub use expr::{Expr, ExprKind, Func};
+pub use expr::{Expr, ExprKind, Func, Func2};
 pub use model::Model;
 pub use parse::{parse_expr, parse_str, parse_tokens};
 pub use sym::SymMatrix;

@@ -154,7 +154,7 @@ impl Model {
         for p in &self.params {
             let v = match overrides.get(&p.name) {
                 Some(v) => *v,
-                None => p.value.eval_map(&values)?,
+                None => p.value.eval_checked(&|s| values.get(s).copied())?,
             };
             values.insert(p.name.clone(), v);
         }

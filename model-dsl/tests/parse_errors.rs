@@ -343,8 +343,50 @@ fn unknown_function_suggests_the_closest() {
         &one_wheel("w: fixed { alpha = son(1), beta = 0, l = 1, radius = 1 },"),
         3,
         28,
-        "unknown function `son`; expected one of `sin`, `cos`, `tan`, `sqrt`, `exp`, `abs`; \
-         did you mean `sin`?",
+        "unknown function `son`; expected one of `sin`, `cos`, `tan`, `sqrt`, `exp`, `abs`, \
+         `atan`, `asin`, `acos`, `atan2`, `hypot`; did you mean `sin`?",
+    );
+}
+
+#[test]
+fn atan2_with_one_argument_points_at_the_closing_parenthesis() {
+    assert_single(
+        &one_wheel("w: fixed { alpha = atan2(1), beta = 0, l = 1, radius = 1 },"),
+        3,
+        35,
+        "`atan2` takes two arguments; expected `,` and a second argument",
+    );
+}
+
+#[test]
+fn hypot_with_three_arguments_points_at_the_second_comma() {
+    assert_single(
+        &one_wheel("w: fixed { alpha = 0, beta = 0, l = hypot(1, 2, 3), radius = 1 },"),
+        3,
+        55,
+        "`hypot` takes two arguments; expected `)`",
+    );
+}
+
+#[test]
+fn a_unary_function_with_two_arguments_points_at_the_comma() {
+    assert_single(
+        &one_wheel("w: fixed { alpha = atan(1, 2), beta = 0, l = 1, radius = 1 },"),
+        3,
+        34,
+        "`atan` takes one argument; expected `)`",
+    );
+}
+
+#[test]
+fn asin_outside_its_domain_at_the_parameters_values() {
+    assert_single(
+        "robot T {\n    params { s = 2 }\n    wheels {\n        \
+         w: fixed { alpha = asin(s), beta = 0, l = 1, radius = 1 },\n    }\n}\n",
+        4,
+        20,
+        "`alpha` of wheel `w` cannot be evaluated: `asin` is not defined at 2 (its domain is \
+         [-1, 1])",
     );
 }
 

@@ -7,7 +7,7 @@
 //! subtrees to `f64`, and lowers the operations the simulator pays for most:
 //! `x^n` becomes repeated squaring, `x / c` a multiplication by `1/c`.
 
-use crate::expr::{rational_to_f64, EvalError, Expr, ExprKind, Func};
+use crate::expr::{rational_to_f64, EvalError, Expr, ExprKind, Func, Func2};
 use std::collections::{BTreeMap, HashMap};
 
 /// A register index into the scratch file.
@@ -22,6 +22,7 @@ enum Instr {
     Div(Reg, Reg),
     Neg(Reg),
     Func(Func, Reg),
+    Func2(Func2, Reg, Reg),
 }
 
 /// A value during compilation: known at compile time, or held in a register.
@@ -46,6 +47,11 @@ pub struct OpCounts {
     pub sqrt: usize,
     pub exp: usize,
     pub abs: usize,
+    pub atan: usize,
+    pub asin: usize,
+    pub acos: usize,
+    pub atan2: usize,
+    pub hypot: usize,
 }
 
 impl OpCounts {
@@ -61,6 +67,11 @@ impl OpCounts {
             + self.sqrt
             + self.exp
             + self.abs
+            + self.atan
+            + self.asin
+            + self.acos
+            + self.atan2
+            + self.hypot
     }
 
     /// Counts one call of `f`.
@@ -72,6 +83,17 @@ impl OpCounts {
             Func::Sqrt => self.sqrt += 1,
             Func::Exp => self.exp += 1,
             Func::Abs => self.abs += 1,
+            Func::Atan => self.atan += 1,
+            Func::Asin => self.asin += 1,
+            Func::Acos => self.acos += 1,
+        }
+    }
+
+    /// Counts one call of the two-argument `f`.
+    pub fn count_func2(&mut self, f: Func2) {
+        match f {
+            Func2::Atan2 => self.atan2 += 1,
+            Func2::Hypot => self.hypot += 1,
         }
     }
 }
@@ -88,6 +110,11 @@ impl std::ops::AddAssign for OpCounts {
         self.sqrt += o.sqrt;
         self.exp += o.exp;
         self.abs += o.abs;
+        self.atan += o.atan;
+        self.asin += o.asin;
+        self.acos += o.acos;
+        self.atan2 += o.atan2;
+        self.hypot += o.hypot;
     }
 }
 
@@ -106,6 +133,11 @@ impl std::fmt::Display for OpCounts {
             (self.sqrt, "sqrt"),
             (self.exp, "exp"),
             (self.abs, "abs"),
+            (self.atan, "atan"),
+            (self.asin, "asin"),
+            (self.acos, "acos"),
+            (self.atan2, "atan2"),
+            (self.hypot, "hypot"),
         ] {
             if n > 0 {
                 write!(f, ", {n} {name}")?;
@@ -198,6 +230,7 @@ impl Tape {
                 Instr::Div(a, b) => r(a) / r(b),
                 Instr::Neg(a) => -r(a),
                 Instr::Func(f, a) => f.apply(r(a)),
+                Instr::Func2(f, a, b) => f.apply(r(a), r(b)),
             };
             scratch[base + i] = v;
         }
@@ -227,6 +260,7 @@ impl Tape {
                 Instr::Div(..) => c.div += 1,
                 Instr::Neg(_) => c.neg += 1,
                 Instr::Func(f, _) => c.count_func(*f),
+                Instr::Func2(f, ..) => c.count_func2(*f),
             }
         }
         c
@@ -329,6 +363,13 @@ impl<'a> Builder<'a> {
             ExprKind::Func(f, a) => match child(a) {
                 Value::Const(c) => Value::Const(f.apply(c)),
                 Value::Reg(r) => self.emit(Instr::Func(*f, r)),
+            },
+            ExprKind::Func2(f, a, b) => match (child(a), child(b)) {
+                (Value::Const(x), Value::Const(y)) => Value::Const(f.apply(x, y)),
+                (a, b) => {
+                    let (a, b) = (self.reg(a), self.reg(b));
+                    self.emit(Instr::Func2(*f, a, b))
+                }
             },
         })
     }
@@ -540,9 +581,11 @@ impl Instr {
     /// The registers the instruction reads.
     fn operands(&self) -> (Reg, Option<Reg>) {
         match *self {
-            Instr::Add(a, b) | Instr::Sub(a, b) | Instr::Mul(a, b) | Instr::Div(a, b) => {
-                (a, Some(b))
-            }
+            Instr::Add(a, b)
+            | Instr::Sub(a, b)
+            | Instr::Mul(a, b)
+            | Instr::Div(a, b)
+            | Instr::Func2(_, a, b) => (a, Some(b)),
             Instr::Neg(a) | Instr::Func(_, a) => (a, None),
         }
     }
@@ -556,6 +599,7 @@ impl Instr {
             Instr::Div(a, b) => Instr::Div(f(a), f(b)),
             Instr::Neg(a) => Instr::Neg(f(a)),
             Instr::Func(g, a) => Instr::Func(g, f(a)),
+            Instr::Func2(g, a, b) => Instr::Func2(g, f(a), f(b)),
         }
     }
 }
@@ -565,9 +609,11 @@ fn children_of(e: &Expr) -> Vec<&Expr> {
     match e.kind() {
         ExprKind::Num(_) | ExprKind::Pi | ExprKind::Sym(_) => Vec::new(),
         ExprKind::Neg(a) | ExprKind::Pow(a, _) | ExprKind::Func(_, a) => vec![a],
-        ExprKind::Add(a, b) | ExprKind::Sub(a, b) | ExprKind::Mul(a, b) | ExprKind::Div(a, b) => {
-            vec![a, b]
-        }
+        ExprKind::Add(a, b)
+        | ExprKind::Sub(a, b)
+        | ExprKind::Mul(a, b)
+        | ExprKind::Div(a, b)
+        | ExprKind::Func2(_, a, b) => vec![a, b],
     }
 }
 

@@ -6,7 +6,7 @@
 //! (right-associative, so `-x^2` is `-(x^2)`) < calls and atoms.
 
 use super::suggest;
-use crate::expr::{parse_decimal, Expr, Func};
+use crate::expr::{parse_decimal, Expr, Func, Func2};
 use proc_macro2::Span;
 use syn::ext::IdentExt;
 use syn::parse::ParseStream;
@@ -240,27 +240,7 @@ fn parse_atom(input: ParseStream, depth: usize) -> syn::Result<ExprAst> {
         let ident = Ident::parse_any(input)?;
         let name = ident.to_string();
         if input.peek(syn::token::Paren) {
-            let func = Func::from_name(&name).ok_or_else(|| {
-                syn::Error::new(
-                    span,
-                    format!(
-                        "unknown function `{name}`; expected one of {}{}",
-                        suggest::quoted_list(Func::ALL.map(Func::name)),
-                        suggest::hint(&name, Func::ALL.map(Func::name)),
-                    ),
-                )
-            })?;
-            let depth = deeper(input, depth)?;
-            let content;
-            syn::parenthesized!(content in input);
-            let arg = within(&content, |content| {
-                let arg = parse_sum(content, depth)?;
-                if !content.is_empty() {
-                    return Err(content.error(format!("`{name}` takes one argument; expected `)`")));
-                }
-                Ok(arg)
-            })?;
-            return Ok(arg.unary(|e| Expr::func(func, e), span));
+            return parse_call(input, depth, &name, span);
         }
         if name == "pi" {
             return Ok(ExprAst::leaf(Expr::pi(), span, Vec::new()));
@@ -275,6 +255,60 @@ fn parse_atom(input: ParseStream, depth: usize) -> syn::Result<ExprAst> {
         };
     }
     Err(input.error(EXPECTED))
+}
+
+/// `FUNC '(' sum ')' | FUNC2 '(' sum ',' sum ')'`, the name already read.
+fn parse_call(input: ParseStream, depth: usize, name: &str, span: Span) -> syn::Result<ExprAst> {
+    let func = match (Func::from_name(name), Func2::from_name(name)) {
+        (Some(f), _) => Ok(f),
+        (None, Some(f)) => Err(f),
+        (None, None) => {
+            let names = Func::ALL
+                .map(Func::name)
+                .into_iter()
+                .chain(Func2::ALL.map(Func2::name));
+            return Err(syn::Error::new(
+                span,
+                format!(
+                    "unknown function `{name}`; expected one of {}{}",
+                    suggest::quoted_list(names.clone()),
+                    suggest::hint(name, names),
+                ),
+            ));
+        }
+    };
+    let depth = deeper(input, depth)?;
+    let content;
+    let parens = syn::parenthesized!(content in input);
+    let close = parens.span.close();
+    within(&content, |content| {
+        let first = parse_sum(content, depth)?;
+        let f = match func {
+            Ok(f) if content.is_empty() => return Ok(first.unary(|e| Expr::func(f, e), span)),
+            Ok(_) => {
+                return Err(content.error(format!("`{name}` takes one argument; expected `)`")))
+            }
+            Err(f) => f,
+        };
+        if !content.peek(Token![,]) {
+            let at = if content.is_empty() {
+                close
+            } else {
+                content.span()
+            };
+            return Err(syn::Error::new(
+                at,
+                format!("`{name}` takes two arguments; expected `,` and a second argument"),
+            ));
+        }
+        content.parse::<Token![,]>()?;
+        let second = parse_sum(content, depth)?;
+        if !content.is_empty() {
+            return Err(content.error(format!("`{name}` takes two arguments; expected `)`")));
+        }
+        let call = first.binary(second, span, |a, b| Expr::func2(f, a, b))?;
+        Ok(ExprAst { span, ..call })
+    })
 }
 
 /// A whole token stream (a group's content) as one expression.

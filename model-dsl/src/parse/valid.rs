@@ -10,6 +10,7 @@ use super::ast::{BlockAst, Entries, Kind, Owner, ParamAst, RobotAst, Value, Valu
 use super::ctxt::Ctxt;
 use super::expr::ExprAst;
 use super::suggest;
+use crate::expr::EvalError;
 use crate::model::{Body, Controller, Friction, LoopKind, Model, Param, Wheel, WheelKind};
 use proc_macro2::Span;
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
@@ -101,7 +102,14 @@ impl Scope {
         if !self.resolve(e, cx) {
             return None;
         }
-        let v = e.expr.eval_map(&self.values).ok()?;
+        let v = match e.expr.eval_checked(&|s| self.values.get(s).copied()) {
+            Ok(v) => v,
+            Err(err @ EvalError::Domain { .. }) => {
+                cx.error(span, format!("{what} cannot be evaluated: {err}"));
+                return None;
+            }
+            Err(EvalError::Unbound(_)) => return None,
+        };
         if !v.is_finite() {
             cx.error(
                 span,

@@ -20,7 +20,7 @@
 use super::build::{add, div, mul, neg};
 use super::normal::canonical;
 use super::SymMatrix;
-use crate::expr::{Expr, ExprKind, Func};
+use crate::expr::{Expr, ExprKind, Func, Func2};
 use std::collections::HashMap;
 
 /// The sign of `a` on its smooth branches, as the language writes it:
@@ -119,8 +119,23 @@ impl Differentiator<'_> {
                     Func::Sqrt => Expr::one() / (Expr::int(2) * a.sqrt()),
                     Func::Exp => e.clone(),
                     Func::Abs => sgn(a),
+                    Func::Atan => Expr::one() / (Expr::one() + a.pow(2)),
+                    Func::Asin => Expr::one() / (Expr::one() - a.pow(2)).sqrt(),
+                    Func::Acos => -(Expr::one() / (Expr::one() - a.pow(2)).sqrt()),
                 };
                 mul(&outer, &da)
+            }
+            ExprKind::Func2(f, a, b) => {
+                let (da, db) = (self.run(a), self.run(b));
+                match f {
+                    // d atan2(a, b) = (b da - a db) / (a^2 + b^2)
+                    Func2::Atan2 => div(
+                        &add(&mul(b, &da), &neg(&mul(a, &db))),
+                        &(a.pow(2) + b.pow(2)),
+                    ),
+                    // d hypot(a, b) = (a da + b db) / hypot(a, b)
+                    Func2::Hypot => div(&add(&mul(a, &da), &mul(b, &db)), e),
+                }
             }
         }
     }
@@ -155,6 +170,9 @@ mod tests {
     derivative_case!(square_root, "sqrt(x)", "x" => "1/(2*sqrt(x))");
     derivative_case!(exponential, "exp(-c*x)", "x" => "-c*exp(-c*x)");
     derivative_case!(absolute_value, "abs(x)", "x" => "x/abs(x)");
+    derivative_case!(arc_tangent, "atan(x)", "x" => "1/(x^2 + 1)");
+    derivative_case!(arc_tangent_of_a_point, "atan2(y, x)", "x" => "-y/(x^2 + y^2)");
+    derivative_case!(hypotenuse, "hypot(x, y)", "x" => "x/hypot(x, y)");
     derivative_case!(sign_is_flat, "x/abs(x)", "x" => "0");
     derivative_case!(
         friction_law_on_its_smooth_branch,
@@ -170,6 +188,8 @@ mod tests {
             "abs(x - 2)*x^(-2)",
             "(x - 2)/abs(x - 2)*(3 + exp(-abs(x - 2))) + x",
             "y*x^4/(1 + y*x)",
+            "atan(x^2)*asin(x/2) + acos(x - 1/2)",
+            "atan2(y*x, 1 - x)*hypot(x, y^2)",
         ];
         let (x0, y0, step) = (0.7, 1.3, 1e-5);
         for src in cases {

@@ -11,8 +11,9 @@
 //! here counts every e-class it uses once, and builds one [`Expr`] per e-class,
 //! so a subterm the extraction shares comes back as one `Rc` node.
 
+use super::exact::{self, Exact};
 use super::rules;
-use crate::expr::{Expr, ExprKind, Func};
+use crate::expr::{Expr, ExprKind, Func, Func2};
 use egg::{
     define_language, Analysis, CostFunction, DidMerge, EGraph, Extractor, Id, Language, RecExpr,
     Rewrite, Runner,
@@ -84,6 +85,11 @@ define_language! {
         "sqrt" = Sqrt(Id),
         "exp" = Exp(Id),
         "abs" = Abs(Id),
+        "atan" = Atan(Id),
+        "asin" = Asin(Id),
+        "acos" = Acos(Id),
+        "atan2" = Atan2([Id; 2]),
+        "hypot" = Hypot([Id; 2]),
         "pi" = Pi,
         Num(Rational),
         Symbol(egg::Symbol),
@@ -186,20 +192,6 @@ impl Surd {
         }
     }
 
-    fn new(p: i64, q: i64, radicand: u32) -> Surd {
-        Surd {
-            coeff: BigRational::new(p.into(), q.into()),
-            radicand,
-        }
-    }
-
-    fn neg(self) -> Surd {
-        Surd {
-            coeff: -self.coeff,
-            radicand: self.radicand,
-        }
-    }
-
     /// `self / other` for the radicands 1, 2 and 3 that exact angles give;
     /// `None` when `other` is zero.
     fn div(&self, other: &Surd) -> Option<Surd> {
@@ -256,44 +248,32 @@ impl Surd {
     }
 }
 
-/// The exact value of `sin`, `cos` or `tan` at `q * pi`, for `q` a multiple
-/// of `1/4` or `1/6`; `None` for other angles, other functions, and `tan`
-/// where it is undefined.
+/// The exact value of `sin`, `cos` or `tan` at `q * pi` when it is a
+/// single surd (`q` a multiple of `1/4` or `1/6`, from the one table of
+/// [`exact`]); `None` for other angles, other functions, and `tan` where it
+/// is undefined.
 pub fn exact_trig(f: Func, q: &BigRational) -> Option<Surd> {
     // The angle in steps of 15 degrees, reduced to one turn.
     let steps = q * BigRational::from_integer(12.into());
     if !steps.is_integer() {
         return None;
     }
-    let steps = (steps.numer() % BigInt::from(24)).to_i64()?.rem_euclid(24);
+    let steps = (steps.numer() % BigInt::from(24)).to_i64()?;
+    let surd = |v: Exact| {
+        let (coeff, radicand) = v.as_single_surd()?;
+        Some(Surd { coeff, radicand })
+    };
     match f {
-        Func::Sin => sin_steps(steps),
-        Func::Cos => sin_steps((steps + 6) % 24),
-        Func::Tan => sin_steps(steps)?.div(&sin_steps((steps + 6) % 24)?),
-        Func::Sqrt | Func::Exp | Func::Abs => None,
+        Func::Sin => surd(exact::sin_twelfths(steps)),
+        Func::Cos => surd(exact::cos_twelfths(steps)),
+        Func::Tan => surd(exact::sin_twelfths(steps))?.div(&surd(exact::cos_twelfths(steps))?),
+        _ => None,
     }
 }
 
-/// `sin(15 * steps degrees)` for `0 <= steps < 24`, when it is a surd of
-/// radicand 1, 2 or 3 (the multiples of 30 and 45 degrees).
-fn sin_steps(steps: i64) -> Option<Surd> {
-    let (quadrant, within) = (steps / 6, steps % 6);
-    // sin in quadrants 0 and 2 follows the reference angle, in 1 and 3 its
-    // complement; quadrants 2 and 3 are negative.
-    let reference = if quadrant % 2 == 0 {
-        within
-    } else {
-        6 - within
-    };
-    let value = match reference {
-        0 => Surd::rational(BigRational::zero()),
-        2 => Surd::new(1, 2, 1),
-        3 => Surd::new(1, 2, 2),
-        4 => Surd::new(1, 2, 3),
-        6 => Surd::rational(BigRational::one()),
-        _ => return None,
-    };
-    Some(if quadrant >= 2 { value.neg() } else { value })
+/// `j pi/12` as a known value.
+fn twelfths(j: i64) -> Known {
+    Known::pi_times(BigRational::new(j.into(), 12.into()))
 }
 
 /// Folds exact rationals, and tracks rational multiples of `pi` so that
@@ -361,6 +341,30 @@ impl ConstantFold {
                 Known::Rational(r) => Known::Rational(r.abs()),
                 Known::PiMultiple(q) => Known::PiMultiple(q.abs()),
             }),
+            Math::Atan(a) => exact::angle_twelfths(
+                &Exact::rational(rational(a)?.clone()),
+                &Exact::rational(BigRational::one()),
+            )
+            .map(twelfths),
+            Math::Asin(a) => {
+                exact::asin_twelfths(&Exact::rational(rational(a)?.clone())).map(twelfths)
+            }
+            Math::Acos(a) => {
+                exact::acos_twelfths(&Exact::rational(rational(a)?.clone())).map(twelfths)
+            }
+            Math::Atan2([y, x]) => exact::angle_twelfths(
+                &Exact::rational(rational(y)?.clone()),
+                &Exact::rational(rational(x)?.clone()),
+            )
+            .map(twelfths),
+            Math::Hypot([a, b]) => {
+                let square = rational(a)?.pow(2) + rational(b)?.pow(2);
+                let root = |n: &BigInt| Some(n.sqrt()).filter(|s| s * s == *n);
+                Some(Known::Rational(BigRational::new(
+                    root(square.numer())?,
+                    root(square.denom())?,
+                )))
+            }
         }
     }
 }
@@ -516,6 +520,16 @@ impl ToRecExpr {
                     Func::Sqrt => Math::Sqrt(a),
                     Func::Exp => Math::Exp(a),
                     Func::Abs => Math::Abs(a),
+                    Func::Atan => Math::Atan(a),
+                    Func::Asin => Math::Asin(a),
+                    Func::Acos => Math::Acos(a),
+                }
+            }
+            ExprKind::Func2(f, a, b) => {
+                let (a, b) = (self.add(a), self.add(b));
+                match f {
+                    Func2::Atan2 => Math::Atan2([a, b]),
+                    Func2::Hypot => Math::Hypot([a, b]),
                 }
             }
         };
@@ -583,6 +597,11 @@ fn make_expr(
         Math::Sqrt(a) => child(*a).sqrt(),
         Math::Exp(a) => child(*a).exp(),
         Math::Abs(a) => child(*a).abs(),
+        Math::Atan(a) => child(*a).atan(),
+        Math::Asin(a) => child(*a).asin(),
+        Math::Acos(a) => child(*a).acos(),
+        Math::Atan2([y, x]) => child(*y).atan2(&child(*x)),
+        Math::Hypot([a, b]) => child(*a).hypot(&child(*b)),
     })
 }
 
@@ -592,6 +611,7 @@ fn all_rules() -> &'static [MathRewrite] {
     RULES.get_or_init(|| {
         let mut all = rules::arith_rules();
         all.extend(rules::trig_rules());
+        all.extend(rules::inverse_trig_rules());
         all.extend(rules::exact_angle_rules());
         all
     })
@@ -701,6 +721,9 @@ fn node_cost(egraph: &MathEGraph, node: &Math) -> Option<u64> {
         Math::Cos(a) => OP + exact_angle_penalty(egraph, Func::Cos, *a),
         Math::Tan(a) => OP + exact_angle_penalty(egraph, Func::Tan, *a),
         Math::Sub(_) => OP + SUB_PENALTY,
+        Math::Atan(_) | Math::Asin(_) | Math::Acos(_) | Math::Atan2(_) | Math::Hypot(_) => {
+            OP + exact_inverse_penalty(egraph, node)
+        }
         Math::Add(_) | Math::Neg(_) | Math::Sqrt(_) | Math::Exp(_) | Math::Abs(_) => OP,
     })
 }
@@ -714,6 +737,17 @@ fn exact_angle_penalty(egraph: &MathEGraph, f: Func, arg: Id) -> u64 {
         .and_then(Known::pi_multiple)
         .and_then(|q| exact_trig(f, &q));
     if exact.is_some() {
+        OP
+    } else {
+        0
+    }
+}
+
+/// An unevaluated inverse function (or `hypot`) of exact arguments whose
+/// value is known counts as one more operation, so `pi/4` wins over
+/// `atan(1)`.
+fn exact_inverse_penalty(egraph: &MathEGraph, node: &Math) -> u64 {
+    if ConstantFold::fold(egraph, node).is_some() {
         OP
     } else {
         0
@@ -975,10 +1009,10 @@ impl CostFunction<Math> for TreeCost<'_> {
 /// A small reader of the model language's expression syntax for tests (the
 /// real parser lives with the model language): numbers, symbols, `pi`,
 /// `+ - * /`, unary minus, `^` with an integer exponent (binding tighter
-/// than unary minus), parentheses and the functions of [`Func`].
+/// than unary minus), parentheses and the functions of [`Func`] and [`Func2`].
 #[cfg(test)]
 pub(crate) mod reader {
-    use crate::expr::{parse_decimal, Expr, Func};
+    use crate::expr::{parse_decimal, Expr, Func, Func2};
 
     /// The expression `text` denotes; panics on malformed test input.
     pub(crate) fn expr(text: &str) -> Expr {
@@ -1105,6 +1139,14 @@ pub(crate) mod reader {
                 let arg = self.sum();
                 self.expect(")");
                 return Expr::func(f, arg);
+            }
+            if let Some(f) = Func2::from_name(&t) {
+                self.expect("(");
+                let a = self.sum();
+                self.expect(",");
+                let b = self.sum();
+                self.expect(")");
+                return Expr::func2(f, a, b);
             }
             Expr::sym(t)
         }
@@ -1249,8 +1291,20 @@ mod tests {
         assert_eq!(exact_trig(Func::Sin, &q(7, 6)), rational(-1, 2));
         assert_eq!(exact_trig(Func::Cos, &q(5, 3)), rational(1, 2));
         assert_eq!(exact_trig(Func::Tan, &q(3, 4)), rational(-1, 1));
-        assert_eq!(exact_trig(Func::Tan, &q(1, 3)), Some(Surd::new(1, 1, 3)));
-        assert_eq!(exact_trig(Func::Sin, &q(5, 4)), Some(Surd::new(-1, 2, 2)));
+        assert_eq!(
+            exact_trig(Func::Tan, &q(1, 3)),
+            Some(Surd {
+                coeff: q(1, 1),
+                radicand: 3
+            })
+        );
+        assert_eq!(
+            exact_trig(Func::Sin, &q(5, 4)),
+            Some(Surd {
+                coeff: q(-1, 2),
+                radicand: 2
+            })
+        );
         assert_eq!(exact_trig(Func::Tan, &q(1, 2)), None);
         assert_eq!(exact_trig(Func::Sin, &q(1, 12)), None);
         assert_eq!(exact_trig(Func::Sin, &q(1, 5)), None);

@@ -6,7 +6,7 @@
 //! at their first `_` into a base (a Greek letter when it names one) and a
 //! subscript: `theta_right` is `\theta_{right}`, `mu_k` is `\mu_{k}`.
 
-use crate::expr::{Expr, ExprKind, Func};
+use crate::expr::{Expr, ExprKind, Func, Func2};
 use crate::sym::SymMatrix;
 use num_traits::Signed;
 
@@ -69,7 +69,16 @@ pub fn to_latex(e: &Expr) -> String {
             Func::Sin | Func::Cos | Func::Tan | Func::Exp => {
                 format!("\\{}({})", f.name(), to_latex(a))
             }
+            Func::Atan => format!("\\arctan({})", to_latex(a)),
+            Func::Asin => format!("\\arcsin({})", to_latex(a)),
+            Func::Acos => format!("\\arccos({})", to_latex(a)),
         },
+        ExprKind::Func2(Func2::Atan2, a, b) => {
+            format!("\\operatorname{{atan2}}({}, {})", to_latex(a), to_latex(b))
+        }
+        ExprKind::Func2(Func2::Hypot, a, b) => {
+            format!("\\sqrt{{{}}}", to_latex(&(a.pow(2) + b.pow(2))))
+        }
     }
 }
 
@@ -103,7 +112,7 @@ fn shape(e: &Expr) -> Shape {
     match e.kind() {
         ExprKind::Add(..) | ExprKind::Sub(..) => Shape::Sum,
         ExprKind::Num(r) if r.is_integer() && !r.is_negative() => Shape::Atom,
-        ExprKind::Pi | ExprKind::Sym(_) | ExprKind::Func(..) => Shape::Atom,
+        ExprKind::Pi | ExprKind::Sym(_) | ExprKind::Func(..) | ExprKind::Func2(..) => Shape::Atom,
         _ => Shape::Compound,
     }
 }
@@ -189,6 +198,14 @@ mod tests {
         assert_eq!(latex("a + -b*c"), "a + \\left(-b c\\right)");
         assert_eq!(to_latex(&Expr::frac(-1, 2)), "-\\frac{1}{2}");
         assert_eq!(latex("x^(-1)"), "x^{-1}");
+        assert_eq!(
+            latex("atan2(y, x) + asin(a) - acos(b)*atan(c)"),
+            "\\operatorname{atan2}(y, x) + \\arcsin(a) - \\arccos(b) \\arctan(c)"
+        );
+        assert_eq!(
+            latex("hypot(L, 2*w)"),
+            "\\sqrt{L^{2} + \\left(2 w\\right)^{2}}"
+        );
     }
 
     #[test]

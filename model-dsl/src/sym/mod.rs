@@ -10,6 +10,7 @@
 pub(crate) mod build;
 pub mod diff;
 pub mod egraph;
+pub mod exact;
 pub mod latex;
 pub mod matrix;
 pub mod normal;
@@ -75,6 +76,7 @@ fn tidy(e: &Expr) -> Expr {
         Neg(a) => -tidy(a),
         Pow(a, n) => tidy(a).pow(*n),
         Func(f, a) => Expr::func(*f, tidy(a)),
+        Func2(f, a, b) => Expr::func2(*f, tidy(a), tidy(b)),
         Div(a, b) => tidy(a) / tidy(b),
         Mul(a, b) => {
             let (a, b) = (tidy(a), tidy(b));
@@ -119,7 +121,7 @@ fn has_sum(e: &Expr) -> bool {
         Num(_) | Pi | Sym(_) => false,
         Add(..) | Sub(..) => true,
         Neg(a) | Pow(a, _) | Func(_, a) => has_sum(a),
-        Mul(a, b) | Div(a, b) => has_sum(a) || has_sum(b),
+        Mul(a, b) | Div(a, b) | Func2(_, a, b) => has_sum(a) || has_sum(b),
     }
 }
 

@@ -8,8 +8,9 @@
 //! ([`is_zero`]) are exact whenever the atoms are algebraically independent
 //! (opaque atoms such as `exp(x)*exp(-x)` are not related to each other).
 
-use super::poly::{Atom, AtomKind, Mono, Poly, RatFunc};
-use crate::expr::{Expr, ExprKind, Func};
+use super::exact::{self, Exact};
+use super::poly::{rational_content, Atom, AtomKind, Mono, Poly, RatFunc};
+use crate::expr::{Expr, ExprKind, Func, Func2};
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
@@ -124,6 +125,13 @@ impl Normalizer {
                 let x = self.run(a);
                 function(*f, &x, e)
             }
+            ExprKind::Func2(f, a, b) => {
+                let (first, second) = (self.run(a), self.run(b));
+                match f {
+                    Func2::Atan2 => arc_tangent(&first, &second),
+                    Func2::Hypot => sqrt(&first.mul(&first).add(&second.mul(&second))),
+                }
+            }
         }
     }
 }
@@ -160,12 +168,15 @@ fn power(x: &RatFunc, n: i32) -> Option<RatFunc> {
 
 fn function(f: Func, arg: &RatFunc, e: &Expr) -> RatFunc {
     match f {
-        Func::Sin => RatFunc::from_poly(trig(arg).1),
-        Func::Cos => RatFunc::from_poly(trig(arg).0),
+        Func::Sin => trig(arg).1,
+        Func::Cos => trig(arg).0,
         Func::Tan => {
             let (c, s) = trig(arg);
-            RatFunc::new(s, c).unwrap_or_else(|| opaque(e))
+            s.div(&c).unwrap_or_else(|| opaque(e))
         }
+        Func::Atan => arc_tangent(arg, &RatFunc::one()),
+        Func::Asin => arc_sine(arg, exact::asin_twelfths, AtomKind::Asin),
+        Func::Acos => arc_sine(arg, exact::acos_twelfths, AtomKind::Acos),
         Func::Sqrt => sqrt(arg),
         Func::Exp if arg.is_zero() => RatFunc::one(),
         Func::Exp => atom(AtomKind::Exp(to_expr(arg))),
@@ -182,6 +193,71 @@ fn function(f: Func, arg: &RatFunc, e: &Expr) -> RatFunc {
                 })
             }
         },
+    }
+}
+
+/// `q * pi`.
+fn pi_times(q: BigRational) -> RatFunc {
+    RatFunc::from_poly(Poly::atom(Rc::new(AtomKind::Pi)).scale(&q))
+}
+
+/// The value of a number of `Q(sqrt 2, sqrt 3)` (the exact sines and
+/// cosines), if `r` is one.
+fn as_exact(r: &RatFunc) -> Option<Exact> {
+    let d = r.denom().as_constant()?;
+    let mut out = Exact::zero();
+    for (m, c) in r.numer().display_terms() {
+        let mut radicand = 1;
+        for (a, e) in m {
+            match (&**a, e) {
+                (AtomKind::Surd(n), 1) => radicand *= n.to_u32()?,
+                _ => return None,
+            }
+        }
+        let i = exact::RADICANDS.iter().position(|&k| k == radicand)?;
+        out.0[i] += c / &d;
+    }
+    Some(out)
+}
+
+/// The polynomial (in the surds) of an exact value.
+fn exact_poly(v: &Exact) -> Poly {
+    let s2 = Poly::atom(Rc::new(AtomKind::Surd(2.into())));
+    let s3 = Poly::atom(Rc::new(AtomKind::Surd(3.into())));
+    let basis = [Poly::one(), s2.clone(), s3.clone(), s2.mul(&s3)];
+    basis
+        .iter()
+        .zip(&v.0)
+        .fold(Poly::zero(), |acc, (b, c)| acc.add(&b.scale(c)))
+}
+
+/// `atan2(y, x)`: exact at the multiples of `pi/12` (`atan2(1, sqrt(3)) =
+/// pi/6`), otherwise an atom whose cosine and sine are `x / hypot(x, y)`
+/// and `y / hypot(x, y)` ([`unit`]).
+fn arc_tangent(y: &RatFunc, x: &RatFunc) -> RatFunc {
+    if let (Some(ey), Some(ex)) = (as_exact(y), as_exact(x)) {
+        if let Some(j) = exact::angle_twelfths(&ey, &ex) {
+            return pi_times(BigRational::new(j.into(), 12.into()));
+        }
+    }
+    // atan2(c y, c x) = atan2(y, x) for c > 0: the numeric content goes.
+    let c = rational_content([y.numer().numeric_content(), x.numer().numeric_content()].iter());
+    atom(AtomKind::Atan2 {
+        y: to_expr(&y.scale(&c.recip())),
+        x: to_expr(&x.scale(&c.recip())),
+    })
+}
+
+/// `asin(v)` or `acos(v)`: exact at the sines (cosines) of the multiples of
+/// `pi/12` the table has, otherwise the atom `kind(v)`.
+fn arc_sine(
+    v: &RatFunc,
+    exact_angle: fn(&Exact) -> Option<i64>,
+    kind: fn(Expr) -> AtomKind,
+) -> RatFunc {
+    match as_exact(v).as_ref().and_then(exact_angle) {
+        Some(j) => pi_times(BigRational::new(j.into(), 12.into())),
+        None => atom(kind(to_expr(v))),
     }
 }
 
@@ -241,8 +317,8 @@ fn sqrt(arg: &RatFunc) -> RatFunc {
     surd(&c).mul(&root)
 }
 
-/// A pair `(cos(angle), sin(angle))` of polynomials.
-type Trig = (Poly, Poly);
+/// A pair `(cos(angle), sin(angle))`.
+type Trig = (RatFunc, RatFunc);
 
 fn add_angles(a: &Trig, b: &Trig) -> Trig {
     (
@@ -251,13 +327,9 @@ fn add_angles(a: &Trig, b: &Trig) -> Trig {
     )
 }
 
-/// `(cos, sin)` of `n * base`, expanded in the atoms `cos(base)`, `sin(base)`
-/// (`n` non-zero and at most [`MAX_MULTIPLE`] in size, callers ensure it).
-fn multiple(n: i64, base: &Expr) -> Trig {
-    let unit = (
-        Poly::atom(Rc::new(AtomKind::Cos(base.clone()))),
-        Poly::atom(Rc::new(AtomKind::Sin(base.clone()))),
-    );
+/// `(cos, sin)` of `n` times the angle whose pair is `unit` (`n` non-zero
+/// and at most [`MAX_MULTIPLE`] in size, callers ensure it).
+fn multiple_of(n: i64, unit: Trig) -> Trig {
     let mut out = unit.clone();
     for _ in 1..n.unsigned_abs() {
         out = add_angles(&out, &unit);
@@ -268,26 +340,43 @@ fn multiple(n: i64, base: &Expr) -> Trig {
     out
 }
 
+/// `(cos, sin)` of `n * base`, expanded in the atoms `cos(base)`, `sin(base)`.
+fn multiple(n: i64, base: &Expr) -> Trig {
+    multiple_of(
+        n,
+        (
+            atom(AtomKind::Cos(base.clone())),
+            atom(AtomKind::Sin(base.clone())),
+        ),
+    )
+}
+
+/// `(cos, sin)` of an inverse trigonometric atom, algebraic in its
+/// arguments: `cos(atan2(y, x)) = x / hypot(x, y)`, `cos(asin(v)) =
+/// sqrt(1 - v^2)`; `None` for other atoms.
+fn unit(a: &Atom) -> Option<Trig> {
+    let complement = |v: &RatFunc| sqrt(&RatFunc::one().sub(&v.mul(v)));
+    Some(match &**a {
+        AtomKind::Atan2 { y, x } => {
+            let (y, x) = (rational(y), rational(x));
+            let h = sqrt(&x.mul(&x).add(&y.mul(&y)));
+            (x.div(&h)?, y.div(&h)?)
+        }
+        AtomKind::Asin(v) => {
+            let v = rational(v);
+            (complement(&v), v)
+        }
+        AtomKind::Acos(v) => {
+            let v = rational(v);
+            (v.clone(), complement(&v))
+        }
+        _ => return None,
+    })
+}
+
 /// `cos(j*pi/12)`: exact in `sqrt(2)`, `sqrt(3)`.
-fn cos_twelfth(j: i64) -> Poly {
-    let j = j.rem_euclid(24);
-    let j = if j > 12 { 24 - j } else { j };
-    let (sign, j) = if j > 6 { (-1, 12 - j) } else { (1, j) };
-    let s2 = Poly::atom(Rc::new(AtomKind::Surd(2.into())));
-    let s3 = Poly::atom(Rc::new(AtomKind::Surd(3.into())));
-    let s6 = s2.mul(&s3);
-    let quarter = BigRational::new(1.into(), 4.into());
-    let half = BigRational::new(1.into(), 2.into());
-    let value = match j {
-        0 => Poly::one(),
-        1 => s6.add(&s2).scale(&quarter),
-        2 => s3.scale(&half),
-        3 => s2.scale(&half),
-        4 => Poly::constant(half),
-        5 => s6.sub(&s2).scale(&quarter),
-        _ => Poly::zero(),
-    };
-    value.scale(&integer(sign))
+fn cos_twelfth(j: i64) -> RatFunc {
+    RatFunc::from_poly(exact_poly(&exact::cos_twelfths(j)))
 }
 
 /// `(cos, sin)` of `k*pi`: exact for multiples of `pi/12`, otherwise expanded
@@ -344,6 +433,18 @@ fn trig(arg: &RatFunc) -> Trig {
         }
         let term =
             |scale: BigRational| to_expr(&RatFunc::from_poly(Poly::monomial(m.clone(), scale)));
+        let small = c
+            .to_integer()
+            .to_i64()
+            .filter(|p| c.is_integer() && p.unsigned_abs() <= u64::from(MAX_MULTIPLE));
+        let inverse = match m.as_slice() {
+            [(a, 1)] => small.and_then(|p| Some((p, unit(a)?))),
+            _ => None,
+        };
+        if let Some((p, unit)) = inverse {
+            add(multiple_of(p, unit));
+            continue;
+        }
         let part = match c.numer().to_i64() {
             Some(p) if p.unsigned_abs() <= u64::from(MAX_MULTIPLE) => {
                 multiple(p, &term(BigRational::new(1.into(), c.denom().clone())))
@@ -368,6 +469,10 @@ fn atom_expr(a: &Atom) -> Expr {
         AtomKind::Sin(u) => u.sin(),
         AtomKind::Cos(u) => u.cos(),
         AtomKind::Exp(u) => u.exp(),
+        AtomKind::Atan2 { y, x } if x.is_one_literal() => y.atan(),
+        AtomKind::Atan2 { y, x } => y.atan2(x),
+        AtomKind::Asin(v) => v.asin(),
+        AtomKind::Acos(v) => v.acos(),
         AtomKind::Abs { arg, .. } => arg.abs(),
         AtomKind::Root { arg, .. } => arg.sqrt(),
         AtomKind::Opaque(e) => e.clone(),

@@ -43,6 +43,13 @@ pub enum AtomKind {
     Cos(Expr),
     /// `exp(u)` of a canonical argument, opaque.
     Exp(Expr),
+    /// `atan2(y, x)` of canonical arguments (`atan(v)` is `atan2(v, 1)`),
+    /// never at an exact angle; its sine and cosine are algebraic in `x`, `y`.
+    Atan2 { y: Expr, x: Expr },
+    /// `asin(v)` of a canonical argument, never at an exact angle.
+    Asin(Expr),
+    /// `acos(v)` of a canonical argument, never at an exact angle.
+    Acos(Expr),
     /// `abs(u)` of a non-constant canonical argument; `square` is `u^2` when
     /// `u` is a polynomial, which gives the relation `abs(u)^2 = u^2` (so the
     /// sign `u/abs(u)` squares to 1).

@@ -1,5 +1,6 @@
 //! The rewrite rules of the e-graph simplifier, one table per theme:
-//! [`arith_rules`], [`trig_rules`] and [`exact_angle_rules`].
+//! [`arith_rules`], [`trig_rules`], [`inverse_trig_rules`] and
+//! [`exact_angle_rules`].
 //!
 //! Rules hold for the real values of their variables wherever both sides
 //! are defined; a named guard keeps a rule off the values where it would
@@ -150,6 +151,27 @@ pub fn trig_rules() -> Vec<MathRewrite> {
         rules.push(custom(format!("{f}-reflect"), &reflect, shift(true, false)));
     }
     rules
+}
+
+/// The inverse functions under `sin`, `cos` and `tan` (`cos(atan2(y, x)) =
+/// x / hypot(x, y)`), and `hypot` as the root of a sum of two squares.
+#[rustfmt::skip]
+pub fn inverse_trig_rules() -> Vec<MathRewrite> {
+    vec![
+        rw!("cos-atan2"; "(cos (atan2 ?y ?x))" => "(/ ?x (hypot ?x ?y))"),
+        rw!("sin-atan2"; "(sin (atan2 ?y ?x))" => "(/ ?y (hypot ?x ?y))"),
+        rw!("tan-atan2"; "(tan (atan2 ?y ?x))" => "(/ ?y ?x)"),
+        rw!("atan2-of-one"; "(atan2 ?v 1)"     => "(atan ?v)"),
+        rw!("tan-atan";  "(tan (atan ?v))"     => "?v"),
+        rw!("sin-asin";  "(sin (asin ?v))"     => "?v"),
+        rw!("cos-acos";  "(cos (acos ?v))"     => "?v"),
+        rw!("cos-asin";  "(cos (asin ?v))"     => "(sqrt (- 1 (pow ?v 2)))"),
+        rw!("sin-acos";  "(sin (acos ?v))"     => "(sqrt (- 1 (pow ?v 2)))"),
+
+        rw!("hypot-as-root"; "(sqrt (+ (pow ?a 2) (pow ?b 2)))" => "(hypot ?a ?b)"),
+        rw!("hypot-comm";    "(hypot ?a ?b)"                    => "(hypot ?b ?a)"),
+        rw!("hypot-neg";     "(hypot (neg ?a) ?b)"              => "(hypot ?a ?b)"),
+    ]
 }
 
 /// `sin`, `cos` and `tan` of rational multiples of `pi` whose value is a
@@ -340,10 +362,15 @@ mod tests {
 
     #[test]
     fn rule_names_are_unique_and_kebab_case() {
-        let all: Vec<MathRewrite> = [arith_rules(), trig_rules(), exact_angle_rules()]
-            .into_iter()
-            .flatten()
-            .collect();
+        let all: Vec<MathRewrite> = [
+            arith_rules(),
+            trig_rules(),
+            inverse_trig_rules(),
+            exact_angle_rules(),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
         let names: BTreeSet<String> = all.iter().map(|r| r.name.to_string()).collect();
         assert_eq!(names.len(), all.len(), "duplicate rule names");
         for name in &names {
