@@ -21,6 +21,7 @@ fn paper_model() -> Model {
         kind: WheelKind::Fixed { beta },
         alpha,
         l: Expr::sym("b"),
+        position: None,
         radius: Expr::sym("r"),
         actuated: true,
         span: Span::call_site(),

@@ -310,6 +310,9 @@ impl Wheel {
         alpha, alpha_expr, "the mount point's angle from the robot's X axis";
         beta, beta_expr, "the wheel plane's angle (fixed and Swedish wheels)";
         l, l_expr, "the mount point's distance from the reference point";
+        x, x_expr, "the wheel's position ahead of the reference point (instead of `alpha, l`)";
+        y, y_expr, "the wheel's position left of the reference point (instead of `alpha, l`)";
+        yaw, yaw_expr, "the rolling direction from the robot's X axis (with `x, y`; fixed and Swedish wheels)";
         d, d_expr, "the castor offset";
         gamma, gamma_expr, "the rollers' angle (Swedish wheels)";
         radius, radius_expr, "the wheel radius";

@@ -39,9 +39,37 @@ pub struct Wheel {
     pub alpha: Expr,
     /// Distance of the mount point from the robot's reference point.
     pub l: Expr,
+    /// The Cartesian placement, when the wheel was given by `x, y`; then
+    /// `alpha = atan2(y, x)`, `l = hypot(x, y)` (and a fixed or Swedish
+    /// wheel's `beta = yaw + pi/2 - alpha`) by definition.
+    pub position: Option<Position>,
     pub radius: Expr,
     pub actuated: bool,
     pub span: Span,
+}
+
+/// A wheel's centre (a castor's steering axis) in the robot frame, as data
+/// sheets give it.
+#[derive(Clone, Debug)]
+pub struct Position {
+    pub x: Expr,
+    pub y: Expr,
+    /// A fixed or Swedish wheel's rolling direction, counter-clockwise from
+    /// the robot's X axis (`alpha + beta - pi/2`); `None` for the kinds whose
+    /// angle is a state, or that have none.
+    pub yaw: Option<Expr>,
+}
+
+impl Position {
+    /// The polar placement `(alpha, l) = (atan2(y, x), hypot(x, y))`.
+    pub fn polar(&self) -> (Expr, Expr) {
+        (self.y.atan2(&self.x), self.x.hypot(&self.y))
+    }
+
+    /// Campion's `beta` of a wheel at this position rolling along `yaw`.
+    pub fn beta(&self, yaw: &Expr) -> Expr {
+        yaw + &(Expr::pi() / Expr::int(2)) - self.y.atan2(&self.x)
+    }
 }
 
 /// The wheel kinds of `conventions.md`, with the keys only that kind has.

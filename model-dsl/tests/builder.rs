@@ -156,7 +156,7 @@ fn the_builder_reports_what_the_parser_reports() {
         messages,
         [
             "unknown key `d` for a `fixed` wheel; expected one of `alpha`, `beta`, `l`, \
-             `radius`, `actuated`",
+             `x`, `y`, `yaw`, `radius`, `actuated`",
             "wheel `w` has no `radius`; add `radius = <expr>`",
             "`radius` of wheel `v` must be > 0, got -1",
             "undefined parameter `q`; define it in `params { q = <expr> }`",

@@ -42,6 +42,7 @@ fn fixed(name: &str, alpha: Expr, beta: Expr) -> Wheel {
         kind: WheelKind::Fixed { beta },
         alpha,
         l: sym("b"),
+        position: None,
         radius: sym("r"),
         actuated: true,
         span: Span::call_site(),

@@ -39,7 +39,7 @@ fn unknown_key_lists_the_keys_and_suggests_the_closest() {
         3,
         51,
         "unknown key `radus` for a `fixed` wheel; expected one of `alpha`, `beta`, `l`, \
-         `radius`, `actuated`; did you mean `radius`?",
+         `x`, `y`, `yaw`, `radius`, `actuated`; did you mean `radius`?",
     );
 }
 
@@ -52,7 +52,7 @@ fn unknown_key_without_a_close_one() {
     assert_eq!(
         all[0].message,
         "unknown key `colour` for a `fixed` wheel; expected one of `alpha`, `beta`, `l`, \
-         `radius`, `actuated`"
+         `x`, `y`, `yaw`, `radius`, `actuated`"
     );
 }
 
@@ -527,4 +527,50 @@ fn very_long_expressions_are_an_error_not_a_stack_overflow() {
     assert_eq!((err.first().line, err.first().column), (1, 3999));
     let fine = vec!["x"; 900].join(" * ");
     assert!(parse_expr(&fine).is_ok());
+}
+
+#[test]
+fn both_placements_point_at_the_polar_key() {
+    assert_single(
+        &one_wheel("w: fixed { x = 1, y = 0, alpha = 0, radius = 1 },"),
+        3,
+        34,
+        "wheel `w` is placed both by `alpha, l` and by `x, y`; give one of the two forms \
+         (`alpha = atan2(y, x)`, `l = hypot(x, y)`)",
+    );
+}
+
+#[test]
+fn x_without_y_points_at_the_wheel() {
+    assert_single(
+        &one_wheel("w: steered { x = 1, radius = 1 },"),
+        3,
+        9,
+        "wheel `w` has `x` but no `y`; add `y = <expr>`",
+    );
+}
+
+#[test]
+fn yaw_without_a_position_points_at_the_wheel() {
+    assert_single(
+        &one_wheel("w: fixed { yaw = 1, radius = 1 },"),
+        3,
+        9,
+        "wheel `w` has `yaw` but no `x`; add `x = <expr>`",
+    );
+}
+
+#[test]
+fn a_steered_wheel_takes_no_yaw() {
+    let all = errors(&one_wheel(
+        "w: steered { x = 1, y = 0, yaw = 0, radius = 1 },",
+    ));
+    assert_eq!((all[0].line, all[0].column), (3, 36));
+    assert!(
+        all[0]
+            .message
+            .starts_with("unknown key `yaw` for a `steered` wheel"),
+        "{}",
+        all[0].message
+    );
 }

@@ -44,6 +44,16 @@ const fn required(name: &'static str) -> KeySpec {
     }
 }
 
+/// A key of the Cartesian placement (`x`, `y`, `yaw`): the polar keys are
+/// required unless these are given, which `valid.rs` checks.
+const fn optional(name: &'static str) -> KeySpec {
+    KeySpec {
+        name,
+        ty: ValueType::Expr,
+        required: false,
+    }
+}
+
 const ACTUATED: KeySpec = KeySpec {
     name: "actuated",
     ty: ValueType::Bool,
@@ -54,18 +64,25 @@ const FIXED_KEYS: &[KeySpec] = &[
     required("alpha"),
     required("beta"),
     required("l"),
+    optional("x"),
+    optional("y"),
+    optional("yaw"),
     required("radius"),
     ACTUATED,
 ];
 const STEERED_KEYS: &[KeySpec] = &[
     required("alpha"),
     required("l"),
+    optional("x"),
+    optional("y"),
     required("radius"),
     ACTUATED,
 ];
 const CASTOR_KEYS: &[KeySpec] = &[
     required("alpha"),
     required("l"),
+    optional("x"),
+    optional("y"),
     required("d"),
     required("radius"),
     ACTUATED,
@@ -74,6 +91,9 @@ const SWEDISH_KEYS: &[KeySpec] = &[
     required("alpha"),
     required("beta"),
     required("l"),
+    optional("x"),
+    optional("y"),
+    optional("yaw"),
     required("gamma"),
     required("radius"),
     ACTUATED,
@@ -81,6 +101,8 @@ const SWEDISH_KEYS: &[KeySpec] = &[
 const SPHERICAL_KEYS: &[KeySpec] = &[
     required("alpha"),
     required("l"),
+    optional("x"),
+    optional("y"),
     required("radius"),
     ACTUATED,
 ];
@@ -91,11 +113,7 @@ pub(crate) const FRICTION_KEYS: &[KeySpec] = &[
     required("mu_s"),
     required("mu_v"),
     required("c_s"),
-    KeySpec {
-        name: "normal",
-        ty: ValueType::Expr,
-        required: false,
-    },
+    optional("normal"),
 ];
 pub(crate) const CONTROLLER_KEYS: &[KeySpec] = &[
     KeySpec {

@@ -11,7 +11,9 @@ use super::ctxt::Ctxt;
 use super::expr::ExprAst;
 use super::suggest;
 use crate::expr::EvalError;
-use crate::model::{Body, Controller, Friction, LoopKind, Model, Param, Wheel, WheelKind};
+use crate::model::{
+    Body, Controller, Friction, LoopKind, Model, Param, Position, Wheel, WheelKind,
+};
 use proc_macro2::Span;
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
@@ -312,7 +314,16 @@ fn shortest_cycle(start: usize, deps: &[BTreeSet<usize>], allowed: &[usize]) -> 
 /// Reports every required key of `entries` that is not given, at `span`
 /// (the wheel's name or the block's keyword).
 fn check_required(entries: &Entries, owner: Owner, span: Span, cx: &Ctxt) {
-    for spec in entries.keys.iter().filter(|k| k.required) {
+    check_required_except(entries, owner, span, &[], cx);
+}
+
+/// [`check_required`] with the keys in `except` not required.
+fn check_required_except(entries: &Entries, owner: Owner, span: Span, except: &[&str], cx: &Ctxt) {
+    for spec in entries
+        .keys
+        .iter()
+        .filter(|k| k.required && !except.contains(&k.name))
+    {
         if entries.get(spec.name).is_some() || entries.suggested.contains(&spec.name) {
             continue;
         }
@@ -393,30 +404,117 @@ fn check_wheels(ast: &RobotAst, scope: &Scope, cx: &Ctxt) -> Option<Vec<Wheel>> 
     (wheels.len() == block.wheels.len()).then_some(wheels)
 }
 
+/// The keys of the polar placement, which `x, y` replace.
+const POLAR_KEYS: [&str; 3] = ["alpha", "l", "beta"];
+
+/// Whether the wheel is placed by `x, y` (or gives `yaw`), after checking
+/// that it uses one form only: both forms, `x` without `y` or `y` without
+/// `x`, and `yaw` without `x, y` are errors naming the wheel.
+fn cartesian_form(w: &WheelAst, cx: &Ctxt) -> Option<bool> {
+    let e = &w.entries;
+    let (x, y, yaw) = (e.get("x"), e.get("y"), e.get("yaw"));
+    let cartesian = x.is_some() || y.is_some() || yaw.is_some();
+    if !cartesian {
+        return Some(false);
+    }
+    let mut ok = true;
+    if let Some(polar) = POLAR_KEYS.iter().find_map(|k| e.get(k)) {
+        cx.error(
+            polar.key_span,
+            format!(
+                "wheel `{}` is placed both by `alpha, l` and by `x, y`; give one of the two \
+                 forms (`alpha = atan2(y, x)`, `l = hypot(x, y)`)",
+                w.name
+            ),
+        );
+        ok = false;
+    }
+    let missing = |given: &str, absent: &str| {
+        cx.error(
+            w.span,
+            format!(
+                "wheel `{}` has `{given}` but no `{absent}`; add `{absent} = <expr>`",
+                w.name
+            ),
+        );
+    };
+    match (x, y) {
+        (Some(_), None) => {
+            missing("x", "y");
+            ok = false;
+        }
+        (None, Some(_)) => {
+            missing("y", "x");
+            ok = false;
+        }
+        (None, None) => {
+            missing("yaw", "x");
+            ok = false;
+        }
+        (Some(_), Some(_)) => {}
+    }
+    ok.then_some(true)
+}
+
 /// One wheel: its kind's keys, angles finite, `l >= 0`, `d != 0`, `radius > 0`.
 fn check_wheel(w: &WheelAst, scope: &Scope, cx: &Ctxt) -> Option<Wheel> {
     let kind = w.kind?;
     let e = &w.entries;
-    check_required(
+    let cartesian = cartesian_form(w, cx);
+    let except: &[&str] = if cartesian == Some(false) {
+        &[]
+    } else {
+        &POLAR_KEYS
+    };
+    check_required_except(
         e,
         Owner::Wheel {
             name: &w.name,
             kind,
         },
         w.span,
+        except,
         cx,
     );
     let place = format!("of wheel `{}`", w.name);
     let get = |key, rule| checked(e, key, &place, rule, scope, cx).map(|(x, _)| x);
-    let alpha = get("alpha", Rule::Finite);
-    let l = get("l", Rule::NonNegative);
+    let (alpha, l, position) = match cartesian? {
+        false => (
+            get("alpha", Rule::Finite),
+            get("l", Rule::NonNegative),
+            None,
+        ),
+        true => {
+            let (x, y) = (get("x", Rule::Finite), get("y", Rule::Finite));
+            let yaw = match kind {
+                Kind::Fixed | Kind::Swedish => match e.get("yaw") {
+                    Some(_) => get("yaw", Rule::Finite),
+                    None => Some(crate::Expr::zero()),
+                }
+                .map(Some),
+                _ => Some(None),
+            };
+            let position = x
+                .zip(y)
+                .zip(yaw)
+                .map(|((x, y), yaw)| Position { x, y, yaw });
+            let (alpha, l) = position.as_ref().map(Position::polar).unzip();
+            (alpha, l, Some(position))
+        }
+    };
     let radius = get("radius", Rule::Positive);
+    let beta = || match &position {
+        Some(p) => p
+            .as_ref()
+            .and_then(|p| p.yaw.as_ref().map(|yaw| p.beta(yaw))),
+        None => get("beta", Rule::Finite),
+    };
     let kind = match kind {
-        Kind::Fixed => get("beta", Rule::Finite).map(|beta| WheelKind::Fixed { beta }),
+        Kind::Fixed => beta().map(|beta| WheelKind::Fixed { beta }),
         Kind::Steered => Some(WheelKind::Steered),
         Kind::Castor => get("d", Rule::CastorOffset).map(|d| WheelKind::Castor { d }),
         Kind::Swedish => {
-            let beta = get("beta", Rule::Finite);
+            let beta = beta();
             let gamma = get("gamma", Rule::Finite);
             beta.zip(gamma)
                 .map(|(beta, gamma)| WheelKind::Swedish { beta, gamma })
@@ -427,11 +525,16 @@ fn check_wheel(w: &WheelAst, scope: &Scope, cx: &Ctxt) -> Option<Wheel> {
         Some(Value::Bool(b)) => *b,
         _ => w.kind.is_some_and(Kind::default_actuated),
     };
+    let position = match position {
+        Some(p) => Some(p?),
+        None => None,
+    };
     Some(Wheel {
         name: w.name.clone(),
         kind: kind?,
         alpha: alpha?,
         l: l?,
+        position,
         radius: radius?,
         actuated,
         span: w.span,

@@ -9,3 +9,9 @@ use crate::expr::Expr;
 pub(super) fn constraints(alpha: &Expr, beta: &Expr, l: &Expr, r: &Expr) -> Constraints {
     fixed::constraints(alpha, beta, l, r)
 }
+
+/// The constraints of a steered wheel at `(x, y)`, at distance `l`.
+pub(super) fn constraints_at(x: &Expr, y: &Expr, l: &Expr, beta: &Expr, r: &Expr) -> Constraints {
+    let (rolling, sliding) = fixed::rows_on_arm(x, y, l, beta, r);
+    fixed::from_rows(rolling, sliding)
+}

@@ -31,6 +31,7 @@ pub fn wheel(
         kind,
         alpha,
         l,
+        position: None,
         radius: sym(radius),
         actuated,
         span: Span::call_site(),
