@@ -42,6 +42,7 @@ fn paper_model() -> Model {
         body: Some(Body {
             mass: Expr::sym("m"),
             inertia: Expr::sym("J"),
+            com: None,
             span: Span::call_site(),
         }),
         friction: None,

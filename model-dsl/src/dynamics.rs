@@ -3,7 +3,9 @@
 //! (20)-(24) generalised, for robots with steered and castor wheels too.
 //!
 //! With the robot-frame velocity `xi_dot_L = Sigma eta` and the body's
-//! reference point at its centre of mass, Newton-Euler in the robot frame
+//! reference point at its centre of mass (a `com` elsewhere brings the
+//! coupling terms of the full rigid body, [`rigid_body_mass_matrix`] and
+//! [`velocity_terms`]), Newton-Euler in the robot frame
 //! reads `M xi_ddot_L + c(xi_dot_L) = sum_i d_i F_i`, with
 //! `M = diag(m, m, J)`, the Coriolis term `c = omega x (m v) =
 //! [-m omega v_y, m omega v_x, 0]`, and `d_i` the transposed rolling row of
@@ -29,7 +31,7 @@
 //! `beta_c_dot = -(row_c . Sigma eta) / d`.
 
 use crate::expr::Expr;
-use crate::model::{Model, WheelKind};
+use crate::model::{Body, Model, WheelKind};
 use crate::sym::build::{add, div, mul, neg, sub};
 use crate::sym::diff::derivative;
 use crate::sym::normal::{canonical, is_zero};
@@ -48,13 +50,16 @@ pub struct Dynamics {
     pub wheels: Vec<String>,
     /// `Sigma`, `3 x k`: `[x_dot_L, y_dot_L, phi_dot] = Sigma eta`.
     pub sigma: SymMatrix,
-    /// `Sigma^T diag(m, m, J) Sigma`, `k x k`.
+    /// `Sigma^T M Sigma`, `k x k`, with `M` the body's mass matrix about the
+    /// reference point (`diag(m, m, J)` with the centre of mass there).
     pub mass_matrix: SymMatrix,
     /// `Sigma^T [d_1 .. d_na]`, `k x na`: the generalised force of a unit
     /// force on each actuated wheel (virtual work).
     pub force_map: SymMatrix,
-    /// `Sigma^T [-m omega v_y, m omega v_x, 0]` with `(v_x, v_y, omega) =
-    /// Sigma eta`, in the eta symbols.
+    /// `Sigma^T` times the velocity terms (`[-m omega v_y, m omega v_x, 0]`
+    /// with the centre of mass at the reference point, see
+    /// [`velocity_terms`]) at `(v_x, v_y, omega) = Sigma eta`, in the eta
+    /// symbols, plus a steered robot's term of its moving basis.
     pub bias: Vec<Expr>,
     /// `eta_dot = mass_matrix^-1 (force_map F' - bias)`, in the eta symbols
     /// and the net wheel forces [`net_force_symbol`]: eq. (21), (24) for the
@@ -303,35 +308,15 @@ fn derive_moving(
         )));
     }
 
-    let (m, j) = (body.mass.clone(), body.inertia.clone());
-    let inertia = SymMatrix::new(
-        3,
-        3,
-        vec![
-            m.clone(),
-            Expr::zero(),
-            Expr::zero(),
-            Expr::zero(),
-            m.clone(),
-            Expr::zero(),
-            Expr::zero(),
-            Expr::zero(),
-            j,
-        ],
-    );
+    let m = body.mass.clone();
+    let inertia = rigid_body_mass_matrix(body);
     let sigma_t = sigma.transpose();
     let mass_matrix = sigma_t.mul(&inertia).mul(sigma).map(canonical);
     let force_map = sigma_t.mul(&rolling_rows.transpose()).map(canonical);
 
     let eta_col = SymMatrix::new(eta.len(), 1, eta.iter().map(Expr::sym).collect());
     let velocity = sigma.mul(&eta_col);
-    let (vx, vy, omega) = (velocity.get(0, 0), velocity.get(1, 0), velocity.get(2, 0));
-    let m_omega = mul(&m, omega);
-    let coriolis = SymMatrix::new(
-        3,
-        1,
-        vec![neg(&mul(&m_omega, vy)), mul(&m_omega, vx), Expr::zero()],
-    );
+    let coriolis = velocity_terms(body, &velocity);
     let sigma_rate = sigma.map(|e| {
         rates.iter().fold(Expr::zero(), |acc, (beta, rate)| {
             add(&acc, &mul(&derivative(e, beta), rate))
@@ -381,6 +366,78 @@ fn derive_moving(
         steered: false,
         forward_speed: None,
     })
+}
+
+/// The body's mass matrix about the reference point in robot-frame
+/// velocities `(v_x, v_y, omega)` (conventions.md, "centre of mass"):
+/// `[[m, 0, -m c_y], [0, m, m c_x], [-m c_y, m c_x, J_c + m (c_x^2 + c_y^2)]]`
+/// with `J_c` about the centre of mass `c`; `diag(m, m, J)` without `com`.
+fn rigid_body_mass_matrix(body: &Body) -> SymMatrix {
+    let (m, j) = (&body.mass, &body.inertia);
+    let zero = Expr::zero;
+    let Some([cx, cy]) = &body.com else {
+        return SymMatrix::new(
+            3,
+            3,
+            vec![
+                m.clone(),
+                zero(),
+                zero(),
+                zero(),
+                m.clone(),
+                zero(),
+                zero(),
+                zero(),
+                j.clone(),
+            ],
+        );
+    };
+    let (mcx, mcy) = (mul(m, cx), mul(m, cy));
+    let about_reference = add(j, &mul(m, &add(&cx.pow(2), &cy.pow(2))));
+    SymMatrix::new(
+        3,
+        3,
+        vec![
+            m.clone(),
+            zero(),
+            neg(&mcy),
+            zero(),
+            m.clone(),
+            mcx.clone(),
+            neg(&mcy),
+            mcx,
+            about_reference,
+        ],
+    )
+}
+
+/// The velocity terms of Newton-Euler in the robot frame at the robot-frame
+/// velocity `(v_x, v_y, omega)` of the reference point: the centre of mass
+/// moves at `v + omega e_z x c`, so its acceleration is `v_dot + omega e_z x
+/// v + omega_dot e_z x c - omega^2 c`, and the terms without a rate are
+/// `[-m omega v_y - m omega^2 c_x, m omega v_x - m omega^2 c_y,
+/// m omega (c_x v_x + c_y v_y)]` (the moment of `m` times the transport
+/// term about the reference point). They do no work: `v . terms = 0`.
+/// Without `com`, `omega x m v = [-m omega v_y, m omega v_x, 0]`.
+fn velocity_terms(body: &Body, velocity: &SymMatrix) -> SymMatrix {
+    let m = &body.mass;
+    let (vx, vy, omega) = (velocity.get(0, 0), velocity.get(1, 0), velocity.get(2, 0));
+    let m_omega = mul(m, omega);
+    let transport = [neg(&mul(&m_omega, vy)), mul(&m_omega, vx)];
+    let Some([cx, cy]) = &body.com else {
+        let [fx, fy] = transport;
+        return SymMatrix::new(3, 1, vec![fx, fy, Expr::zero()]);
+    };
+    let centripetal = mul(&m_omega, omega);
+    SymMatrix::new(
+        3,
+        1,
+        vec![
+            sub(&transport[0], &mul(&centripetal, cx)),
+            sub(&transport[1], &mul(&centripetal, cy)),
+            mul(&m_omega, &add(&mul(cx, vx), &mul(cy, vy))),
+        ],
+    )
 }
 
 /// The normal load of each of `count` actuated wheels (paper eq. 25).

@@ -131,11 +131,15 @@ impl Wheel {
     }
 }
 
-/// `body { mass, inertia }`.
+/// `body { mass, inertia, com }`.
 #[derive(Clone, Debug)]
 pub struct Body {
     pub mass: Expr,
+    /// The moment of inertia about the centre of mass (the vertical axis).
     pub inertia: Expr,
+    /// The centre of mass `[X, Y]` in the robot frame; `None` is the
+    /// reference point (conventions.md, "centre of mass").
+    pub com: Option<[Expr; 2]>,
     pub span: Span,
 }
 

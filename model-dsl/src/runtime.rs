@@ -91,6 +91,10 @@ impl Prepared {
         if let Some(body) = &mut symbolic.body {
             symbol("body.mass".into(), &mut body.mass);
             symbol("body.inertia".into(), &mut body.inertia);
+            if let Some([x, y]) = &mut body.com {
+                symbol("body.com.x".into(), x);
+                symbol("body.com.y".into(), y);
+            }
         }
         if let Some(f) = &mut symbolic.friction {
             symbol("friction.mu_k".into(), &mut f.mu_k);

@@ -68,6 +68,7 @@ fn paper_model() -> Model {
         body: Some(Body {
             mass: sym("m"),
             inertia: sym("J"),
+            com: None,
             span: Span::call_site(),
         }),
         friction: Some(Friction {

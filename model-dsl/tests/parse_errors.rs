@@ -574,3 +574,16 @@ fn a_steered_wheel_takes_no_yaw() {
         all[0].message
     );
 }
+
+#[test]
+fn a_centre_of_mass_takes_two_coordinates() {
+    assert_single(
+        &format!(
+            "robot T {{\n    wheels {{ {WHEEL} }}\n    body {{ mass = 1, inertia = 1, com = [1, 2, 3] }}\n}}"
+        ),
+        3,
+        35,
+        "`com` in `body` has 3 values; give the centre of mass as `com = [X, Y]` (metres, robot \
+         frame)",
+    );
+}

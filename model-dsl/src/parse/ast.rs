@@ -107,7 +107,15 @@ const SPHERICAL_KEYS: &[KeySpec] = &[
     ACTUATED,
 ];
 
-pub(crate) const BODY_KEYS: &[KeySpec] = &[required("mass"), required("inertia")];
+pub(crate) const BODY_KEYS: &[KeySpec] = &[
+    required("mass"),
+    required("inertia"),
+    KeySpec {
+        name: "com",
+        ty: ValueType::Gains,
+        required: false,
+    },
+];
 pub(crate) const FRICTION_KEYS: &[KeySpec] = &[
     required("mu_k"),
     required("mu_s"),

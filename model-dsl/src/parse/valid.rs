@@ -541,16 +541,45 @@ fn check_wheel(w: &WheelAst, scope: &Scope, cx: &Ctxt) -> Option<Wheel> {
     })
 }
 
-/// `body { mass > 0, inertia > 0 }`: the mass matrix must be invertible.
+/// `body { mass > 0, inertia > 0, com = [X, Y] }`: the mass matrix must be
+/// invertible.
 fn check_body(b: &BlockAst, scope: &Scope, cx: &Ctxt) -> Option<Body> {
     let e = &b.entries;
     check_required(e, Owner::Block("body"), b.span, cx);
     let get = |key| checked(e, key, "in `body`", Rule::Positive, scope, cx).map(|(x, _)| x);
     let mass = get("mass");
     let inertia = get("inertia");
+    let com = match e.get("com") {
+        None => Some(None),
+        Some(entry) => match &entry.value {
+            Value::Gains(point) if point.len() == 2 => {
+                let coordinate = |i: usize, what: &str| {
+                    scope
+                        .check(&point[i], point[i].span, what, Rule::Finite, cx)
+                        .map(|_| point[i].expr.clone())
+                };
+                let x = coordinate(0, "`com` x in `body`");
+                let y = coordinate(1, "`com` y in `body`");
+                x.zip(y).map(|(x, y)| Some([x, y]))
+            }
+            Value::Gains(point) => {
+                cx.error(
+                    entry.key_span,
+                    format!(
+                        "`com` in `body` has {} values; give the centre of mass as `com = [X, Y]` \
+                         (metres, robot frame)",
+                        point.len()
+                    ),
+                );
+                None
+            }
+            _ => None,
+        },
+    };
     Some(Body {
         mass: mass?,
         inertia: inertia?,
+        com: com?,
         span: b.span,
     })
 }
