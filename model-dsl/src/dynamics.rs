@@ -98,8 +98,10 @@ pub struct Dynamics {
 }
 
 /// Whether `model`'s dynamics are covered: every wheel set but an actuated
-/// castor. The error names the wheel.
+/// castor (the error names the wheel), and a centre of mass that its wheels
+/// can carry when it gives their loads.
 pub fn check_supported(model: &Model) -> syn::Result<()> {
+    wheel_loads(model)?;
     if let Some(w) = model
         .actuated_wheels()
         .find(|w| matches!(w.kind, WheelKind::Castor { .. }))
@@ -347,7 +349,7 @@ fn derive_moving(
         .collect();
     let acceleration = solve_spd(&mass_matrix, rhs).map_err(err)?;
 
-    let normal_loads = normal_loads(model, &m, actuated.len())?;
+    let normal_loads = normal_loads(model, &m, actuated)?;
     Ok(Dynamics {
         eta: eta.to_vec(),
         wheels: actuated.to_vec(),
@@ -440,30 +442,168 @@ fn velocity_terms(body: &Body, velocity: &SymMatrix) -> SymMatrix {
     )
 }
 
-/// The normal load of each of `count` actuated wheels (paper eq. 25).
-fn normal_loads(model: &Model, mass: &Expr, count: usize) -> syn::Result<Vec<Expr>> {
+/// The normal load of each of the actuated wheels (paper eq. 25): the
+/// friction block's `normal`; with a centre of mass and no `normal`, the
+/// static loads ([`static_loads`]); otherwise `m g` shared equally.
+fn normal_loads(model: &Model, mass: &Expr, actuated: &[String]) -> syn::Result<Vec<Expr>> {
     let Some(friction) = &model.friction else {
         return Ok(Vec::new());
     };
-    let load = match &friction.normal {
-        Some(normal) => normal.clone(),
-        None => {
-            if model.param("g").is_none() {
-                return Err(syn::Error::new(
-                    friction.span,
-                    format!(
-                        "`friction` has no `normal` and model `{}` has no parameter `g` to share \
-                         `m g` by the wheels; add `g = 9.81` to `params` or `normal = <expr>` \
-                         to `friction`",
-                        model.name
-                    ),
-                ));
-            }
-            let wheels = i64::try_from(model.wheels.len()).unwrap_or(i64::MAX);
-            div(&mul(mass, &Expr::sym("g")), &Expr::int(wheels))
-        }
+    if let Some(normal) = &friction.normal {
+        return Ok(vec![canonical(normal); actuated.len()]);
+    }
+    if model.param("g").is_none() {
+        return Err(syn::Error::new(
+            friction.span,
+            format!(
+                "`friction` has no `normal` and model `{}` has no parameter `g` to share \
+                 `m g` by the wheels; add `g = 9.81` to `params` or `normal = <expr>` \
+                 to `friction`",
+                model.name
+            ),
+        ));
+    }
+    if let Some(loads) = wheel_loads(model)? {
+        return Ok(model
+            .wheels
+            .iter()
+            .zip(loads)
+            .filter(|(w, _)| actuated.contains(&w.name))
+            .map(|(_, n)| n)
+            .collect());
+    }
+    let weight = mul(mass, &Expr::sym("g"));
+    let wheels = i64::try_from(model.wheels.len()).unwrap_or(i64::MAX);
+    Ok(vec![
+        canonical(&div(&weight, &Expr::int(wheels)));
+        actuated.len()
+    ])
+}
+
+/// Every wheel's static normal load, in declaration order, when the model
+/// gives its centre of mass and `g` (and its `friction` no `normal`):
+/// [`static_loads`] under the weight `body.mass * g`; `None` otherwise.
+pub fn wheel_loads(model: &Model) -> syn::Result<Option<Vec<Expr>>> {
+    let Some(body) = &model.body else {
+        return Ok(None);
     };
-    Ok(vec![canonical(&load); count])
+    let given = model.friction.as_ref().is_some_and(|f| f.normal.is_some());
+    match &body.com {
+        Some(com) if !given && model.param("g").is_some() => {
+            let weight = mul(&body.mass, &Expr::sym("g"));
+            static_loads(model, &weight, com, body.span).map(Some)
+        }
+        _ => Ok(None),
+    }
+}
+
+/// Each wheel's static normal load under the weight `m g` of a body with
+/// its centre of mass at `com`, on level ground (conventions.md, "Static
+/// loads"): `sum N_i = m g`, `sum N_i p_i = m g c`. With the wheels at
+/// `p_i` the columns of `A = [1; x; y]` (`3 x n`), that is the unique
+/// solution for three wheels not on one line and the minimum-norm one
+/// `N = A^T (A A^T)^-1 m g [1, c_x, c_y]`, the body on equal springs, for
+/// more; two wheels carry the weight by the lever rule along their axle,
+/// on which the centre of mass must lie. A negative load at the model's
+/// values means the centre of mass is outside the support: an error at
+/// `span`.
+fn static_loads(
+    model: &Model,
+    weight: &Expr,
+    com: &[Expr; 2],
+    span: proc_macro2::Span,
+) -> syn::Result<Vec<Expr>> {
+    let positions: Vec<[Expr; 2]> = model
+        .wheels
+        .iter()
+        .map(|w| match &w.position {
+            Some(p) => [p.x.clone(), p.y.clone()],
+            None => {
+                let alpha = model.inline_params(&w.alpha);
+                [
+                    canonical(&(&w.l * &alpha.cos())),
+                    canonical(&(&w.l * &alpha.sin())),
+                ]
+            }
+        })
+        .collect();
+    let err = |message: String| syn::Error::new(span, message);
+    let n = positions.len();
+    let loads: Vec<Expr> = if n >= 3 {
+        let a = SymMatrix::from_rows(
+            vec![
+                vec![Expr::one(); n],
+                positions.iter().map(|p| p[0].clone()).collect(),
+                positions.iter().map(|p| p[1].clone()).collect(),
+            ],
+            n,
+        );
+        let gram = a.mul(&a.transpose()).map(canonical);
+        let inverse = gram.inverse().ok_or_else(|| {
+            err(format!(
+                "the wheels of model `{}` stand on one line, so the centre of mass does not \
+                 fix their loads; give `normal` in `friction`",
+                model.name
+            ))
+        })?;
+        let b = SymMatrix::new(
+            3,
+            1,
+            vec![weight.clone(), mul(weight, &com[0]), mul(weight, &com[1])],
+        );
+        a.transpose()
+            .mul(&inverse.mul(&b))
+            .entries()
+            .iter()
+            .map(canonical)
+            .collect()
+    } else if n == 2 {
+        // c = p_1 + t (p_2 - p_1): N_1 = m g (1 - t), N_2 = m g t.
+        let d = [
+            sub(&positions[1][0], &positions[0][0]),
+            sub(&positions[1][1], &positions[0][1]),
+        ];
+        let e = [
+            sub(&com[0], &positions[0][0]),
+            sub(&com[1], &positions[0][1]),
+        ];
+        let t = div(
+            &add(&mul(&e[0], &d[0]), &mul(&e[1], &d[1])),
+            &add(&mul(&d[0], &d[0]), &mul(&d[1], &d[1])),
+        );
+        let off = sub(&mul(&e[0], &d[1]), &mul(&e[1], &d[0]));
+        let values = model
+            .values(&Default::default())
+            .map_err(|e| err(e.to_string()))?;
+        if off.eval_map(&values).map_err(|e| err(e.to_string()))?.abs() > 1e-12 {
+            return Err(err(format!(
+                "the centre of mass of model `{}` is off the axle of its two wheels, so they \
+                 cannot carry it; move `com` onto the axle or give `normal` in `friction`",
+                model.name
+            )));
+        }
+        vec![
+            canonical(&mul(weight, &sub(&Expr::one(), &t))),
+            canonical(&mul(weight, &t)),
+        ]
+    } else {
+        vec![canonical(weight)]
+    };
+    let values = model
+        .values(&Default::default())
+        .map_err(|e| err(e.to_string()))?;
+    for (w, load) in model.wheels.iter().zip(&loads) {
+        let v = load.eval_map(&values).map_err(|e| err(e.to_string()))?;
+        if v < 0.0 {
+            return Err(err(format!(
+                "the centre of mass [{}, {}] of model `{}` is outside the support of its wheels: \
+                 wheel `{}` would carry {v:.4} N; move `com` between the wheels or give \
+                 `normal` in `friction`",
+                com[0], com[1], model.name, w.name
+            )));
+        }
+    }
+    Ok(loads)
 }
 
 /// Solves `a x = rhs` for a symmetric positive definite `a` by Gaussian
