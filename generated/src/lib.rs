@@ -7,6 +7,8 @@
 #[rustfmt::skip]
 pub mod car;
 #[rustfmt::skip]
+pub mod f1tenth;
+#[rustfmt::skip]
 pub mod mecanum4;
 #[rustfmt::skip]
 pub mod omni3;

@@ -575,7 +575,7 @@ fn static_loads(
         let values = model
             .values(&Default::default())
             .map_err(|e| err(e.to_string()))?;
-        if off.eval_map(&values).map_err(|e| err(e.to_string()))?.abs() > 1e-12 {
+        if off.eval_map(&values).is_ok_and(|v| v.abs() > 1e-12) {
             return Err(err(format!(
                 "the centre of mass of model `{}` is off the axle of its two wheels, so they \
                  cannot carry it; move `com` onto the axle or give `normal` in `friction`",
@@ -593,7 +593,11 @@ fn static_loads(
         .values(&Default::default())
         .map_err(|e| err(e.to_string()))?;
     for (w, load) in model.wheels.iter().zip(&loads) {
-        let v = load.eval_map(&values).map_err(|e| err(e.to_string()))?;
+        // A runtime's model has symbols for its block values: the check ran
+        // on the model itself (`check_supported`).
+        let Ok(v) = load.eval_map(&values) else {
+            continue;
+        };
         if v < 0.0 {
             return Err(err(format!(
                 "the centre of mass [{}, {}] of model `{}` is outside the support of its wheels: \
