@@ -126,6 +126,7 @@ macro_rules! same_kinematics {
 
 same_kinematics! {
     car: forward_kinematics = false;
+    f1tenth: forward_kinematics = false;
     mecanum4: forward_kinematics = true;
     omni3: forward_kinematics = true;
     paper_diff_drive: forward_kinematics = true;
