@@ -50,6 +50,7 @@ fn every_shipped_model_has_its_campion_class() {
         ("omni3", (3, 0), true),
         ("mecanum4", (3, 0), true),
         ("car", (1, 1), true),
+        ("f1tenth", (1, 1), true),
         ("skid_steer4", (1, 0), false),
     ];
     let stems: Vec<String> = model_files()

@@ -108,6 +108,7 @@ macro_rules! kinematic_checks {
 
 kinematic_checks! {
     "car" => car,
+    "f1tenth" => f1tenth,
     "mecanum4" => mecanum4,
     "omni3" => omni3,
     "paper_diff_drive" => paper_diff_drive,
