@@ -8,7 +8,7 @@ use verify::{model_files, run_all, CheckResult};
 fn shipped() -> Vec<CheckResult> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
     let files = model_files(&dir).expect("the models directory is readable");
-    assert_eq!(files.len(), 9, "found {files:?}");
+    assert_eq!(files.len(), 10, "found {files:?}");
     run_all(&files)
 }
 
