@@ -21,6 +21,7 @@ fn paper_model() -> Model {
         kind: WheelKind::Fixed { beta },
         alpha,
         l: Expr::sym("b"),
+        position: None,
         radius: Expr::sym("r"),
         actuated: true,
         span: Span::call_site(),
@@ -41,6 +42,7 @@ fn paper_model() -> Model {
         body: Some(Body {
             mass: Expr::sym("m"),
             inertia: Expr::sym("J"),
+            com: None,
             span: Span::call_site(),
         }),
         friction: None,

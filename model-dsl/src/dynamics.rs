@@ -3,7 +3,9 @@
 //! (20)-(24) generalised, for robots with steered and castor wheels too.
 //!
 //! With the robot-frame velocity `xi_dot_L = Sigma eta` and the body's
-//! reference point at its centre of mass, Newton-Euler in the robot frame
+//! reference point at its centre of mass (a `com` elsewhere brings the
+//! coupling terms of the full rigid body, [`rigid_body_mass_matrix`] and
+//! [`velocity_terms`]), Newton-Euler in the robot frame
 //! reads `M xi_ddot_L + c(xi_dot_L) = sum_i d_i F_i`, with
 //! `M = diag(m, m, J)`, the Coriolis term `c = omega x (m v) =
 //! [-m omega v_y, m omega v_x, 0]`, and `d_i` the transposed rolling row of
@@ -29,7 +31,7 @@
 //! `beta_c_dot = -(row_c . Sigma eta) / d`.
 
 use crate::expr::Expr;
-use crate::model::{Model, WheelKind};
+use crate::model::{Body, Model, WheelKind};
 use crate::sym::build::{add, div, mul, neg, sub};
 use crate::sym::diff::derivative;
 use crate::sym::normal::{canonical, is_zero};
@@ -48,13 +50,16 @@ pub struct Dynamics {
     pub wheels: Vec<String>,
     /// `Sigma`, `3 x k`: `[x_dot_L, y_dot_L, phi_dot] = Sigma eta`.
     pub sigma: SymMatrix,
-    /// `Sigma^T diag(m, m, J) Sigma`, `k x k`.
+    /// `Sigma^T M Sigma`, `k x k`, with `M` the body's mass matrix about the
+    /// reference point (`diag(m, m, J)` with the centre of mass there).
     pub mass_matrix: SymMatrix,
     /// `Sigma^T [d_1 .. d_na]`, `k x na`: the generalised force of a unit
     /// force on each actuated wheel (virtual work).
     pub force_map: SymMatrix,
-    /// `Sigma^T [-m omega v_y, m omega v_x, 0]` with `(v_x, v_y, omega) =
-    /// Sigma eta`, in the eta symbols.
+    /// `Sigma^T` times the velocity terms (`[-m omega v_y, m omega v_x, 0]`
+    /// with the centre of mass at the reference point, see
+    /// [`velocity_terms`]) at `(v_x, v_y, omega) = Sigma eta`, in the eta
+    /// symbols, plus a steered robot's term of its moving basis.
     pub bias: Vec<Expr>,
     /// `eta_dot = mass_matrix^-1 (force_map F' - bias)`, in the eta symbols
     /// and the net wheel forces [`net_force_symbol`]: eq. (21), (24) for the
@@ -93,8 +98,10 @@ pub struct Dynamics {
 }
 
 /// Whether `model`'s dynamics are covered: every wheel set but an actuated
-/// castor. The error names the wheel.
+/// castor (the error names the wheel), and a centre of mass that its wheels
+/// can carry when it gives their loads.
 pub fn check_supported(model: &Model) -> syn::Result<()> {
+    wheel_loads(model)?;
     if let Some(w) = model
         .actuated_wheels()
         .find(|w| matches!(w.kind, WheelKind::Castor { .. }))
@@ -303,35 +310,15 @@ fn derive_moving(
         )));
     }
 
-    let (m, j) = (body.mass.clone(), body.inertia.clone());
-    let inertia = SymMatrix::new(
-        3,
-        3,
-        vec![
-            m.clone(),
-            Expr::zero(),
-            Expr::zero(),
-            Expr::zero(),
-            m.clone(),
-            Expr::zero(),
-            Expr::zero(),
-            Expr::zero(),
-            j,
-        ],
-    );
+    let m = body.mass.clone();
+    let inertia = rigid_body_mass_matrix(body);
     let sigma_t = sigma.transpose();
     let mass_matrix = sigma_t.mul(&inertia).mul(sigma).map(canonical);
     let force_map = sigma_t.mul(&rolling_rows.transpose()).map(canonical);
 
     let eta_col = SymMatrix::new(eta.len(), 1, eta.iter().map(Expr::sym).collect());
     let velocity = sigma.mul(&eta_col);
-    let (vx, vy, omega) = (velocity.get(0, 0), velocity.get(1, 0), velocity.get(2, 0));
-    let m_omega = mul(&m, omega);
-    let coriolis = SymMatrix::new(
-        3,
-        1,
-        vec![neg(&mul(&m_omega, vy)), mul(&m_omega, vx), Expr::zero()],
-    );
+    let coriolis = velocity_terms(body, &velocity);
     let sigma_rate = sigma.map(|e| {
         rates.iter().fold(Expr::zero(), |acc, (beta, rate)| {
             add(&acc, &mul(&derivative(e, beta), rate))
@@ -362,7 +349,7 @@ fn derive_moving(
         .collect();
     let acceleration = solve_spd(&mass_matrix, rhs).map_err(err)?;
 
-    let normal_loads = normal_loads(model, &m, actuated.len())?;
+    let normal_loads = normal_loads(model, &m, actuated)?;
     Ok(Dynamics {
         eta: eta.to_vec(),
         wheels: actuated.to_vec(),
@@ -383,30 +370,244 @@ fn derive_moving(
     })
 }
 
-/// The normal load of each of `count` actuated wheels (paper eq. 25).
-fn normal_loads(model: &Model, mass: &Expr, count: usize) -> syn::Result<Vec<Expr>> {
+/// The body's mass matrix about the reference point in robot-frame
+/// velocities `(v_x, v_y, omega)` (conventions.md, "centre of mass"):
+/// `[[m, 0, -m c_y], [0, m, m c_x], [-m c_y, m c_x, J_c + m (c_x^2 + c_y^2)]]`
+/// with `J_c` about the centre of mass `c`; `diag(m, m, J)` without `com`.
+fn rigid_body_mass_matrix(body: &Body) -> SymMatrix {
+    let (m, j) = (&body.mass, &body.inertia);
+    let zero = Expr::zero;
+    let Some([cx, cy]) = &body.com else {
+        return SymMatrix::new(
+            3,
+            3,
+            vec![
+                m.clone(),
+                zero(),
+                zero(),
+                zero(),
+                m.clone(),
+                zero(),
+                zero(),
+                zero(),
+                j.clone(),
+            ],
+        );
+    };
+    let (mcx, mcy) = (mul(m, cx), mul(m, cy));
+    let about_reference = add(j, &mul(m, &add(&cx.pow(2), &cy.pow(2))));
+    SymMatrix::new(
+        3,
+        3,
+        vec![
+            m.clone(),
+            zero(),
+            neg(&mcy),
+            zero(),
+            m.clone(),
+            mcx.clone(),
+            neg(&mcy),
+            mcx,
+            about_reference,
+        ],
+    )
+}
+
+/// The velocity terms of Newton-Euler in the robot frame at the robot-frame
+/// velocity `(v_x, v_y, omega)` of the reference point: the centre of mass
+/// moves at `v + omega e_z x c`, so its acceleration is `v_dot + omega e_z x
+/// v + omega_dot e_z x c - omega^2 c`, and the terms without a rate are
+/// `[-m omega v_y - m omega^2 c_x, m omega v_x - m omega^2 c_y,
+/// m omega (c_x v_x + c_y v_y)]` (the moment of `m` times the transport
+/// term about the reference point). They do no work: `v . terms = 0`.
+/// Without `com`, `omega x m v = [-m omega v_y, m omega v_x, 0]`.
+fn velocity_terms(body: &Body, velocity: &SymMatrix) -> SymMatrix {
+    let m = &body.mass;
+    let (vx, vy, omega) = (velocity.get(0, 0), velocity.get(1, 0), velocity.get(2, 0));
+    let m_omega = mul(m, omega);
+    let transport = [neg(&mul(&m_omega, vy)), mul(&m_omega, vx)];
+    let Some([cx, cy]) = &body.com else {
+        let [fx, fy] = transport;
+        return SymMatrix::new(3, 1, vec![fx, fy, Expr::zero()]);
+    };
+    let centripetal = mul(&m_omega, omega);
+    SymMatrix::new(
+        3,
+        1,
+        vec![
+            sub(&transport[0], &mul(&centripetal, cx)),
+            sub(&transport[1], &mul(&centripetal, cy)),
+            mul(&m_omega, &add(&mul(cx, vx), &mul(cy, vy))),
+        ],
+    )
+}
+
+/// The normal load of each of the actuated wheels (paper eq. 25): the
+/// friction block's `normal`; with a centre of mass and no `normal`, the
+/// static loads ([`static_loads`]); otherwise `m g` shared equally.
+fn normal_loads(model: &Model, mass: &Expr, actuated: &[String]) -> syn::Result<Vec<Expr>> {
     let Some(friction) = &model.friction else {
         return Ok(Vec::new());
     };
-    let load = match &friction.normal {
-        Some(normal) => normal.clone(),
-        None => {
-            if model.param("g").is_none() {
-                return Err(syn::Error::new(
-                    friction.span,
-                    format!(
-                        "`friction` has no `normal` and model `{}` has no parameter `g` to share \
-                         `m g` by the wheels; add `g = 9.81` to `params` or `normal = <expr>` \
-                         to `friction`",
-                        model.name
-                    ),
-                ));
-            }
-            let wheels = i64::try_from(model.wheels.len()).unwrap_or(i64::MAX);
-            div(&mul(mass, &Expr::sym("g")), &Expr::int(wheels))
-        }
+    if let Some(normal) = &friction.normal {
+        return Ok(vec![canonical(normal); actuated.len()]);
+    }
+    if model.param("g").is_none() {
+        return Err(syn::Error::new(
+            friction.span,
+            format!(
+                "`friction` has no `normal` and model `{}` has no parameter `g` to share \
+                 `m g` by the wheels; add `g = 9.81` to `params` or `normal = <expr>` \
+                 to `friction`",
+                model.name
+            ),
+        ));
+    }
+    if let Some(loads) = wheel_loads(model)? {
+        return Ok(model
+            .wheels
+            .iter()
+            .zip(loads)
+            .filter(|(w, _)| actuated.contains(&w.name))
+            .map(|(_, n)| n)
+            .collect());
+    }
+    let weight = mul(mass, &Expr::sym("g"));
+    let wheels = i64::try_from(model.wheels.len()).unwrap_or(i64::MAX);
+    Ok(vec![
+        canonical(&div(&weight, &Expr::int(wheels)));
+        actuated.len()
+    ])
+}
+
+/// Every wheel's static normal load, in declaration order, when the model
+/// gives its centre of mass and `g` (and its `friction` no `normal`):
+/// [`static_loads`] under the weight `body.mass * g`; `None` otherwise.
+pub fn wheel_loads(model: &Model) -> syn::Result<Option<Vec<Expr>>> {
+    let Some(body) = &model.body else {
+        return Ok(None);
     };
-    Ok(vec![canonical(&load); count])
+    let given = model.friction.as_ref().is_some_and(|f| f.normal.is_some());
+    match &body.com {
+        Some(com) if !given && model.param("g").is_some() => {
+            let weight = mul(&body.mass, &Expr::sym("g"));
+            static_loads(model, &weight, com, body.span).map(Some)
+        }
+        _ => Ok(None),
+    }
+}
+
+/// Each wheel's static normal load under the weight `m g` of a body with
+/// its centre of mass at `com`, on level ground (conventions.md, "Static
+/// loads"): `sum N_i = m g`, `sum N_i p_i = m g c`. With the wheels at
+/// `p_i` the columns of `A = [1; x; y]` (`3 x n`), that is the unique
+/// solution for three wheels not on one line and the minimum-norm one
+/// `N = A^T (A A^T)^-1 m g [1, c_x, c_y]`, the body on equal springs, for
+/// more; two wheels carry the weight by the lever rule along their axle,
+/// on which the centre of mass must lie. A negative load at the model's
+/// values means the centre of mass is outside the support: an error at
+/// `span`.
+fn static_loads(
+    model: &Model,
+    weight: &Expr,
+    com: &[Expr; 2],
+    span: proc_macro2::Span,
+) -> syn::Result<Vec<Expr>> {
+    let positions: Vec<[Expr; 2]> = model
+        .wheels
+        .iter()
+        .map(|w| match &w.position {
+            Some(p) => [p.x.clone(), p.y.clone()],
+            None => {
+                let alpha = model.inline_params(&w.alpha);
+                [
+                    canonical(&(&w.l * &alpha.cos())),
+                    canonical(&(&w.l * &alpha.sin())),
+                ]
+            }
+        })
+        .collect();
+    let err = |message: String| syn::Error::new(span, message);
+    let n = positions.len();
+    let loads: Vec<Expr> = if n >= 3 {
+        let a = SymMatrix::from_rows(
+            vec![
+                vec![Expr::one(); n],
+                positions.iter().map(|p| p[0].clone()).collect(),
+                positions.iter().map(|p| p[1].clone()).collect(),
+            ],
+            n,
+        );
+        let gram = a.mul(&a.transpose()).map(canonical);
+        let inverse = gram.inverse().ok_or_else(|| {
+            err(format!(
+                "the wheels of model `{}` stand on one line, so the centre of mass does not \
+                 fix their loads; give `normal` in `friction`",
+                model.name
+            ))
+        })?;
+        let b = SymMatrix::new(
+            3,
+            1,
+            vec![weight.clone(), mul(weight, &com[0]), mul(weight, &com[1])],
+        );
+        a.transpose()
+            .mul(&inverse.mul(&b))
+            .entries()
+            .iter()
+            .map(canonical)
+            .collect()
+    } else if n == 2 {
+        // c = p_1 + t (p_2 - p_1): N_1 = m g (1 - t), N_2 = m g t.
+        let d = [
+            sub(&positions[1][0], &positions[0][0]),
+            sub(&positions[1][1], &positions[0][1]),
+        ];
+        let e = [
+            sub(&com[0], &positions[0][0]),
+            sub(&com[1], &positions[0][1]),
+        ];
+        let t = div(
+            &add(&mul(&e[0], &d[0]), &mul(&e[1], &d[1])),
+            &add(&mul(&d[0], &d[0]), &mul(&d[1], &d[1])),
+        );
+        let off = sub(&mul(&e[0], &d[1]), &mul(&e[1], &d[0]));
+        let values = model
+            .values(&Default::default())
+            .map_err(|e| err(e.to_string()))?;
+        if off.eval_map(&values).is_ok_and(|v| v.abs() > 1e-12) {
+            return Err(err(format!(
+                "the centre of mass of model `{}` is off the axle of its two wheels, so they \
+                 cannot carry it; move `com` onto the axle or give `normal` in `friction`",
+                model.name
+            )));
+        }
+        vec![
+            canonical(&mul(weight, &sub(&Expr::one(), &t))),
+            canonical(&mul(weight, &t)),
+        ]
+    } else {
+        vec![canonical(weight)]
+    };
+    let values = model
+        .values(&Default::default())
+        .map_err(|e| err(e.to_string()))?;
+    for (w, load) in model.wheels.iter().zip(&loads) {
+        // A runtime's model has symbols for its block values: the check ran
+        // on the model itself (`check_supported`).
+        let Ok(v) = load.eval_map(&values) else {
+            continue;
+        };
+        if v < 0.0 {
+            return Err(err(format!(
+                "the centre of mass [{}, {}] of model `{}` is outside the support of its wheels: \
+                 wheel `{}` would carry {v:.4} N; move `com` between the wheels or give \
+                 `normal` in `friction`",
+                com[0], com[1], model.name, w.name
+            )));
+        }
+    }
+    Ok(loads)
 }
 
 /// Solves `a x = rhs` for a symmetric positive definite `a` by Gaussian

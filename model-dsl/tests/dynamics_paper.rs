@@ -42,6 +42,7 @@ fn fixed(name: &str, alpha: Expr, beta: Expr) -> Wheel {
         kind: WheelKind::Fixed { beta },
         alpha,
         l: sym("b"),
+        position: None,
         radius: sym("r"),
         actuated: true,
         span: Span::call_site(),
@@ -67,6 +68,7 @@ fn paper_model() -> Model {
         body: Some(Body {
             mass: sym("m"),
             inertia: sym("J"),
+            com: None,
             span: Span::call_site(),
         }),
         friction: Some(Friction {

@@ -39,7 +39,7 @@ fn unknown_key_lists_the_keys_and_suggests_the_closest() {
         3,
         51,
         "unknown key `radus` for a `fixed` wheel; expected one of `alpha`, `beta`, `l`, \
-         `radius`, `actuated`; did you mean `radius`?",
+         `x`, `y`, `yaw`, `radius`, `actuated`; did you mean `radius`?",
     );
 }
 
@@ -52,7 +52,7 @@ fn unknown_key_without_a_close_one() {
     assert_eq!(
         all[0].message,
         "unknown key `colour` for a `fixed` wheel; expected one of `alpha`, `beta`, `l`, \
-         `radius`, `actuated`"
+         `x`, `y`, `yaw`, `radius`, `actuated`"
     );
 }
 
@@ -343,8 +343,50 @@ fn unknown_function_suggests_the_closest() {
         &one_wheel("w: fixed { alpha = son(1), beta = 0, l = 1, radius = 1 },"),
         3,
         28,
-        "unknown function `son`; expected one of `sin`, `cos`, `tan`, `sqrt`, `exp`, `abs`; \
-         did you mean `sin`?",
+        "unknown function `son`; expected one of `sin`, `cos`, `tan`, `sqrt`, `exp`, `abs`, \
+         `atan`, `asin`, `acos`, `atan2`, `hypot`; did you mean `sin`?",
+    );
+}
+
+#[test]
+fn atan2_with_one_argument_points_at_the_closing_parenthesis() {
+    assert_single(
+        &one_wheel("w: fixed { alpha = atan2(1), beta = 0, l = 1, radius = 1 },"),
+        3,
+        35,
+        "`atan2` takes two arguments; expected `,` and a second argument",
+    );
+}
+
+#[test]
+fn hypot_with_three_arguments_points_at_the_second_comma() {
+    assert_single(
+        &one_wheel("w: fixed { alpha = 0, beta = 0, l = hypot(1, 2, 3), radius = 1 },"),
+        3,
+        55,
+        "`hypot` takes two arguments; expected `)`",
+    );
+}
+
+#[test]
+fn a_unary_function_with_two_arguments_points_at_the_comma() {
+    assert_single(
+        &one_wheel("w: fixed { alpha = atan(1, 2), beta = 0, l = 1, radius = 1 },"),
+        3,
+        34,
+        "`atan` takes one argument; expected `)`",
+    );
+}
+
+#[test]
+fn asin_outside_its_domain_at_the_parameters_values() {
+    assert_single(
+        "robot T {\n    params { s = 2 }\n    wheels {\n        \
+         w: fixed { alpha = asin(s), beta = 0, l = 1, radius = 1 },\n    }\n}\n",
+        4,
+        20,
+        "`alpha` of wheel `w` cannot be evaluated: `asin` is not defined at 2 (its domain is \
+         [-1, 1])",
     );
 }
 
@@ -485,4 +527,63 @@ fn very_long_expressions_are_an_error_not_a_stack_overflow() {
     assert_eq!((err.first().line, err.first().column), (1, 3999));
     let fine = vec!["x"; 900].join(" * ");
     assert!(parse_expr(&fine).is_ok());
+}
+
+#[test]
+fn both_placements_point_at_the_polar_key() {
+    assert_single(
+        &one_wheel("w: fixed { x = 1, y = 0, alpha = 0, radius = 1 },"),
+        3,
+        34,
+        "wheel `w` is placed both by `alpha, l` and by `x, y`; give one of the two forms \
+         (`alpha = atan2(y, x)`, `l = hypot(x, y)`)",
+    );
+}
+
+#[test]
+fn x_without_y_points_at_the_wheel() {
+    assert_single(
+        &one_wheel("w: steered { x = 1, radius = 1 },"),
+        3,
+        9,
+        "wheel `w` has `x` but no `y`; add `y = <expr>`",
+    );
+}
+
+#[test]
+fn yaw_without_a_position_points_at_the_wheel() {
+    assert_single(
+        &one_wheel("w: fixed { yaw = 1, radius = 1 },"),
+        3,
+        9,
+        "wheel `w` has `yaw` but no `x`; add `x = <expr>`",
+    );
+}
+
+#[test]
+fn a_steered_wheel_takes_no_yaw() {
+    let all = errors(&one_wheel(
+        "w: steered { x = 1, y = 0, yaw = 0, radius = 1 },",
+    ));
+    assert_eq!((all[0].line, all[0].column), (3, 36));
+    assert!(
+        all[0]
+            .message
+            .starts_with("unknown key `yaw` for a `steered` wheel"),
+        "{}",
+        all[0].message
+    );
+}
+
+#[test]
+fn a_centre_of_mass_takes_two_coordinates() {
+    assert_single(
+        &format!(
+            "robot T {{\n    wheels {{ {WHEEL} }}\n    body {{ mass = 1, inertia = 1, com = [1, 2, 3] }}\n}}"
+        ),
+        3,
+        35,
+        "`com` in `body` has 3 values; give the centre of mass as `com = [X, Y]` (metres, robot \
+         frame)",
+    );
 }

@@ -10,7 +10,10 @@ use super::ast::{BlockAst, Entries, Kind, Owner, ParamAst, RobotAst, Value, Valu
 use super::ctxt::Ctxt;
 use super::expr::ExprAst;
 use super::suggest;
-use crate::model::{Body, Controller, Friction, LoopKind, Model, Param, Wheel, WheelKind};
+use crate::expr::EvalError;
+use crate::model::{
+    Body, Controller, Friction, LoopKind, Model, Param, Position, Wheel, WheelKind,
+};
 use proc_macro2::Span;
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
@@ -101,7 +104,14 @@ impl Scope {
         if !self.resolve(e, cx) {
             return None;
         }
-        let v = e.expr.eval_map(&self.values).ok()?;
+        let v = match e.expr.eval_checked(&|s| self.values.get(s).copied()) {
+            Ok(v) => v,
+            Err(err @ EvalError::Domain { .. }) => {
+                cx.error(span, format!("{what} cannot be evaluated: {err}"));
+                return None;
+            }
+            Err(EvalError::Unbound(_)) => return None,
+        };
         if !v.is_finite() {
             cx.error(
                 span,
@@ -304,7 +314,16 @@ fn shortest_cycle(start: usize, deps: &[BTreeSet<usize>], allowed: &[usize]) -> 
 /// Reports every required key of `entries` that is not given, at `span`
 /// (the wheel's name or the block's keyword).
 fn check_required(entries: &Entries, owner: Owner, span: Span, cx: &Ctxt) {
-    for spec in entries.keys.iter().filter(|k| k.required) {
+    check_required_except(entries, owner, span, &[], cx);
+}
+
+/// [`check_required`] with the keys in `except` not required.
+fn check_required_except(entries: &Entries, owner: Owner, span: Span, except: &[&str], cx: &Ctxt) {
+    for spec in entries
+        .keys
+        .iter()
+        .filter(|k| k.required && !except.contains(&k.name))
+    {
         if entries.get(spec.name).is_some() || entries.suggested.contains(&spec.name) {
             continue;
         }
@@ -385,30 +404,117 @@ fn check_wheels(ast: &RobotAst, scope: &Scope, cx: &Ctxt) -> Option<Vec<Wheel>> 
     (wheels.len() == block.wheels.len()).then_some(wheels)
 }
 
+/// The keys of the polar placement, which `x, y` replace.
+const POLAR_KEYS: [&str; 3] = ["alpha", "l", "beta"];
+
+/// Whether the wheel is placed by `x, y` (or gives `yaw`), after checking
+/// that it uses one form only: both forms, `x` without `y` or `y` without
+/// `x`, and `yaw` without `x, y` are errors naming the wheel.
+fn cartesian_form(w: &WheelAst, cx: &Ctxt) -> Option<bool> {
+    let e = &w.entries;
+    let (x, y, yaw) = (e.get("x"), e.get("y"), e.get("yaw"));
+    let cartesian = x.is_some() || y.is_some() || yaw.is_some();
+    if !cartesian {
+        return Some(false);
+    }
+    let mut ok = true;
+    if let Some(polar) = POLAR_KEYS.iter().find_map(|k| e.get(k)) {
+        cx.error(
+            polar.key_span,
+            format!(
+                "wheel `{}` is placed both by `alpha, l` and by `x, y`; give one of the two \
+                 forms (`alpha = atan2(y, x)`, `l = hypot(x, y)`)",
+                w.name
+            ),
+        );
+        ok = false;
+    }
+    let missing = |given: &str, absent: &str| {
+        cx.error(
+            w.span,
+            format!(
+                "wheel `{}` has `{given}` but no `{absent}`; add `{absent} = <expr>`",
+                w.name
+            ),
+        );
+    };
+    match (x, y) {
+        (Some(_), None) => {
+            missing("x", "y");
+            ok = false;
+        }
+        (None, Some(_)) => {
+            missing("y", "x");
+            ok = false;
+        }
+        (None, None) => {
+            missing("yaw", "x");
+            ok = false;
+        }
+        (Some(_), Some(_)) => {}
+    }
+    ok.then_some(true)
+}
+
 /// One wheel: its kind's keys, angles finite, `l >= 0`, `d != 0`, `radius > 0`.
 fn check_wheel(w: &WheelAst, scope: &Scope, cx: &Ctxt) -> Option<Wheel> {
     let kind = w.kind?;
     let e = &w.entries;
-    check_required(
+    let cartesian = cartesian_form(w, cx);
+    let except: &[&str] = if cartesian == Some(false) {
+        &[]
+    } else {
+        &POLAR_KEYS
+    };
+    check_required_except(
         e,
         Owner::Wheel {
             name: &w.name,
             kind,
         },
         w.span,
+        except,
         cx,
     );
     let place = format!("of wheel `{}`", w.name);
     let get = |key, rule| checked(e, key, &place, rule, scope, cx).map(|(x, _)| x);
-    let alpha = get("alpha", Rule::Finite);
-    let l = get("l", Rule::NonNegative);
+    let (alpha, l, position) = match cartesian? {
+        false => (
+            get("alpha", Rule::Finite),
+            get("l", Rule::NonNegative),
+            None,
+        ),
+        true => {
+            let (x, y) = (get("x", Rule::Finite), get("y", Rule::Finite));
+            let yaw = match kind {
+                Kind::Fixed | Kind::Swedish => match e.get("yaw") {
+                    Some(_) => get("yaw", Rule::Finite),
+                    None => Some(crate::Expr::zero()),
+                }
+                .map(Some),
+                _ => Some(None),
+            };
+            let position = x
+                .zip(y)
+                .zip(yaw)
+                .map(|((x, y), yaw)| Position { x, y, yaw });
+            let (alpha, l) = position.as_ref().map(Position::polar).unzip();
+            (alpha, l, Some(position))
+        }
+    };
     let radius = get("radius", Rule::Positive);
+    let beta = || match &position {
+        Some(p) => p
+            .as_ref()
+            .and_then(|p| p.yaw.as_ref().map(|yaw| p.beta(yaw))),
+        None => get("beta", Rule::Finite),
+    };
     let kind = match kind {
-        Kind::Fixed => get("beta", Rule::Finite).map(|beta| WheelKind::Fixed { beta }),
+        Kind::Fixed => beta().map(|beta| WheelKind::Fixed { beta }),
         Kind::Steered => Some(WheelKind::Steered),
         Kind::Castor => get("d", Rule::CastorOffset).map(|d| WheelKind::Castor { d }),
         Kind::Swedish => {
-            let beta = get("beta", Rule::Finite);
+            let beta = beta();
             let gamma = get("gamma", Rule::Finite);
             beta.zip(gamma)
                 .map(|(beta, gamma)| WheelKind::Swedish { beta, gamma })
@@ -419,27 +525,61 @@ fn check_wheel(w: &WheelAst, scope: &Scope, cx: &Ctxt) -> Option<Wheel> {
         Some(Value::Bool(b)) => *b,
         _ => w.kind.is_some_and(Kind::default_actuated),
     };
+    let position = match position {
+        Some(p) => Some(p?),
+        None => None,
+    };
     Some(Wheel {
         name: w.name.clone(),
         kind: kind?,
         alpha: alpha?,
         l: l?,
+        position,
         radius: radius?,
         actuated,
         span: w.span,
     })
 }
 
-/// `body { mass > 0, inertia > 0 }`: the mass matrix must be invertible.
+/// `body { mass > 0, inertia > 0, com = [X, Y] }`: the mass matrix must be
+/// invertible.
 fn check_body(b: &BlockAst, scope: &Scope, cx: &Ctxt) -> Option<Body> {
     let e = &b.entries;
     check_required(e, Owner::Block("body"), b.span, cx);
     let get = |key| checked(e, key, "in `body`", Rule::Positive, scope, cx).map(|(x, _)| x);
     let mass = get("mass");
     let inertia = get("inertia");
+    let com = match e.get("com") {
+        None => Some(None),
+        Some(entry) => match &entry.value {
+            Value::Gains(point) if point.len() == 2 => {
+                let coordinate = |i: usize, what: &str| {
+                    scope
+                        .check(&point[i], point[i].span, what, Rule::Finite, cx)
+                        .map(|_| point[i].expr.clone())
+                };
+                let x = coordinate(0, "`com` x in `body`");
+                let y = coordinate(1, "`com` y in `body`");
+                x.zip(y).map(|(x, y)| Some([x, y]))
+            }
+            Value::Gains(point) => {
+                cx.error(
+                    entry.key_span,
+                    format!(
+                        "`com` in `body` has {} values; give the centre of mass as `com = [X, Y]` \
+                         (metres, robot frame)",
+                        point.len()
+                    ),
+                );
+                None
+            }
+            _ => None,
+        },
+    };
     Some(Body {
         mass: mass?,
         inertia: inertia?,
+        com: com?,
         span: b.span,
     })
 }
