@@ -11,6 +11,8 @@
 //   kinematic_jacobians: 36 add, 94 mul, 11 div, 10 neg, 4 sin, 4 cos, 1 hypot
 //   discrete_kinematics: 69 add, 131 mul, 15 div, 4 neg, 11 sin, 15 cos, 1 hypot
 //   discrete_kinematics_jacobians: 273 add, 487 mul, 52 div, 20 neg, 15 sin, 15 cos, 1 hypot
+//   dynamics_jacobians: 249 add, 791 mul, 10 div, 11 neg, 2 sin, 2 cos, 4 exp, 2 abs
+//   closed_loop_jacobians: 269 add, 827 mul, 10 div, 10 neg, 2 sin, 2 cos, 4 exp, 4 abs
 //   mass_matrix: 13 add, 35 mul, 0 div, 0 neg
 //   mass_matrix_inverse: 13 add, 35 mul, 1 div, 0 neg
 //   force_map: 3 add, 7 mul, 0 div, 1 neg
@@ -43,6 +45,8 @@
 //! - `kinematic_jacobians`: 36 add, 94 mul, 11 div, 10 neg, 4 sin, 4 cos, 1 hypot
 //! - `discrete_kinematics`: 69 add, 131 mul, 15 div, 4 neg, 11 sin, 15 cos, 1 hypot
 //! - `discrete_kinematics_jacobians`: 273 add, 487 mul, 52 div, 20 neg, 15 sin, 15 cos, 1 hypot
+//! - `dynamics_jacobians`: 249 add, 791 mul, 10 div, 11 neg, 2 sin, 2 cos, 4 exp, 2 abs
+//! - `closed_loop_jacobians`: 269 add, 827 mul, 10 div, 10 neg, 2 sin, 2 cos, 4 exp, 4 abs
 //! - `mass_matrix`: 13 add, 35 mul, 0 div, 0 neg
 //! - `mass_matrix_inverse`: 13 add, 35 mul, 1 div, 0 neg
 //! - `force_map`: 3 add, 7 mul, 0 div, 1 neg
@@ -831,6 +835,645 @@ pub fn discrete_kinematics_jacobians(
             ],
         ],
     )
+}
+
+/// `(A, B)` of `dynamics_jacobians`: `A` is `(3 + K + NS) x (3 + K + NS)`, `B` is `(3 + K + NS) x (NA + NS)`, row-major.
+pub type DynamicsJacobians = ([[f64; 5]; 5], [[f64; 3]; 5]);
+
+/// `Some((A, B))` of the dynamics in the slipping mode (every actuated wheel slips in the direction of its rim speed) of the steered robot: state `x = [x, y, phi, eta, beta_s]` (`beta_s` the independent steering angles, rad), input `[F, beta_s_dot]` (the traction forces in N, then the steering rates in rad/s), `A = dx_dot/dx`, `B = dx_dot/du`, row-major, with the smooth branch of the friction law (eq. 28 with the sign); a coordinated wheel's angle moves with `beta_s` as its condition makes it (implicit function theorem). `angles` are every angle state, as the step's state holds them: the coordinated ones on their conditions. `None` where an actuated wheel's rim speed is exactly 0 (with friction): its slipping direction, and so the mode, is undefined there.
+#[must_use]
+pub fn dynamics_jacobians(
+    p: &Params,
+    pose: &[f64; 3],
+    eta: &[f64; 1],
+    angles: &[f64; 2],
+    forces: &[f64; NA],
+    steering: &[f64; 1],
+) -> Option<DynamicsJacobians> {
+    let t0 = p.L * eta[0];
+    let t1 = t0 * p.w;
+    let t2 = angles[0].cos();
+    let t3 = t1 * t2;
+    let t4 = p.L * p.L;
+    let t5 = t4 * eta[0];
+    let t6 = angles[0].sin();
+    let t7 = t5 * t6;
+    let t8 = t3 - t7;
+    let t9 = p.w * p.w;
+    let t10 = 2.0 * eta[0] * t9;
+    let t11 = -t7 - t3 - t10 * t6;
+    let t12 = pose[2].sin();
+    let t13 = eta[0] * t9;
+    let t14 = t13 * t6;
+    let t15 = t4 * t6;
+    let t16 = pose[2].cos();
+    let t17 = t9 * t6;
+    let t18 = t5 * t2;
+    let t19 = t4 * t4;
+    let t20 = t19 * steering[0];
+    let t21 = t4 * steering[0];
+    let t22 = p.lr * p.lr;
+    let t23 = 2.0 * t4;
+    let t24 = 2.0 * p.L;
+    let t25 = t24 * steering[0];
+    let t26 = t2 * t2;
+    let t27 = t9 * t9;
+    let t28 = p.Jc * t4;
+    let t29 = 2.0 * p.Jc;
+    let t30 = t29 * p.L;
+    let t31 = t30 * steering[0];
+    let t32 = p.Jc * p.L;
+    let t33 = t19 * p.m;
+    let t34 = t23 * p.m * t9;
+    let t35 = t22 * p.m * t9;
+    let t36 = p.m * t27;
+    let t37 = p.Jc * t9;
+    let t38 = t33 * t26 - t4 * t22 * p.m * t26 + t34 * t26
+        - t24 * t22 * p.m * p.w * t6 * t2 + t35 * t26 + t36 * t26 - t28 * t26
+        - t30 * p.w * t6 * t2 + t37 * t26 - t33 - t34 - t35 - t36 - t37;
+    let t39 = p.L * p.w * t2;
+    let t40 = (t15 - t39) / t38;
+    let t41 = p.L * p.g * p.m;
+    let t42 = t8.abs();
+    let t43 = (-20.0 * t42).exp();
+    let t44 = p.g * p.lr * p.m;
+    let t45 = 5.0 * p.L;
+    let t46 = (p.L - (t41 * t43 - t44 * t43)) / t45;
+    let t47 = 2.0 * t9 * t6;
+    let t48 = (t15 + t39 + t47) / t38;
+    let t49 = t11.abs();
+    let t50 = (-20.0 * t49).exp();
+    let t51 = (p.L - (t41 * t50 - t44 * t50)) / t45;
+    let t52 = t19 * t19;
+    let t53 = p.m * p.m;
+    let t54 = t52 * steering[0] * eta[0] * t53;
+    let t55 = t4 * p.L;
+    let t56 = t55 * t55;
+    let t57 = 4.0 * t56;
+    let t58 = t57 * steering[0] * eta[0] * t53 * t9;
+    let t59 = t19 * p.L;
+    let t60 = t22 * t22;
+    let t61 = 2.0 * t19;
+    let t62 = 6.0 * t19;
+    let t63 = t62 * steering[0] * eta[0] * t53 * t27;
+    let t64 = 4.0 * t55;
+    let t65 = t9 * p.w;
+    let t66 = 4.0 * t4;
+    let t67 = t66 * steering[0] * eta[0];
+    let t68 = t65 * t65;
+    let t69 = t67 * t53 * t68;
+    let t70 = t25 * eta[0];
+    let t71 = t27 * p.w;
+    let t72 = steering[0] * eta[0];
+    let t73 = t72 * t60 * t53 * t27;
+    let t74 = 2.0 * steering[0] * eta[0] * t22 * t53 * t68;
+    let t75 = t27 * t27;
+    let t76 = t72 * t53 * t75;
+    let t77 = t29 * t19;
+    let t78 = t77 * steering[0] * eta[0];
+    let t79 = 4.0 * p.Jc;
+    let t80 = t79 * t55 * steering[0] * eta[0];
+    let t81 = t79 * t4;
+    let t82 = t79 * p.L;
+    let t83 = t29 * steering[0] * eta[0];
+    let t84 = t83 * t22 * p.m * t27;
+    let t85 = t83 * p.m * t68;
+    let t86 = (t41 - t44) / t24;
+    let t87 = 0.03 * t86;
+    let t88 = 0.05 * t86 - t87;
+    let t89 = forces[1] - (t11 / t49 * (t87 + t88 * (-(20.0 * t49)).exp()) + 0.2 * t11);
+    let t90 = t89 * t56 * p.m;
+    let t91 = t26 * t2;
+    let t92 = t89 * t59 * p.m * p.w * t6;
+    let t93 = 4.0 * t89 * t19 * p.m * t9;
+    let t94 = 2.0 * t89;
+    let t95 = t94 * t55;
+    let t96 = t95 * p.m * t65 * t6;
+    let t97 = 3.0 * t89;
+    let t98 = t97 * t4 * t22 * p.m * t9;
+    let t99 = 5.0 * t89;
+    let t100 = t99 * t4 * p.m * t27;
+    let t101 = t89 * p.L * p.m * t71 * t6;
+    let t102 = t94 * t22 * p.m * t27;
+    let t103 = t94 * p.m * t68;
+    let t104 = forces[0] - (t8 / t42 * (t87 + t88 * (-(20.0 * t42)).exp()) + 0.2 * t8);
+    let t105 = t104 * t56 * p.m;
+    let t106 = t104 * t59 * p.m * p.w * t6;
+    let t107 = 2.0 * t104;
+    let t108 = t107 * t19;
+    let t109 = t108 * p.m * t9;
+    let t110 = 3.0 * t104;
+    let t111 = t107 * t55;
+    let t112 = t111 * p.m * t65 * t6;
+    let t113 = t104 * t4;
+    let t114 = t113 * p.m * t27;
+    let t115 = t104 * p.L;
+    let t116 = t115 * t22 * p.m * t65 * t6;
+    let t117 = t115 * p.m * t71 * t6;
+    let t118 = p.Jc * p.Jc;
+    let t119 = t118 * t19;
+    let t120 = 2.0 * t118;
+    let t121 = t118 * steering[0] * eta[0] * t27;
+    let t122 = t29 * t4;
+    let t123 = t89 * p.Jc;
+    let t124 = t97 * p.Jc;
+    let t125 = t124 * t4 * t9;
+    let t126 = t94 * p.Jc;
+    let t127 = t126 * t27;
+    let t128 = t104 * p.Jc;
+    let t129 = t110 * p.Jc;
+    let t130 = t128 * p.L * t65 * t6;
+    let t131 = t107 * p.Jc;
+    let t132 = t52 * t53;
+    let t133 = t26 * t26;
+    let t134 = 2.0 * t56 * t22 * t53;
+    let t135 = t57 * t53 * t9;
+    let t136 = 4.0 * t59 * t22 * t53 * p.w * t6;
+    let t137 = t61 * t22 * t53 * t9;
+    let t138 = t62 * t53 * t27;
+    let t139 = 8.0 * t55 * t22 * t53 * t65 * t6;
+    let t140 = 6.0 * t4;
+    let t141 = t140 * t60 * t53 * t9;
+    let t142 = t66 * t53 * t68;
+    let t143 = 4.0 * p.L;
+    let t144 = t143 * t60 * t53 * t65 * t6;
+    let t145 = t143 * t22 * t53 * t71 * t6;
+    let t146 = t60 * t53 * t27;
+    let t147 = 2.0 * t22 * t53 * t68;
+    let t148 = t53 * t75;
+    let t149 = t29 * t56 * p.m;
+    let t150 = t79 * t59 * p.m * p.w * t6;
+    let t151 = t77 * p.m * t9;
+    let t152 = 8.0 * p.Jc;
+    let t153 = t152 * t55;
+    let t154 = t153 * p.m * t65 * t6;
+    let t155 = 12.0 * p.Jc * t4 * t22 * p.m * t9;
+    let t156 = t152 * p.L * t22 * p.m * t65 * t6;
+    let t157 = t82 * p.m * t71 * t6;
+    let t158 = t29 * t22 * p.m * t27;
+    let t159 = t29 * p.m * t68;
+    let t160 = 4.0 * t118;
+    let t161 = 6.0 * t118 * t4 * t9;
+    let t162 = t160 * p.L * t65 * t6;
+    let t163 = t118 * t27;
+    let t164 = t1 * t6;
+    if t8 == 0.0 || t11 == 0.0 {
+        return None;
+    }
+    Some((
+        [
+            [
+                0.0,
+                0.0,
+                t7 * t12 + t14 * t12,
+                -(t15 * t16) - t17 * t16,
+                -(t18 * t16) - t13 * t2 * t16,
+            ],
+            [
+                0.0,
+                0.0,
+                -(t7 * t16) - t14 * t16,
+                -(t15 * t12) - t17 * t12,
+                -(t5 * t12 * t2) - t13 * t12 * t2,
+            ],
+            [0.0, 0.0, 0.0, p.L * t2 + p.w * t6, eta[0] * p.w * t2 - t0 * t6],
+            [
+                0.0,
+                0.0,
+                0.0,
+                (t20 * p.m * t6 * t2 - t21 * t22 * p.m * t6 * t2
+                    + t23 * steering[0] * p.m * t9 * t6 * t2
+                    + t25 * t22 * p.m * p.w * t26
+                    + steering[0] * t22 * p.m * t9 * t6 * t2
+                    + steering[0] * p.m * t27 * t6 * t2 - t28 * steering[0] * t6 * t2
+                    + t31 * p.w * t26 + p.Jc * steering[0] * t9 * t6 * t2
+                    - p.L * steering[0] * t22 * p.m * p.w - t32 * steering[0] * p.w)
+                    / t38 - t40 * (t46 * (t39 - t15)) - t48 * (t51 * (-t15 - t39 - t47)),
+                -((t54 * t26 + t58 * t26
+                    - 2.0 * t59 * steering[0] * eta[0] * t22 * t53 * p.w * t6 * t2
+                    - t20 * eta[0] * t60 * t53 * t26
+                    + t61 * steering[0] * eta[0] * t22 * t53 * t9 * t26 + t63 * t26
+                    - 2.0 * t55 * steering[0] * eta[0] * t60 * t53 * p.w * t6 * t2
+                    - t64 * steering[0] * eta[0] * t22 * t53 * t65 * t6 * t2
+                    + t67 * t22 * t53 * t27 * t26 + t69 * t26
+                    - t70 * t60 * t53 * t65 * t6 * t2 - t70 * t22 * t53 * t71 * t6 * t2
+                    + t73 * t26 + t74 * t26 + t76 * t26
+                    - t29 * t59 * steering[0] * eta[0] * p.m * p.w * t6 * t2
+                    - t78 * t22 * p.m * t26 + t78 * p.m * t9 * t26
+                    - t80 * t22 * p.m * p.w * t6 * t2 - t80 * p.m * t65 * t6 * t2
+                    + t81 * steering[0] * eta[0] * p.m * t27 * t26
+                    - t82 * steering[0] * eta[0] * t22 * p.m * t65 * t6 * t2
+                    - t31 * eta[0] * p.m * t71 * t6 * t2 + t84 * t26 + t85 * t26 - t54
+                    + t56 * steering[0] * eta[0] * t22 * t53 - t58 - t63
+                    - t21 * eta[0] * t60 * t53 * t9
+                    - 3.0 * t4 * steering[0] * eta[0] * t22 * t53 * t27 - t69 - t73 - t74
+                    - t76 + t90 * t91 - t92 * t26 - t89 * t19 * t22 * p.m * t91
+                    + t93 * t91 - t89 * t55 * t22 * p.m * p.w * t6 * t26 - t96 * t26
+                    - t98 * t91 + t100 * t91 - t99 * p.L * t22 * p.m * t65 * t6 * t26
+                    - t101 * t26 + t102 * t91 + t103 * t91 + t105 * t91 + t106 * t26
+                    - t104 * t19 * t22 * p.m * t91 + t109 * t91
+                    - t110 * t55 * t22 * p.m * p.w * t6 * t26 + t112 * t26
+                    + t110 * t4 * t22 * p.m * t9 * t91 + t114 * t91 + t116 * t26
+                    + t117 * t26 - t119 * steering[0] * eta[0] * t26
+                    - t120 * t55 * steering[0] * eta[0] * p.w * t6 * t2
+                    - t120 * p.L * steering[0] * eta[0] * t65 * t6 * t2 + t121 * t26
+                    + p.Jc * t56 * steering[0] * eta[0] * p.m
+                    - t122 * steering[0] * eta[0] * t22 * p.m * t9
+                    - 3.0 * p.Jc * t4 * steering[0] * eta[0] * p.m * t27 - t84 - t85
+                    - t123 * t19 * t91 - t123 * t55 * p.w * t6 * t26 - t125 * t91
+                    - t99 * p.Jc * p.L * t65 * t6 * t26 + t127 * t91 - t90 * t2 - t92
+                    + t94 * t19 * t22 * p.m * t2 - t93 * t2 + t95 * t22 * p.m * p.w * t6
+                    - t96 + t98 * t2 - t100 * t2 + t97 * p.L * t22 * p.m * t65 * t6
+                    - t101 - t102 * t2 - t103 * t2 - t128 * t19 * t91
+                    - t129 * t55 * p.w * t6 * t26 + t129 * t4 * t9 * t91 + t130 * t26
+                    - t105 * t2 + t106 + t108 * t22 * p.m * t2 - t109 * t2
+                    + t111 * t22 * p.m * p.w * t6 + t112 - t113 * t22 * p.m * t9 * t2
+                    - t114 * t2 + t116 + t117 - t118 * t4 * steering[0] * eta[0] * t9
+                    - t121 + t126 * t19 * t2 + t126 * t55 * p.w * t6 + t125 * t2
+                    + t124 * p.L * t65 * t6 - t127 * t2 + t131 * t19 * t2
+                    + t131 * t55 * p.w * t6 - t128 * t4 * t9 * t2 + t130)
+                    / (t132 * t133 - t134 * t133 + t135 * t133 - t136 * t91
+                        + t19 * t60 * t53 * t133 - t137 * t133 + t138 * t133
+                        + t64 * t60 * t53 * p.w * t6 * t91 - t139 * t91 - t141 * t133
+                        + t23 * t22 * t53 * t27 * t133 + t142 * t133 - t144 * t91
+                        - t145 * t91 + t146 * t133 + t147 * t133 + t148 * t133
+                        - t149 * t133 - t150 * t91 + t77 * t22 * p.m * t133 - t151 * t133
+                        + t153 * t22 * p.m * p.w * t6 * t91 - t154 * t91 - t155 * t133
+                        + t122 * p.m * t27 * t133 - t156 * t91 - t157 * t91 + t158 * t133
+                        + t159 * t133 - 2.0 * t52 * t53 * t26 + t134 * t26
+                        - 8.0 * t56 * t53 * t9 * t26 + t136 * t2
+                        - 12.0 * t19 * t53 * t27 * t26 + t139 * t2 + t141 * t26
+                        - t140 * t22 * t53 * t27 * t26 - 8.0 * t4 * t53 * t68 * t26
+                        + t144 * t2 + t145 * t2 - 2.0 * t60 * t53 * t27 * t26
+                        - 4.0 * t22 * t53 * t68 * t26 - 2.0 * t53 * t75 * t26
+                        + t119 * t133 + t160 * t55 * p.w * t6 * t91 - t161 * t133
+                        - t162 * t91 + t163 * t133 + t149 * t26 + t150 * t2 + t154 * t2
+                        + t155 * t26 - 6.0 * p.Jc * t4 * p.m * t27 * t26 + t156 * t2
+                        + t157 * t2 - t79 * t22 * p.m * t27 * t26 - t79 * p.m * t68 * t26
+                        + t132 + t135 + t137 + t138 + t66 * t22 * t53 * t27 + t142 + t146
+                        + t147 + t148 + t161 * t26 + t162 * t2 - t120 * t27 * t26 + t151
+                        + t81 * p.m * t27 + t158 + t159 + t163))
+                    - t40 * (t46 * (-t18 - t164)) - t48 * (t51 * (t164 - t18 - t10 * t2)),
+            ],
+            [0.0, 0.0, 0.0, 0.0, 0.0],
+        ],
+        [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [
+                t40,
+                t48,
+                (t19 * eta[0] * p.m * t6 * t2 - t5 * t22 * p.m * t6 * t2
+                    + t23 * eta[0] * p.m * t9 * t6 * t2
+                    + t24 * eta[0] * t22 * p.m * p.w * t26
+                    + eta[0] * t22 * p.m * t9 * t6 * t2 + eta[0] * p.m * t27 * t6 * t2
+                    - t28 * eta[0] * t6 * t2 + t30 * eta[0] * p.w * t26
+                    + p.Jc * eta[0] * t9 * t6 * t2 - t0 * t22 * p.m * p.w
+                    - t32 * eta[0] * p.w) / t38,
+            ],
+            [0.0, 0.0, 1.0],
+        ],
+    ))
+}
+
+/// `(A, B)` of `closed_loop_jacobians`: `A` is `(3 + K + NS + NC) x (3 + K + NS + NC)`, `B` is `(3 + K + NS + NC) x (NC + NS)`, row-major.
+pub type ClosedLoopJacobians = ([[f64; 7]; 7], [[f64; 3]; 7]);
+
+/// `Some((A, B))` of the closed loop with the internal PI controller, no wheel saturated and every actuated wheel slipping, of the steered robot: state `[x, y, phi, eta, beta_s, integrals]` (the independent steering angles, then the integrals of the channels' errors), input `[w, beta_s_dot]` (the setpoint, then the steering rates in rad/s), `A = dx_dot/dx`, `B = dx_dot/du`, row-major; `angles` as for `dynamics_jacobians`. `None` where a wheel's command reaches the force limit or (with friction) a rim speed is exactly 0.
+#[must_use]
+pub fn closed_loop_jacobians(
+    p: &Params,
+    pose: &[f64; 3],
+    eta: &[f64; 1],
+    angles: &[f64; 2],
+    integrals: &[f64; 2],
+    setpoint: &[f64; 2],
+    steering: &[f64; 1],
+) -> Option<ClosedLoopJacobians> {
+    let t0 = p.L * eta[0];
+    let t1 = t0 * p.w;
+    let t2 = angles[0].cos();
+    let t3 = t1 * t2;
+    let t4 = p.L * p.L;
+    let t5 = t4 * eta[0];
+    let t6 = angles[0].sin();
+    let t7 = t5 * t6;
+    let t8 = t3 - t7;
+    let t9 = p.w * p.w;
+    let t10 = 2.0 * eta[0] * t9;
+    let t11 = -t7 - t3 - t10 * t6;
+    let t12 = 10.0 * t4;
+    let t13 = t12 * eta[0] * p.m;
+    let t14 = t13 * t6;
+    let t15 = 10.0 * p.L;
+    let t16 = t15 * eta[0] * p.m * p.w;
+    let t17 = t16 * t2;
+    let t18 = 10.0 * p.m;
+    let t19 = t14 - t17 + 50.0 * integrals[0] * p.m + t18 * setpoint[0];
+    let t20 = 20.0 * eta[0] * p.m * t9;
+    let t21 = t14 + t17 + t20 * t6 + 50.0 * integrals[1] * p.m + t18 * setpoint[1];
+    let t22 = pose[2].sin();
+    let t23 = eta[0] * t9;
+    let t24 = t23 * t6;
+    let t25 = t4 * t6;
+    let t26 = pose[2].cos();
+    let t27 = t9 * t6;
+    let t28 = t5 * t2;
+    let t29 = t4 * t4;
+    let t30 = t29 * steering[0];
+    let t31 = t4 * steering[0];
+    let t32 = p.lr * p.lr;
+    let t33 = 2.0 * t4;
+    let t34 = 2.0 * p.L;
+    let t35 = t34 * steering[0];
+    let t36 = t2 * t2;
+    let t37 = t9 * t9;
+    let t38 = p.Jc * t4;
+    let t39 = 2.0 * p.Jc;
+    let t40 = t39 * p.L;
+    let t41 = t40 * steering[0];
+    let t42 = p.Jc * p.L;
+    let t43 = t29 * p.m;
+    let t44 = t33 * p.m * t9;
+    let t45 = t32 * p.m * t9;
+    let t46 = p.m * t37;
+    let t47 = p.Jc * t9;
+    let t48 = t43 * t36 - t4 * t32 * p.m * t36 + t44 * t36
+        - t34 * t32 * p.m * p.w * t6 * t2 + t45 * t36 + t46 * t36 - t38 * t36
+        - t40 * p.w * t6 * t2 + t47 * t36 - t43 - t44 - t45 - t46 - t47;
+    let t49 = p.L * p.w * t2;
+    let t50 = t25 - t49;
+    let t51 = t50 / t48;
+    let t52 = t12 * p.m * t6;
+    let t53 = t15 * p.m * p.w * t2;
+    let t54 = p.L * p.g * p.m;
+    let t55 = t8.abs();
+    let t56 = (-20.0 * t55).exp();
+    let t57 = p.g * p.lr * p.m;
+    let t58 = 5.0 * p.L;
+    let t59 = (p.L - (t54 * t56 - t57 * t56)) / t58;
+    let t60 = 2.0 * t9 * t6;
+    let t61 = t25 + t49 + t60;
+    let t62 = t61 / t48;
+    let t63 = t11.abs();
+    let t64 = (-20.0 * t63).exp();
+    let t65 = (p.L - (t54 * t64 - t57 * t64)) / t58;
+    let t66 = t13 * t2;
+    let t67 = t16 * t6;
+    let t68 = t1 * t6;
+    let t69 = t29 * t29;
+    let t70 = p.m * p.m;
+    let t71 = t69 * steering[0] * eta[0] * t70;
+    let t72 = t4 * p.L;
+    let t73 = t72 * t72;
+    let t74 = 4.0 * t73;
+    let t75 = t74 * steering[0] * eta[0] * t70 * t9;
+    let t76 = t29 * p.L;
+    let t77 = t32 * t32;
+    let t78 = 2.0 * t29;
+    let t79 = 6.0 * t29;
+    let t80 = t79 * steering[0] * eta[0] * t70 * t37;
+    let t81 = 4.0 * t72;
+    let t82 = t9 * p.w;
+    let t83 = 4.0 * t4;
+    let t84 = t83 * steering[0] * eta[0];
+    let t85 = t82 * t82;
+    let t86 = t84 * t70 * t85;
+    let t87 = t35 * eta[0];
+    let t88 = t37 * p.w;
+    let t89 = steering[0] * eta[0];
+    let t90 = t89 * t77 * t70 * t37;
+    let t91 = 2.0 * steering[0] * eta[0] * t32 * t70 * t85;
+    let t92 = t37 * t37;
+    let t93 = t89 * t70 * t92;
+    let t94 = t39 * t29;
+    let t95 = t94 * steering[0] * eta[0];
+    let t96 = 4.0 * p.Jc;
+    let t97 = t96 * t72 * steering[0] * eta[0];
+    let t98 = t96 * t4;
+    let t99 = t96 * p.L;
+    let t100 = t39 * steering[0] * eta[0];
+    let t101 = t100 * t32 * p.m * t37;
+    let t102 = t100 * p.m * t85;
+    let t103 = (t54 - t57) / t34;
+    let t104 = 0.03 * t103;
+    let t105 = 0.05 * t103 - t104;
+    let t106 = t21 - (t11 / t63 * (t104 + t105 * (-(20.0 * t63)).exp()) + 0.2 * t11);
+    let t107 = t106 * t73 * p.m;
+    let t108 = t36 * t2;
+    let t109 = t106 * t76 * p.m * p.w * t6;
+    let t110 = 4.0 * t106 * t29 * p.m * t9;
+    let t111 = 2.0 * t106;
+    let t112 = t111 * t72;
+    let t113 = t112 * p.m * t82 * t6;
+    let t114 = 3.0 * t106;
+    let t115 = t114 * t4 * t32 * p.m * t9;
+    let t116 = 5.0 * t106;
+    let t117 = t116 * t4 * p.m * t37;
+    let t118 = t106 * p.L * p.m * t88 * t6;
+    let t119 = t111 * t32 * p.m * t37;
+    let t120 = t111 * p.m * t85;
+    let t121 = t19 - (t8 / t55 * (t104 + t105 * (-(20.0 * t55)).exp()) + 0.2 * t8);
+    let t122 = t121 * t73 * p.m;
+    let t123 = t121 * t76 * p.m * p.w * t6;
+    let t124 = 2.0 * t121;
+    let t125 = t124 * t29;
+    let t126 = t125 * p.m * t9;
+    let t127 = 3.0 * t121;
+    let t128 = t124 * t72;
+    let t129 = t128 * p.m * t82 * t6;
+    let t130 = t121 * t4;
+    let t131 = t130 * p.m * t37;
+    let t132 = t121 * p.L;
+    let t133 = t132 * t32 * p.m * t82 * t6;
+    let t134 = t132 * p.m * t88 * t6;
+    let t135 = p.Jc * p.Jc;
+    let t136 = t135 * t29;
+    let t137 = 2.0 * t135;
+    let t138 = t135 * steering[0] * eta[0] * t37;
+    let t139 = t39 * t4;
+    let t140 = t106 * p.Jc;
+    let t141 = t114 * p.Jc;
+    let t142 = t141 * t4 * t9;
+    let t143 = t111 * p.Jc;
+    let t144 = t143 * t37;
+    let t145 = t121 * p.Jc;
+    let t146 = t127 * p.Jc;
+    let t147 = t145 * p.L * t82 * t6;
+    let t148 = t124 * p.Jc;
+    let t149 = t69 * t70;
+    let t150 = t36 * t36;
+    let t151 = 2.0 * t73 * t32 * t70;
+    let t152 = t74 * t70 * t9;
+    let t153 = 4.0 * t76 * t32 * t70 * p.w * t6;
+    let t154 = t78 * t32 * t70 * t9;
+    let t155 = t79 * t70 * t37;
+    let t156 = 8.0 * t72 * t32 * t70 * t82 * t6;
+    let t157 = 6.0 * t4;
+    let t158 = t157 * t77 * t70 * t9;
+    let t159 = t83 * t70 * t85;
+    let t160 = 4.0 * p.L;
+    let t161 = t160 * t77 * t70 * t82 * t6;
+    let t162 = t160 * t32 * t70 * t88 * t6;
+    let t163 = t77 * t70 * t37;
+    let t164 = 2.0 * t32 * t70 * t85;
+    let t165 = t70 * t92;
+    let t166 = t39 * t73 * p.m;
+    let t167 = t96 * t76 * p.m * p.w * t6;
+    let t168 = t94 * p.m * t9;
+    let t169 = 8.0 * p.Jc;
+    let t170 = t169 * t72;
+    let t171 = t170 * p.m * t82 * t6;
+    let t172 = 12.0 * p.Jc * t4 * t32 * p.m * t9;
+    let t173 = t169 * p.L * t32 * p.m * t82 * t6;
+    let t174 = t99 * p.m * t88 * t6;
+    let t175 = t39 * t32 * p.m * t37;
+    let t176 = t39 * p.m * t85;
+    let t177 = 4.0 * t135;
+    let t178 = 6.0 * t135 * t4 * t9;
+    let t179 = t177 * p.L * t82 * t6;
+    let t180 = t135 * t37;
+    let t181 = t10 * t2;
+    let t182 = 50.0 * p.m;
+    if t8 == 0.0 || t11 == 0.0 || t19.abs() >= 5.0 || t21.abs() >= 5.0 {
+        return None;
+    }
+    Some((
+        [
+            [
+                0.0,
+                0.0,
+                t7 * t22 + t24 * t22,
+                -(t25 * t26) - t27 * t26,
+                -(t28 * t26) - t23 * t2 * t26,
+                0.0,
+                0.0,
+            ],
+            [
+                0.0,
+                0.0,
+                -(t7 * t26) - t24 * t26,
+                -(t25 * t22) - t27 * t22,
+                -(t5 * t22 * t2) - t23 * t22 * t2,
+                0.0,
+                0.0,
+            ],
+            [0.0, 0.0, 0.0, p.L * t2 + p.w * t6, eta[0] * p.w * t2 - t0 * t6, 0.0, 0.0],
+            [
+                0.0,
+                0.0,
+                0.0,
+                (t30 * p.m * t6 * t2 - t31 * t32 * p.m * t6 * t2
+                    + t33 * steering[0] * p.m * t9 * t6 * t2
+                    + t35 * t32 * p.m * p.w * t36
+                    + steering[0] * t32 * p.m * t9 * t6 * t2
+                    + steering[0] * p.m * t37 * t6 * t2 - t38 * steering[0] * t6 * t2
+                    + t41 * p.w * t36 + p.Jc * steering[0] * t9 * t6 * t2
+                    - p.L * steering[0] * t32 * p.m * p.w - t42 * steering[0] * p.w)
+                    / t48 + t51 * (t52 - t53 - t59 * (t49 - t25))
+                    + t62
+                        * (t52 + t53 + 20.0 * p.m * t9 * t6 - t65 * (-t25 - t49 - t60)),
+                t51 * (t66 + t67 - t59 * (-t28 - t68))
+                    - (t71 * t36 + t75 * t36
+                        - 2.0 * t76 * steering[0] * eta[0] * t32 * t70 * p.w * t6 * t2
+                        - t30 * eta[0] * t77 * t70 * t36
+                        + t78 * steering[0] * eta[0] * t32 * t70 * t9 * t36 + t80 * t36
+                        - 2.0 * t72 * steering[0] * eta[0] * t77 * t70 * p.w * t6 * t2
+                        - t81 * steering[0] * eta[0] * t32 * t70 * t82 * t6 * t2
+                        + t84 * t32 * t70 * t37 * t36 + t86 * t36
+                        - t87 * t77 * t70 * t82 * t6 * t2
+                        - t87 * t32 * t70 * t88 * t6 * t2 + t90 * t36 + t91 * t36
+                        + t93 * t36
+                        - t39 * t76 * steering[0] * eta[0] * p.m * p.w * t6 * t2
+                        - t95 * t32 * p.m * t36 + t95 * p.m * t9 * t36
+                        - t97 * t32 * p.m * p.w * t6 * t2 - t97 * p.m * t82 * t6 * t2
+                        + t98 * steering[0] * eta[0] * p.m * t37 * t36
+                        - t99 * steering[0] * eta[0] * t32 * p.m * t82 * t6 * t2
+                        - t41 * eta[0] * p.m * t88 * t6 * t2 + t101 * t36 + t102 * t36
+                        - t71 + t73 * steering[0] * eta[0] * t32 * t70 - t75 - t80
+                        - t31 * eta[0] * t77 * t70 * t9
+                        - 3.0 * t4 * steering[0] * eta[0] * t32 * t70 * t37 - t86 - t90
+                        - t91 - t93 + t107 * t108 - t109 * t36
+                        - t106 * t29 * t32 * p.m * t108 + t110 * t108
+                        - t106 * t72 * t32 * p.m * p.w * t6 * t36 - t113 * t36
+                        - t115 * t108 + t117 * t108
+                        - t116 * p.L * t32 * p.m * t82 * t6 * t36 - t118 * t36
+                        + t119 * t108 + t120 * t108 + t122 * t108 + t123 * t36
+                        - t121 * t29 * t32 * p.m * t108 + t126 * t108
+                        - t127 * t72 * t32 * p.m * p.w * t6 * t36 + t129 * t36
+                        + t127 * t4 * t32 * p.m * t9 * t108 + t131 * t108 + t133 * t36
+                        + t134 * t36 - t136 * steering[0] * eta[0] * t36
+                        - t137 * t72 * steering[0] * eta[0] * p.w * t6 * t2
+                        - t137 * p.L * steering[0] * eta[0] * t82 * t6 * t2 + t138 * t36
+                        + p.Jc * t73 * steering[0] * eta[0] * p.m
+                        - t139 * steering[0] * eta[0] * t32 * p.m * t9
+                        - 3.0 * p.Jc * t4 * steering[0] * eta[0] * p.m * t37 - t101
+                        - t102 - t140 * t29 * t108 - t140 * t72 * p.w * t6 * t36
+                        - t142 * t108 - t116 * p.Jc * p.L * t82 * t6 * t36 + t144 * t108
+                        - t107 * t2 - t109 + t111 * t29 * t32 * p.m * t2 - t110 * t2
+                        + t112 * t32 * p.m * p.w * t6 - t113 + t115 * t2 - t117 * t2
+                        + t114 * p.L * t32 * p.m * t82 * t6 - t118 - t119 * t2
+                        - t120 * t2 - t145 * t29 * t108 - t146 * t72 * p.w * t6 * t36
+                        + t146 * t4 * t9 * t108 + t147 * t36 - t122 * t2 + t123
+                        + t125 * t32 * p.m * t2 - t126 * t2 + t128 * t32 * p.m * p.w * t6
+                        + t129 - t130 * t32 * p.m * t9 * t2 - t131 * t2 + t133 + t134
+                        - t135 * t4 * steering[0] * eta[0] * t9 - t138 + t143 * t29 * t2
+                        + t143 * t72 * p.w * t6 + t142 * t2 + t141 * p.L * t82 * t6
+                        - t144 * t2 + t148 * t29 * t2 + t148 * t72 * p.w * t6
+                        - t145 * t4 * t9 * t2 + t147)
+                        / (t149 * t150 - t151 * t150 + t152 * t150 - t153 * t108
+                            + t29 * t77 * t70 * t150 - t154 * t150 + t155 * t150
+                            + t81 * t77 * t70 * p.w * t6 * t108 - t156 * t108
+                            - t158 * t150 + t33 * t32 * t70 * t37 * t150 + t159 * t150
+                            - t161 * t108 - t162 * t108 + t163 * t150 + t164 * t150
+                            + t165 * t150 - t166 * t150 - t167 * t108
+                            + t94 * t32 * p.m * t150 - t168 * t150
+                            + t170 * t32 * p.m * p.w * t6 * t108 - t171 * t108
+                            - t172 * t150 + t139 * p.m * t37 * t150 - t173 * t108
+                            - t174 * t108 + t175 * t150 + t176 * t150
+                            - 2.0 * t69 * t70 * t36 + t151 * t36
+                            - 8.0 * t73 * t70 * t9 * t36 + t153 * t2
+                            - 12.0 * t29 * t70 * t37 * t36 + t156 * t2 + t158 * t36
+                            - t157 * t32 * t70 * t37 * t36 - 8.0 * t4 * t70 * t85 * t36
+                            + t161 * t2 + t162 * t2 - 2.0 * t77 * t70 * t37 * t36
+                            - 4.0 * t32 * t70 * t85 * t36 - 2.0 * t70 * t92 * t36
+                            + t136 * t150 + t177 * t72 * p.w * t6 * t108 - t178 * t150
+                            - t179 * t108 + t180 * t150 + t166 * t36 + t167 * t2
+                            + t171 * t2 + t172 * t36 - 6.0 * p.Jc * t4 * p.m * t37 * t36
+                            + t173 * t2 + t174 * t2 - t96 * t32 * p.m * t37 * t36
+                            - t96 * p.m * t85 * t36 + t149 + t152 + t154 + t155
+                            + t83 * t32 * t70 * t37 + t159 + t163 + t164 + t165
+                            + t178 * t36 + t179 * t2 - t137 * t37 * t36 + t168
+                            + t98 * p.m * t37 + t175 + t176 + t180)
+                    + t62 * (t66 - t67 + t20 * t2 - t65 * (t68 - t28 - t181)),
+                t51 * t182,
+                t62 * t182,
+            ],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, t50, t28 + t68, 0.0, 0.0],
+            [0.0, 0.0, 0.0, t61, t28 - t68 + t181, 0.0, 0.0],
+        ],
+        [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [
+                t51 * t18,
+                t62 * t18,
+                (t29 * eta[0] * p.m * t6 * t2 - t5 * t32 * p.m * t6 * t2
+                    + t33 * eta[0] * p.m * t9 * t6 * t2
+                    + t34 * eta[0] * t32 * p.m * p.w * t36
+                    + eta[0] * t32 * p.m * t9 * t6 * t2 + eta[0] * p.m * t37 * t6 * t2
+                    - t38 * eta[0] * t6 * t2 + t40 * eta[0] * p.w * t36
+                    + p.Jc * eta[0] * t9 * t6 * t2 - t0 * t32 * p.m * p.w
+                    - t42 * eta[0] * p.w) / t48,
+            ],
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ],
+    ))
 }
 
 /// The number of mobility velocities `eta` (`delta_m`).
