@@ -44,7 +44,7 @@ pub mod run;
 
 pub use columns::{Column, Quantity};
 pub use error::{quoted, Error, Field};
-pub use load::{load, parse};
+pub use load::{load, parse, read};
 pub use model_dsl;
 pub use model_dsl::runtime::{Prepared, Runtime};
 pub use run::{Input, Knots, Named, Run, Summary};

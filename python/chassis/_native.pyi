@@ -1,0 +1,74 @@
+"""Stubs of the native module `chassis._native` (python/src)."""
+
+from os import PathLike
+from typing import Dict, List, Optional, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+Knots = List[Tuple[float, float]]
+ArrayKnots = List[Tuple[str, npt.NDArray[np.float64], npt.NDArray[np.float64]]]
+
+class ModelError(Exception):
+    line: int
+    column: int
+    message: str
+    origin: str
+
+class InputError(Exception):
+    argument: str
+    message: str
+
+class SimulationError(Exception): ...
+
+class Model:
+    @property
+    def name(self) -> str: ...
+    @property
+    def wheels(self) -> List[str]: ...
+    @property
+    def actuated_wheels(self) -> List[str]: ...
+    @property
+    def parameters(self) -> Dict[str, float]: ...
+    @property
+    def parameter_names(self) -> List[str]: ...
+    def simulate(
+        self,
+        *,
+        duration: float,
+        dt: float,
+        integrator: str,
+        step: Optional[float],
+        rtol: float,
+        atol: float,
+        friction: bool,
+        kinematic: bool,
+        values: Dict[str, float],
+        initial: Dict[str, float],
+        forces: Optional[List[Tuple[str, Knots]]],
+        setpoint: Optional[Dict[str, float]],
+        schedule: Optional[List[Tuple[float, Dict[str, float]]]],
+        steer: List[Tuple[str, Knots]],
+    ) -> Tuple[List[str], List[str], npt.NDArray[np.float64]]: ...
+
+def load(path: Union[str, PathLike[str]]) -> Model: ...
+def parse(text: str, origin: str = "<string>") -> Model: ...
+def rollout(
+    model: Model,
+    *,
+    n: int,
+    threads: int,
+    duration: float,
+    dt: float,
+    integrator: str,
+    step: Optional[float],
+    rtol: float,
+    atol: float,
+    friction: bool,
+    kinematic: bool,
+    values: Dict[str, npt.NDArray[np.float64]],
+    initial: Dict[str, npt.NDArray[np.float64]],
+    forces: Optional[ArrayKnots],
+    setpoint: Optional[Dict[str, npt.NDArray[np.float64]]],
+    steer: ArrayKnots,
+) -> Tuple[List[str], List[str], List[npt.NDArray[np.float64]], List[str]]: ...
