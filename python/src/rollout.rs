@@ -12,6 +12,7 @@ use chassis_runtime::{Error, Knots, Named, Prepared, Run, Runtime};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
+use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::rc::Rc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -159,21 +160,31 @@ fn wheel_knots(
         .collect()
 }
 
-/// What one run made: its samples, row by row, and `"ok"` or its error.
+/// What one run made: its samples column by column, and `"ok"` or its
+/// error.
 struct Outcome {
-    rows: Vec<f64>,
+    columns: Vec<Vec<f64>>,
     status: String,
 }
 
-/// Runs `run` of `runtime` into rows of `width` values.
-fn simulate(run: &Run, runtime: &Runtime, width: usize) -> Outcome {
-    let columns = run.columns(runtime);
-    let mut rows = Vec::with_capacity(width * expected_samples(run));
+impl Outcome {
+    fn samples(&self) -> usize {
+        self.columns.first().map_or(0, Vec::len)
+    }
+}
+
+/// Runs `run` of `runtime`, each column into its own buffer, so the batch
+/// gathers a run's column with one copy.
+fn simulate(run: &Run, runtime: &Runtime) -> Outcome {
+    let quantities: Vec<_> = run.columns(runtime).iter().map(|c| c.quantity).collect();
+    let mut columns = vec![Vec::with_capacity(expected_samples(run)); quantities.len()];
     let streamed = run.stream(runtime, &mut |sample, body| {
-        rows.extend(columns.iter().map(|c| c.quantity.number(sample, body)))
+        for (column, q) in columns.iter_mut().zip(&quantities) {
+            column.push(q.number(sample, body));
+        }
     });
     Outcome {
-        rows,
+        columns,
         status: match streamed {
             Ok(_) => "ok".to_string(),
             Err(e) => e.to_string(),
@@ -269,7 +280,6 @@ pub fn rollout<'py>(
                 friction,
                 kinematic,
                 i,
-                width,
             );
             done.push((i, outcome));
         }
@@ -303,20 +313,28 @@ pub fn rollout<'py>(
         .into_iter()
         .map(|o| o.expect("every run index is taken by one thread"))
         .collect();
-    let samples = outcomes
-        .iter()
-        .map(|o| o.rows.len() / width)
-        .max()
-        .unwrap_or(0);
-    let arrays = (0..width)
-        .map(|c| {
-            // A run that stopped early keeps its samples, NaN after them.
-            let mut column = vec![f64::NAN; n * samples];
-            for (i, o) in outcomes.iter().enumerate() {
-                for (s, row) in o.rows.chunks_exact(width).enumerate() {
-                    column[i * samples + s] = row[c];
-                }
-            }
+    let samples = outcomes.iter().map(Outcome::samples).max().unwrap_or(0);
+    // Each column's `[n, samples]` buffer, gathered on the pool.
+    let gathered: Vec<Vec<f64>> = py.detach(|| {
+        pool.install(|| {
+            (0..width)
+                .into_par_iter()
+                .map(|c| {
+                    // A run that stopped early keeps its samples, NaN after them.
+                    let mut column = vec![f64::NAN; n * samples];
+                    for (i, o) in outcomes.iter().enumerate() {
+                        if let Some(values) = o.columns.get(c) {
+                            column[i * samples..i * samples + values.len()].copy_from_slice(values);
+                        }
+                    }
+                    column
+                })
+                .collect()
+        })
+    });
+    let arrays = gathered
+        .into_iter()
+        .map(|column| {
             Array2::from_shape_vec((n, samples), column)
                 .expect("n runs of `samples` each")
                 .into_pyarray(py)
@@ -388,10 +406,9 @@ fn one(
     friction: bool,
     kinematic: bool,
     i: usize,
-    width: usize,
 ) -> Outcome {
     let failed = |status: String| Outcome {
-        rows: Vec::new(),
+        columns: Vec::new(),
         status,
     };
     let (run, values) = match batch.run(args, friction, kinematic, i) {
@@ -403,10 +420,10 @@ fn one(
         Err(e) => return failed(e.to_string()),
     };
     match shared {
-        Some(Ok(runtime)) => simulate(&run, runtime, width),
+        Some(Ok(runtime)) => simulate(&run, runtime),
         Some(Err(e)) => failed(e.to_string()),
         None => match chassis_runtime::at(prepared, &model.origin, &values) {
-            Ok(runtime) => simulate(&run, &runtime, width),
+            Ok(runtime) => simulate(&run, &runtime),
             Err(e) => failed(e.to_string()),
         },
     }
