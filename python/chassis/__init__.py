@@ -16,7 +16,7 @@ the runtime's, and wraps the results.
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Tuple, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Tuple, Union, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -25,7 +25,7 @@ from . import _native
 from ._native import InputError, ModelError, SimulationError
 
 if TYPE_CHECKING:
-    import pandas
+    import pandas  # type: ignore[import-untyped, unused-ignore]
 
 __all__ = [
     "Batch",
@@ -136,7 +136,7 @@ class Run:
         """The column ``name``: a float64 array, one entry per sample
         (flags ``stuck_*`` as 1.0 and 0.0)."""
         try:
-            return self._data[self._index[name]]
+            return cast("npt.NDArray[np.float64]", self._data[self._index[name]])
         except KeyError:
             raise KeyError(f"`{name}` is not a column of this run; its columns are {self.columns}") from None
 

@@ -1,13 +1,15 @@
 """Stubs of the native module `chassis._native` (python/src)."""
 
 from os import PathLike
-from typing import Dict, List, Optional, Tuple, Union
+from typing import Dict, List, Optional, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
-Knots = List[Tuple[float, float]]
-ArrayKnots = List[Tuple[str, npt.NDArray[np.float64], npt.NDArray[np.float64]]]
+__all__ = ["InputError", "Model", "ModelError", "SimulationError", "load", "parse", "rollout"]
+
+_Knots = List[Tuple[float, float]]
+_ArrayKnots = List[Tuple[str, npt.NDArray[np.float64], npt.NDArray[np.float64]]]
 
 class ModelError(Exception):
     line: int
@@ -21,6 +23,7 @@ class InputError(Exception):
 
 class SimulationError(Exception): ...
 
+@final
 class Model:
     @property
     def name(self) -> str: ...
@@ -45,10 +48,10 @@ class Model:
         kinematic: bool,
         values: Dict[str, float],
         initial: Dict[str, float],
-        forces: Optional[List[Tuple[str, Knots]]],
+        forces: Optional[List[Tuple[str, _Knots]]],
         setpoint: Optional[Dict[str, float]],
         schedule: Optional[List[Tuple[float, Dict[str, float]]]],
-        steer: List[Tuple[str, Knots]],
+        steer: List[Tuple[str, _Knots]],
     ) -> Tuple[List[str], List[str], npt.NDArray[np.float64]]: ...
 
 def load(path: Union[str, PathLike[str]]) -> Model: ...
@@ -68,7 +71,7 @@ def rollout(
     kinematic: bool,
     values: Dict[str, npt.NDArray[np.float64]],
     initial: Dict[str, npt.NDArray[np.float64]],
-    forces: Optional[ArrayKnots],
+    forces: Optional[_ArrayKnots],
     setpoint: Optional[Dict[str, npt.NDArray[np.float64]]],
-    steer: ArrayKnots,
+    steer: _ArrayKnots,
 ) -> Tuple[List[str], List[str], List[npt.NDArray[np.float64]], List[str]]: ...

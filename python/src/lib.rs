@@ -125,7 +125,7 @@ fn load(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Model> {
 
 /// Parses model text; errors name `origin`.
 #[pyfunction]
-#[pyo3(signature = (text, origin = "<string>".to_string()))]
+#[pyo3(signature = (text, origin = "<string>".to_string()), text_signature = "(text, origin='<string>')")]
 fn parse(py: Python<'_>, text: String, origin: String) -> PyResult<Model> {
     Model::new(text, origin).map_err(|e| errors::to_py(py, &e))
 }

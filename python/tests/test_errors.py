@@ -104,3 +104,12 @@ def test_keyboard_interrupt_stops_a_long_rollout_within_a_second(model: chassis.
         # Many minutes of work: 100,000 runs of 10 s.
         model.rollout(n=100_000, duration=10.0, dt=0.01, setpoint={"v": 0.5, "omega": 0.5})
     assert time.monotonic() - start < 0.5 + 1.0
+
+
+def test_a_run_that_cannot_start_raises_simulation_error(model: chassis.Model) -> None:
+    with pytest.raises(chassis.SimulationError, match="must be finite"):
+        model.simulate(duration=1.0, forces={"right": ([0.0, 1.0], [0.1, float("inf")])})
+    # In a rollout the run fails alone, with the same text as its status.
+    f = np.array([[0.3, 0.3], [0.3, float("nan")]])
+    batch = model.rollout(n=2, duration=1.0, dt=0.01, forces={"right": (np.array([0.0, 1.0]), f)})
+    assert batch.status[0] == "ok" and "must be finite" in batch.status[1]
