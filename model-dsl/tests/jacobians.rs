@@ -102,7 +102,7 @@ fn every_shipped_model_linearises() {
         })
         .collect();
     stems.sort();
-    assert_eq!(stems.len(), 9);
+    assert_eq!(stems.len(), 10);
     for stem in stems {
         let started = Instant::now();
         let (model, d) = load(&stem);
