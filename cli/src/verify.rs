@@ -12,7 +12,7 @@ use verify::CheckResult;
 pub fn run(files: &[PathBuf], json: bool, out: &mut dyn Write) -> Result<(), String> {
     let files = if files.is_empty() {
         let dir = Path::new("models");
-        let found = verify::model_files(dir).map_err(|e| {
+        let found = model_dsl::model_files(dir).map_err(|e| {
             format!("error: {e}; name the model files, or run from the directory holding `models/`")
         })?;
         if found.is_empty() {

@@ -19,19 +19,6 @@ pub struct GoldenFile {
     pub contents: String,
 }
 
-/// The model files under `root/models`, sorted by name.
-pub fn model_files(root: &Path) -> Result<Vec<PathBuf>, String> {
-    let dir = root.join("models");
-    let entries =
-        std::fs::read_dir(&dir).map_err(|e| format!("cannot read `{}`: {e}", dir.display()))?;
-    let mut files: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "chassis"))
-        .collect();
-    files.sort();
-    Ok(files)
-}
-
 /// The module name of a model file: its stem (`paper_diff_drive`).
 fn stem(path: &Path) -> Result<String, String> {
     path.file_stem()
@@ -49,7 +36,7 @@ pub fn command_for(model_stem: &str) -> String {
 pub fn expected_files(root: &Path) -> Result<Vec<GoldenFile>, String> {
     let mut files = Vec::new();
     let mut modules = Vec::new();
-    for model_path in model_files(root)? {
+    for model_path in model_dsl::model_files(&root.join("models"))? {
         let name = stem(&model_path)?;
         let shown = format!("models/{name}.chassis");
         let src = std::fs::read_to_string(&model_path)

@@ -78,7 +78,7 @@ pub fn generate(dataset: &Dataset, options: &Options) -> Result<Summary, Error> 
     let spec = &dataset.spec;
     let out = &options.out;
     if options.jobs == 0 {
-        return Err(Error::new("error: `--jobs 0`: give at least one thread"));
+        return Err(Error::NoThreads);
     }
     let rows = (spec.duration / spec.dt).floor() + 2.0;
     let bytes = spec.part_size as f64 * rows * 8.0 * (dataset.sample_columns.len() + 1) as f64;
@@ -97,10 +97,7 @@ pub fn generate(dataset: &Dataset, options: &Options) -> Result<Summary, Error> 
     let (done, pending): (Vec<u64>, Vec<u64>) = owned.iter().partition(|p| complete(out, **p));
     let shard_file = out.join(options.shard.trajectories_file());
     if !options.resume && (!done.is_empty() || shard_file.exists()) {
-        return Err(Error::new(format!(
-            "error: `{}` already holds parts of this run; pass `--resume` to finish it, or choose another `--out`",
-            out.display()
-        )));
+        return Err(Error::Started { out: out.clone() });
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.jobs)

@@ -51,20 +51,16 @@ pub fn check_folder(dataset: &Dataset, manifest: &Value, out: &Path) -> Result<b
     if !path.exists() {
         let parts = out.join("samples");
         if parts.is_dir() && std::fs::read_dir(&parts).is_ok_and(|mut d| d.next().is_some()) {
-            return Err(Error::new(format!(
-                "error: `{}` holds parts but no `{FILE}`; choose an empty or new `--out`",
-                parts.display()
-            )));
+            return Err(Error::Taken {
+                what: format!("`{}` holds parts but no `{FILE}`", parts.display()),
+            });
         }
         return Ok(false);
     }
     let text = std::fs::read_to_string(&path)
         .map_err(|e| Error::new(format!("error: cannot read `{}`: {e}", path.display())))?;
-    let found: Value = serde_json::from_str(&text).map_err(|e| {
-        Error::new(format!(
-            "error: `{}` is not a dataset manifest ({e}); choose another `--out`",
-            path.display()
-        ))
+    let found: Value = serde_json::from_str(&text).map_err(|e| Error::Taken {
+        what: format!("`{}` is not a dataset manifest ({e})", path.display()),
     })?;
     // The spec's text, not its value: entries in another order draw in
     // another order, so they are another spec.
@@ -97,10 +93,12 @@ pub fn check_folder(dataset: &Dataset, manifest: &Value, out: &Path) -> Result<b
                 manifest[key]
             ),
         };
-        return Err(Error::new(format!(
-            "error: `{}` holds a dataset made with other inputs: {what} changed ({detail}); resume it with the spec and model it was made with, or write this one to another `--out`",
-            out.display()
-        )));
+        return Err(Error::Taken {
+            what: format!(
+                "`{}` holds a dataset made with other inputs: {what} changed ({detail}); resume it with the spec and model it was made with",
+                out.display()
+            ),
+        });
     }
     Ok(true)
 }

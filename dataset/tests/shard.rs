@@ -1,4 +1,4 @@
-//! `--shard`: `I/N`, and `auto` from Slurm's or Kubernetes' variables.
+//! Shards: `I/N`, and `auto` from Slurm's or Kubernetes' variables.
 
 use dataset::Shard;
 use std::collections::HashMap;
@@ -54,9 +54,7 @@ fn auto_reads_a_slurm_array_task() {
 fn auto_over_n_reads_a_kubernetes_indexed_job() {
     let pod = [("JOB_COMPLETION_INDEX", "7")];
     assert_eq!(parse("auto/8", &pod), Ok(Shard { index: 7, count: 8 }));
-    assert!(parse("auto", &pod)
-        .unwrap_err()
-        .contains("use `--shard auto/N`"));
+    assert!(parse("auto", &pod).unwrap_err().contains("use `auto/N`"));
     assert!(parse("auto/7", &pod)
         .unwrap_err()
         .contains("shard 7 does not exist among 7"));

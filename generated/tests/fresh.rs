@@ -18,7 +18,7 @@ fn checked_in_files_are_fresh() {
 #[test]
 fn every_model_has_a_checked_in_file() {
     let expected = expected_files(&root()).unwrap();
-    let models = codegen::golden::model_files(&root()).unwrap();
+    let models = model_dsl::model_files(&root().join("models")).unwrap();
     // One file per model plus `lib.rs`.
     assert_eq!(expected.len(), models.len() + 1);
     assert!(models.len() >= 9, "models/ ships at least nine robots");

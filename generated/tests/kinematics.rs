@@ -104,7 +104,7 @@ macro_rules! same_kinematics {
         #[test]
         fn every_model_is_checked() {
             let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-            let files: Vec<String> = codegen::golden::model_files(&root)
+            let files: Vec<String> = model_dsl::model_files(&root.join("models"))
                 .unwrap()
                 .iter()
                 .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())

@@ -39,7 +39,7 @@ fn build_every_model(float: Float, math: Math) -> Result<(), String> {
     if math == Math::Libm {
         lib.push_str("#![no_std]\n");
     }
-    for model in codegen::golden::model_files(&root).unwrap() {
+    for model in model_dsl::model_files(&root.join("models")).unwrap() {
         let stem = model.file_stem().unwrap().to_string_lossy().into_owned();
         let options = Options {
             target,

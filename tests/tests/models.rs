@@ -5,13 +5,7 @@ use std::path::{Path, PathBuf};
 /// The model files in `models/`, sorted.
 fn model_files() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .expect("models/ exists")
-        .map(|e| e.expect("readable entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "chassis"))
-        .collect();
-    files.sort();
-    files
+    model_dsl::model_files(&dir).expect("models/ is readable")
 }
 
 #[test]

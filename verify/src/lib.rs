@@ -47,4 +47,4 @@ pub mod reference;
 pub mod run;
 
 pub use checks::CheckResult;
-pub use run::{check_source, model_files, run_all};
+pub use run::{check_source, run_all};

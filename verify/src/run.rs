@@ -24,7 +24,7 @@ use model_dsl::{dynamics, jacobians};
 use model_dsl::{Derivation, Model};
 use nalgebra::DVector;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// The seed of every random point, so that runs are reproducible.
 pub const SEED: u64 = 0x00c4_a551_5eed;
@@ -42,18 +42,6 @@ pub const SHARE: f64 = crate::paper::LEFT_SHARE;
 pub const SETPOINT: f64 = 0.5;
 /// Simulated time of the friction coast [s].
 pub const COAST_DURATION: f64 = 3.0;
-
-/// The model files in `dir` (`*.chassis`), sorted by name.
-pub fn model_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let entries =
-        std::fs::read_dir(dir).map_err(|e| format!("cannot read `{}`: {e}", dir.display()))?;
-    let mut files: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "chassis"))
-        .collect();
-    files.sort();
-    Ok(files)
-}
 
 /// Every check on every file in `paths`, in order. A file that cannot be
 /// read, parsed or derived gives one failed result naming the file.

@@ -2,8 +2,9 @@
 //! with a hand-written reference are compared with it, and the models with
 //! dynamics are simulated along the paper's experiments.
 
+use model_dsl::model_files;
 use std::path::Path;
-use verify::{model_files, run_all, CheckResult};
+use verify::{run_all, CheckResult};
 
 fn shipped() -> Vec<CheckResult> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");

@@ -3,11 +3,12 @@
 //! matches Thrun et al.'s velocity motion model.
 
 use model_dsl::jacobians::kinematic;
+use model_dsl::model_files;
 use nalgebra::{Matrix5, Vector2, Vector5};
 use std::path::Path;
 use verify::checks::{linearisation_matches, DIFFERENCE_TOLERANCE, MOTION_MODEL_TOLERANCE};
 use verify::reference::{paper_diff_drive, velocity_motion_model as thrun};
-use verify::{model_files, run_all};
+use verify::run_all;
 
 #[test]
 fn every_shipped_model_gets_its_jacobian_checks_and_passes_them() {
