@@ -148,7 +148,8 @@ impl fmt::Display for Error {
                 name, what, known, ..
             } => write!(
                 f,
-                "`{name}` is not a {what} of this robot; expected one of {}",
+                "`{name}` is not {} {what} of this robot; expected one of {}",
+                article(what),
                 quoted(known)
             ),
             Error::UnknownValue { name, robot, known } => write!(
@@ -242,4 +243,13 @@ pub fn quoted(names: &[String]) -> String {
         .map(|n| format!("`{n}`"))
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// `an` before a vowel, else `a`.
+fn article(noun: &str) -> &'static str {
+    if noun.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    }
 }
