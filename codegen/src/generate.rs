@@ -178,8 +178,7 @@ pub fn generate(
         items.extend(step.items.clone());
         counts.extend(step.counts.iter().cloned());
     }
-    let notes = step.map(|s| s.notes).unwrap_or_default();
-    let doc = module_doc(model, derivation, options, &counts, &notes);
+    let doc = module_doc(model, derivation, options, &counts);
     let math_note = match target.math {
         Math::Std => quote!(),
         Math::Libm => {
@@ -367,7 +366,6 @@ fn module_doc(
     derivation: &Derivation,
     options: &Options,
     counts: &[(String, OpCounts)],
-    step_notes: &[String],
 ) -> Vec<String> {
     let what = if crate::step::missing_dynamics(model).is_none() {
         "Kinematics and dynamics"
@@ -406,10 +404,6 @@ fn module_doc(
             .map(String::from),
         ),
         Some(why) => doc.push(format!(" No `step`: {why}.")),
-    }
-    for note in step_notes {
-        doc.push(String::new());
-        doc.push(format!(" {note}"));
     }
     if derivation.forward_kinematics.is_none() {
         doc.push(String::new());

@@ -19,6 +19,7 @@
 
 use crate::emit::{given, lower, OpCounts};
 use crate::target::Target;
+use model_dsl::controller::Allocation;
 use model_dsl::derive::Derivation;
 use model_dsl::dynamics::AngleKind;
 use model_dsl::dynamics::{dynamics_of, net_force_symbol};
@@ -318,52 +319,21 @@ pub fn generate(
             Shape::Vector(quote!([#f; 4])),
         )?;
     }
-    let mut notes = Vec::new();
-    let controller = match &model.controller {
+    let controller = match &dynamics.controller {
         None => None,
         Some(c) => {
-            let body_loop = c.loop_kind == LoopKind::Body;
-            let channels = if body_loop { k } else { na };
-            let gains = |g: &[Expr]| match g.len() {
-                1 => Some(vec![g[0].clone(); channels]),
-                n if n == channels => Some(g.to_vec()),
-                _ => None,
+            let alloc = match &c.allocation {
+                Allocation::Constant(alloc) => Some(alloc),
+                Allocation::AtAngles => None,
             };
-            // A steered robot's body loop allocates by the least squares of
-            // its force map at its angles, which the stepping crate works
-            // out; its allocation is not a constant.
-            let alloc = if body_loop && steered {
-                Some(None)
-            } else if body_loop {
-                dynamics.force_map.pinv().map(Some)
-            } else {
-                Some(Some(SymMatrix::identity(na)))
-            };
-            match (gains(&c.kp), gains(&c.ki), alloc) {
-                (Some(kp), Some(ki), Some(alloc)) => {
-                    parts.controller(channels, kp, ki, &c.force_limit, alloc.as_ref())?;
-                    Some(body_loop)
-                }
-                (kp, _, alloc) => {
-                    // The simulator refuses the same closed loop at run time
-                    // (`pi_loop::controller`); open loop still runs.
-                    let why = if alloc.is_none() {
-                        "`loop = body` needs a force map of full rank to allocate the body \
-                         forces to the wheels"
-                            .to_string()
-                    } else {
-                        let which = if kp.is_none() { "kp" } else { "ki" };
-                        format!(
-                            "the controller's `{which}` has neither one gain nor one per \
-                             channel ({channels})"
-                        )
-                    };
-                    notes.push(format!(
-                        "No closed loop: {why}; `step` takes open-loop forces only (a setpoint is `chassis_sim::Error::NoController`)."
-                    ));
-                    None
-                }
-            }
+            parts.controller(
+                c.channels.len(),
+                c.kp.clone(),
+                c.ki.clone(),
+                &c.force_limit,
+                alloc,
+            )?;
+            Some(c.loop_kind == LoopKind::Body)
         }
     };
     let Parts {
@@ -387,11 +357,7 @@ pub fn generate(
         names: &dynamics.angles,
     };
     items.extend(stepping(target, &features));
-    Ok(Some(Step {
-        items,
-        counts,
-        notes,
-    }))
+    Ok(Some(Step { items, counts }))
 }
 
 /// The emitted step of one robot.
@@ -399,8 +365,6 @@ pub struct Step {
     pub items: TokenStream,
     /// `(function, operations per call)` of the model's functions.
     pub counts: Vec<(String, OpCounts)>,
-    /// Sentences for the module's doc on what the step leaves out.
-    pub notes: Vec<String>,
 }
 
 /// What the emitted step must handle for one robot.

@@ -178,17 +178,25 @@ fn mecanum_body_loop_has_one_channel_per_mobility_velocity() {
 }
 
 #[test]
-fn gains_that_fit_no_channel_count_leave_open_loop_only() {
-    // Two gains for the three body channels of a mecanum base.
+fn gains_that_fit_no_channel_count_are_refused_where_the_controller_is() {
+    // Two gains for the three body channels of a mecanum base: the evaluator
+    // refuses the model when it reads it, and so does the emitter.
     let src = MECANUM.replace("kp = [200, 200, 8]", "kp = [200, 8]");
-    let code = std_f64(&src);
-    assert!(code.contains("pub fn step("));
-    assert!(code.contains("pub type Input = chassis_sim::StepInput<f64, NA, 0>;"));
-    assert!(!code.contains("pub const NC"));
-    assert!(code.contains(
-        "//! No closed loop: the controller's `kp` has neither one gain nor one per channel (3); \
-         `step` takes open-loop forces only (a setpoint is `chassis_sim::Error::NoController`)."
-    ));
+    let options = Options {
+        target: Target {
+            float: Float::F64,
+            math: Math::Std,
+        },
+        command: String::new(),
+    };
+    let err = generate_source(&src, &options)
+        .unwrap_err()
+        .render("m.chassis");
+    assert_eq!(
+        err,
+        "m.chassis:22:5: error: `kp` has 2 gains but this robot's loop has 3 channels (`v`, `v_y`, \
+         `omega`); give one gain, or one per channel"
+    );
 }
 
 #[test]

@@ -30,6 +30,7 @@
 //! is a passive state driven by its sliding row,
 //! `beta_c_dot = -(row_c . Sigma eta) / d`.
 
+use crate::controller::ControllerPlan;
 use crate::expr::Expr;
 use crate::model::{Body, Model, WheelKind};
 use crate::sym::build::{add, div, mul, neg, sub};
@@ -95,6 +96,10 @@ pub struct Dynamics {
     /// One mobility velocity: `s` with `x_dot_L = s eta_1`, the forward
     /// speed of the reference point, and its derivative by each angle.
     pub forward_speed: Option<(Expr, Vec<Expr>)>,
+    /// The internal loop's plan, when the model has a `controller` block
+    /// ([`dynamics_of`] resolves it; [`derive_dynamics`] alone leaves it
+    /// out).
+    pub controller: Option<ControllerPlan>,
 }
 
 /// Whether `model`'s dynamics are covered: every wheel set but an actuated
@@ -247,6 +252,11 @@ pub fn dynamics_of(model: &Model, derivation: &crate::Derivation) -> syn::Result
         dynamics.forward_speed = Some((s, ds));
     }
     dynamics.angles = angles;
+    dynamics.controller = model
+        .controller
+        .as_ref()
+        .map(|c| ControllerPlan::resolve(c, eta, &actuated, &dynamics.force_map, dynamics.steered))
+        .transpose()?;
     Ok(dynamics)
 }
 
@@ -367,6 +377,7 @@ fn derive_moving(
         coordination_start: Vec::new(),
         steered: false,
         forward_speed: None,
+        controller: None,
     })
 }
 

@@ -67,6 +67,7 @@
 //! The RK4 map is not simplified further: its stages are compositions of
 //! those entries, and expanding them would only lose the sharing.
 
+use crate::controller::Allocation;
 use crate::derive::{rotation, Derivation};
 use crate::dynamics::{self, Dynamics};
 use crate::expr::{Expr, ExprKind};
@@ -771,30 +772,23 @@ fn closed_loop(
     friction: &Friction,
     steering: &Steering,
 ) -> syn::Result<Option<ClosedLoop>> {
-    let Some(c) = &model.controller else {
+    let Some(c) = &d.controller else {
         return Ok(None);
     };
-    let (channels, measured, alloc): (Vec<String>, Vec<Expr>, Option<SymMatrix>) = match c.loop_kind
-    {
-        LoopKind::Body => (
-            d.eta.clone(),
-            d.eta.iter().map(Expr::sym).collect(),
-            d.force_map.pinv(),
-        ),
-        LoopKind::Wheels => (
-            d.wheels.iter().map(|w| format!("v_{w}")).collect(),
-            rim_speeds.to_vec(),
-            Some(SymMatrix::identity(d.wheels.len())),
-        ),
+    let channels = c.signals();
+    let measured: Vec<Expr> = match c.loop_kind {
+        LoopKind::Body => d.eta.iter().map(Expr::sym).collect(),
+        LoopKind::Wheels => rim_speeds.to_vec(),
     };
-    let gains = |g: &[Expr]| match g.len() {
-        1 => Some(vec![g[0].clone(); channels.len()]),
-        n if n == channels.len() => Some(g.to_vec()),
-        _ => None,
+    // A steered body loop's least squares at the angles, in the angles.
+    let alloc = match &c.allocation {
+        Allocation::Constant(alloc) => alloc.clone(),
+        Allocation::AtAngles => match d.force_map.pinv() {
+            Some(alloc) => alloc,
+            None => return Ok(None),
+        },
     };
-    let (Some(kp), Some(ki), Some(alloc)) = (gains(&c.kp), gains(&c.ki), alloc) else {
-        return Ok(None);
-    };
+    let (kp, ki) = (&c.kp, &c.ki);
     let integrals: Vec<String> = channels.iter().map(|ch| format!("int_{ch}")).collect();
     let setpoints: Vec<String> = channels.iter().map(|ch| format!("{ch}_w")).collect();
     check_names(model, &integrals, "controller integral")?;

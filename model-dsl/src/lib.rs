@@ -33,6 +33,7 @@
 //! ```
 
 pub mod builder;
+pub mod controller;
 pub mod derive;
 pub mod dynamics;
 pub mod error;

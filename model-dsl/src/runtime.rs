@@ -9,9 +9,10 @@
 //! model once and makes a [`Runtime`] per trajectory; [`Runtime::new`] is
 //! the two steps in one.
 
+use crate::controller::ControllerPlan;
 use crate::derive::Derivation;
 use crate::dynamics::{dynamics_of, Dynamics};
-use crate::model::{LoopKind, Model};
+use crate::model::Model;
 use crate::sim::evaluated::EvaluatedPlant;
 use crate::sim::{FrictionLaw, PiConfig, SimError};
 use crate::{Error, Expr};
@@ -81,7 +82,6 @@ impl Prepared {
     pub fn new(model: &Model) -> Result<Prepared, Error> {
         crate::dynamics::check_supported(model)?;
         let derivation = crate::derive(model)?;
-        let actuated: Vec<String> = model.actuated_wheels().map(|w| w.name.clone()).collect();
         let mut symbolic = model.clone();
         let mut block_values = Vec::new();
         let mut symbol = |name: String, expr: &mut Expr| {
@@ -105,30 +105,17 @@ impl Prepared {
                 symbol("friction.normal".into(), normal);
             }
         }
+        let mut dynamics = dynamics_of(&symbolic, &derivation)?;
         let mut gain_groups = Vec::new();
-        if let Some(c) = &mut symbolic.controller {
-            let channels = match c.loop_kind {
-                LoopKind::Body => &derivation.sigma.cols,
-                LoopKind::Wheels => &actuated,
-            };
-            for (key, gains) in [("kp", &mut c.kp), ("ki", &mut c.ki)] {
-                // One gain for every channel becomes one per channel, so that
-                // each channel's gain can be set on its own.
-                if gains.len() == 1 && channels.len() > 1 {
-                    *gains = vec![gains[0].clone(); channels.len()];
-                }
-                if gains.len() != channels.len() {
-                    return Err(syn::Error::new(
-                        c.span,
-                        format!(
-                            "`{key}` has {} gains but this robot's loop has {} channels ({}); give one gain, or one per channel",
-                            gains.len(),
-                            channels.len(),
-                            channels.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
-                        ),
-                    )
-                    .into());
-                }
+        if let Some(plan) = &mut dynamics.controller {
+            let ControllerPlan {
+                channels,
+                kp,
+                ki,
+                force_limit,
+                ..
+            } = plan;
+            for (key, gains) in [("kp", kp), ("ki", ki)] {
                 let names: Vec<String> = channels
                     .iter()
                     .map(|ch| format!("controller.{key}.{ch}"))
@@ -138,9 +125,8 @@ impl Prepared {
                 }
                 gain_groups.push((format!("controller.{key}"), names));
             }
-            symbol("controller.force_limit".into(), &mut c.force_limit);
+            symbol("controller.force_limit".into(), force_limit);
         }
-        let dynamics = dynamics_of(&symbolic, &derivation)?;
         Ok(Prepared {
             model: symbolic,
             block_values,
@@ -256,7 +242,7 @@ impl Prepared {
                 Some(laws)
             }
         };
-        let controller = match &model.controller {
+        let controller = match &dynamics.controller {
             None => None,
             Some(c) => Some(PiConfig {
                 loop_kind: c.loop_kind,

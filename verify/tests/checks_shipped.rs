@@ -13,24 +13,10 @@ fn shipped() -> Vec<CheckResult> {
     run_all(&files)
 }
 
-/// A known disagreement outside `verify`, reported to the lead: the parser
-/// accepts `mecanum4.chassis`'s two body-loop gains (`v`, `omega`) but the
-/// simulator's body loop has one channel per mobility velocity (three for
-/// a mecanum robot) and refuses them. The check reports it; this test lets
-/// exactly that failure through until the two agree.
-fn known_open_issue(r: &CheckResult) -> bool {
-    r.model == "Mecanum4"
-        && r.check == "trajectory-residual/closed-loop"
-        && r.detail.contains("`kp` has 2 gains")
-}
-
 #[test]
 fn every_shipped_model_passes_every_check() {
     let results = shipped();
-    let failed: Vec<&CheckResult> = results
-        .iter()
-        .filter(|r| !r.passed && !known_open_issue(r))
-        .collect();
+    let failed: Vec<&CheckResult> = results.iter().filter(|r| !r.passed).collect();
     assert!(failed.is_empty(), "failed: {failed:#?}");
 }
 

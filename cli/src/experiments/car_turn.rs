@@ -58,12 +58,7 @@ pub fn run(runtime: &Runtime, dir: &Path, integrator: Integrator) -> Result<Repo
         .iter()
         .position(|b| *b == format!("beta_{WHEEL}"))
         .ok_or_else(|| format!("error: the car's model has no steered wheel `{WHEEL}`"))?;
-    let simulate = |friction| {
-        let (scenario, config) = plan(straight, friction, integrator)
-            .plan(runtime)
-            .map_err(|e| crate::error::message(&e))?;
-        run_one(runtime, &scenario, &config)
-    };
+    let simulate = |friction| run_one(runtime, &plan(straight, friction, integrator));
     let free = simulate(false)?;
     let friction = simulate(true)?;
     let mut files = Vec::new();

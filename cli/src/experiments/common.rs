@@ -3,8 +3,9 @@
 
 use crate::output::csv::{to_csv, write_atomically};
 use crate::output::plot::Series;
+use chassis_runtime::Run;
 use model_dsl::runtime::Runtime;
-use model_dsl::sim::{simulate, Integrator, Sample, Scenario, SimConfig, Trajectory};
+use model_dsl::sim::{simulate, Sample, Trajectory};
 use std::path::{Path, PathBuf};
 
 /// What an experiment wrote and printed.
@@ -17,15 +18,6 @@ pub struct Report {
 /// falls on it, so it is also RK4's step.
 pub const SAMPLE_INTERVAL: f64 = 1e-3;
 
-pub fn config(duration: f64, integrator: Integrator) -> SimConfig {
-    SimConfig {
-        duration,
-        dt: SAMPLE_INTERVAL,
-        integrator,
-        locate_events: true,
-    }
-}
-
 pub fn wheel_index(runtime: &Runtime, name: &str) -> Result<usize, String> {
     runtime
         .wheels()
@@ -35,12 +27,11 @@ pub fn wheel_index(runtime: &Runtime, name: &str) -> Result<usize, String> {
 }
 
 /// Simulates `scenario` on the runtime's plant, the error as a message.
-pub fn run_one(
-    runtime: &Runtime,
-    scenario: &Scenario,
-    config: &SimConfig,
-) -> Result<Trajectory, String> {
-    simulate(&runtime.plant, scenario, config).map_err(|e| format!("error: {}", e.message))
+/// Simulates `run` of `runtime`, keeping its samples for the plots and
+/// tables.
+pub fn run_one(runtime: &Runtime, run: &Run) -> Result<Trajectory, String> {
+    let (scenario, config) = run.plan(runtime).map_err(|e| crate::error::message(&e))?;
+    simulate(&runtime.plant, &scenario, &config).map_err(|e| format!("error: {}", e.message))
 }
 
 /// Writes the run `t` as `dir/name` in `chassis simulate`'s CSV format and

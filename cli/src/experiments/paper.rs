@@ -3,12 +3,15 @@
 //! Fig. 9, 10 (the PI loop on the unit circle, kinematic against dynamic
 //! models).
 
-use super::common::{config, path_series, run_one, save_csv, time_series, wheel_index, Report};
+use super::common::{
+    path_series, run_one, save_csv, time_series, wheel_index, Report, SAMPLE_INTERVAL,
+};
 use crate::output::csv::write_atomically;
 use crate::output::plot::{line_plot, line_plot_with_legend, path_plot_with_inset, Inset, Series};
 use crate::output::table::fixed;
+use chassis_runtime::{Input, Named, Run};
 use model_dsl::runtime::Runtime;
-use model_dsl::sim::{Drive, InitialState, Integrator, Scenario, Trajectory};
+use model_dsl::sim::{Integrator, Trajectory};
 use plotters::prelude::SeriesLabelPosition;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -16,8 +19,22 @@ use std::path::{Path, PathBuf};
 /// The paper's experiment definitions (section 3), shared with `verify`'s
 /// checks along them.
 pub use verify::paper::{
-    CLOSED_LOOP_DURATION, LEFT_SHARE, OPEN_LOOP_DURATION, SETPOINT, TRAPEZOID,
+    trapezoid_knots, CLOSED_LOOP_DURATION, LEFT_SHARE, OPEN_LOOP_DURATION, SETPOINT, TRAPEZOID,
 };
+
+/// A run of the paper's robot over `duration` at the experiments' sample
+/// interval, at rest at the origin, friction on, open loop with no force.
+fn run(duration: f64, integrator: Integrator) -> Run {
+    Run {
+        duration,
+        dt: SAMPLE_INTERVAL,
+        integrator,
+        input: Input::Forces(Vec::new()),
+        initial: Named::new(),
+        friction: true,
+        steer: Vec::new(),
+    }
+}
 
 /// The forces on wheel `right` over time (paper Fig. 8, 10): traction,
 /// friction and the net force, as `dir/name`.
@@ -163,26 +180,20 @@ fn deviation_csv(rows: &[(f64, [f64; 2])]) -> String {
 
 pub fn open_loop(runtime: &Runtime, dir: &Path, integrator: Integrator) -> Result<Report, String> {
     let right = wheel_index(runtime, "right")?;
-    let left = wheel_index(runtime, "left")?;
-    let mut knots = vec![Vec::new(); runtime.wheels().len()];
-    knots[right] = TRAPEZOID.to_vec();
-    knots[left] = TRAPEZOID
-        .iter()
-        .map(|&(t, f)| (t, LEFT_SHARE * f))
-        .collect();
-    let with = Scenario {
-        drive: Drive::OpenLoop(knots.clone()),
-        friction: runtime.friction.clone(),
-        initial: InitialState::default(),
-        angles: Default::default(),
+    let with = Run {
+        input: Input::Forces(vec![
+            ("right".to_string(), TRAPEZOID.to_vec()),
+            ("left".to_string(), trapezoid_knots(LEFT_SHARE)),
+        ]),
+        friction: true,
+        ..run(OPEN_LOOP_DURATION, integrator)
     };
-    let without = Scenario {
-        friction: None,
+    let without = Run {
+        friction: false,
         ..with.clone()
     };
-    let config = config(OPEN_LOOP_DURATION, integrator);
-    let friction = run_one(runtime, &with, &config)?;
-    let free = run_one(runtime, &without, &config)?;
+    let friction = run_one(runtime, &with)?;
+    let free = run_one(runtime, &without)?;
     let mut files = Vec::new();
     save_csv(
         runtime,
@@ -292,31 +303,19 @@ pub fn closed_loop(
     integrator: Integrator,
 ) -> Result<Report, String> {
     let right = wheel_index(runtime, "right")?;
-    let controller = runtime
-        .controller
-        .clone()
-        .ok_or("error: the paper's model has no `controller` block")?;
-    let closed = |friction| Scenario {
-        drive: Drive::ClosedLoop {
-            setpoint: SETPOINT.to_vec(),
-            controller: controller.clone(),
-        },
+    let setpoint: Named = runtime.eta().iter().cloned().zip(SETPOINT).collect();
+    let closed = |friction| Run {
+        input: Input::Setpoint(setpoint.clone()),
         friction,
-        initial: InitialState::default(),
-        angles: Default::default(),
+        ..run(CLOSED_LOOP_DURATION, integrator)
     };
-    let kinematic = Scenario {
-        drive: Drive::Kinematic {
-            setpoint: SETPOINT.to_vec(),
-        },
-        friction: None,
-        initial: InitialState::default(),
-        angles: Default::default(),
+    let kinematic = Run {
+        input: Input::Kinematic(setpoint.clone()),
+        ..run(CLOSED_LOOP_DURATION, integrator)
     };
-    let config = config(CLOSED_LOOP_DURATION, integrator);
-    let ideal = run_one(runtime, &kinematic, &config)?;
-    let free = run_one(runtime, &closed(None), &config)?;
-    let friction = run_one(runtime, &closed(runtime.friction.clone()), &config)?;
+    let ideal = run_one(runtime, &kinematic)?;
+    let free = run_one(runtime, &closed(false))?;
+    let friction = run_one(runtime, &closed(true))?;
     let mut files = Vec::new();
     save_csv(
         runtime,

@@ -458,8 +458,10 @@ impl Default for Limits {
             iterations: 5,
             nodes: 10_000,
             // Only a safety net: the round and node bounds bind first, so the
-            // result never depends on how busy the machine is.
-            time: Duration::from_secs(2),
+            // result never depends on how busy the machine is. At 2 s it bound
+            // in debug builds on a two-core machine under a load of five
+            // compilers, and the Jacobians of the checked-in files changed.
+            time: Duration::from_secs(60),
         }
     }
 }
