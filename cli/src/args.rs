@@ -66,6 +66,8 @@ pub enum Command {
         #[arg(long, value_enum, default_value = "dopri", hide_possible_values = true)]
         integrator: IntegratorName,
     },
+    /// Fit friction, body and controller values to measured runs, with their uncertainty.
+    Identify(IdentifyArgs),
     /// Check derived models against the hand-written references; non-zero exit on any failure.
     Verify {
         /// Model files (default: every `models/*.chassis`).
@@ -163,6 +165,42 @@ impl Format {
             Format::Parquet => "parquet",
         }
     }
+}
+
+/// The options of `chassis identify`.
+#[derive(Clone, Debug, clap::Args)]
+pub struct IdentifyArgs {
+    /// The model file (`*.chassis`).
+    pub file: PathBuf,
+    /// The measured runs: CSV or Parquet files with `t` and `chassis simulate`'s columns
+    /// (`F_<wheel>` or `setpoint_<name>` inputs, `beta_<wheel>` steering, outputs).
+    #[arg(long, value_name = "FILE,...", value_delimiter = ',', required = true)]
+    pub data: Vec<PathBuf>,
+    /// The values to fit (`--at`'s names, or `initial.<name>`), each with optional bounds
+    /// and start: `friction.mu_k=0..1@0.03`.
+    #[arg(
+        long,
+        value_name = "NAME[=LO..HI][@GUESS],...",
+        allow_hyphen_values = true,
+        required = true
+    )]
+    pub fit: Vec<String>,
+    /// The outputs to match (default: those present among `v`, `omega`, `v_<wheel>`, `x`,
+    /// `y`, `phi`).
+    #[arg(long, value_name = "COL,...", value_delimiter = ',')]
+    pub outputs: Vec<String>,
+    /// Each output's measurement standard deviation (default: estimated from its data).
+    #[arg(long, value_name = "COL=SIGMA,...")]
+    pub weights: Vec<String>,
+    /// The fit's RK4 step in seconds.
+    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
+    pub step: f64,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write a plot per data file and the fitted model file into this directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 /// The options of `chassis dataset`.

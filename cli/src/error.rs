@@ -64,3 +64,19 @@ pub fn message(e: &Error) -> String {
         }
     }
 }
+
+/// An error of `chassis identify` in the command line's words: a value at
+/// fault names `--fit`, `--weights` or `--outputs`.
+pub fn identify_message(e: &chassis_identify::Error) -> String {
+    use chassis_identify::Error as E;
+    match e {
+        E::Runtime(e) => message(e),
+        E::UnknownName { name, .. }
+        | E::FittedTwice { name }
+        | E::Bounds { name, .. }
+        | E::GuessOutside { name, .. } => format!("error: `--fit {name}`: {e}"),
+        E::Weight { column, .. } => format!("error: `--weights {column}=..`: {e}"),
+        E::MissingOutput { column, .. } => format!("error: `--outputs {column}`: {e}"),
+        _ => format!("error: {e}"),
+    }
+}

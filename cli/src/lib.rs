@@ -4,7 +4,7 @@
 //! Each command is one module that imports shared helpers and never another
 //! command (ripgrep's shape): [`args`] holds only the clap types, the
 //! commands are `derive`, `simulate`, `dataset`, `codegen`, `paper`,
-//! `experiment` and `verify`; what they share is the runtime's errors in the
+//! `experiment`, `identify` and `verify`; what they share is the runtime's errors in the
 //! command line's words (`error`), `--at` and number parsing (`at`), model
 //! files (`load`), the output (`output`: CSV, tables, plots, check tables)
 //! and the experiments (`experiments`).
@@ -25,6 +25,7 @@ mod derive;
 mod error;
 mod experiment;
 mod experiments;
+mod identify;
 mod jacobians;
 mod load;
 mod output;
@@ -37,7 +38,8 @@ use std::io::Write;
 
 /// Runs a parsed command line, writing its report to `out`. An `Err` is the
 /// message for stderr; nothing has been written to `out` then, except by
-/// `verify`, which prints its table before reporting failed checks.
+/// `verify` and `identify`, which print their reports before reporting
+/// failed checks or a fit that did not converge.
 pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
     let report = match cli.command {
         Command::Derive {
@@ -60,6 +62,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
             out,
             integrator,
         } => experiment::run(name, out.as_deref(), integrator)?,
+        Command::Identify(args) => return identify::run(&args, out),
         Command::Verify { files, json } => return verify::run(&files, json, out),
     };
     out.write_all(report.as_bytes())
