@@ -71,10 +71,20 @@ pub fn identify_message(e: &chassis_identify::Error) -> String {
     use chassis_identify::Error as E;
     match e {
         E::Runtime(e) => message(e),
-        E::UnknownName { name, .. }
-        | E::FittedTwice { name }
-        | E::Bounds { name, .. }
-        | E::GuessOutside { name, .. } => format!("error: `--fit {name}`: {e}"),
+        E::UnknownName { name, .. } | E::FittedTwice { name } => {
+            format!("error: `--fit {name}`: {e}")
+        }
+        E::Bounds { name, lower, upper } => format!(
+            "error: `--fit {name}={lower}..{upper}`: the lower bound is above the upper bound"
+        ),
+        E::GuessOutside {
+            name,
+            guess,
+            lower,
+            upper,
+        } => format!(
+            "error: `--fit {name}={lower}..{upper}@{guess}`: the start is outside the bounds"
+        ),
         E::Weight { column, .. } => format!("error: `--weights {column}=..`: {e}"),
         E::MissingOutput { column, .. } => format!("error: `--outputs {column}`: {e}"),
         _ => format!("error: {e}"),

@@ -323,3 +323,137 @@ fn plot(
     }
     Ok(svg)
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::args::Cli;
+    use clap::Parser;
+    use std::collections::BTreeMap;
+    use std::path::PathBuf;
+
+    const MODEL: &str = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../models/paper_diff_drive.chassis"
+    );
+
+    fn chassis(args: &[&str]) -> Result<String, String> {
+        let cli = Cli::try_parse_from(std::iter::once("chassis").chain(args.iter().copied()))
+            .map_err(|e| e.to_string())?;
+        let mut out = Vec::new();
+        crate::run(cli, &mut out)?;
+        Ok(String::from_utf8(out).unwrap())
+    }
+
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("chassis-identify-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir.join(name)
+    }
+
+    /// A Parquet file from `chassis simulate` (every column of the run)
+    /// gives back the value that made it, as one JSON object, and `--out`
+    /// writes a plot and a model file that runs at the estimate.
+    #[test]
+    fn parquet_data_gives_the_json_report_and_the_fitted_model() {
+        let data = scratch("push.parquet");
+        let data = data.to_str().unwrap();
+        chassis(&[
+            "simulate",
+            MODEL,
+            "--duration",
+            "1",
+            "--dt",
+            "0.02",
+            "--rtol",
+            "1e-10",
+            "--force",
+            "right=0:0,0.5:0.4",
+            "--force",
+            "left=0:0,0.5:0.4",
+            "--at",
+            "friction.mu_k=0.04",
+            "--out",
+            data,
+        ])
+        .unwrap();
+        let out = scratch("out");
+        let report = chassis(&[
+            "identify",
+            MODEL,
+            "--data",
+            data,
+            "--fit",
+            "friction.mu_k=0..0.05@0.03",
+            "--outputs",
+            "v_right",
+            "--weights",
+            "v_right=1e-3",
+            "--step",
+            "0.002",
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .unwrap();
+        let json: serde_json::Value = serde_json::from_str(&report).unwrap();
+        let estimate = &json["estimates"]["friction.mu_k"];
+        let mu_k = estimate["value"].as_f64().unwrap();
+        assert!((mu_k - 0.04).abs() < 1e-5, "{report}");
+        assert_eq!(estimate["bounds"], serde_json::json!([0.0, 0.05]));
+        assert!(estimate["std_error"].as_f64().unwrap() > 0.0);
+        assert_eq!(json["converged"], serde_json::json!(true));
+        let model = chassis_runtime::load(&out.join("paper_diff_drive.fitted.chassis")).unwrap();
+        let runtime = chassis_runtime::prepare(&model, "fitted", &BTreeMap::new()).unwrap();
+        assert_eq!(runtime.values["friction.mu_k"], mu_k);
+        let svg = std::fs::read_to_string(out.join("push.svg")).unwrap();
+        assert!(svg.contains("v_right fitted"));
+    }
+
+    /// Each bad value names its flag; bad data name the file, row and
+    /// column.
+    #[test]
+    fn bad_input_names_the_flag_or_the_row() {
+        let data = scratch("good.csv");
+        std::fs::write(
+            &data,
+            "t,F_right,F_left,v_right\n0,0,0,0\n0.1,0.3,0.3,0.01\n",
+        )
+        .unwrap();
+        let data = data.to_str().unwrap();
+        let identify = |fit: &str, extra: &[&str]| {
+            let mut args = vec!["identify", MODEL, "--data", data, "--fit", fit];
+            args.extend(extra);
+            chassis(&args).unwrap_err()
+        };
+        let e = identify("friction.mu_x", &[]);
+        assert!(e.starts_with("error: `--fit friction.mu_x`: `friction.mu_x` is not a value of the model; it has `r`, `b`"), "{e}");
+        let e = identify("friction.mu_k=0.1..0", &[]);
+        assert_eq!(
+            e,
+            "error: `--fit friction.mu_k=0.1..0`: the lower bound is above the upper bound"
+        );
+        let e = identify("friction.mu_k=0..1@2", &[]);
+        assert_eq!(
+            e,
+            "error: `--fit friction.mu_k=0..1@2`: the start is outside the bounds"
+        );
+        let e = identify("friction.mu_k=0.1", &[]);
+        assert_eq!(
+            e,
+            "error: `--fit friction.mu_k=0.1`: expected bounds `LO..HI`, not `0.1`"
+        );
+        let e = identify("friction.mu_k", &["--weights", "omega=0.1"]);
+        assert!(
+            e.starts_with("error: `--weights omega=..`: `omega` is not an output"),
+            "{e}"
+        );
+        let nan = scratch("nan.csv");
+        std::fs::write(&nan, "t,F_right,v_right\n0,0,0\n0.1,0.3,nan\n").unwrap();
+        let nan = nan.to_str().unwrap();
+        let e = chassis(&["identify", MODEL, "--data", nan, "--fit", "friction.mu_k"]).unwrap_err();
+        assert_eq!(
+            e,
+            format!("error: `{nan}` row 2, column `v_right`: NaN is not a finite number")
+        );
+    }
+}

@@ -552,8 +552,8 @@ fn schedule(data: &Data, times: &[f64]) -> Vec<(f64, Named)> {
 }
 
 /// The initial state the first sample gives: the pose coordinates present,
-/// the velocities in the first complete form (mobility velocities, the
-/// forward speed, rim speeds), and the steering and castor angles.
+/// the velocities in the first form the data give (mobility velocities,
+/// the forward speed, rim speeds), and the steering and castor angles.
 fn initial_of(data: &Data, nominal: &Runtime) -> Named {
     let first = |name: &str| data.column(name).map(|c| c[0]);
     let mut initial = Named::new();
@@ -570,10 +570,8 @@ fn initial_of(data: &Data, nominal: &Runtime) -> Named {
         false => Vec::new(),
     };
     let forms = [nominal.eta().to_vec(), speed, rim_names(nominal)];
-    if let Some(form) = forms
-        .iter()
-        .find(|f| !f.is_empty() && f.iter().all(|n| first(n).is_some()))
-    {
+    // The runtime takes one form; names of it that the data lack are 0.
+    if let Some(form) = forms.iter().find(|f| f.iter().any(|n| first(n).is_some())) {
         take(form, &mut initial);
     }
     take(&nominal.dynamics.angles, &mut initial);

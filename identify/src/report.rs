@@ -33,6 +33,13 @@ pub enum Warning {
     /// A combination of values the data leave undetermined (the scaled
     /// information's eigenvalue `ratio` of its largest).
     Singular { names: Vec<String>, ratio: f64 },
+    /// A value whose standard error exceeds its estimate: the data hardly
+    /// depend on it (a parameter alone cannot be correlated with another).
+    Undetermined {
+        name: String,
+        estimate: f64,
+        std_error: f64,
+    },
     /// An estimate on its bound: its standard error assumes the bound is
     /// not active.
     AtBound { name: String, bound: f64 },
@@ -60,6 +67,14 @@ impl fmt::Display for Warning {
                     chassis_runtime::quoted(names)
                 ),
             },
+            Warning::Undetermined {
+                name,
+                estimate,
+                std_error,
+            } => write!(
+                f,
+                "`{name}` is not identifiable from these data: its standard error {std_error:.3e} exceeds its estimate {estimate:.3e}"
+            ),
             Warning::AtBound { name, bound } => write!(
                 f,
                 "`{name}` ended on its bound {bound}; its standard error assumes the bound is not active"
@@ -179,6 +194,13 @@ pub fn uncertainty(
         }
     }
     for k in 0..p {
+        if let Some(se) = std_errors[k].filter(|se| *se > x[k].abs()) {
+            warnings.push(Warning::Undetermined {
+                name: names[k].clone(),
+                estimate: x[k],
+                std_error: se,
+            });
+        }
         for bound in [bounds.0[k], bounds.1[k]] {
             if x[k] == bound {
                 warnings.push(Warning::AtBound {
@@ -210,7 +232,7 @@ mod tests {
         let names = ["a".to_string(), "b".to_string()];
         let open = [f64::INFINITY; 2];
         let low = [f64::NEG_INFINITY; 2];
-        let u = uncertainty(&names, &[0.0, 0.0], (&low, &open), &r, &columns);
+        let u = uncertainty(&names, &[1.0, 2.0], (&low, &open), &r, &columns);
         let s2 = r.iter().map(|e| e * e).sum::<f64>() / 8.0;
         // (X^T X) = [[10, 45], [45, 285]], its inverse [[285, -45], [-45, 10]] / 825.
         let se_a = (s2 * 285.0 / 825.0).sqrt();
