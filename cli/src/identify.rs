@@ -241,7 +241,7 @@ fn outputs(
             .path
             .file_stem()
             .map_or("data".into(), |s| s.to_string_lossy().into_owned());
-        let svg = plot(&stem, data.time(), &measured, &sim.outputs)?;
+        let svg = plot(&stem, data.time(), measured, &sim.outputs)?;
         files.push((dir.join(format!("{stem}.svg")), svg.into_bytes()));
     }
     let values: BTreeMap<String, f64> = fit

@@ -83,6 +83,12 @@ pub struct Solution {
     pub stop: Stop,
 }
 
+/// The residual at a point; `None` where the model does not run.
+pub type Residual<'a> = &'a dyn Fn(&[f64]) -> Option<Vec<f64>>;
+
+/// The Jacobian's columns at a point whose residual is given.
+pub type Jacobian<'a> = &'a dyn Fn(&[f64], &[f64]) -> Vec<Vec<f64>>;
+
 /// Minimises `|r(x)|^2 / 2` within `[lower, upper]` from `x` (inside the
 /// bounds), `r(x0)` being `r0`. `residual` is `None` where the model does
 /// not run; `jacobian(x, r)` gives `J`'s columns at `x`.
@@ -90,8 +96,8 @@ pub fn minimise(
     mut x: Vec<f64>,
     r0: Vec<f64>,
     (lower, upper): (&[f64], &[f64]),
-    residual: &dyn Fn(&[f64]) -> Option<Vec<f64>>,
-    jacobian: &dyn Fn(&[f64], &[f64]) -> Vec<Vec<f64>>,
+    residual: Residual,
+    jacobian: Jacobian,
     settings: &Settings,
 ) -> Solution {
     let p = x.len();

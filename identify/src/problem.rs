@@ -663,7 +663,7 @@ fn sigmas(
         }
     }
     for (column, &sigma) in weights {
-        if !names.contains(column) || !(sigma.is_finite() && sigma > 0.0) {
+        if !(names.contains(column) && sigma.is_finite() && sigma > 0.0) {
             return Err(Error::Weight {
                 column: column.clone(),
                 sigma,
