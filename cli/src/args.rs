@@ -17,7 +17,8 @@ pub enum Command {
     Derive {
         /// The model file (`*.chassis`).
         file: PathBuf,
-        /// Values for parameters, pose and steering angles: `NAME=VALUE,...`.
+        /// Values for parameters, pose and steering angles (`beta_<wheel>`, or
+        /// `delta_<wheel>` from straight ahead; an unnamed `beta` is 0): `NAME=VALUE,...`.
         #[arg(long, value_name = "NAME=VALUE,...")]
         at: Vec<String>,
         /// Print one JSON object instead of the human-readable report.
@@ -105,8 +106,9 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "[T:]NAME=VALUE,...", allow_hyphen_values = true)]
     pub setpoint: Vec<String>,
     /// Initial state: `x, y, phi`, the mobility velocities (`v, omega`) or rim speeds
-    /// `v_<wheel>`, the steered and castor wheels' angles `beta_<wheel>`; a robot with one
-    /// mobility velocity (a car) also takes its forward speed `v`.
+    /// `v_<wheel>`, the steered and castor wheels' angles `beta_<wheel>` or a steered wheel's
+    /// `delta_<wheel>` from straight ahead (its default 0); a robot with one mobility velocity
+    /// (a car) also takes its forward speed `v`.
     #[arg(long, value_name = "NAME=VALUE,...", allow_hyphen_values = true)]
     pub initial: Vec<String>,
     /// A steered robot: an independent steered wheel's angle in rad through `T:ANGLE`
@@ -117,6 +119,14 @@ pub struct SimulateArgs {
         allow_hyphen_values = true
     )]
     pub steer: Vec<String>,
+    /// `--steer` from straight ahead: an independent steered wheel's `delta` in rad
+    /// (positive to the left, 0 straight ahead) through `T:ANGLE` knots; repeat per wheel.
+    #[arg(
+        long,
+        value_name = "WHEEL=T:ANGLE,T:ANGLE,...",
+        allow_hyphen_values = true
+    )]
+    pub delta: Vec<String>,
     /// Drop the model's friction block.
     #[arg(long)]
     pub no_friction: bool,

@@ -1,5 +1,7 @@
 //! `--at NAME=VALUE,...`: the point at which derived matrices are evaluated.
 
+use crate::error::message;
+use chassis_runtime::{names, Field};
 use model_dsl::{Expr, Model};
 use std::collections::BTreeMap;
 
@@ -54,8 +56,34 @@ pub fn parse_number(text: &str) -> Result<f64, String> {
     }
 }
 
+/// `overrides` with each steered wheel's `delta_<wheel>` replaced by its
+/// `beta_<wheel>` ([`names::betas_of_deltas`]), each wheel straight ahead
+/// at the parameters `overrides` gives.
+pub fn betas_of_deltas(
+    model: &Model,
+    overrides: &BTreeMap<String, f64>,
+) -> Result<BTreeMap<String, f64>, String> {
+    let params = model
+        .values(overrides)
+        .map_err(|e| format!("error: cannot evaluate the parameters: {e}"))?;
+    let mut ahead = Vec::new();
+    for w in &model.wheels {
+        if let Some(straight) = w.straight_ahead() {
+            let value = straight.eval_map(&params).map_err(|e| {
+                format!(
+                    "error: cannot evaluate wheel `{}`'s angle straight ahead: {e}",
+                    w.name
+                )
+            })?;
+            ahead.push((w.name.clone(), value));
+        }
+    }
+    names::betas_of_deltas(overrides, &ahead, Field::Values, &model.name).map_err(|e| message(&e))
+}
+
 /// Every value a derived matrix needs: the parameters (with overrides), the
-/// pose and the steering angles (0 unless overridden). Unknown names are
+/// pose and the steering angles `beta_<wheel>` (0 unless overridden: `derive
+/// --at` reads an unnamed angle as Campion's `beta = 0`, not straight ahead). Unknown names are
 /// errors; `also_known` are names the caller takes itself (the inputs of
 /// `--jacobians`), listed in that error.
 pub fn evaluation_point(
@@ -76,6 +104,13 @@ pub fn evaluation_point(
         )
         .collect();
     known.extend(states.iter().cloned());
+    known.extend(
+        model
+            .wheels
+            .iter()
+            .filter(|w| w.straight_ahead().is_some())
+            .map(|w| w.delta_state()),
+    );
     known.extend(also_known.iter().cloned());
     for name in overrides.keys() {
         if !known.contains(name) {

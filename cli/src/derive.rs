@@ -58,7 +58,7 @@ pub fn report(
     extras: Extras,
 ) -> Result<String, String> {
     let model = model_dsl::parse_str(src).map_err(|e| e.render(origin))?;
-    let mut overrides = at::parse_assignments(at_args, "--at")?;
+    let mut overrides = at::betas_of_deltas(&model, &at::parse_assignments(at_args, "--at")?)?;
     let derivation =
         model_dsl::derive(&model).map_err(|e| model_dsl::Error::from(e).render(origin))?;
     let jacobians = extras

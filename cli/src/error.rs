@@ -14,6 +14,7 @@ fn flag(field: Field) -> &'static str {
         Field::Initial => "--initial",
         Field::Force => "--force",
         Field::Steer => "--steer",
+        Field::Delta => "--delta",
     }
 }
 
@@ -43,11 +44,28 @@ pub fn message(e: &Error) -> String {
         Error::Twice { field, wheel } => {
             format!("error: `{}` names wheel `{wheel}` twice", flag(*field))
         }
-        Error::NotSteered { wheel, .. } | Error::Coordinated { wheel, .. } => {
-            format!("error: `--steer {wheel}=..`: {e}")
+        Error::NotSteered {
+            field: field @ (Field::Initial | Field::Values),
+            wheel,
+            ..
+        } => format!("error: `{} delta_{wheel}=..`: {e}", flag(*field)),
+        Error::NotSteered { field, wheel, .. } | Error::Coordinated { field, wheel, .. } => {
+            format!("error: `{} {wheel}=..`: {e}", flag(*field))
         }
-        Error::Castor { wheel } => format!(
-            "error: `--steer {wheel}=..`: wheel `{wheel}` is a castor, whose angle follows the motion; only steered wheels take `--steer`"
+        Error::Castor { field, wheel } => format!(
+            "error: `{} {wheel}=..`: wheel `{wheel}` is a castor, whose angle follows the motion; only steered wheels take `{}`",
+            flag(*field),
+            flag(*field)
+        ),
+        Error::BothForms {
+            field: Field::Delta,
+            wheel,
+        } => format!(
+            "error: `--steer {wheel}=..` and `--delta {wheel}=..` both steer wheel `{wheel}`; give one of the two"
+        ),
+        Error::BothForms { field, wheel } => format!(
+            "error: `{} beta_{wheel}=..,delta_{wheel}=..`: {e}",
+            flag(*field)
         ),
         Error::NoController { robot } => format!(
             "error: `--setpoint` needs the model's internal loop, but `{robot}` has no `controller` block"

@@ -185,6 +185,7 @@ pub fn plan(args: &SimulateArgs) -> Result<Run, String> {
         initial: parse_assignments(&args.initial, "--initial")?,
         friction: !args.no_friction && !args.kinematic,
         steer: wheel_knots("steer", "ANGLE", &args.steer)?,
+        delta: wheel_knots("delta", "ANGLE", &args.delta)?,
     })
 }
 
@@ -217,7 +218,7 @@ fn setpoints(args: &[String]) -> Result<Option<Vec<(f64, Named)>>, String> {
     Ok(Some(knots))
 }
 
-/// `--force WHEEL=T:F,...` or `--steer WHEEL=T:ANGLE,...`: one list of knots
+/// `--force WHEEL=T:F,...`, `--steer` or `--delta WHEEL=T:ANGLE,...`: one list of knots
 /// per named wheel; `value` names the knot's second number in errors.
 fn wheel_knots(flag: &str, value: &str, args: &[String]) -> Result<Vec<(String, Knots)>, String> {
     let mut knots = Vec::with_capacity(args.len());

@@ -479,6 +479,199 @@ fn simulate_steers_the_car_and_writes_its_angles() {
     );
 }
 
+/// The car's CSV after `chassis simulate models/car.chassis ARGS`, from a
+/// scratch directory of its own.
+fn car_run(name: &str, args: &[&str]) -> (Vec<String>, Vec<Vec<f64>>) {
+    let dir = scratch(name);
+    let out = dir.join("car.csv");
+    let mut all = vec![
+        "simulate",
+        "models/car.chassis",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    all.extend(args);
+    let o = chassis(&all);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = csv(&out);
+    std::fs::remove_dir_all(dir).unwrap();
+    table
+}
+
+/// `--delta` is `--steer` from straight ahead (cli.md): the same turn given
+/// both ways is the same trajectory, and each steered wheel's `delta_`
+/// column, right after its `beta_`, is that angle less its straight-ahead
+/// `beta`, read where the run starts straight ahead.
+#[test]
+fn delta_steers_as_steer_does_from_straight_ahead() {
+    let timing = [
+        "--setpoint",
+        "v=0.5",
+        "--initial",
+        "v=0.5",
+        "--duration",
+        "2",
+        "--dt",
+        "0.01",
+    ];
+    let mut by_delta = timing.to_vec();
+    by_delta.extend(["--delta", "front_right=0:0,0.5:0,1.5:0.3"]);
+    let (header, delta_rows) = car_run("delta", &by_delta);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    for wheel in ["front_right", "front_left"] {
+        assert_eq!(
+            col(&format!("delta_{wheel}")),
+            col(&format!("beta_{wheel}")) + 1
+        );
+    }
+    let straight = delta_rows[0][col("beta_front_right")];
+    let turned = straight + 0.3;
+    let knots = format!("front_right=0:{straight},0.5:{straight},1.5:{turned}");
+    let mut by_steer = timing.to_vec();
+    by_steer.extend(["--steer", &knots]);
+    let (steer_header, steer_rows) = car_run("steer-as-delta", &by_steer);
+    assert_eq!(steer_header, header);
+    assert_eq!(steer_rows.len(), delta_rows.len());
+    for (a, b) in delta_rows.iter().zip(&steer_rows) {
+        for (name, (x, y)) in header.iter().zip(a.iter().zip(b)) {
+            assert!((x - y).abs() <= 1e-12, "{name} at t = {}: {x} vs {y}", a[0]);
+        }
+    }
+    let (first, last) = (&delta_rows[0], delta_rows.last().unwrap());
+    let left_straight = first[col("beta_front_left")];
+    assert_eq!(first[col("delta_front_right")], 0.0);
+    assert!(first[col("delta_front_left")].abs() < 1e-12);
+    assert!((last[col("delta_front_right")] - 0.3).abs() < 1e-12);
+    assert!(
+        (last[col("delta_front_left")] - (last[col("beta_front_left")] - left_straight)).abs()
+            < 1e-12
+    );
+    // Turned left the inner (left) wheel turns further than the outer one.
+    assert!(last[col("delta_front_left")] > 0.3 && last[col("omega")] > 0.0);
+}
+
+/// A steered wheel not given an angle starts straight ahead, so the car
+/// told only its speed drives straight: no sideways motion, no yaw.
+#[test]
+fn a_car_given_only_its_speed_drives_straight() {
+    let (header, rows) = car_run("only-speed", &["--setpoint", "v=1"]);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    for r in &rows {
+        assert!(
+            r[col("y")].abs() < 1e-12 && r[col("phi")].abs() < 1e-12,
+            "{r:?}"
+        );
+        assert!(r[col("delta_front_right")].abs() < 1e-12);
+        assert!(r[col("delta_front_left")].abs() < 1e-12);
+    }
+    let end = rows.last().unwrap();
+    assert!(end[col("x")] > 3.0, "x = {}", end[col("x")]);
+    assert!((end[col("v")] - 1.0).abs() < 1e-3, "v = {}", end[col("v")]);
+}
+
+/// `delta_` names only a steered wheel, once, in one of its two forms;
+/// each mistake names the flag and the wheel, exits non-zero, and writes
+/// nothing.
+#[test]
+fn delta_of_a_wheel_that_is_not_steered_is_an_error() {
+    let dir = scratch("delta-errors");
+    let out = dir.join("never.csv");
+    let o = out.to_str().unwrap();
+    let cases: Vec<(&str, Vec<&str>, &str)> = vec![
+        (
+            "models/car.chassis",
+            vec!["--delta", "rear_left=0:0.1"],
+            "error: `--delta rear_left=..`: `rear_left` is not a steered wheel of `Car`; its independent steered wheels: `front_right`",
+        ),
+        (
+            "models/car.chassis",
+            vec!["--setpoint", "v=0.5", "--initial", "delta_rear_left=0.1"],
+            "error: `--initial delta_rear_left=..`: `rear_left` is not a steered wheel of `Car`; its steered wheels: `front_right`, `front_left`",
+        ),
+        (
+            "models/paper_diff_drive_castor.chassis",
+            vec!["--initial", "delta_rear=0.1"],
+            "error: `--initial delta_rear=..`: `rear` is not a steered wheel of `DiffDriveWithCastor`; its steered wheels: none",
+        ),
+        (
+            "models/car.chassis",
+            vec!["--delta", "front_left=0:0.1"],
+            "error: `--delta front_left=..`: wheel `front_left` is coordinated",
+        ),
+        (
+            "models/car.chassis",
+            vec!["--steer", "front_right=0:2", "--delta", "front_right=0:0.1"],
+            "error: `--steer front_right=..` and `--delta front_right=..` both steer wheel `front_right`",
+        ),
+        (
+            "models/car.chassis",
+            vec!["--delta", "front_right=0:0", "--delta", "front_right=0:0.1"],
+            "error: `--delta` names wheel `front_right` twice",
+        ),
+        (
+            "models/car.chassis",
+            vec!["--initial", "beta_front_right=2,delta_front_right=0"],
+            "error: `--initial beta_front_right=..,delta_front_right=..`: wheel `front_right`'s steering is given both",
+        ),
+    ];
+    for (model, extra, expected) in cases {
+        let mut args = vec!["simulate", model, "--out", o];
+        args.extend(extra);
+        assert_error(&chassis(&args), expected);
+        assert!(!out.exists(), "nothing half-written");
+    }
+    assert_error(
+        &chassis(&["derive", "models/car.chassis", "--at", "delta_rear_left=0.1"]),
+        "error: `--at delta_rear_left=..`: `rear_left` is not a steered wheel of `Car`; its steered wheels: `front_right`, `front_left`",
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// `derive --at delta_<wheel>=D` is `--at beta_<wheel>=S+D`, `S` the
+/// wheel's straight-ahead `pi/2 - alpha`; an unnamed angle stays `beta = 0`.
+#[test]
+fn derive_takes_steering_from_straight_ahead() {
+    let at = |point: &str| {
+        json(&chassis(&[
+            "derive",
+            "models/car.chassis",
+            "--json",
+            "--at",
+            point,
+        ]))
+    };
+    let by_delta = at("delta_front_right=0.2,delta_front_left=0");
+    let point = &by_delta["at"];
+    let (right, left) = (
+        point["beta_front_right"].as_f64().unwrap(),
+        point["beta_front_left"].as_f64().unwrap(),
+    );
+    let by_beta = at(&format!("beta_front_right={right},beta_front_left={left}"));
+    for matrix in ["kinematic_model", "constraint_matrix"] {
+        assert_eq!(by_delta[matrix]["symbolic"], by_beta[matrix]["symbolic"]);
+        let numbers = |v: &serde_json::Value| -> Vec<f64> {
+            let rows = v[matrix]["numeric"].as_array().unwrap();
+            rows.iter()
+                .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()))
+                .collect()
+        };
+        // JSON numbers read back to within an ulp here.
+        for (a, b) in numbers(&by_delta).iter().zip(numbers(&by_beta)) {
+            assert!((a - b).abs() < 1e-12, "{matrix}: {a} vs {b}");
+        }
+    }
+    // Straight ahead the two front wheels are parallel: their betas differ
+    // by their alphas' difference, and the right one is 0.2 rad past it.
+    let ahead = at("delta_front_right=0,delta_front_left=0");
+    let (s_right, s_left) = (
+        ahead["at"]["beta_front_right"].as_f64().unwrap(),
+        ahead["at"]["beta_front_left"].as_f64().unwrap(),
+    );
+    assert!((right - s_right - 0.2).abs() < 1e-14 && left == s_left);
+    let unnamed = at("delta_front_left=0");
+    assert_eq!(unnamed["at"]["beta_front_right"], 0.0);
+}
+
 /// In closed loop the CSV ends with each wheel's command `u_<wheel>`: the
 /// force equals it while the wheel is linear, and is the limit (5 N for
 /// `omni3`) while the command is beyond it or, sliding, on it.
@@ -1128,8 +1321,7 @@ fn car_turn_writes_its_files_and_is_listed() {
     let svg = std::fs::read_to_string(dir.join("car_turn_path.svg")).unwrap();
     assert!(svg.contains("predicted circle"));
     // Each run is the `chassis simulate` command docs/experiments.md gives for it.
-    let (s, t) = ("2.0943951023931957", "2.3943951023931957");
-    let steer = format!("front_right=0:{s},2:{s},2.5:{t},5:{t},5.5:{s}");
+    let delta = "front_right=0:0,2:0,2.5:0.3,5:0.3,5.5:0";
     for (file, extra) in [
         ("car_turn_friction.csv", None),
         ("car_turn_no_friction.csv", Some("--no-friction")),
@@ -1142,8 +1334,8 @@ fn car_turn_writes_its_files_and_is_listed() {
             "v=0.5",
             "--rtol",
             "1e-10",
-            "--steer",
-            &steer,
+            "--delta",
+            delta,
             "--duration",
             "8",
             "--out",

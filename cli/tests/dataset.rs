@@ -204,7 +204,7 @@ fn list(batches: &[RecordBatch], name: &str, row: usize) -> Vec<f64> {
 /// and the row: the model, duration, sample interval and integrator of the
 /// spec; every `[params]` value as `--at`, every `[initial]` value as
 /// `--initial`, the input's knots as `--force` or `--setpoint T:..`, the
-/// steering's as `--steer`.
+/// steering's as `--steer` (`beta_` knots) or `--delta` (`delta_` knots).
 fn simulate_args(
     manifest: &serde_json::Value,
     rows: &[RecordBatch],
@@ -287,16 +287,24 @@ fn simulate_args(
         }
         _ => {}
     }
-    for name in columns.iter().filter(|c| c.starts_with("beta_")) {
-        let knots: Vec<String> = knot_t
-            .iter()
-            .zip(list(rows, name, row))
-            .map(|(t, beta)| format!("{t}:{beta}"))
-            .collect();
-        args.extend([
-            "--steer".into(),
-            format!("{}={}", &name["beta_".len()..], knots.join(",")),
-        ]);
+    let lists: Vec<&String> = columns
+        .iter()
+        .zip(manifest["columns"]["trajectories"].as_array().unwrap())
+        .filter(|(_, c)| c["type"] == "list<float64>")
+        .map(|(name, _)| name)
+        .collect();
+    for (flag, prefix) in [("--steer", "beta_"), ("--delta", "delta_")] {
+        for name in lists.iter().filter(|c| c.starts_with(prefix)) {
+            let knots: Vec<String> = knot_t
+                .iter()
+                .zip(list(rows, name, row))
+                .map(|(t, angle)| format!("{t}:{angle}"))
+                .collect();
+            args.extend([
+                flag.into(),
+                format!("{}={}", &name[prefix.len()..], knots.join(",")),
+            ]);
+        }
     }
     args
 }
@@ -464,7 +472,8 @@ setpoint = { v = [-0.3, 0.3], v_y = [-0.3, 0.3], omega = [-0.5, 0.5] }
 /// tricycle under its speed loop (its one mobility velocity `eta_1`), both
 /// steered through angles drawn at every knot around straight ahead
 /// (`beta_front_right = 2 pi/3` for the car, `beta_front = pi/2` for the
-/// tricycle).
+/// tricycle); then the same from straight ahead, `delta = { .. }`, and a
+/// tricycle started at a sampled `delta_front` that it keeps.
 #[test]
 fn steered_robots_follow_sampled_steering_as_chassis_simulate_does() {
     let dir = scratch("steer");
@@ -522,6 +531,39 @@ setpoint = { eta_1 = [-2.0, -1.0] }
 steer = { front = [1.2, 1.9] }
 "#,
         ),
+        (
+            "car",
+            r#"
+trajectories = 4
+seed = 13
+duration = 1.0
+dt = 0.02
+part_size = 4
+[initial]
+v = { uniform = [0.2, 0.4] }
+[input]
+kind = "setpoints"
+knot_interval = 0.5
+setpoint = { v = [0.2, 0.8] }
+delta = { front_right = [-0.3, 0.3] }
+"#,
+        ),
+        (
+            "tricycle",
+            r#"
+trajectories = 4
+seed = 5
+duration = 1.0
+dt = 0.02
+part_size = 4
+[initial]
+delta_front = { uniform = [-0.3, 0.3] }
+[input]
+kind = "setpoints"
+knot_interval = 0.5
+setpoint = { v = [0.2, 0.8] }
+"#,
+        ),
     ];
     for (i, (model, body)) in cases.into_iter().enumerate() {
         let spec = spec(&dir, &format!("{model}-{i}.toml"), model, body);
@@ -532,9 +574,12 @@ steer = { front = [1.2, 1.9] }
             .as_array()
             .unwrap()
             .iter()
-            .find(|c| c["name"].as_str().unwrap().starts_with("beta_"))
+            .find(|c| {
+                let name = c["name"].as_str().unwrap();
+                name.starts_with("beta_") || name.starts_with("delta_")
+            })
             .map(|c| c["unit"].as_str().unwrap().to_string());
-        assert_eq!(unit.as_deref(), Some("rad"), "the steering knots' column");
+        assert_eq!(unit.as_deref(), Some("rad"), "the steering column");
         if body.contains("setpoint = { v =") {
             // The car's forward speed, recorded under the spec's name (issue 30).
             let names: Vec<&str> = manifest["columns"]["trajectories"]
@@ -785,6 +830,29 @@ fn bad_specs_are_errors_at_their_line_and_column_and_write_nothing() {
         "coordinated.toml:7:11: error: `front_left` is not an independent steered wheel of this robot; expected one of `front_right`",
         &out,
     );
+    // Steering from straight ahead: only a steered wheel has a `delta_`, and
+    // a wheel is steered (or started) in one of the two forms.
+    let car_cases: [(&str, &str, &str); 3] = [
+        (
+            "delta-fixed",
+            "trajectories = 2\n[initial]\ndelta_rear_left = 0.1\n",
+            "delta-fixed.toml:4:1: error: `delta_rear_left` is not an initial value of this robot",
+        ),
+        (
+            "steer-and-delta",
+            "trajectories = 2\n[input]\nkind = \"forces\"\nknot_interval = 0.5\nrange = [0, 1]\nsteer = { front_right = [1.9, 2.2] }\ndelta = { front_right = [-0.1, 0.1] }\n",
+            "steer-and-delta.toml:8:11: error: `front_right` is steered both in `steer` and in `delta`",
+        ),
+        (
+            "beta-and-delta",
+            "trajectories = 2\n[initial]\nbeta_front_right = 2.0\ndelta_front_right = 0.1\n",
+            "beta-and-delta.toml:5:1: error: `delta_front_right`: wheel `front_right`'s initial angle is given both as `beta_front_right` and from straight ahead",
+        ),
+    ];
+    for (name, body, expected) in car_cases {
+        let spec = spec(&dir, &format!("{name}.toml"), "car", body);
+        assert_refused(&run(&spec, &out, &[]), expected, &out);
+    }
     let spec = spec(&dir, "good.toml", "paper_diff_drive", PAPER);
     assert_refused(
         &run(&spec, &out, &["--shard", "3/3"]),

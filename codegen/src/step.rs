@@ -304,18 +304,21 @@ pub fn generate(
             &dynamics.normal_loads,
             Shape::Vector(quote!([#f; NA])),
         )?;
+        let coefficients: Vec<Expr> = dynamics
+            .wheels
+            .iter()
+            .flat_map(|w| {
+                let own = fr.of(w);
+                [own.mu_k, own.mu_s, own.mu_v, own.c_s]
+            })
+            .collect();
         parts.function(
             "friction_coefficients",
-            " `[mu_k, mu_s, mu_v, c_s]` of eq. (25)-(28): kinetic and static \
-             coefficients, viscous N/(m/s), Stribeck decay 1/(m/s).",
+            " Each actuated wheel's `[mu_k, mu_s, mu_v, c_s]` of eq. (25)-(28): \
+             kinetic and static coefficients, viscous N/(m/s), Stribeck decay 1/(m/s).",
             &[],
-            &[
-                fr.mu_k.clone(),
-                fr.mu_s.clone(),
-                fr.mu_v.clone(),
-                fr.c_s.clone(),
-            ],
-            Shape::Vector(quote!([#f; 4])),
+            &coefficients,
+            Shape::Matrix(4, quote!([[#f; 4]; NA])),
         )?;
     }
     let mut notes = Vec::new();

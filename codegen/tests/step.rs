@@ -107,7 +107,9 @@ fn the_paper_robots_dynamics_are_eq_21_and_24() {
     );
     // eq. (25): F_N = m g on each wheel.
     assert!(function(&code, "normal_loads").contains("[t0, t0]"));
-    assert!(function(&code, "friction_coefficients").contains("[0.05, 0.05, 0.1, 20.0]"));
+    // One law per wheel, each with the block's coefficients.
+    assert!(function(&code, "friction_coefficients")
+        .contains("[[0.05, 0.05, 0.1, 20.0], [0.05, 0.05, 0.1, 20.0]]"));
     assert!(function(&code, "pi_gains").contains("[[10.0, 0.01], [50.0, 0.05]]"));
 }
 

@@ -86,7 +86,8 @@ impl Dataset {
     }
 
     /// The names of the input's knot-value columns: `F_<wheel>` for forces,
-    /// `setpoint_<name>` for setpoints; then `beta_<wheel>` per steered wheel.
+    /// `setpoint_<name>` for setpoints; then `beta_<wheel>` per wheel of
+    /// `steer`, `delta_<wheel>` per wheel of `delta`.
     pub fn knot_columns(&self) -> Vec<String> {
         let mut columns: Vec<String> = match &self.spec.input {
             None => return Vec::new(),
@@ -99,16 +100,22 @@ impl Dataset {
                 .collect(),
         };
         columns.extend(self.spec.steer.iter().map(|e| format!("beta_{}", e.name)));
+        columns.extend(self.spec.delta.iter().map(|e| names::delta_name(&e.name)));
         columns
     }
 
     /// The unit of a sampled value of the trajectories table, where the
     /// name tells it (a parameter's unit is the model's business).
     pub fn value_unit(&self, name: &str) -> Option<&'static str> {
-        let unit = match name {
+        // A wheel's own friction value has the unit of the block's.
+        let shared = match name.split('.').collect::<Vec<_>>()[..] {
+            ["friction", _wheel, key] => format!("friction.{key}"),
+            _ => name.to_string(),
+        };
+        let unit = match shared.as_str() {
             "x" | "y" => "m",
             "phi" => "rad",
-            _ if name.starts_with("beta_") => "rad",
+            _ if name.starts_with("beta_") || name.starts_with("delta_") => "rad",
             "v" | "v_y" => "m/s",
             "omega" => "rad/s",
             "body.mass" => "kg",
@@ -190,20 +197,53 @@ fn check_names(
         }
     }
     let steered = names::steered_wheels(nominal);
-    match spec.steer.first() {
-        Some(e) if steered.is_empty() => errors.push((
+    for (key, entries) in [("steer", &spec.steer), ("delta", &spec.delta)] {
+        match entries.first() {
+            Some(e) if steered.is_empty() => errors.push((
+                e.at,
+                format!(
+                    "`{}`: model `{}` has no independent steered wheel to steer; remove `{key}`",
+                    e.name, model.name
+                ),
+            )),
+            _ => unknown(
+                entries,
+                &steered,
+                "an independent steered wheel",
+                &mut errors,
+            ),
+        }
+    }
+    for e in spec
+        .delta
+        .iter()
+        .filter(|e| spec.steer.iter().any(|s| s.name == e.name))
+    {
+        errors.push((
             e.at,
             format!(
-                "`{}`: model `{}` has no independent steered wheel to steer; remove `steer`",
-                e.name, model.name
+                "`{}` is steered both in `steer` and in `delta`; give its angles in one of the two",
+                e.name
             ),
-        )),
-        _ => unknown(
-            &spec.steer,
-            &steered,
-            "an independent steered wheel",
-            &mut errors,
-        ),
+        ));
+    }
+    for e in &spec.initial {
+        let Some(wheel) = e.name.strip_prefix("delta_") else {
+            continue;
+        };
+        if spec
+            .initial
+            .iter()
+            .any(|b| b.name == format!("beta_{wheel}"))
+        {
+            errors.push((
+                e.at,
+                format!(
+                    "`{}`: wheel `{wheel}`'s initial angle is given both as `beta_{wheel}` and from straight ahead; give one of the two",
+                    e.name
+                ),
+            ));
+        }
     }
     if errors.is_empty() {
         return Ok(());

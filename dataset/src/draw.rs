@@ -8,12 +8,13 @@
 //! in spec order, then the input: for forces every actuated wheel's knots in
 //! time order, wheel after wheel; for setpoints every knot's components in
 //! spec order, knot after knot; then the steering angles, every knot's in
-//! `steer`'s order, knot after knot. A fixed number draws nothing.
+//! `steer`'s order, then `delta`'s, knot after knot. A fixed number draws
+//! nothing.
 
 use crate::dataset::Dataset;
 use crate::spec::{Entry, InputSpec, IntegratorSpec};
 use crate::Error;
-use chassis_runtime::{Input, Run};
+use chassis_runtime::{Input, Knots, Run};
 use model_dsl::runtime::{Prepared, Runtime};
 use model_dsl::sim::Integrator;
 use rand_chacha::ChaCha12Rng;
@@ -114,9 +115,10 @@ impl Dataset {
                 columns
             }
         };
-        let mut angles = vec![Vec::with_capacity(knot_t.len()); self.spec.steer.len()];
+        let steering: Vec<&Entry> = self.spec.steer.iter().chain(&self.spec.delta).collect();
+        let mut angles = vec![Vec::with_capacity(knot_t.len()); steering.len()];
         for _ in &knot_t {
-            for (column, e) in angles.iter_mut().zip(&self.spec.steer) {
+            for (column, e) in angles.iter_mut().zip(&steering) {
                 column.push(e.distribution.draw(rng));
             }
         }
@@ -184,6 +186,7 @@ impl Dataset {
                     .collect(),
             ),
         };
+        let steering = draw.knots.len() - spec.steer.len() - spec.delta.len();
         Run {
             duration: spec.duration,
             dt: spec.dt,
@@ -194,15 +197,25 @@ impl Dataset {
             input,
             initial: named(&spec.initial, &draw.initial),
             friction: true,
-            steer: spec
-                .steer
-                .iter()
-                .zip(&draw.knots[draw.knots.len() - spec.steer.len()..])
-                .map(|(e, angles)| {
-                    let knots = draw.knot_t.iter().copied().zip(angles.iter().copied());
-                    (e.name.clone(), knots.collect())
-                })
-                .collect(),
+            steer: steering_knots(&spec.steer, &draw.knots[steering..], &draw.knot_t),
+            delta: steering_knots(
+                &spec.delta,
+                &draw.knots[steering + spec.steer.len()..],
+                &draw.knot_t,
+            ),
         }
     }
+}
+
+/// Each of `entries`' wheels with its knots: its angles, the first of
+/// `angles`, at the times `knot_t`.
+fn steering_knots(entries: &[Entry], angles: &[Vec<f64>], knot_t: &[f64]) -> Vec<(String, Knots)> {
+    entries
+        .iter()
+        .zip(angles)
+        .map(|(e, angles)| {
+            let knots = knot_t.iter().copied().zip(angles.iter().copied());
+            (e.name.clone(), knots.collect())
+        })
+        .collect()
 }

@@ -34,6 +34,9 @@ pub struct Spec {
     /// `[input]`'s `steer`: per independent steered wheel (the entry's
     /// name), its angle in rad at every knot, linear between them.
     pub steer: Vec<Entry>,
+    /// `[input]`'s `delta`: [`Spec::steer`] from straight ahead, each
+    /// wheel's `delta_<wheel>` (conventions.md).
+    pub delta: Vec<Entry>,
 }
 
 /// The integrator and its settings; defaults as `chassis simulate`.
@@ -189,6 +192,9 @@ impl Spec {
             if !self.steer.is_empty() {
                 map["input"]["steer"] = entries(&self.steer);
             }
+            if !self.delta.is_empty() {
+                map["input"]["delta"] = entries(&self.delta);
+            }
         }
         spec
     }
@@ -284,13 +290,16 @@ impl<'a> Ctxt<'a> {
         let integrator = self.integrator(root, dt);
         let params = self.entries(root, "params", true);
         let initial = self.entries(root, "initial", false);
-        let mut steer = Some(Vec::new());
+        let (mut steer, mut delta) = (Some(Vec::new()), Some(Vec::new()));
         let input = match root.get("input") {
             None => None,
             Some(v) => match v.get_ref().as_table() {
                 Some(t) => {
                     if let Some(angles) = t.get("steer") {
                         steer = self.components(angles, "{ front = [lo, hi] }");
+                    }
+                    if let Some(angles) = t.get("delta") {
+                        delta = self.components(angles, "{ front = [lo, hi] }");
                     }
                     self.input(t, v.span(), duration)
                 }
@@ -326,6 +335,7 @@ impl<'a> Ctxt<'a> {
             initial,
             input,
             steer: steer?,
+            delta: delta?,
         })
     }
 
@@ -681,8 +691,8 @@ impl<'a> Ctxt<'a> {
         }
         let (kind, kind_span) = kind?;
         let allowed: &[&str] = match kind.as_str() {
-            "forces" => &["kind", "knot_interval", "range", "steer"],
-            "setpoints" => &["kind", "knot_interval", "setpoint", "steer"],
+            "forces" => &["kind", "knot_interval", "range", "steer", "delta"],
+            "setpoints" => &["kind", "knot_interval", "setpoint", "steer", "delta"],
             _ => {
                 let message = format!(
                     "unknown input kind `\"{kind}\"`; use `\"forces\"` (open loop) or `\"setpoints\"` (the model's controller)"

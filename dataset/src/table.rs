@@ -108,7 +108,7 @@ impl Dataset {
         if let Some(input) = &spec.input {
             columns.push(list("knot_t", "s"));
             let unit = |name: &str| match input {
-                _ if name.starts_with("beta_") => "rad",
+                _ if name.starts_with("beta_") || name.starts_with("delta_") => "rad",
                 crate::spec::InputSpec::Forces { .. } => "N",
                 crate::spec::InputSpec::Setpoints { .. } => {
                     self.setpoint_unit(name.trim_start_matches("setpoint_"))

@@ -2,7 +2,8 @@
 //! generated `step`, the hand-written reference
 //! (`verify::reference::paper_step`), and the evaluator (`model_dsl::sim`
 //! through its public API); one of the car's, in a turn, generated and
-//! evaluated; and the generated inverse kinematics of the mecanum robot.
+//! evaluated; the F1TENTH car's against the shipped car's, open loop; and
+//! the generated inverse kinematics of the mecanum robot.
 //! Run with `cargo bench -p generated --bench step`.
 //!
 //! Every step starts from the same state on the unit circle, 2 s into the
@@ -185,6 +186,65 @@ fn car_closed_loop(c: &mut Criterion) {
     group.finish();
 }
 
+/// `f1tenth::step` and `car::step` in one group: each car pushed open loop
+/// (0.5 N on each rear wheel), its front right wheel held 0.2 rad left of
+/// straight ahead, one step from its state 0.5 s after rest. The F1TENTH
+/// car is placed by `x, y` with a centre of mass; the shipped car by
+/// Campion's `(alpha, l)` (issue 24: positions must not cost speed).
+fn steered_open_loop(c: &mut Criterion) {
+    use generated::f1tenth;
+    const DELTA: f64 = 0.2;
+    let forces = [0.5; 2];
+    let mut group = c.benchmark_group("step/steered_open_loop");
+
+    let p = f1tenth::Params::default();
+    let straight = std::f64::consts::FRAC_PI_2 + p.w.atan2(p.L);
+    let input = f1tenth::Input::Forces {
+        start: forces,
+        end: forces,
+        steering: f1tenth::Steering {
+            start: [straight + DELTA],
+            end: [straight + DELTA],
+        },
+    };
+    let mut start = f1tenth::initial_state(&p, [0.0; 3], [0.0; f1tenth::K], &input);
+    for _ in 0..500 {
+        f1tenth::step(&p, &mut start, &input, DT).expect("the F1TENTH car's step succeeds");
+    }
+    group.bench_function("f1tenth", |b| {
+        b.iter(|| {
+            let mut s = black_box(start);
+            f1tenth::step(black_box(&p), &mut s, black_box(&input), black_box(DT))
+                .expect("the F1TENTH car's step succeeds");
+            s
+        })
+    });
+
+    let p = car::Params::default();
+    let straight = 2.0 * std::f64::consts::FRAC_PI_3;
+    let input = car::Input::Forces {
+        start: forces,
+        end: forces,
+        steering: car::Steering {
+            start: [straight + DELTA],
+            end: [straight + DELTA],
+        },
+    };
+    let mut start = car::initial_state(&p, [0.0; 3], [0.0; car::K], &input);
+    for _ in 0..500 {
+        car::step(&p, &mut start, &input, DT).expect("the car's step succeeds");
+    }
+    group.bench_function("car", |b| {
+        b.iter(|| {
+            let mut s = black_box(start);
+            car::step(black_box(&p), &mut s, black_box(&input), black_box(DT))
+                .expect("the car's step succeeds");
+            s
+        })
+    });
+    group.finish();
+}
+
 fn mecanum_kinematics(c: &mut Criterion) {
     let p = mecanum4::Params::default();
     let q = [0.1; mecanum4::NQ];
@@ -198,6 +258,7 @@ criterion_group!(
     benches,
     paper_closed_loop,
     car_closed_loop,
+    steered_open_loop,
     mecanum_kinematics
 );
 criterion_main!(benches);

@@ -708,10 +708,10 @@ pub fn normal_loads(p: &Params) -> [f64; NA] {
     [t0, t0, t0]
 }
 
-/// `[mu_k, mu_s, mu_v, c_s]` of eq. (25)-(28): kinetic and static coefficients, viscous N/(m/s), Stribeck decay 1/(m/s).
+/// Each actuated wheel's `[mu_k, mu_s, mu_v, c_s]` of eq. (25)-(28): kinetic and static coefficients, viscous N/(m/s), Stribeck decay 1/(m/s).
 #[must_use]
-pub fn friction_coefficients(_p: &Params) -> [f64; 4] {
-    [0.05, 0.06, 0.1, 20.0]
+pub fn friction_coefficients(_p: &Params) -> [[f64; 4]; NA] {
+    [[0.05, 0.06, 0.1, 20.0], [0.05, 0.06, 0.1, 20.0], [0.05, 0.06, 0.1, 20.0]]
 }
 
 /// The number of controller channels: `K` for `loop = body`,

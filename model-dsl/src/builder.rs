@@ -185,6 +185,7 @@ impl Robot {
             settings.map(|settings| BlockAst {
                 span: no_span(),
                 entries: entries(&cx, keys, Owner::Block(name), settings),
+                overrides: Vec::new(),
             })
         };
         let ast = RobotAst {

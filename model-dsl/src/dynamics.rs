@@ -74,6 +74,10 @@ pub struct Dynamics {
     /// declaration order (the derivation's coordinates' order).
     pub angles: Vec<String>,
     pub angle_kinds: Vec<AngleKind>,
+    /// Per angle, a steered wheel's `beta` straight ahead, `pi/2 - alpha`
+    /// ([`crate::model::Wheel::straight_ahead`]), from which its
+    /// `delta_<wheel>` is counted; `None` for a castor.
+    pub straight_ahead: Vec<Option<Expr>>,
     /// Per angle, the symbol of its rate `beta_<w>_dot`: the steering rates
     /// of the independent wheels are the inputs `bias` and `acceleration`
     /// read.
@@ -238,6 +242,13 @@ pub fn dynamics_of(model: &Model, derivation: &crate::Derivation) -> syn::Result
         sigma.entries().iter().any(moves) || dynamics.force_map.entries().iter().any(moves);
     dynamics.angle_rate_names = angles.iter().map(|b| rate_name(b)).collect();
     dynamics.angle_kinds = angle_kinds;
+    dynamics.straight_ahead = angles
+        .iter()
+        .map(|b| {
+            let wheel = model.wheels.iter().find(|w| &w.beta_state() == b);
+            wheel.and_then(|w| w.straight_ahead())
+        })
+        .collect();
     if eta.len() == 1 {
         let s = canonical(sigma.get(0, 0));
         let ds = angles
@@ -361,6 +372,7 @@ fn derive_moving(
         normal_loads,
         angles: Vec::new(),
         angle_kinds: Vec::new(),
+        straight_ahead: Vec::new(),
         angle_rate_names: Vec::new(),
         angle_rates: Vec::new(),
         coordination: Vec::new(),
@@ -443,15 +455,34 @@ fn velocity_terms(body: &Body, velocity: &SymMatrix) -> SymMatrix {
 }
 
 /// The normal load of each of the actuated wheels (paper eq. 25): the
-/// friction block's `normal`; with a centre of mass and no `normal`, the
-/// static loads ([`static_loads`]); otherwise `m g` shared equally.
+/// wheel's own `normal` in `friction` or the block's; with a centre of mass
+/// and neither, the static load ([`static_loads`]); otherwise `m g` shared
+/// equally.
 fn normal_loads(model: &Model, mass: &Expr, actuated: &[String]) -> syn::Result<Vec<Expr>> {
     let Some(friction) = &model.friction else {
         return Ok(Vec::new());
     };
-    if let Some(normal) = &friction.normal {
-        return Ok(vec![canonical(normal); actuated.len()]);
+    let own: Vec<Option<Expr>> = actuated.iter().map(|w| friction.of(w).normal).collect();
+    if own.iter().all(Option::is_some) {
+        return Ok(own.iter().flatten().map(canonical).collect());
     }
+    let shared = shared_loads(model, friction, mass, actuated)?;
+    Ok(own
+        .into_iter()
+        .zip(shared)
+        .map(|(own, shared)| own.map_or(shared, |n| canonical(&n)))
+        .collect())
+}
+
+/// Each actuated wheel's load where neither the block nor the wheel's entry
+/// gives its `normal`: the static load from the body's `com`, or `m g`
+/// shared equally by all the wheels.
+fn shared_loads(
+    model: &Model,
+    friction: &crate::model::Friction,
+    mass: &Expr,
+    actuated: &[String],
+) -> syn::Result<Vec<Expr>> {
     if model.param("g").is_none() {
         return Err(syn::Error::new(
             friction.span,

@@ -602,13 +602,15 @@ impl Friction {
             None => vec![Expr::zero(); speeds.len()],
             Some(fr) => speeds
                 .iter()
+                .zip(&d.wheels)
                 .zip(&d.normal_loads)
-                .map(|(v, load)| {
+                .map(|((v, wheel), load)| {
                     let v = Expr::sym(v);
-                    let f_k = fr.mu_k.clone() * load.clone();
-                    let f_s = fr.mu_s.clone() * load.clone();
-                    let stribeck = (-(fr.c_s.clone() * v.abs())).exp();
-                    sgn(&v) * (f_k.clone() + (f_s - f_k) * stribeck) + fr.mu_v.clone() * v
+                    let own = fr.of(wheel);
+                    let f_k = own.mu_k * load.clone();
+                    let f_s = own.mu_s * load.clone();
+                    let stribeck = (-(own.c_s * v.abs())).exp();
+                    sgn(&v) * (f_k.clone() + (f_s - f_k) * stribeck) + own.mu_v * v
                 })
                 .collect(),
         };

@@ -121,6 +121,21 @@ impl Wheel {
         format!("beta_{}", self.name)
     }
 
+    /// A steered wheel's steering angle from straight ahead,
+    /// `delta_<wheel>` (conventions.md, "steering from straight ahead").
+    pub fn delta_state(&self) -> String {
+        format!("delta_{}", self.name)
+    }
+
+    /// The `beta` at which a steered wheel points straight ahead (its plane
+    /// along the robot's X axis), `pi/2 - alpha`, from which its
+    /// `delta = beta - (pi/2 - alpha)` is counted; `None` for the other
+    /// kinds, whose angle is a constant or follows the motion.
+    pub fn straight_ahead(&self) -> Option<Expr> {
+        matches!(self.kind, WheelKind::Steered)
+            .then(|| Expr::pi() / Expr::int(2) - self.alpha.clone())
+    }
+
     /// The wheel's `beta`: its constant, or the symbol of its state.
     pub fn beta(&self) -> Expr {
         match &self.kind {
@@ -150,9 +165,59 @@ pub struct Friction {
     pub mu_s: Expr,
     pub mu_v: Expr,
     pub c_s: Expr,
-    /// Each wheel's normal force; `None` shares `m g` equally by the wheels.
+    /// Each wheel's normal force; `None` shares `m g` equally by the wheels
+    /// (or, with the body's `com`, gives each its static load).
     pub normal: Option<Expr>,
+    /// The per-wheel entries `WHEEL { .. }` of actuated wheels, in the
+    /// order given, each overriding some of the values above.
+    pub overrides: Vec<FrictionOverride>,
     pub span: Span,
+}
+
+/// `WHEEL { KEY = EXPR, .. }` inside `friction`: one actuated wheel's own
+/// values of some of the block's keys.
+#[derive(Clone, Debug)]
+pub struct FrictionOverride {
+    pub wheel: String,
+    /// `mu_k, mu_s, mu_v, c_s, normal` ([`FRICTION_KEYS`]), `None` where
+    /// the block's value holds.
+    pub values: [Option<Expr>; 5],
+    pub span: Span,
+}
+
+/// The keys of a friction law, in [`FrictionOverride::values`]' order.
+pub const FRICTION_KEYS: [&str; 5] = ["mu_k", "mu_s", "mu_v", "c_s", "normal"];
+
+/// One wheel's friction values: the block's, with its overrides.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WheelFriction {
+    pub mu_k: Expr,
+    pub mu_s: Expr,
+    pub mu_v: Expr,
+    pub c_s: Expr,
+    /// The wheel's normal force, where the block or its entry gives one.
+    pub normal: Option<Expr>,
+}
+
+impl Friction {
+    /// The values of wheel `wheel`: its entry's where it has one, the
+    /// block's otherwise.
+    pub fn of(&self, wheel: &str) -> WheelFriction {
+        let own = self.overrides.iter().find(|o| o.wheel == wheel);
+        let value = |i: usize, shared: &Expr| {
+            own.and_then(|o| o.values[i].clone())
+                .unwrap_or_else(|| shared.clone())
+        };
+        WheelFriction {
+            mu_k: value(0, &self.mu_k),
+            mu_s: value(1, &self.mu_s),
+            mu_v: value(2, &self.mu_v),
+            c_s: value(3, &self.c_s),
+            normal: own
+                .and_then(|o| o.values[4].clone())
+                .or_else(|| self.normal.clone()),
+        }
+    }
 }
 
 /// Which velocities the internal PI loop closes.

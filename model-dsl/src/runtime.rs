@@ -11,7 +11,7 @@
 
 use crate::derive::Derivation;
 use crate::dynamics::{dynamics_of, Dynamics};
-use crate::model::{LoopKind, Model};
+use crate::model::{LoopKind, Model, FRICTION_KEYS};
 use crate::sim::evaluated::EvaluatedPlant;
 use crate::sim::{FrictionLaw, PiConfig, SimError};
 use crate::{Error, Expr};
@@ -31,6 +31,10 @@ pub struct Runtime {
     pub friction: Option<Vec<FrictionLaw>>,
     /// The internal loop, `None` without a `controller` block.
     pub controller: Option<PiConfig>,
+    /// Per angle state ([`Dynamics::angles`]), a steered wheel's `beta`
+    /// straight ahead at these values ([`Dynamics::straight_ahead`]); `None`
+    /// for a castor.
+    pub straight_ahead: Vec<Option<f64>>,
 }
 
 impl Runtime {
@@ -59,7 +63,8 @@ impl Runtime {
 ///
 /// Every numeric value of the `body`, `friction` and `controller` blocks is
 /// a symbol of its own in the derived dynamics (`body.mass`,
-/// `friction.mu_k`, `controller.kp.omega`), whose value is the block's
+/// `friction.mu_k`, a wheel's own `friction.rear_left.mu_k`,
+/// `controller.kp.omega`), whose value is the block's
 /// expression unless a run overrides it. So a block value can be changed
 /// like a parameter, without deriving again, and a parameter such as `m`
 /// still reaches every block value written in it.
@@ -103,6 +108,13 @@ impl Prepared {
             symbol("friction.c_s".into(), &mut f.c_s);
             if let Some(normal) = &mut f.normal {
                 symbol("friction.normal".into(), normal);
+            }
+            for o in &mut f.overrides {
+                for (key, value) in FRICTION_KEYS.iter().zip(&mut o.values) {
+                    if let Some(value) = value {
+                        symbol(format!("friction.{}.{key}", o.wheel), value);
+                    }
+                }
             }
         }
         let mut gain_groups = Vec::new();
@@ -231,23 +243,21 @@ impl Prepared {
         let friction = match &model.friction {
             None => None,
             Some(f) => {
-                let (mu_k, mu_s, mu_v, c_s) = (
-                    eval(&f.mu_k)?,
-                    eval(&f.mu_s)?,
-                    eval(&f.mu_v)?,
-                    eval(&f.c_s)?,
-                );
-                let laws: Vec<FrictionLaw> = plant
-                    .normal_loads()
-                    .into_iter()
-                    .map(|normal| FrictionLaw {
-                        mu_k,
-                        mu_s,
-                        mu_v,
-                        c_s,
-                        normal,
+                let laws = dynamics
+                    .wheels
+                    .iter()
+                    .zip(plant.normal_loads())
+                    .map(|(wheel, normal)| {
+                        let own = f.of(wheel);
+                        Ok(FrictionLaw {
+                            mu_k: eval(&own.mu_k)?,
+                            mu_s: eval(&own.mu_s)?,
+                            mu_v: eval(&own.mu_v)?,
+                            c_s: eval(&own.c_s)?,
+                            normal,
+                        })
                     })
-                    .collect();
+                    .collect::<Result<Vec<FrictionLaw>, Error>>()?;
                 for law in &laws {
                     law.validate().map_err(|e| {
                         Error::from(syn::Error::new(f.span, SimError::from(e).message))
@@ -265,7 +275,13 @@ impl Prepared {
                 force_limit: eval(&c.force_limit)?,
             }),
         };
+        let straight_ahead = dynamics
+            .straight_ahead
+            .iter()
+            .map(|e| e.as_ref().map(eval).transpose())
+            .collect::<Result<_, _>>()?;
         Ok(Runtime {
+            straight_ahead,
             derivation: self.derivation.clone(),
             dynamics: dynamics.clone(),
             values,

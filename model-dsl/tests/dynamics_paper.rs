@@ -77,6 +77,7 @@ fn paper_model() -> Model {
             mu_v: num("0.1"),
             c_s: num("20"),
             normal: Some(sym("m") * sym("g")),
+            overrides: Vec::new(),
             span: Span::call_site(),
         }),
         controller: None,

@@ -587,3 +587,77 @@ fn a_centre_of_mass_takes_two_coordinates() {
          frame)",
     );
 }
+
+/// A differential drive (`right`, `left`, both driven) and a passive ball
+/// caster `ball`, whose `friction` block (line 4, from column 5) ends with
+/// `entries`.
+fn with_friction(entries: &str) -> String {
+    format!(
+        "robot T {{\n    params {{ g = 9.81 }}\n    wheels {{ right: fixed {{ x = 0, y = -0.1, radius = 0.02 }}, left: fixed {{ x = 0, y = 0.1, radius = 0.02 }}, ball: spherical {{ x = -0.1, y = 0, radius = 0.01 }} }}\n    friction {{ mu_k = 0.03, mu_s = 0.05, mu_v = 0, c_s = 20, {entries} }}\n    body {{ mass = 1, inertia = 0.01 }}\n}}"
+    )
+}
+
+/// Column 62 of line 4 is where `entries` start.
+const ENTRIES: usize = 62;
+
+#[test]
+fn a_friction_entry_names_a_wheel_of_the_robot() {
+    assert_single(
+        &with_friction("rigth { mu_k = 0.04 }"),
+        4,
+        ENTRIES,
+        "`friction` has an entry for `rigth`, which is no wheel of this robot; its wheels are \
+         `right`, `left`, `ball`; did you mean `right`?",
+    );
+}
+
+#[test]
+fn a_friction_entry_names_an_actuated_wheel() {
+    assert_single(
+        &with_friction("ball { mu_k = 0.04 }"),
+        4,
+        ENTRIES,
+        "wheel `ball` is not actuated, and friction acts on the actuated wheels (`right`, \
+         `left`); remove its entry from `friction`",
+    );
+}
+
+#[test]
+fn a_friction_entry_takes_the_blocks_keys() {
+    assert_single(
+        &with_friction("left { mu_kk = 0.04 }"),
+        4,
+        ENTRIES + 7,
+        "unknown key `mu_kk` in `friction { left { .. } }`; expected one of `mu_k`, `mu_s`, \
+         `mu_v`, `c_s`, `normal`; did you mean `mu_k`?",
+    );
+}
+
+#[test]
+fn a_wheel_has_one_friction_entry() {
+    assert_single(
+        &with_friction("left { mu_k = 0.04 }, left { c_s = 10 }"),
+        4,
+        ENTRIES + 22,
+        "`friction` has two entries for wheel `left`; merge them into one",
+    );
+}
+
+/// A wheel's own `mu_k` above the block's `mu_s` breaks `mu_s >= mu_k` for
+/// that wheel (eq. 27), and so does its own negative `normal`.
+#[test]
+fn a_friction_entry_keeps_the_laws_rules() {
+    assert_single(
+        &with_friction("left { mu_k = 0.06 }"),
+        4,
+        ENTRIES + 7,
+        "`mu_s` (0.05) is less than `mu_k` (0.06) for wheel `left`; static friction is at least \
+         kinetic friction, so raise `mu_s` or lower `mu_k`",
+    );
+    assert_single(
+        &with_friction("right { normal = -1 }"),
+        4,
+        ENTRIES + 8,
+        "`normal` in `friction { right { .. } }` must be > 0, got -1",
+    );
+}

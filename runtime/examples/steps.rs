@@ -38,6 +38,7 @@ fn main() -> Result<(), String> {
         initial: BTreeMap::new(),
         friction: true,
         steer: Vec::new(),
+        delta: Vec::new(),
     };
     let start = Instant::now();
     let mut checksum = 0.0;

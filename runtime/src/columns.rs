@@ -2,6 +2,7 @@
 //! a sample, in `chassis simulate`'s CSV order (cli.md) and a dataset's
 //! samples (dataset.md).
 
+use crate::names::{delta_name, delta_of, wheel_of};
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{Plant, Sample};
 
@@ -16,7 +17,7 @@ pub struct Column {
 
 /// What a [`Column`] holds of a [`Sample`]; the index is the actuated
 /// wheel's, or the body velocity's in `[v, v_y, omega]`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Quantity {
     Time,
     Pose(usize),
@@ -28,6 +29,13 @@ pub enum Quantity {
     WheelAngle(usize),
     /// A steered or castor wheel's angle.
     Angle(usize),
+    /// A steered wheel's angle from straight ahead, `delta_<wheel>`: angle
+    /// state `angle` less `straight`, its `beta` straight ahead
+    /// ([`crate::names::delta_of`]).
+    Delta {
+        angle: usize,
+        straight: f64,
+    },
     Command(usize),
 }
 
@@ -50,6 +58,7 @@ impl Quantity {
             Quantity::Stuck(i) => f64::from(u8::from(sample.stuck[i])),
             Quantity::WheelAngle(i) => sample.wheel_angle[i],
             Quantity::Angle(i) => sample.angles[i],
+            Quantity::Delta { angle, straight } => delta_of(sample.angles[angle], straight),
             Quantity::Command(i) => sample.command[i],
         }
     }
@@ -58,7 +67,8 @@ impl Quantity {
 /// The columns of `chassis simulate`'s CSV for `runtime` (cli.md): `t, x,
 /// y, phi, v, omega` (and `v_y` for robots that move sideways), then per
 /// actuated wheel `v_, F_, Ffr_, stuck_, theta_`, per steered and castor
-/// wheel `beta_`, and in closed loop, last,
+/// wheel `beta_` (a steered wheel's followed by its `delta_`), and in closed
+/// loop, last,
 /// per wheel `u_`, its command before saturation (it differs from `F_` while
 /// the wheel is saturated, and equals the limit while it slides along it).
 pub fn columns(runtime: &Runtime, closed_loop: bool) -> Vec<Column> {
@@ -89,8 +99,17 @@ pub fn columns(runtime: &Runtime, closed_loop: bool) -> Vec<Column> {
             Quantity::WheelAngle(i),
         ));
     }
-    for (i, beta) in runtime.dynamics.angles.iter().enumerate() {
+    let angles = runtime.dynamics.angles.iter().zip(&runtime.straight_ahead);
+    for (i, (beta, straight)) in angles.enumerate() {
         columns.push(column(beta, "rad", Quantity::Angle(i)));
+        if let Some(straight) = *straight {
+            let delta = delta_name(wheel_of(beta));
+            columns.push(column(
+                &delta,
+                "rad",
+                Quantity::Delta { angle: i, straight },
+            ));
+        }
     }
     if closed_loop {
         for (i, w) in runtime.wheels().iter().enumerate() {

@@ -24,6 +24,8 @@ pub enum Field {
     Force,
     /// Steering angles as `beta_<wheel>`.
     Steer,
+    /// Steering angles from straight ahead, `delta_<wheel>`.
+    Delta,
 }
 
 /// Why a run could not be made, or could not finish.
@@ -65,16 +67,26 @@ pub enum Error {
         before: f64,
         after: f64,
     },
-    /// Steering for a wheel that is not an independent steered wheel.
+    /// Steering (or, in `field`, a `delta_<wheel>`) for a wheel that is not
+    /// one of `steered`: the independent steered wheels for steering, every
+    /// steered wheel for a `delta_` value.
     NotSteered {
+        field: Field,
         wheel: String,
         robot: String,
         steered: Vec<String>,
     },
     /// Steering for a coordinated wheel, which follows `leaders`.
-    Coordinated { wheel: String, leaders: Vec<String> },
+    Coordinated {
+        field: Field,
+        wheel: String,
+        leaders: Vec<String>,
+    },
     /// Steering for a castor, whose angle follows the motion.
-    Castor { wheel: String },
+    Castor { field: Field, wheel: String },
+    /// A steered wheel's angle given both as `beta_<wheel>` and as
+    /// `delta_<wheel>` (in `field`; `Field::Delta` for `steer` and `delta`).
+    BothForms { field: Field, wheel: String },
     /// A setpoint for a robot without a `controller` block.
     NoController { robot: String },
     /// The forward speed `v` given with another setpoint name.
@@ -117,6 +129,7 @@ impl Field {
             Field::Initial => "the initial state",
             Field::Force => "the forces",
             Field::Steer => "the steering",
+            Field::Delta => "the steering from straight ahead",
         }
     }
 
@@ -169,27 +182,38 @@ impl fmt::Display for Error {
                 "`{name}`: knot times must increase ({after} after {before})"
             ),
             Error::NotSteered {
+                field,
                 wheel,
                 robot,
                 steered,
             } => write!(
                 f,
-                "`{wheel}` is not a steered wheel of `{robot}`; its independent steered wheels: {}",
+                "`{wheel}` is not a steered wheel of `{robot}`; its {}steered wheels: {}",
+                match field {
+                    Field::Steer | Field::Delta => "independent ",
+                    _ => "",
+                },
                 if steered.is_empty() {
                     "none".to_string()
                 } else {
                     quoted(steered)
                 }
             ),
-            Error::Coordinated { wheel, leaders } => write!(
+            Error::Coordinated {
+                wheel, leaders, ..
+            } => write!(
                 f,
                 "wheel `{wheel}` is coordinated: it follows {} through the coordination condition; steer {} instead",
                 quoted(leaders),
                 quoted(leaders)
             ),
-            Error::Castor { wheel } => write!(
+            Error::Castor { wheel, .. } => write!(
                 f,
                 "wheel `{wheel}` is a castor, whose angle follows the motion; only steered wheels are steered"
+            ),
+            Error::BothForms { wheel, .. } => write!(
+                f,
+                "wheel `{wheel}`'s steering is given both as `beta_{wheel}` and as `delta_{wheel}` (from straight ahead); give one of the two"
             ),
             Error::NoController { robot } => write!(
                 f,

@@ -24,6 +24,7 @@
 //!     initial: BTreeMap::new(),
 //!     friction: true,
 //!     steer: Vec::new(),
+//!     delta: Vec::new(),
 //! };
 //! let columns = run.columns(&runtime);
 //! assert_eq!(columns[..4].iter().map(|c| c.name.as_str()).collect::<Vec<_>>(), ["t", "x", "y", "phi"]);

@@ -4,7 +4,10 @@
 //! its values.
 
 use crate::columns::{body_velocity, columns, Column};
-use crate::names::{controller, initial_names, rim_names, steered_wheels, takes_speed, SPEED};
+use crate::names::{
+    betas_of_deltas, controller, initial_names, rim_names, steered_wheels, straight_ahead,
+    takes_speed, SPEED,
+};
 use crate::{Error, Field};
 use model_dsl::dynamics::AngleKind;
 use model_dsl::model::LoopKind;
@@ -27,13 +30,20 @@ pub struct Run {
     /// The initial state: `x`, `y`, `phi`, and either the mobility
     /// velocities (`v`, `omega`), the forward speed `v` of a robot with one
     /// mobility velocity, or the rim speeds `v_<wheel>`; unnamed ones are 0.
+    /// The steered and castor wheels' angles `beta_<wheel>`, or a steered
+    /// wheel's `delta_<wheel>` from straight ahead; an unnamed steered wheel
+    /// starts straight ahead, an unnamed castor at `beta = 0`.
     pub initial: BTreeMap<String, f64>,
     /// The model's friction block; `false` drops it.
     pub friction: bool,
-    /// Independent steered wheels' angles: knots `(t, angle)` of named
-    /// wheels, piecewise linear, held after the last; an unnamed one keeps
-    /// its initial angle.
+    /// Independent steered wheels' angles `beta`: knots `(t, angle)` of
+    /// named wheels, piecewise linear, held after the last; a wheel named
+    /// neither here nor in `delta` keeps its initial angle.
     pub steer: Vec<(String, Knots)>,
+    /// [`Run::steer`] from straight ahead: knots `(t, delta)` of named
+    /// wheels, `delta_<wheel>` as conventions.md counts it; a wheel is
+    /// steered in one of the two.
+    pub delta: Vec<(String, Knots)>,
 }
 
 /// Knots `(t, value)` in increasing time.
@@ -112,7 +122,14 @@ impl Run {
             setting(Field::Step, step, step.is_finite() && step > 0.0)?;
         }
         let kinematic = matches!(self.input, Input::Kinematic(_));
-        let angles = angles(&self.initial, &self.steer, runtime)?;
+        let robot = &runtime.derivation.robot;
+        let initial = betas_of_deltas(
+            &self.initial,
+            &straight_ahead(runtime),
+            Field::Initial,
+            robot,
+        )?;
+        let angles = angles(&initial, &self.steer, &self.delta, runtime)?;
         let drive = match &self.input {
             Input::Forces(knots) => Drive::OpenLoop(forces(knots, runtime.wheels())?),
             Input::Kinematic(setpoint) => Drive::Kinematic {
@@ -174,7 +191,7 @@ impl Run {
         let scenario = Scenario {
             drive,
             friction,
-            initial: initial_state(&self.initial, runtime)?,
+            initial: initial_state(&initial, runtime)?,
             angles,
         };
         let config = SimConfig {
@@ -228,15 +245,27 @@ fn forward_speed(
 }
 
 /// The angle states at `t = 0` and the steering profiles, by the wheels'
-/// names: `beta_<wheel>` in `initial`, the wheel in `steer`, which must be
-/// an independent steered wheel.
-fn angles(initial: &Named, steer: &[(String, Knots)], runtime: &Runtime) -> Result<Angles, Error> {
+/// names: `beta_<wheel>` in `initial` (an unnamed steered wheel straight
+/// ahead, a castor at 0), the wheel in `steer` or, from straight ahead, in
+/// `delta`, which must be an independent steered wheel.
+fn angles(
+    initial: &Named,
+    steer: &[(String, Knots)],
+    delta: &[(String, Knots)],
+    runtime: &Runtime,
+) -> Result<Angles, Error> {
     let d = &runtime.dynamics;
-    let mut steering = vec![Vec::new(); d.angles.len()];
-    for (wheel, knots) in steer {
+    let mut steering: Vec<Option<Field>> = vec![None; d.angles.len()];
+    let mut profiles = vec![Vec::new(); d.angles.len()];
+    let given = steer
+        .iter()
+        .map(|s| (Field::Steer, s))
+        .chain(delta.iter().map(|s| (Field::Delta, s)));
+    for (field, (wheel, knots)) in given {
         let beta = format!("beta_{wheel}");
         let Some(i) = d.angles.iter().position(|b| *b == beta) else {
             return Err(Error::NotSteered {
+                field,
                 wheel: wheel.clone(),
                 robot: runtime.derivation.robot.clone(),
                 steered: steered_wheels(runtime),
@@ -246,6 +275,7 @@ fn angles(initial: &Named, steer: &[(String, Knots)], runtime: &Runtime) -> Resu
             AngleKind::Steered => {}
             AngleKind::Coordinated => {
                 return Err(Error::Coordinated {
+                    field,
                     wheel: wheel.clone(),
                     leaders: runtime
                         .derivation
@@ -257,26 +287,43 @@ fn angles(initial: &Named, steer: &[(String, Knots)], runtime: &Runtime) -> Resu
             }
             AngleKind::Castor => {
                 return Err(Error::Castor {
+                    field,
                     wheel: wheel.clone(),
                 })
             }
         }
-        if !steering[i].is_empty() {
-            return Err(Error::Twice {
-                field: Field::Steer,
-                wheel: wheel.clone(),
-            });
+        match steering[i] {
+            None => {}
+            Some(before) if before == field => {
+                return Err(Error::Twice {
+                    field,
+                    wheel: wheel.clone(),
+                })
+            }
+            Some(_) => {
+                return Err(Error::BothForms {
+                    field: Field::Delta,
+                    wheel: wheel.clone(),
+                })
+            }
         }
-        increasing(knots, Field::Steer, wheel)?;
-        steering[i] = knots.clone();
+        increasing(knots, field, wheel)?;
+        steering[i] = Some(field);
+        profiles[i] = match (field, runtime.straight_ahead[i]) {
+            (Field::Delta, Some(straight)) => {
+                knots.iter().map(|&(t, a)| (t, straight + a)).collect()
+            }
+            _ => knots.clone(),
+        };
     }
     Ok(Angles {
         initial: d
             .angles
             .iter()
-            .map(|b| initial.get(b).copied().unwrap_or(0.0))
+            .zip(&runtime.straight_ahead)
+            .map(|(b, straight)| initial.get(b).copied().unwrap_or(straight.unwrap_or(0.0)))
             .collect(),
-        steering,
+        steering: profiles,
     })
 }
 

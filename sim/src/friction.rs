@@ -31,19 +31,21 @@ pub enum FrictionError<F = f64> {
 }
 
 impl<F: Real> FrictionLaw<F> {
-    /// One law per wheel: the coefficients `[mu_k, mu_s, mu_v, c_s]` shared,
-    /// each wheel's own normal load.
+    /// One law per wheel from each wheel's coefficients `[mu_k, mu_s, mu_v,
+    /// c_s]` and its normal load.
     pub fn per_wheel<const NA: usize>(
-        coefficients: [F; 4],
+        coefficients: [[F; 4]; NA],
         normal: [F; NA],
     ) -> [FrictionLaw<F>; NA] {
-        let [mu_k, mu_s, mu_v, c_s] = coefficients;
-        normal.map(|normal| FrictionLaw {
-            mu_k,
-            mu_s,
-            mu_v,
-            c_s,
-            normal,
+        core::array::from_fn(|i| {
+            let [mu_k, mu_s, mu_v, c_s] = coefficients[i];
+            FrictionLaw {
+                mu_k,
+                mu_s,
+                mu_v,
+                c_s,
+                normal: normal[i],
+            }
         })
     }
 

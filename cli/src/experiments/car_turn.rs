@@ -51,7 +51,6 @@ const DURATION: f64 = 8.0;
 /// the table to `dir`, and returns the table.
 pub fn run(runtime: &Runtime, dir: &Path, integrator: Integrator) -> Result<Report, String> {
     let p = car::Params::default();
-    let straight = car::front_wheel_angles(&p, 0.0)[0];
     let beta = runtime
         .dynamics
         .angles
@@ -59,7 +58,7 @@ pub fn run(runtime: &Runtime, dir: &Path, integrator: Integrator) -> Result<Repo
         .position(|b| *b == format!("beta_{WHEEL}"))
         .ok_or_else(|| format!("error: the car's model has no steered wheel `{WHEEL}`"))?;
     let simulate = |friction| {
-        let (scenario, config) = plan(straight, friction, integrator)
+        let (scenario, config) = plan(friction, integrator)
             .plan(runtime)
             .map_err(|e| crate::error::message(&e))?;
         run_one(runtime, &scenario, &config)
@@ -82,12 +81,12 @@ pub fn run(runtime: &Runtime, dir: &Path, integrator: Integrator) -> Result<Repo
     Ok(Report { table, files })
 }
 
-/// The run, as `chassis simulate models/car.chassis --setpoint v=0.5 --steer
-/// front_right=0:S,2:S,2.5:T,5:T,5.5:S --duration 8` (with `--no-friction`
-/// for `friction = false`), `S` the straight-ahead angle and `T = S + 0.3`
-/// (docs/experiments.md, "The car's turn", and a test check the two agree).
-fn plan(straight: f64, friction: bool, integrator: Integrator) -> Run {
-    let turn = straight + TURN;
+/// The run, as `chassis simulate models/car.chassis --setpoint v=0.5 --delta
+/// front_right=0:0,2:0,2.5:0.3,5:0.3,5.5:0 --duration 8` (with
+/// `--no-friction` for `friction = false`): the wheel's angle from straight
+/// ahead (docs/experiments.md, "The car's turn", and a test check the two
+/// agree).
+fn plan(friction: bool, integrator: Integrator) -> Run {
     Run {
         duration: DURATION,
         dt: SAMPLE_INTERVAL,
@@ -95,14 +94,15 @@ fn plan(straight: f64, friction: bool, integrator: Integrator) -> Run {
         input: Input::Setpoint(BTreeMap::from([("v".to_string(), SPEED)])),
         initial: BTreeMap::new(),
         friction,
-        steer: vec![(
+        steer: Vec::new(),
+        delta: vec![(
             WHEEL.to_string(),
             vec![
-                (0.0, straight),
-                (STEER_IN, straight),
-                (HOLD, turn),
-                (HOLD_END, turn),
-                (STEER_OUT, straight),
+                (0.0, 0.0),
+                (STEER_IN, 0.0),
+                (HOLD, TURN),
+                (HOLD_END, TURN),
+                (STEER_OUT, 0.0),
             ],
         )],
     }

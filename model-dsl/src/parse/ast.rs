@@ -123,6 +123,15 @@ pub(crate) const FRICTION_KEYS: &[KeySpec] = &[
     required("c_s"),
     optional("normal"),
 ];
+/// A wheel's entry `WHEEL { .. }` inside `friction`: any of the block's
+/// keys, each overriding the block's value for that wheel.
+pub(crate) const WHEEL_FRICTION_KEYS: &[KeySpec] = &[
+    optional("mu_k"),
+    optional("mu_s"),
+    optional("mu_v"),
+    optional("c_s"),
+    optional("normal"),
+];
 pub(crate) const CONTROLLER_KEYS: &[KeySpec] = &[
     KeySpec {
         name: "loop",
@@ -218,8 +227,26 @@ pub(crate) struct Entry {
 /// Where a set of entries lives, for messages.
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Owner<'a> {
-    Wheel { name: &'a str, kind: Kind },
+    Wheel {
+        name: &'a str,
+        kind: Kind,
+    },
     Block(&'static str),
+    /// A wheel's entry inside `friction`.
+    WheelFriction {
+        wheel: &'a str,
+    },
+}
+
+impl Owner<'_> {
+    /// The place, as a message names it: ``wheel `left` ``, `` `friction` ``.
+    pub(crate) fn place(self) -> String {
+        match self {
+            Owner::Wheel { name, .. } => format!("wheel `{name}`"),
+            Owner::Block(block) => format!("`{block}`"),
+            Owner::WheelFriction { wheel } => format!("`friction {{ {wheel} {{ .. }} }}`"),
+        }
+    }
 }
 
 /// The entries of one block or wheel, checked against its keys.
@@ -251,13 +278,12 @@ impl Entries {
             return;
         };
         if self.entries.iter().any(|e| e.key == spec.name) {
-            let place = match owner {
-                Owner::Wheel { name, .. } => format!("wheel `{name}`"),
-                Owner::Block(block) => format!("`{block}`"),
-            };
             cx.error(
                 span,
-                format!("duplicate key `{key}` in {place}; remove one of them"),
+                format!(
+                    "duplicate key `{key}` in {}; remove one of them",
+                    owner.place()
+                ),
             );
             return;
         }
@@ -271,7 +297,7 @@ impl Entries {
     fn report_unknown(&mut self, cx: &Ctxt, owner: Owner, key: &str, span: Span) {
         let place = match owner {
             Owner::Wheel { kind, .. } => format!("for a `{}` wheel", kind.keyword()),
-            Owner::Block(block) => format!("in `{block}`"),
+            Owner::Block(_) | Owner::WheelFriction { .. } => format!("in {}", owner.place()),
         };
         let names = self.keys.iter().map(|k| k.name);
         if let Some(close) = suggest::closest(key, names.clone()) {
@@ -323,6 +349,16 @@ pub(crate) struct WheelsAst {
 /// A `body`, `friction` or `controller` block.
 #[derive(Clone, Debug)]
 pub(crate) struct BlockAst {
+    pub span: Span,
+    pub entries: Entries,
+    /// `friction`'s per-wheel entries `WHEEL { .. }`; empty for the others.
+    pub overrides: Vec<OverrideAst>,
+}
+
+/// `WHEEL { KEY = EXPR, .. }` inside `friction`.
+#[derive(Clone, Debug)]
+pub(crate) struct OverrideAst {
+    pub wheel: String,
     pub span: Span,
     pub entries: Entries,
 }
@@ -440,18 +476,21 @@ fn parse_blocks(input: ParseStream, cx: &Ctxt, robot: &mut RobotAst) -> syn::Res
                     wheels: parse_wheels(&content, cx),
                 });
             }
+            "friction" => robot.friction = Some(parse_friction(&content, cx, span)),
             _ => {
                 let keys = match block {
                     "body" => BODY_KEYS,
-                    "friction" => FRICTION_KEYS,
                     _ => CONTROLLER_KEYS,
                 };
                 let mut entries = Entries::new(keys);
                 parse_entries(&content, cx, Owner::Block(block), &mut entries);
-                let parsed = Some(BlockAst { span, entries });
+                let parsed = Some(BlockAst {
+                    span,
+                    entries,
+                    overrides: Vec::new(),
+                });
                 match block {
                     "body" => robot.body = parsed,
-                    "friction" => robot.friction = parsed,
                     _ => robot.controller = parsed,
                 }
             }
@@ -601,23 +640,76 @@ fn parse_wheel(input: ParseStream, cx: &Ctxt, name: &Ident) -> syn::Result<Wheel
 fn parse_entries(input: ParseStream, cx: &Ctxt, owner: Owner, entries: &mut Entries) {
     while !input.is_empty() {
         let mut after = String::from("a key");
-        let item = parse_name(input, "a key such as `key = <expr>`").and_then(|key| {
-            after = format!("the value of `{key}`");
-            let word = key.to_string();
-            let Some(spec) = entries.spec(&word) else {
-                entries.report_unknown(cx, owner, &word, key.span());
-                skip_value(input);
-                return Ok(());
-            };
-            let value = parse_eq(input, &key).and_then(|()| parse_value(input, &key, spec.ty));
-            let (value, result) = match value {
-                Ok(v) => (v, Ok(())),
-                Err(e) => (Value::Invalid, Err(e)),
-            };
-            entries.insert(cx, owner, &word, key.span(), value);
-            result
-        });
+        let item = parse_entry(input, cx, owner, entries, &mut after);
         finish_item(input, cx, &after, item);
+    }
+}
+
+/// One `KEY = VALUE` of [`parse_entries`]; `after` becomes what a missing
+/// `,` follows.
+fn parse_entry(
+    input: ParseStream,
+    cx: &Ctxt,
+    owner: Owner,
+    entries: &mut Entries,
+    after: &mut String,
+) -> syn::Result<()> {
+    let key = parse_name(input, "a key such as `key = <expr>`")?;
+    *after = format!("the value of `{key}`");
+    let word = key.to_string();
+    let Some(spec) = entries.spec(&word) else {
+        entries.report_unknown(cx, owner, &word, key.span());
+        skip_value(input);
+        return Ok(());
+    };
+    let value = parse_eq(input, &key).and_then(|()| parse_value(input, &key, spec.ty));
+    let (value, result) = match value {
+        Ok(v) => (v, Ok(())),
+        Err(e) => (Value::Invalid, Err(e)),
+    };
+    entries.insert(cx, owner, &word, key.span(), value);
+    result
+}
+
+/// `friction { KEY = VALUE, ..., WHEEL { KEY = VALUE, .. }, .. }`: the
+/// values every wheel shares, and per-wheel entries that override some of
+/// them (model-language.md, "per-wheel friction").
+fn parse_friction(input: ParseStream, cx: &Ctxt, span: Span) -> BlockAst {
+    let mut entries = Entries::new(FRICTION_KEYS);
+    let mut overrides = Vec::new();
+    while !input.is_empty() {
+        let mut after = String::from("a key");
+        let item = if input.peek(Ident::peek_any) && input.peek2(syn::token::Brace) {
+            input.call(Ident::parse_any).and_then(|wheel| {
+                after = format!("the entry of wheel `{wheel}`");
+                let content;
+                syn::braced!(content in input);
+                let name = wheel.to_string();
+                let mut wheel_entries = Entries::new(WHEEL_FRICTION_KEYS);
+                let owner = Owner::WheelFriction { wheel: &name };
+                parse_entries(&content, cx, owner, &mut wheel_entries);
+                overrides.push(OverrideAst {
+                    wheel: name,
+                    span: wheel.span(),
+                    entries: wheel_entries,
+                });
+                Ok(())
+            })
+        } else {
+            parse_entry(
+                input,
+                cx,
+                Owner::Block("friction"),
+                &mut entries,
+                &mut after,
+            )
+        };
+        finish_item(input, cx, &after, item);
+    }
+    BlockAst {
+        span,
+        entries,
+        overrides,
     }
 }
 

@@ -6,13 +6,16 @@
 //! The parser and the [`crate::builder`] both end here, so a model made in
 //! Rust is held to the same rules as a model file.
 
-use super::ast::{BlockAst, Entries, Kind, Owner, ParamAst, RobotAst, Value, ValueType, WheelAst};
+use super::ast::{
+    BlockAst, Entries, Kind, OverrideAst, Owner, ParamAst, RobotAst, Value, ValueType, WheelAst,
+};
 use super::ctxt::Ctxt;
 use super::expr::ExprAst;
 use super::suggest;
 use crate::expr::EvalError;
 use crate::model::{
-    Body, Controller, Friction, LoopKind, Model, Param, Position, Wheel, WheelKind,
+    Body, Controller, Friction, FrictionOverride, LoopKind, Model, Param, Position, Wheel,
+    WheelKind, FRICTION_KEYS,
 };
 use proc_macro2::Span;
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
@@ -30,7 +33,10 @@ pub(crate) fn validate(ast: &RobotAst, cx: &Ctxt) -> Option<Model> {
         .as_ref()
         .map(|w| w.iter().filter(|w| w.actuated).count());
     let body = ast.body.as_ref().map(|b| check_body(b, &scope, cx));
-    let friction = ast.friction.as_ref().map(|f| check_friction(f, &scope, cx));
+    let friction = ast
+        .friction
+        .as_ref()
+        .map(|f| check_friction(f, &scope, &wheel_names, wheels.as_deref(), cx));
     let controller = ast
         .controller
         .as_ref()
@@ -334,11 +340,7 @@ fn check_required_except(entries: &Entries, owner: Owner, span: Span, except: &[
             ValueType::Bool => format!("`{key} = true` or `{key} = false`"),
             ValueType::Loop => format!("`{key} = body` or `{key} = wheels`"),
         };
-        let owner = match owner {
-            Owner::Wheel { name, .. } => format!("wheel `{name}`"),
-            Owner::Block(block) => format!("`{block}`"),
-        };
-        cx.error(span, format!("{owner} has no `{key}`; add {fix}"));
+        cx.error(span, format!("{} has no `{key}`; add {fix}", owner.place()));
     }
 }
 
@@ -584,40 +586,155 @@ fn check_body(b: &BlockAst, scope: &Scope, cx: &Ctxt) -> Option<Body> {
     })
 }
 
+/// What each key of a friction law must be: coefficients `>= 0`, a given
+/// `normal` force `> 0` ([`FRICTION_KEYS`]' order).
+const FRICTION_RULES: [Rule; 5] = [
+    Rule::NonNegative,
+    Rule::NonNegative,
+    Rule::NonNegative,
+    Rule::NonNegative,
+    Rule::Positive,
+];
+
 /// `friction { .. }` (paper eq. 25-29): coefficients `>= 0`, `mu_s >= mu_k`,
-/// a given `normal` force `> 0`.
-fn check_friction(f: &BlockAst, scope: &Scope, cx: &Ctxt) -> Option<Friction> {
+/// a given `normal` force `> 0`, for the block and for each wheel's entry,
+/// which must name an actuated wheel (`wheel_names` are every wheel's,
+/// `wheels` the checked ones, `None` when they did not check out).
+fn check_friction(
+    f: &BlockAst,
+    scope: &Scope,
+    wheel_names: &[&str],
+    wheels: Option<&[Wheel]>,
+    cx: &Ctxt,
+) -> Option<Friction> {
     let e = &f.entries;
     check_required(e, Owner::Block("friction"), f.span, cx);
-    let get = |key, rule| checked(e, key, "in `friction`", rule, scope, cx);
-    let mu_k = get("mu_k", Rule::NonNegative);
-    let mu_s = get("mu_s", Rule::NonNegative);
-    let mu_v = get("mu_v", Rule::NonNegative);
-    let c_s = get("c_s", Rule::NonNegative);
-    let normal = e
-        .get("normal")
-        .map(|_| get("normal", Rule::Positive).map(|(x, _)| x));
-    if let (Some((_, k)), Some((_, s))) = (&mu_k, &mu_s) {
+    let values: [_; 5] = std::array::from_fn(|i| {
+        let key = FRICTION_KEYS[i];
+        e.get(key)
+            .map(|_| checked(e, key, "in `friction`", FRICTION_RULES[i], scope, cx))
+    });
+    let number = |i: usize| values[i].as_ref().and_then(|v| v.as_ref().map(|(_, x)| *x));
+    let (shared_k, shared_s) = (number(0), number(1));
+    if let (Some(k), Some(s)) = (shared_k, shared_s) {
         if s < k {
             let span = e.get("mu_s").map_or(f.span, |m| m.key_span);
-            cx.error(
-                span,
-                format!(
-                    "`mu_s` ({s}) is less than `mu_k` ({k}); static friction is at least \
-                     kinetic friction, so raise `mu_s` or lower `mu_k`"
-                ),
-            );
+            mu_s_below_mu_k(span, s, k, "", cx);
             return None;
         }
     }
+    let mut overrides: Option<Vec<FrictionOverride>> = Some(Vec::new());
+    for (i, o) in f.overrides.iter().enumerate() {
+        let checked = check_override(o, scope, wheel_names, wheels, (shared_k, shared_s), cx);
+        if f.overrides[..i].iter().any(|p| p.wheel == o.wheel) {
+            cx.error(
+                o.span,
+                format!(
+                    "`friction` has two entries for wheel `{}`; merge them into one",
+                    o.wheel
+                ),
+            );
+            overrides = None;
+        }
+        match (checked, &mut overrides) {
+            (Some(c), Some(all)) => all.push(c),
+            _ => overrides = None,
+        }
+    }
+    let [mu_k, mu_s, mu_v, c_s, normal] = values;
+    let required = |v: Option<Option<(crate::Expr, f64)>>| v.flatten().map(|(x, _)| x);
     Some(Friction {
-        mu_k: mu_k?.0,
-        mu_s: mu_s?.0,
-        mu_v: mu_v?.0,
-        c_s: c_s?.0,
-        normal: normal.map_or(Some(None), |n| n.map(Some))?,
+        mu_k: required(mu_k)?,
+        mu_s: required(mu_s)?,
+        mu_v: required(mu_v)?,
+        c_s: required(c_s)?,
+        normal: normal.map_or(Some(None), |n| n.map(|(x, _)| Some(x)))?,
+        overrides: overrides?,
         span: f.span,
     })
+}
+
+/// One wheel's entry of `friction`: an actuated wheel of the model, its
+/// values by the block's rules, and `mu_s >= mu_k` with the block's
+/// `shared` values `(mu_k, mu_s)` where the entry gives only one of them.
+fn check_override(
+    o: &OverrideAst,
+    scope: &Scope,
+    wheel_names: &[&str],
+    wheels: Option<&[Wheel]>,
+    shared: (Option<f64>, Option<f64>),
+    cx: &Ctxt,
+) -> Option<FrictionOverride> {
+    let actuated: Option<Vec<&str>> = wheels.map(|ws| {
+        ws.iter()
+            .filter(|w| w.actuated)
+            .map(|w| w.name.as_str())
+            .collect()
+    });
+    if !wheel_names.contains(&o.wheel.as_str()) {
+        cx.error(
+            o.span,
+            format!(
+                "`friction` has an entry for `{}`, which is no wheel of this robot; its wheels are {}{}",
+                o.wheel,
+                suggest::quoted_list(wheel_names.iter().copied()),
+                suggest::hint(&o.wheel, wheel_names.iter().copied()),
+            ),
+        );
+        return None;
+    }
+    if let Some(actuated) = actuated.as_ref().filter(|a| !a.contains(&o.wheel.as_str())) {
+        cx.error(
+            o.span,
+            format!(
+                "wheel `{}` is not actuated, and friction acts on the actuated wheels ({}); remove its entry from `friction`",
+                o.wheel,
+                suggest::quoted_list(actuated.iter().copied()),
+            ),
+        );
+        return None;
+    }
+    let e = &o.entries;
+    let place = format!("in {}", Owner::WheelFriction { wheel: &o.wheel }.place());
+    let mut ok = true;
+    let mut numbers = [None; 5];
+    let values: [_; 5] = std::array::from_fn(|i| {
+        let key = FRICTION_KEYS[i];
+        e.get(key)?;
+        let value = checked(e, key, &place, FRICTION_RULES[i], scope, cx);
+        ok &= value.is_some();
+        value.map(|(x, v)| {
+            numbers[i] = Some(v);
+            x
+        })
+    });
+    let k = numbers[0].or(shared.0);
+    let s = numbers[1].or(shared.1);
+    if let (Some(k), Some(s)) = (k, s) {
+        if s < k && (numbers[0].is_some() || numbers[1].is_some()) {
+            let key = if numbers[1].is_some() { "mu_s" } else { "mu_k" };
+            let span = e.get(key).map_or(o.span, |m| m.key_span);
+            mu_s_below_mu_k(span, s, k, &format!(" for wheel `{}`", o.wheel), cx);
+            ok = false;
+        }
+    }
+    ok.then(|| FrictionOverride {
+        wheel: o.wheel.clone(),
+        values,
+        span: o.span,
+    })
+}
+
+/// The error of a static coefficient below the kinetic one, at `span`;
+/// `whose` says for which wheel (empty for the block).
+fn mu_s_below_mu_k(span: Span, s: f64, k: f64, whose: &str, cx: &Ctxt) {
+    cx.error(
+        span,
+        format!(
+            "`mu_s` ({s}) is less than `mu_k` ({k}){whose}; static friction is at least \
+             kinetic friction, so raise `mu_s` or lower `mu_k`"
+        ),
+    );
 }
 
 /// `controller { .. }` (paper Fig. 1, 4): gains `>= 0` in a valid number

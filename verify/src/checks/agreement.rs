@@ -402,7 +402,7 @@ fn stale_generated_code(
         robot::force_limit(generated),
     );
     let model = (
-        [p.mu_k, p.mu_s, p.mu_v, p.c_s],
+        [[p.mu_k, p.mu_s, p.mu_v, p.c_s]; 2],
         [p.normal; 2],
         [reference.kp, reference.ki],
         reference.force_limit,
