@@ -25,8 +25,9 @@ use crate::error::Error;
 use crate::expr::Expr;
 use crate::model::{LoopKind, Model};
 use crate::parse::{
-    no_span, parse_expr_ast, validate, BlockAst, Ctxt, Entries, ExprAst, KeySpec, Kind, Owner,
-    ParamAst, RobotAst, Value, WheelAst, WheelsAst, BODY_KEYS, CONTROLLER_KEYS, FRICTION_KEYS,
+    no_span, parse_expr_ast, validate, BlockAst, Ctxt, Entries, ExprAst, KeySpec, Kind,
+    OverrideAst, Owner, ParamAst, RobotAst, Value, WheelAst, WheelsAst, BODY_KEYS, CONTROLLER_KEYS,
+    FRICTION_KEYS, WHEEL_FRICTION_KEYS,
 };
 use num_rational::BigRational;
 
@@ -120,7 +121,7 @@ pub struct Robot {
     params: Vec<(String, ExprAst)>,
     wheels: Vec<(String, Wheel)>,
     body: Option<Vec<Setting>>,
-    friction: Option<Vec<Setting>>,
+    friction: Option<Friction>,
     controller: Option<Vec<Setting>>,
 }
 
@@ -168,7 +169,7 @@ impl Robot {
 
     /// `friction { .. }`.
     pub fn friction(mut self, friction: Friction) -> Robot {
-        self.friction = Some(friction.settings);
+        self.friction = Some(friction);
         self
     }
 
@@ -222,7 +223,25 @@ impl Robot {
                     .collect(),
             }),
             body: block("body", BODY_KEYS, self.body),
-            friction: block("friction", FRICTION_KEYS, self.friction),
+            friction: self.friction.map(|f| {
+                let mut block = block("friction", FRICTION_KEYS, Some(f.settings))
+                    .expect("a friction block was given");
+                block.overrides = f
+                    .overrides
+                    .into_iter()
+                    .map(|(wheel, settings)| OverrideAst {
+                        entries: entries(
+                            &cx,
+                            WHEEL_FRICTION_KEYS,
+                            Owner::WheelFriction { wheel: &wheel },
+                            settings,
+                        ),
+                        wheel,
+                        span: no_span(),
+                    })
+                    .collect();
+                block
+            }),
             controller: block("controller", CONTROLLER_KEYS, self.controller),
         };
         let model = validate(&ast, &cx);
@@ -330,6 +349,8 @@ impl Wheel {
 #[derive(Clone, Debug)]
 pub struct Friction {
     settings: Vec<Setting>,
+    /// Per-wheel entries `WHEEL { .. }`, in the order given.
+    overrides: Vec<(String, Vec<Setting>)>,
 }
 
 impl Friction {
@@ -348,6 +369,7 @@ impl Friction {
                 ("mu_v", Value::Expr(mu_v.into_expr()?)),
                 ("c_s", Value::Expr(c_s.into_expr()?)),
             ],
+            overrides: Vec::new(),
         })
     }
 
@@ -355,6 +377,22 @@ impl Friction {
     pub fn normal(mut self, normal: impl Quantity) -> Result<Friction, Error> {
         self.settings
             .push(("normal", Value::Expr(normal.into_expr()?)));
+        Ok(self)
+    }
+
+    /// `WHEEL { key = value }`: actuated wheel `wheel`'s own value of one of
+    /// `mu_k, mu_s, mu_v, c_s, normal`, checked as the parser checks it.
+    pub fn wheel(
+        mut self,
+        wheel: &str,
+        key: &'static str,
+        value: impl Quantity,
+    ) -> Result<Friction, Error> {
+        let value = Value::Expr(value.into_expr()?);
+        match self.overrides.iter_mut().find(|(w, _)| w == wheel) {
+            Some((_, settings)) => settings.push((key, value)),
+            None => self.overrides.push((wheel.to_string(), vec![(key, value)])),
+        }
         Ok(self)
     }
 }

@@ -198,3 +198,54 @@ fn a_robot_without_wheels_is_an_error() {
          `left: fixed { alpha = pi/2, beta = 0, l = 0.05, radius = 0.02 }`"
     );
 }
+
+/// A per-wheel friction entry is the file's `WHEEL { .. }` inside
+/// `friction`, and an entry for a wheel the robot lacks is the parser's
+/// error.
+#[test]
+fn a_friction_entry_per_wheel_is_the_files() {
+    let with_entry = |wheel: &str| -> Result<Model, Error> {
+        let friction = Friction::new(0.05, 0.05, 0.1, 20.0)?
+            .normal("m * g")?
+            .wheel(wheel, "mu_k", 0.04)?
+            .wheel(wheel, "mu_s", 0.06)?;
+        Robot::new("PaperDiffDrive")
+            .param("b", 0.05)
+            .param("m", 0.5)
+            .param("g", 9.81)
+            .wheel("right", Wheel::fixed().x(0.0).y_expr("-b")?.radius(0.02))
+            .wheel("left", Wheel::fixed().x(0.0).y_expr("b")?.radius(0.02))
+            .friction(friction)
+            .build()
+    };
+    let file = parse_str(
+        "robot PaperDiffDrive {
+    params { b = 0.05, m = 0.5, g = 9.81 }
+    wheels {
+        right: fixed { x = 0, y = -b, radius = 0.02 },
+        left: fixed { x = 0, y = b, radius = 0.02 },
+    }
+    friction { mu_k = 0.05, mu_s = 0.05, mu_v = 0.1, c_s = 20, normal = m * g,
+               left { mu_k = 0.04, mu_s = 0.06 } }
+}",
+    )
+    .unwrap();
+    let built = with_entry("left").unwrap();
+    let (a, b) = (file.friction.unwrap(), built.friction.unwrap());
+    for wheel in ["right", "left"] {
+        assert_eq!(a.of(wheel), b.of(wheel), "{wheel}");
+    }
+    assert_ne!(
+        b.of("left"),
+        b.of("right"),
+        "the entry is the left wheel's own"
+    );
+    assert_eq!(b.of("right").mu_k, b.mu_k);
+    let err = with_entry("middle").unwrap_err();
+    assert!(
+        err.message()
+            .contains("`friction` has an entry for `middle`, which is no wheel of this robot"),
+        "{}",
+        err.message()
+    );
+}

@@ -12,8 +12,8 @@ mod suggest;
 mod valid;
 
 pub(crate) use ast::{
-    BlockAst, Entries, KeySpec, Kind, Owner, ParamAst, RobotAst, Value, WheelAst, WheelsAst,
-    BODY_KEYS, CONTROLLER_KEYS, FRICTION_KEYS,
+    BlockAst, Entries, KeySpec, Kind, OverrideAst, Owner, ParamAst, RobotAst, Value, WheelAst,
+    WheelsAst, BODY_KEYS, CONTROLLER_KEYS, FRICTION_KEYS, WHEEL_FRICTION_KEYS,
 };
 pub(crate) use ctxt::Ctxt;
 pub(crate) use expr::ExprAst;
