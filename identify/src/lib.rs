@@ -34,6 +34,7 @@
 //!     initial: BTreeMap::new(),
 //!     friction: true,
 //!     steer: Vec::new(),
+//!     delta: Vec::new(),
 //! };
 //! let mut rows = vec![Vec::new(); 4];
 //! run.stream(&runtime, &mut |s, _| {

@@ -5,7 +5,7 @@
 //!
 //! A data file's inputs are the columns that drive `chassis simulate`:
 //! `F_<wheel>` in open loop, `setpoint_<name>` (the names `--setpoint`
-//! takes) in closed loop, and `beta_<wheel>` of every independent steered
+//! takes) in closed loop, and `beta_<wheel>` (or `delta_<wheel>`) of every independent steered
 //! wheel. Forces and steering are linear between samples, as `--force`
 //! knots are; a setpoint is held from each sample to the next, as
 //! `--setpoint T:` knots are. Every other column is an output of the model
@@ -15,7 +15,9 @@
 
 use crate::data::{Data, TIME};
 use crate::Error;
-use chassis_runtime::names::{initial_names, rim_names, setpoint_names, steered_wheels, SPEED};
+use chassis_runtime::names::{
+    delta_name, initial_names, rim_names, setpoint_names, steered_wheels, straight_ahead, SPEED,
+};
 use chassis_runtime::run::stream;
 use chassis_runtime::{columns, Input, Knots, Named, Prepared, Quantity, Run, Runtime};
 use model_dsl::sim::Integrator;
@@ -435,7 +437,10 @@ fn file_run(data: Data, nominal: &Runtime, options: &Options, step: f64) -> Resu
             .collect(),
         false => wheels.iter().map(|w| format!("F_{w}")).collect(),
     };
-    inputs.extend(steered_wheels(nominal).iter().map(|w| format!("beta_{w}")));
+    for w in steered_wheels(nominal) {
+        inputs.push(format!("beta_{w}"));
+        inputs.push(delta_name(&w));
+    }
     let all: Vec<columns::Column> = columns::columns(nominal, closed);
     let outputs_known: Vec<String> = all
         .iter()
@@ -504,10 +509,16 @@ fn file_run(data: Data, nominal: &Runtime, options: &Options, step: f64) -> Resu
                 .collect(),
         ),
     };
-    let steer = steered_wheels(nominal)
-        .into_iter()
-        .filter_map(|w| knots(&format!("beta_{w}")).map(|k| (w, k)))
-        .collect();
+    // A wheel's steering from its `beta_` column, else from its `delta_`
+    // column (`chassis simulate` writes both; they are one input).
+    let (mut steer, mut delta) = (Vec::new(), Vec::new());
+    for w in steered_wheels(nominal) {
+        if let Some(k) = knots(&format!("beta_{w}")) {
+            steer.push((w, k));
+        } else if let Some(k) = knots(&delta_name(&w)) {
+            delta.push((w, k));
+        }
+    }
     let run = Run {
         duration: times[times.len() - 1],
         dt: step,
@@ -516,6 +527,7 @@ fn file_run(data: Data, nominal: &Runtime, options: &Options, step: f64) -> Resu
         initial,
         friction: true,
         steer,
+        delta,
     };
     Ok(FileRun {
         data,
@@ -575,6 +587,12 @@ fn initial_of(data: &Data, nominal: &Runtime) -> Named {
         take(form, &mut initial);
     }
     take(&nominal.dynamics.angles, &mut initial);
+    let from_ahead: Vec<String> = straight_ahead(nominal)
+        .into_iter()
+        .filter(|(w, _)| first(&format!("beta_{w}")).is_none())
+        .map(|(w, _)| delta_name(&w))
+        .collect();
+    take(&from_ahead, &mut initial);
     initial
 }
 

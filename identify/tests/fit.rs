@@ -96,6 +96,7 @@ fn data_run(duration: f64, dt: f64, input: Input) -> Run {
         initial: BTreeMap::new(),
         friction: true,
         steer: Vec::new(),
+        delta: Vec::new(),
     }
 }
 

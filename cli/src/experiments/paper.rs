@@ -33,6 +33,7 @@ fn run(duration: f64, integrator: Integrator) -> Run {
         initial: Named::new(),
         friction: true,
         steer: Vec::new(),
+        delta: Vec::new(),
     }
 }
 
