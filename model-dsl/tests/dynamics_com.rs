@@ -5,7 +5,7 @@
 use model_dsl::dynamics::{dynamics_of, net_force_symbol, Dynamics};
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{
-    simulate, Angles, Drive, InitialState, InitialVelocity, Integrator, Plant, Scenario, SimConfig,
+    simulate, Angles, Drive, InitialState, InitialVelocity, Integrator, Scenario, SimConfig,
 };
 use model_dsl::{derive, parse_str, Model};
 use std::collections::BTreeMap;

@@ -8,7 +8,7 @@ mod sim_support;
 use model_dsl::dynamics::{derive_dynamics, net_force_symbol, Dynamics};
 use model_dsl::expr::parse_decimal;
 use model_dsl::model::{Body, Friction, Param, Wheel, WheelKind};
-use model_dsl::sim::{EvaluatedPlant, Plant};
+use model_dsl::sim::EvaluatedPlant;
 use model_dsl::sym::normal::{canonical, equivalent};
 use model_dsl::{Expr, Model, SymMatrix};
 use nalgebra::{DMatrix, DVector};
@@ -373,7 +373,8 @@ fn evaluated_paper_plant_equals_the_hand_written_one() {
         j: 5e-4,
         b: 0.05,
         r: 0.02,
-    };
+    }
+    .plant();
     assert_eq!(plant.mobility(), hand.mobility());
     assert_eq!(plant.wheels(), hand.wheels());
     assert_eq!(plant.mass_matrix(), hand.mass_matrix());

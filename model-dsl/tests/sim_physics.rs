@@ -288,7 +288,7 @@ fn omni_coast_down_stops_for_good() {
     for wheels in [3, 4, 6] {
         let plant = omni(wheels);
         let law = model_dsl::sim::FrictionLaw {
-            normal: plant.m * G / wheels as f64,
+            normal: OMNI_MASS * G / wheels as f64,
             ..paper_friction()
         };
         let scenario = Scenario {

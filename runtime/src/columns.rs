@@ -3,7 +3,7 @@
 //! samples (dataset.md).
 
 use model_dsl::runtime::Runtime;
-use model_dsl::sim::{Plant, Sample};
+use model_dsl::sim::Sample;
 
 /// One output column: its name, its unit, and what it holds.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,7 +38,7 @@ impl Quantity {
     }
 
     /// The value of a number column at `sample`, whose body velocity
-    /// `[v, v_y, omega]` is `body` (`Plant::body_velocity`); a flag as 1 or 0.
+    /// `[v, v_y, omega]` is `body` (`EvaluatedPlant::body_velocity`); a flag as 1 or 0.
     pub fn number(self, sample: &Sample, body: &[f64; 3]) -> f64 {
         match self {
             Quantity::Time => sample.t,

@@ -11,7 +11,7 @@ use model_dsl::model::LoopKind;
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{
     simulate_each, Angles, Drive, Event, InitialState, InitialVelocity, Integrator, PiConfig,
-    Plant, Sample, Scenario, SimConfig,
+    Sample, Scenario, SimConfig,
 };
 use std::collections::BTreeMap;
 

@@ -53,7 +53,6 @@ fn run(runtime: &Runtime, scenario: &Scenario, config: &SimConfig) -> Trajectory
 
 /// Body-frame velocity `[x_dot_L, y_dot_L, phi_dot]` of a sample.
 fn body(runtime: &Runtime, s: &Sample) -> [f64; 3] {
-    use model_dsl::sim::Plant;
     runtime.plant.body_velocity_at(&s.eta, &s.angles)
 }
 
@@ -340,7 +339,6 @@ fn rk4_keeps_fourth_order_through_steering_knots_and_stick_slip() {
 /// a simplification that rationalised its `sqrt(3)` would put a 0/0 here.
 #[test]
 fn straight_ahead_the_coordinated_wheel_steers_as_fast_as_the_steered_one() {
-    use model_dsl::sim::Plant;
     let rt = runtime("car");
     let angles = car::front_wheel_angles(&car::Params::default(), 0.0);
     let mut rates = [0.0; 2];

@@ -19,7 +19,7 @@ use crate::checks::{
 use crate::points::{configurations, Rng, Values};
 use model_dsl::model::LoopKind;
 use model_dsl::runtime::Runtime;
-use model_dsl::sim::{simulate, Drive, InitialState, InitialVelocity, Plant, Scenario, SimConfig};
+use model_dsl::sim::{simulate, Drive, InitialState, InitialVelocity, Scenario, SimConfig};
 use model_dsl::{dynamics, jacobians};
 use model_dsl::{Derivation, Model};
 use nalgebra::DVector;

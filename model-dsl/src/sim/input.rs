@@ -85,21 +85,21 @@ impl PiecewiseLinear {
 /// piecewise-linear force per actuated wheel, and the steering rates of the
 /// stretch being stepped (constant: a stretch ends at every steering knot).
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Knots<const C: usize> {
+pub(crate) struct Knots<const NA: usize, const NB: usize> {
     pub forces: Vec<PiecewiseLinear>,
-    pub steering: [f64; C],
+    pub steering: [f64; NB],
 }
 
-impl<const C: usize> chassis_sim::Inputs<f64, C, C> for Knots<C> {
-    fn forces(&self, t: f64) -> [f64; C] {
-        let mut force = [0.0; C];
+impl<const NA: usize, const NB: usize> chassis_sim::Inputs<f64, NA, NB> for Knots<NA, NB> {
+    fn forces(&self, t: f64) -> [f64; NA] {
+        let mut force = [0.0; NA];
         for (f, input) in force.iter_mut().zip(&self.forces) {
             *f = input.at(t);
         }
         force
     }
 
-    fn steering(&self, _t: f64) -> [f64; C] {
+    fn steering(&self, _t: f64) -> [f64; NB] {
         self.steering
     }
 

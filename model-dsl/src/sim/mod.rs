@@ -1,6 +1,6 @@
 //! Simulation of a robot's dynamics with friction and its internal loop.
 //!
-//! [`simulate`] steps a [`Plant`] (the numeric dynamics, paper eq. 21, 24
+//! [`simulate`] steps an [`EvaluatedPlant`] (the numeric dynamics, paper eq. 21, 24
 //! generalised) under a [`Drive`]: open-loop forces, the internal PI loop of
 //! Fig. 1 and 4, or the ideal kinematic model. The stepping algorithm
 //! itself, the hybrid stick/slip modes of the friction law (eq. 25-29), the
@@ -12,17 +12,15 @@
 //! run held between steps, for callers that take the steps themselves
 //! (`simulate` drives one).
 
-mod bounded;
 pub mod error;
 pub mod evaluated;
 pub mod input;
 pub mod pi_loop;
-pub mod plant;
 pub mod simulate;
 mod stepping;
 
-pub use bounded::MAX_WHEELS;
-pub use chassis_sim::{Event, EventKind, Integrator};
+pub use chassis_sim::{AngleKind, Event, EventKind, Integrator};
+pub use evaluated::MAX_WHEELS;
 
 /// The friction law of one actuated wheel (paper eq. 25-29) in `f64`.
 pub type FrictionLaw = chassis_sim::FrictionLaw<f64>;
@@ -30,7 +28,6 @@ pub use error::SimError;
 pub use evaluated::EvaluatedPlant;
 pub use input::PiecewiseLinear;
 pub use pi_loop::PiConfig;
-pub use plant::Plant;
 pub use simulate::{
     simulate, simulate_each, Angles, Drive, InitialState, InitialVelocity, Sample, Scenario,
     SimConfig, Trajectory,

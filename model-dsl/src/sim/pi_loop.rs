@@ -26,10 +26,10 @@ pub struct PiConfig {
 
 /// The numeric controller of `config` for a plant with the given
 /// `force_map` (`k x wheels`).
-pub(crate) fn controller<const C: usize>(
+pub(crate) fn controller<const NA: usize, const NC: usize>(
     config: &PiConfig,
     force_map: &DMatrix<f64>,
-) -> Result<Controller<f64, C, C>, SimError> {
+) -> Result<Controller<f64, NA, NC>, SimError> {
     let (k, n) = force_map.shape();
     let channels = match config.loop_kind {
         LoopKind::Body => k,
@@ -53,10 +53,10 @@ pub(crate) fn controller<const C: usize>(
             LoopKind::Wheels => Measured::Wheels,
         },
         channels,
-        kp: [0.0; C],
-        ki: [0.0; C],
+        kp: [0.0; NC],
+        ki: [0.0; NC],
         limit: config.force_limit,
-        alloc: [[0.0; C]; C],
+        alloc: [[0.0; NC]; NA],
     };
     c.kp[..channels].copy_from_slice(&kp);
     c.ki[..channels].copy_from_slice(&ki);
@@ -69,11 +69,11 @@ pub(crate) fn controller<const C: usize>(
 }
 
 /// Checks a setpoint for a loop of `channels` channels measuring `what`.
-pub(crate) fn check_setpoint<const C: usize>(
+pub(crate) fn check_setpoint<const NC: usize>(
     setpoint: &[f64],
     channels: usize,
     what: &str,
-) -> Result<[f64; C], SimError> {
+) -> Result<[f64; NC], SimError> {
     if setpoint.len() != channels {
         return Err(SimError::new(format!(
             "the setpoint has {} values; the loop needs one per channel ({channels} {what})",
@@ -85,7 +85,7 @@ pub(crate) fn check_setpoint<const C: usize>(
             "setpoint value {bad} is not a finite number"
         )));
     }
-    let mut w = [0.0; C];
+    let mut w = [0.0; NC];
     w[..channels].copy_from_slice(setpoint);
     Ok(w)
 }

@@ -1,13 +1,12 @@
 //! The simulation API: configuration, inputs, initial state, trajectory.
 
-use super::bounded::{Bounded, MOBILITY};
+use super::evaluated::{Evaluated, EvaluatedPlant};
 use super::input::{Knots, PiecewiseLinear};
 use super::pi_loop::{self, channel_names, check_setpoint, pseudo_inverse, PiConfig};
-use super::plant::AngleKind;
 use super::stepping::{self, Stepper};
-use super::{Event, FrictionLaw, Integrator, Plant, SimError};
+use super::{Event, FrictionLaw, Integrator, SimError};
 use crate::model::LoopKind;
-use chassis_sim::{Control, Initial, Robot};
+use chassis_sim::{AngleKind, Control, Initial, Robot};
 use nalgebra::{DMatrix, DVector};
 
 /// How the simulator steps.
@@ -171,7 +170,7 @@ pub struct Trajectory {
 /// Simulates `plant` under `scenario`: the robot's dynamics with friction
 /// (hybrid stick/slip, `hybrid.rs`) or its kinematic model.
 pub fn simulate(
-    plant: &dyn Plant,
+    plant: &EvaluatedPlant,
     scenario: &Scenario,
     config: &SimConfig,
 ) -> Result<Trajectory, SimError> {
@@ -189,7 +188,7 @@ pub fn simulate(
 /// nothing per sample. On an error, the samples before it have been handed
 /// out.
 pub fn simulate_each(
-    plant: &dyn Plant,
+    plant: &EvaluatedPlant,
     scenario: &Scenario,
     config: &SimConfig,
     each: &mut dyn FnMut(&Sample),
@@ -201,27 +200,41 @@ pub fn simulate_each(
 
 /// What `scenario` makes of `plant`: the robot and its drive for the
 /// stepping algorithm, the initial state, the setpoint schedule, the
-/// open-loop inputs' breakpoints, at the capacity `C`.
-pub(crate) struct Prepared<'a, const C: usize> {
-    pub robot: Robot<Bounded<'a, C>, f64, C, C>,
-    pub drive: chassis_sim::Drive<Knots<C>, f64, MOBILITY, C>,
-    pub initial: Initial<f64, MOBILITY, C>,
+/// open-loop inputs' breakpoints, at the sizes `K`, `NA`, `NC`, `NB`
+/// (bounds where `BOUNDS`).
+pub(crate) struct Prepared<
+    'a,
+    const K: usize,
+    const NA: usize,
+    const NC: usize,
+    const NB: usize,
+    const BOUNDS: bool,
+> {
+    pub robot: Robot<Evaluated<'a, BOUNDS>, f64, NA, NC>,
+    pub drive: chassis_sim::Drive<Knots<NA, NB>, f64, K, NC>,
+    pub initial: Initial<f64, K, NB>,
     /// A piecewise-constant setpoint's knots; empty for a constant one.
-    pub setpoints: Vec<(f64, [f64; C])>,
+    pub setpoints: Vec<(f64, [f64; NC])>,
     /// Per angle state, its steering profile (`None`: not steered).
     pub steering: Vec<Option<PiecewiseLinear>>,
     pub breakpoints: Vec<f64>,
 }
 
-pub(crate) fn prepare<'a, const C: usize>(
-    plant: &'a dyn Plant,
+pub(crate) fn prepare<
+    'a,
+    const K: usize,
+    const NA: usize,
+    const NC: usize,
+    const NB: usize,
+    const BOUNDS: bool,
+>(
+    plant: &'a EvaluatedPlant,
     scenario: &Scenario,
-) -> Result<Prepared<'a, C>, SimError> {
+) -> Result<Prepared<'a, K, NA, NC, NB, BOUNDS>, SimError> {
     let k = plant.mobility();
     let n = plant.wheels();
-    let bounded = Bounded::new(plant)?;
     let (angles, steering) = initial_angles(plant, &scenario.angles)?;
-    let force_map = bounded.force_map_at(&angles);
+    let force_map = force_map_at(plant, &angles);
     let mut breakpoints = Vec::new();
     for profile in steering.iter().flatten() {
         breakpoints.extend(profile.breakpoints());
@@ -296,7 +309,7 @@ pub(crate) fn prepare<'a, const C: usize>(
             for (i, &(t, v)) in speeds.iter().enumerate() {
                 knot_time(i, t, speeds.get(i.wrapping_sub(1)).map(|k| k.0))?;
                 finite_speed(v)?;
-                let mut w = [0.0; C];
+                let mut w = [0.0; NC];
                 w[0] = v;
                 setpoints.push((t, w));
             }
@@ -305,7 +318,7 @@ pub(crate) fn prepare<'a, const C: usize>(
         }
         Drive::Kinematic { setpoint } => {
             check_len("kinematic setpoint", setpoint, k, "mobility velocities")?;
-            let mut eta = [0.0; MOBILITY];
+            let mut eta = [0.0; K];
             eta[..k].copy_from_slice(setpoint);
             Control::Kinematic(eta)
         }
@@ -325,7 +338,7 @@ pub(crate) fn prepare<'a, const C: usize>(
                 mu_v: 0.0,
                 c_s: 0.0,
                 normal: 0.0,
-            }; C];
+            }; NA];
             for (p, law) in padded.iter_mut().zip(laws) {
                 law.validate()?;
                 *p = *law;
@@ -334,18 +347,18 @@ pub(crate) fn prepare<'a, const C: usize>(
         }
     };
     let initial = initial_state(plant, &force_map, &scenario.initial, &angles)?;
-    let mut padded = [0.0; C];
+    let mut padded = [0.0; NB];
     padded[..angles.len()].copy_from_slice(&angles);
     Ok(Prepared {
         robot: Robot {
-            plant: bounded,
+            plant: Evaluated(plant),
             friction,
             controller,
         },
         drive: chassis_sim::Drive {
             inputs: Knots {
                 forces,
-                steering: [0.0; C],
+                steering: [0.0; NB],
             },
             control,
         },
@@ -359,11 +372,24 @@ pub(crate) fn prepare<'a, const C: usize>(
     })
 }
 
+/// The plant's force map at `angles`, `k x n`: a steered robot's there.
+fn force_map_at(plant: &EvaluatedPlant, angles: &[f64]) -> DMatrix<f64> {
+    let (k, n) = (plant.mobility(), plant.wheels());
+    if !plant.steered() {
+        return plant.force_map();
+    }
+    let mut mass = vec![0.0; k * k];
+    let mut inverse = vec![0.0; k * k];
+    let mut map = vec![0.0; k * n];
+    plant.matrices_at(angles, &mut mass, &mut inverse, &mut map);
+    DMatrix::from_row_slice(k, n, &map)
+}
+
 /// The angles at `t = 0` and the steering profiles, checked against the
 /// plant's angle states: a profile only for an independent steered wheel.
 #[allow(clippy::type_complexity)]
 fn initial_angles(
-    plant: &dyn Plant,
+    plant: &EvaluatedPlant,
     angles: &Angles,
 ) -> Result<(Vec<f64>, Vec<Option<PiecewiseLinear>>), SimError> {
     let kinds = plant.angle_kinds();
@@ -478,12 +504,12 @@ fn check_len(what: &str, values: &[f64], expected: usize, unit: &str) -> Result<
     Ok(())
 }
 
-fn initial_state<const C: usize>(
-    plant: &dyn Plant,
+fn initial_state<const K: usize, const NB: usize>(
+    plant: &EvaluatedPlant,
     force_map: &DMatrix<f64>,
     initial: &InitialState,
     angles: &[f64],
-) -> Result<Initial<f64, MOBILITY, C>, SimError> {
+) -> Result<Initial<f64, K, NB>, SimError> {
     check_len("initial pose", &initial.pose, 3, "pose coordinates")?;
     let (k, n) = force_map.shape();
     let eta = match &initial.velocity {
@@ -524,12 +550,12 @@ fn initial_state<const C: usize>(
             }
         }
     };
-    let mut padded = [0.0; MOBILITY];
+    let mut padded = [0.0; K];
     padded[..k].copy_from_slice(&eta);
     Ok(Initial {
         pose: initial.pose,
         eta: padded,
-        angles: [0.0; C],
+        angles: [0.0; NB],
     })
 }
 

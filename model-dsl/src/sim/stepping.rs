@@ -3,10 +3,11 @@
 //! samples at the output times, steps ending on the open-loop inputs'
 //! knots and on the setpoint's jumps.
 
-use super::bounded::{size, Bounded, MAX_WHEELS, MOBILITY};
+use super::evaluated::{Evaluated, EvaluatedPlant, MAX_WHEELS, MOBILITY};
 use super::input::{Knots, PiecewiseLinear};
 use super::simulate::{check_config, prepare, Prepared, Sample, Scenario, SimConfig};
-use super::{Event, Integrator, Plant, SimError};
+use super::{Drive, Event, Integrator, SimError};
+use crate::model::LoopKind;
 use chassis_sim::Control;
 
 /// RK4 steps one `Stepper::step` may take.
@@ -19,27 +20,117 @@ const MAX_STEPS_AT_ONCE: f64 = 1e9;
 #[derive(Clone)]
 pub struct Stepper<'a>(Sized<'a>);
 
-/// The run at the smallest capacity that holds the robot
-/// ([`size`](super::bounded::size)).
-// A stepper holds one run and is moved once, where it is made: as large as
-// its largest capacity is what a single capacity of eight was.
-#[allow(clippy::large_enum_variant)]
-#[derive(Clone)]
-enum Sized<'a> {
-    Two(Run<'a, 2>),
-    Four(Run<'a, 4>),
-    Eight(Run<'a, MAX_WHEELS>),
-}
-
-/// `$body` with `$run` bound to the run of whichever capacity `$sized` has.
-macro_rules! each {
-    ($sized:expr, $run:ident => $body:expr) => {
-        match $sized {
-            Sized::Two($run) => $body,
-            Sized::Four($run) => $body,
-            Sized::Eight($run) => $body,
+/// `$m!` with the list of shapes `name: K, NA, NC, NB` the stepping algorithm
+/// is instantiated at exactly, chosen at load time ([`Shape::exact`]): a
+/// body loop's channels are its mobility velocities, and the sizes of the
+/// robots one meets most, two wheels driving a differential drive (with or
+/// without a castor), three or four driving an omnidirectional body, one or
+/// two driving a robot steered by one or two angles. Each is one more copy
+/// of the algorithm in the build (BENCHMARKS.md, issue 31); any other robot
+/// runs at the smallest capacity that holds it.
+macro_rules! with_shapes {
+    ($m:ident) => {
+        $m! {
+            Diff: 2, 2, 2, 0;
+            DiffCastor: 2, 2, 2, 1;
+            Omni3: 3, 3, 3, 0;
+            Omni4: 3, 4, 3, 0;
+            Steered1: 1, 1, 1, 1;
+            Steered2: 1, 2, 1, 2;
         }
     };
+}
+
+/// The run at its exact shape, or at the smallest capacity (2, 4,
+/// [`MAX_WHEELS`]) that holds its wheels, angles and mobility velocities.
+macro_rules! sized {
+    ($($name:ident: $k:literal, $na:literal, $nc:literal, $nb:literal;)*) => {
+        // A stepper holds one run and is moved once, where it is made: as
+        // large as its largest capacity is what a single capacity was.
+        #[allow(clippy::large_enum_variant)]
+        #[derive(Clone)]
+        enum Sized<'a> {
+            $($name(Run<'a, $k, $na, $nc, $nb, false>),)*
+            Two(Run<'a, MOBILITY, 2, 2, 2, true>),
+            Four(Run<'a, MOBILITY, 4, 4, 4, true>),
+            Eight(Run<'a, MOBILITY, MAX_WHEELS, MAX_WHEELS, MAX_WHEELS, true>),
+        }
+
+        /// `$body` with `$run` bound to the run of whichever shape `$sized` has.
+        macro_rules! each {
+            ($sized_:expr, $run:ident => $body:expr) => {
+                match $sized_ {
+                    $(Sized::$name($run) => $body,)*
+                    Sized::Two($run) => $body,
+                    Sized::Four($run) => $body,
+                    Sized::Eight($run) => $body,
+                }
+            };
+        }
+
+        impl<'a> Stepper<'a> {
+            /// [`Stepper::prepared`] at the shape of `plant` under `scenario`.
+            fn sized(
+                plant: &'a EvaluatedPlant,
+                scenario: &Scenario,
+                config: &SimConfig,
+            ) -> Result<(Stepper<'a>, Vec<f64>), SimError> {
+                let shape = Shape::of(plant, scenario);
+                $(if shape.exact($k, $na, $nc, $nb) {
+                    return Stepper::at(plant, scenario, config, Sized::$name);
+                })*
+                match shape.size() {
+                    0..=2 => Stepper::at(plant, scenario, config, Sized::Two),
+                    3..=4 => Stepper::at(plant, scenario, config, Sized::Four),
+                    _ => Stepper::at(plant, scenario, config, Sized::Eight),
+                }
+            }
+        }
+    };
+}
+
+with_shapes!(sized);
+
+/// A robot's sizes under a scenario: its controller's channels where it
+/// runs closed loop.
+struct Shape {
+    k: usize,
+    n: usize,
+    channels: Option<usize>,
+    angles: usize,
+}
+
+impl Shape {
+    fn of(plant: &EvaluatedPlant, scenario: &Scenario) -> Shape {
+        let (k, n) = (plant.mobility(), plant.wheels());
+        let controller = match &scenario.drive {
+            Drive::ClosedLoop { controller, .. }
+            | Drive::ClosedLoopSchedule { controller, .. }
+            | Drive::Speed { controller, .. }
+            | Drive::SpeedSchedule { controller, .. } => Some(controller),
+            Drive::OpenLoop(_) | Drive::Kinematic { .. } => None,
+        };
+        Shape {
+            k,
+            n,
+            channels: controller.map(|c| match c.loop_kind {
+                LoopKind::Body => k,
+                LoopKind::Wheels => n,
+            }),
+            angles: plant.angle_kinds().len(),
+        }
+    }
+
+    /// Whether the arrays of sizes `K`, `NA`, `NC`, `NB` are this robot's
+    /// exactly (any `NC` without a controller).
+    fn exact(&self, k: usize, n: usize, nc: usize, nb: usize) -> bool {
+        (self.k, self.n, self.angles) == (k, n, nb) && self.channels.map_or(true, |c| c == nc)
+    }
+
+    /// The most entries any of the robot's arrays needs.
+    fn size(&self) -> usize {
+        self.n.max(self.angles).max(self.k)
+    }
 }
 
 impl<'a> Stepper<'a> {
@@ -49,7 +140,7 @@ impl<'a> Stepper<'a> {
     /// it; `config.duration` is not read: the caller steps as long as it
     /// likes).
     pub fn new(
-        plant: &'a dyn Plant,
+        plant: &'a EvaluatedPlant,
         scenario: &Scenario,
         config: &SimConfig,
     ) -> Result<Stepper<'a>, SimError> {
@@ -60,23 +151,20 @@ impl<'a> Stepper<'a> {
     /// [`Stepper::new`] without checking `config`, with the open-loop
     /// inputs' breakpoints.
     pub(crate) fn prepared(
-        plant: &'a dyn Plant,
+        plant: &'a EvaluatedPlant,
         scenario: &Scenario,
         config: &SimConfig,
     ) -> Result<(Stepper<'a>, Vec<f64>), SimError> {
-        match size(plant) {
-            0..=2 => Stepper::at(plant, scenario, config, Sized::Two),
-            3..=4 => Stepper::at(plant, scenario, config, Sized::Four),
-            _ => Stepper::at(plant, scenario, config, Sized::Eight),
-        }
+        plant.check()?;
+        Stepper::sized(plant, scenario, config)
     }
 
-    /// [`Stepper::prepared`] at the capacity `C`.
-    fn at<const C: usize>(
-        plant: &'a dyn Plant,
+    /// [`Stepper::prepared`] at the sizes of `sized`.
+    fn at<const K: usize, const NA: usize, const NC: usize, const NB: usize, const BOUNDS: bool>(
+        plant: &'a EvaluatedPlant,
         scenario: &Scenario,
         config: &SimConfig,
-        sized: fn(Run<'a, C>) -> Sized<'a>,
+        sized: fn(Run<'a, K, NA, NC, NB, BOUNDS>) -> Sized<'a>,
     ) -> Result<(Stepper<'a>, Vec<f64>), SimError> {
         let mut prepared = prepare(plant, scenario)?;
         let breakpoints = std::mem::take(&mut prepared.breakpoints);
@@ -130,13 +218,21 @@ impl<'a> Stepper<'a> {
     }
 }
 
-/// A [`Stepper`] at the capacity `C`: the stepping algorithm's run over the
-/// bounded plant, with the output schedule around it.
+/// A [`Stepper`] at the sizes `K`, `NA`, `NC`, `NB` (bounds where
+/// `BOUNDS`): the stepping algorithm's run over the evaluated plant, with
+/// the output schedule around it.
 #[derive(Clone)]
-struct Run<'a, const C: usize> {
-    inner: chassis_sim::Stepper<f64, Bounded<'a, C>, Knots<C>, MOBILITY, C, C, C>,
+struct Run<
+    'a,
+    const K: usize,
+    const NA: usize,
+    const NC: usize,
+    const NB: usize,
+    const BOUNDS: bool,
+> {
+    inner: chassis_sim::Stepper<f64, Evaluated<'a, BOUNDS>, Knots<NA, NB>, K, NA, NC, NB>,
     /// A piecewise-constant setpoint's knots; empty for a constant one.
-    setpoints: Vec<(f64, [f64; C])>,
+    setpoints: Vec<(f64, [f64; NC])>,
     /// Per angle state, its steering profile (`None`: not steered).
     steering: Vec<Option<PiecewiseLinear>>,
     closed_loop: bool,
@@ -144,8 +240,13 @@ struct Run<'a, const C: usize> {
     events: Vec<Event>,
 }
 
-impl<'a, const C: usize> Run<'a, C> {
-    fn start(prepared: Prepared<'a, C>, config: &SimConfig) -> Result<Run<'a, C>, SimError> {
+impl<'a, const K: usize, const NA: usize, const NC: usize, const NB: usize, const BOUNDS: bool>
+    Run<'a, K, NA, NC, NB, BOUNDS>
+{
+    fn start(
+        prepared: Prepared<'a, K, NA, NC, NB, BOUNDS>,
+        config: &SimConfig,
+    ) -> Result<Self, SimError> {
         let closed_loop = matches!(
             prepared.drive.control,
             Control::Setpoint(_) | Control::Speed(_)
@@ -158,8 +259,8 @@ impl<'a, const C: usize> Run<'a, C> {
         let mut drive = prepared.drive;
         set_steering(&mut drive.inputs.steering, &prepared.steering, 0.0);
         if let Control::Speed(_) = drive.control {
-            check_speed_conversion(
-                &prepared.robot.plant,
+            check_speed_conversion::<K, NA, NB, BOUNDS>(
+                prepared.robot.plant,
                 &prepared.initial.angles,
                 (0.0, 0.0),
                 &drive.inputs.steering,
@@ -197,8 +298,8 @@ impl<'a, const C: usize> Run<'a, C> {
     /// [`Stepper::sample_into`].
     fn sample_into(&self, out: &mut Sample) {
         let o = self.inner.observe();
-        let k = chassis_sim::Plant::mobility(self.inner.plant());
-        let n = chassis_sim::Plant::wheels(self.inner.plant());
+        let k = chassis_sim::Plant::<f64, K, NA, NB>::mobility(self.inner.plant());
+        let n = chassis_sim::Plant::<f64, K, NA, NB>::wheels(self.inner.plant());
         out.t = o.t;
         out.pose = o.pose;
         refill(&mut out.eta, &o.eta[..k]);
@@ -207,7 +308,7 @@ impl<'a, const C: usize> Run<'a, C> {
         refill(&mut out.friction, &o.friction[..n]);
         refill(&mut out.stuck, &o.stuck[..n]);
         refill(&mut out.wheel_angle, &o.wheel_angle[..n]);
-        let nb = chassis_sim::Plant::angles(self.inner.plant());
+        let nb = chassis_sim::Plant::<f64, K, NA, NB>::angles(self.inner.plant());
         refill(&mut out.angles, &o.angles[..nb]);
         let commands = if self.closed_loop { n } else { 0 };
         refill(&mut out.command, &o.command[..commands]);
@@ -246,19 +347,24 @@ impl<'a, const C: usize> Run<'a, C> {
             }
             if let Control::Speed(_) = self.inner.drive().control {
                 let angles = self.inner.state().angles;
-                check_speed_conversion(self.inner.plant(), &angles, (t, end), &rates)?;
+                check_speed_conversion::<K, NA, NB, BOUNDS>(
+                    *self.inner.plant(),
+                    &angles,
+                    (t, end),
+                    &rates,
+                )?;
             }
             let events = &mut self.events;
             let advanced = self.inner.advance_to(end, &mut |e| events.push(e));
-            advanced.map_err(|e| named(self.inner.plant(), e))?;
+            advanced.map_err(|e| named(self.inner.plant().0, e))?;
         }
         Ok(())
     }
 }
 
 /// The steering rates of the stretch that starts at `t` into `rates`.
-fn set_steering<const C: usize>(
-    rates: &mut [f64; C],
+fn set_steering<const NB: usize>(
+    rates: &mut [f64; NB],
     steering: &[Option<PiecewiseLinear>],
     t: f64,
 ) {
@@ -268,11 +374,11 @@ fn set_steering<const C: usize>(
 }
 
 /// The simulator's error, a coordination failure naming its wheel.
-fn named<const C: usize>(plant: &Bounded<C>, e: chassis_sim::Error) -> SimError {
+fn named(plant: &EvaluatedPlant, e: chassis_sim::Error) -> SimError {
     match e {
         chassis_sim::Error::Coordination { angle, t } => SimError::new(format!(
             "coordinated wheel `{}` loses its coordination condition at t = {t} s: Newton's method finds no root near its angle",
-            plant.angle_wheel(angle)
+            angle_wheel(plant, angle)
         )),
         e => e.into(),
     }
@@ -282,11 +388,11 @@ fn named<const C: usize>(plant: &Bounded<C>, e: chassis_sim::Error) -> SimError 
 /// `s(beta)`: an error where `s` reaches 0 on the stretch `[t0, t1]` that
 /// starts at `angles` and steers at `rates`, naming the moving wheel, its
 /// angle and the time (found by bisection, the angles linear in time).
-fn check_speed_conversion<const C: usize>(
-    plant: &Bounded<C>,
-    angles: &[f64; C],
+fn check_speed_conversion<const K: usize, const NA: usize, const NB: usize, const BOUNDS: bool>(
+    plant: Evaluated<'_, BOUNDS>,
+    angles: &[f64; NB],
     (t0, t1): (f64, f64),
-    rates: &[f64; C],
+    rates: &[f64; NB],
 ) -> Result<(), SimError> {
     let at = |t: f64| {
         let mut a = *angles;
@@ -296,8 +402,11 @@ fn check_speed_conversion<const C: usize>(
         a
     };
     let speed = |t: f64| {
-        chassis_sim::Plant::forward_speed(plant, &chassis_sim::Angles::new(at(t)))
-            .map_or(f64::NAN, |(s, _)| s)
+        chassis_sim::Plant::<f64, K, NA, NB>::forward_speed(
+            &plant,
+            &chassis_sim::Angles::new(at(t)),
+        )
+        .map_or(f64::NAN, |(s, _)| s)
     };
     let (s0, s1) = (speed(t0), speed(t1));
     let zero = if s0 == 0.0 {
@@ -320,13 +429,22 @@ fn check_speed_conversion<const C: usize>(
         return Ok(());
     };
     let slot = rates.iter().position(|&r| r != 0.0).unwrap_or(0);
-    let wheel = plant.angle_wheel(slot);
+    let wheel = angle_wheel(plant.0, slot);
     Err(SimError::new(format!(
         "steered wheel `{wheel}` reaches beta = {} rad at t = {zero} s, where the forward speed \
          no longer determines the motion (Sigma's x_dot_L row is 0), so the speed setpoint \
          cannot be converted",
         at(zero)[slot]
     )))
+}
+
+/// The wheel of angle state `slot`, for messages.
+fn angle_wheel(plant: &EvaluatedPlant, slot: usize) -> String {
+    plant
+        .angle_wheels()
+        .into_iter()
+        .nth(slot)
+        .unwrap_or_else(|| format!("angle {slot}"))
 }
 
 fn refill<T: Copy>(v: &mut Vec<T>, from: &[T]) {
@@ -520,9 +638,9 @@ mod tests {
     /// Padding is inert: the paper's robot, and the same with a castor (an
     /// angle state), run in closed loop from rest through the PI loop's
     /// saturation, breakaway and the castor's swing, give the same bits at
-    /// the smallest capacity and at the largest.
+    /// their exact shapes, at the smallest capacity and at the largest.
     #[test]
-    fn the_capacity_changes_no_bit_of_a_run() {
+    fn the_sizes_change_no_bit_of_a_run() {
         for source in [
             include_str!("../../../models/paper_diff_drive.chassis"),
             include_str!("../../../models/paper_diff_drive_castor.chassis"),
@@ -544,21 +662,30 @@ mod tests {
                 integrator: Integrator::Rk4 { step: 1e-3 },
                 locate_events: true,
             };
-            let (mut small, _) = Stepper::at(&rt.plant, &scenario, &config, Sized::Two).unwrap();
-            let (mut large, _) = Stepper::at(&rt.plant, &scenario, &config, Sized::Eight).unwrap();
+            let (exact, _) = Stepper::prepared(&rt.plant, &scenario, &config).unwrap();
+            assert!(
+                matches!(exact.0, Sized::Diff(_) | Sized::DiffCastor(_)),
+                "a two-wheeled body loop runs at its exact shape"
+            );
+            let (small, _) = Stepper::at(&rt.plant, &scenario, &config, Sized::Two).unwrap();
+            let (large, _) = Stepper::at(&rt.plant, &scenario, &config, Sized::Eight).unwrap();
+            let mut runs = [exact, small, large];
             for _ in 0..1000 {
-                small.step(1e-3).unwrap();
-                large.step(1e-3).unwrap();
+                for run in &mut runs {
+                    run.step(1e-3).unwrap();
+                }
+                let exact = format!("{:?}", runs[0].sample());
+                for run in &runs[1..] {
+                    assert_eq!(format!("{:?}", run.sample()), exact);
+                }
+            }
+            assert!(runs[0].events().len() >= 2, "{:?}", runs[0].events());
+            for run in &runs[1..] {
                 assert_eq!(
-                    format!("{:?}", small.sample()),
-                    format!("{:?}", large.sample())
+                    format!("{:?}", run.events()),
+                    format!("{:?}", runs[0].events())
                 );
             }
-            assert!(small.events().len() >= 2, "{:?}", small.events());
-            assert_eq!(
-                format!("{:?}", small.events()),
-                format!("{:?}", large.events())
-            );
         }
     }
 }

@@ -1,9 +1,12 @@
 //! Hand-written plants and the paper's parameters for the simulator tests.
 #![allow(dead_code)]
 
+use model_dsl::dynamics::Dynamics;
 use model_dsl::model::LoopKind;
-use model_dsl::sim::{Drive, FrictionLaw, InitialState, PiConfig, Plant, Scenario};
-use nalgebra::DMatrix;
+use model_dsl::sim::{Drive, EvaluatedPlant, FrictionLaw, InitialState, PiConfig, Scenario};
+use model_dsl::sym::SymMatrix;
+use model_dsl::Expr;
+use std::collections::BTreeMap;
 
 /// Paper section 3: `m = 0.5 kg`, `J = 5e-4 kg m^2`; the project's `b` and `r`.
 pub const M: f64 = 0.5;
@@ -21,36 +24,75 @@ pub struct DiffDrive {
     pub r: f64,
 }
 
-pub fn paper_robot() -> DiffDrive {
+pub fn paper_robot() -> EvaluatedPlant {
     DiffDrive {
         m: M,
         j: J,
         b: B,
         r: R,
     }
+    .plant()
 }
 
-impl Plant for DiffDrive {
-    fn mobility(&self) -> usize {
-        2
-    }
-    fn wheels(&self) -> usize {
-        2
-    }
-    fn mass_matrix(&self) -> DMatrix<f64> {
-        DMatrix::from_row_slice(2, 2, &[self.m, 0.0, 0.0, self.j])
-    }
-    fn force_map(&self) -> DMatrix<f64> {
-        DMatrix::from_row_slice(2, 2, &[1.0, 1.0, self.b, -self.b])
-    }
-    fn bias(&self, _eta: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-    }
-    fn body_velocity(&self, eta: &[f64]) -> [f64; 3] {
-        [eta[0], 0.0, eta[1]]
-    }
-    fn wheel_radius(&self, _i: usize) -> f64 {
-        self.r
+fn sym(name: &str) -> Expr {
+    Expr::sym(name)
+}
+
+/// The dynamics written out by hand, `k` mobility velocities `eta` and the
+/// wheels' names, evaluated at `values` with every wheel's radius `r`.
+fn hand_written(
+    (eta, wheels): (&[&str], usize),
+    (sigma, mass_matrix, force_map): (SymMatrix, SymMatrix, SymMatrix),
+    bias: Vec<Expr>,
+    values: BTreeMap<String, f64>,
+) -> EvaluatedPlant {
+    let dynamics = Dynamics {
+        eta: eta.iter().map(|e| e.to_string()).collect(),
+        wheels: (0..wheels).map(|i| format!("w{i}")).collect(),
+        sigma,
+        mass_matrix,
+        force_map,
+        bias,
+        acceleration: Vec::new(),
+        normal_loads: Vec::new(),
+        angles: Vec::new(),
+        angle_kinds: Vec::new(),
+        angle_rate_names: Vec::new(),
+        angle_rates: Vec::new(),
+        coordination: Vec::new(),
+        coordination_start: Vec::new(),
+        steered: false,
+        forward_speed: None,
+    };
+    EvaluatedPlant::new(&dynamics, &values, &vec![sym("r"); wheels])
+        .expect("the hand-written dynamics evaluate")
+}
+
+fn values(pairs: &[(&str, f64)]) -> BTreeMap<String, f64> {
+    pairs.iter().map(|&(k, v)| (k.to_string(), v)).collect()
+}
+
+impl DiffDrive {
+    /// Its plant: `M = diag(m, J)`, `B = [[1, 1], [b, -b]]`, no bias.
+    pub fn plant(&self) -> EvaluatedPlant {
+        let (zero, one) = (Expr::zero, Expr::one);
+        hand_written(
+            (&["v", "omega"], 2),
+            (
+                SymMatrix::from_rows(
+                    vec![
+                        vec![one(), zero()],
+                        vec![zero(), zero()],
+                        vec![zero(), one()],
+                    ],
+                    2,
+                ),
+                SymMatrix::from_rows(vec![vec![sym("m"), zero()], vec![zero(), sym("J")]], 2),
+                SymMatrix::from_rows(vec![vec![one(), one()], vec![sym("b"), -sym("b")]], 2),
+            ),
+            vec![zero(), zero()],
+            values(&[("m", self.m), ("J", self.j), ("b", self.b), ("r", self.r)]),
+        )
     }
 }
 
@@ -67,47 +109,64 @@ pub struct Omni {
     pub angles: Vec<f64>,
 }
 
-impl Plant for Omni {
-    fn mobility(&self) -> usize {
-        3
-    }
-    fn wheels(&self) -> usize {
-        self.angles.len()
-    }
-    fn mass_matrix(&self) -> DMatrix<f64> {
-        DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![self.m, self.m, self.j]))
-    }
-    fn force_map(&self) -> DMatrix<f64> {
-        DMatrix::from_fn(3, self.angles.len(), |r, c| match r {
-            0 => -self.angles[c].sin(),
-            1 => self.angles[c].cos(),
-            _ => self.l,
-        })
-    }
-    fn bias(&self, eta: &[f64], out: &mut [f64]) {
-        out[0] = -self.m * eta[2] * eta[1];
-        out[1] = self.m * eta[2] * eta[0];
-        out[2] = 0.0;
-    }
-    fn body_velocity(&self, eta: &[f64]) -> [f64; 3] {
-        [eta[0], eta[1], eta[2]]
-    }
-    fn wheel_radius(&self, _i: usize) -> f64 {
-        0.03
+impl Omni {
+    /// Its plant, the wheels' directions evaluated from their angles.
+    pub fn plant(&self) -> EvaluatedPlant {
+        let zero = Expr::zero;
+        let n = self.angles.len();
+        let a = |i: usize| sym(&format!("a{i}"));
+        let mut pairs = vec![("m", self.m), ("J", self.j), ("l", self.l), ("r", self.r)];
+        let names: Vec<String> = (0..n).map(|i| format!("a{i}")).collect();
+        for (name, &angle) in names.iter().zip(&self.angles) {
+            pairs.push((name, angle));
+        }
+        let (vx, vy, omega) = (sym("vx"), sym("vy"), sym("omega"));
+        hand_written(
+            (&["vx", "vy", "omega"], n),
+            (
+                SymMatrix::identity(3),
+                SymMatrix::from_rows(
+                    vec![
+                        vec![sym("m"), zero(), zero()],
+                        vec![zero(), sym("m"), zero()],
+                        vec![zero(), zero(), sym("J")],
+                    ],
+                    3,
+                ),
+                SymMatrix::from_rows(
+                    vec![
+                        (0..n).map(|i| -a(i).sin()).collect(),
+                        (0..n).map(|i| a(i).cos()).collect(),
+                        vec![sym("l"); n],
+                    ],
+                    n,
+                ),
+            ),
+            vec![
+                -(sym("m") * omega.clone() * vy),
+                sym("m") * omega * vx,
+                zero(),
+            ],
+            values(&pairs),
+        )
     }
 }
 
-pub fn omni(wheels: usize) -> Omni {
+/// The omni robot's mass in kg.
+pub const OMNI_MASS: f64 = 1.5;
+
+pub fn omni(wheels: usize) -> EvaluatedPlant {
     let angles = (0..wheels)
         .map(|i| std::f64::consts::TAU * i as f64 / wheels as f64)
         .collect();
     Omni {
-        m: 1.5,
+        m: OMNI_MASS,
         j: 0.02,
         l: 0.1,
         r: 0.03,
         angles,
     }
+    .plant()
 }
 
 /// The paper's friction: `mu_k = mu_s = 0.05`, `mu_v = 0.1`, `c_s = 20`,

@@ -11,7 +11,7 @@
 //! variables and carried over by the reference's own Ackermann geometry
 //! ([`car::front_wheel_angles`], [`car::front_wheel_rates`],
 //! [`car::steering_angle`]) and the derivation's forward speed
-//! `v = s(beta) eta_1` (`Plant::forward_speed`), so `v_dot = s eta_1_dot +
+//! `v = s(beta) eta_1` (`EvaluatedPlant::forward_speed`), so `v_dot = s eta_1_dot +
 //! (ds/dbeta . beta_dot) eta_1`.
 
 use super::agreement::DT;
@@ -23,7 +23,7 @@ use crate::reference::car;
 use generated::car as robot;
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{
-    simulate, Angles, Drive, InitialState, Integrator, Plant, Scenario, SimConfig,
+    simulate, Angles, Drive, EvaluatedPlant, InitialState, Integrator, Scenario, SimConfig,
 };
 
 /// The robot `generated::car` and [`car`] are written for (`robot Car { .. }`).
@@ -150,7 +150,7 @@ struct At {
     gradient: Vec<f64>,
 }
 
-fn at(plant: &dyn Plant, reference: &car::Params, delta: f64) -> Result<At, String> {
+fn at(plant: &EvaluatedPlant, reference: &car::Params, delta: f64) -> Result<At, String> {
     let angles = car::front_wheel_angles(reference, delta).to_vec();
     if plant.angle_kinds().len() != angles.len() {
         return Err(format!(

@@ -22,8 +22,7 @@ use model_dsl::eval::Tape;
 use model_dsl::jacobians::{DiscreteKinematics, Linearisation, SlippingMode};
 use model_dsl::model::LoopKind;
 use model_dsl::runtime::Runtime;
-use model_dsl::sim::plant::AngleKind;
-use model_dsl::sim::Plant;
+use model_dsl::sim::AngleKind;
 use model_dsl::{Expr, SymMatrix};
 use nalgebra::{DMatrix, DVector};
 

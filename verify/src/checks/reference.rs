@@ -6,7 +6,7 @@
 use super::kinematics::{evaluate, show};
 use super::{CheckResult, Worst, KINEMATIC_TOLERANCE};
 use crate::points::{environment, Rng, Values};
-use model_dsl::sim::Plant;
+use model_dsl::sim::EvaluatedPlant;
 use model_dsl::Derivation;
 use nalgebra::{DMatrix, DVector};
 
@@ -277,7 +277,7 @@ pub fn inverse_kinematics_matches(
 /// to `max|reference|`.
 pub fn dynamics_matches(
     model: &str,
-    plant: &dyn Plant,
+    plant: &EvaluatedPlant,
     reference: MapFn,
     count: usize,
     rng: &mut Rng,

@@ -6,7 +6,7 @@ use super::{CheckResult, Worst};
 use crate::reference::frame::rotation;
 use model_dsl::runtime::Runtime;
 use model_dsl::sim::{
-    simulate, Drive, InitialState, InitialVelocity, Plant, Scenario, SimConfig, Trajectory,
+    simulate, Drive, EvaluatedPlant, InitialState, InitialVelocity, Scenario, SimConfig, Trajectory,
 };
 use model_dsl::SymMatrix;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -109,7 +109,7 @@ fn mentions(row: &SymMatrix, name: &str) -> bool {
 
 /// The kinetic energy `eta^T M eta / 2` with `M = Sigma^T M Sigma` the
 /// plant's mass matrix (the energy of eq. 20's Lagrangian).
-pub fn kinetic_energy(plant: &dyn Plant, eta: &[f64]) -> f64 {
+pub fn kinetic_energy(plant: &EvaluatedPlant, eta: &[f64]) -> f64 {
     let m: DMatrix<f64> = plant.mass_matrix();
     let v = DVector::from_column_slice(eta);
     0.5 * v.dot(&(&m * &v))
