@@ -553,13 +553,13 @@ fn accelerate<const M: usize, const K: usize, const NA: usize>(
 ) -> [f64; K] {
     let mut general = bias.map(|b| -b);
     for (i, &f) in net.iter().enumerate().take(n) {
-        for r in 0..M {
-            general[r] += map(r, i) * f;
+        for (r, g) in general.iter_mut().enumerate().take(M) {
+            *g += map(r, i) * f;
         }
     }
     let mut eta_dot = [0.0; K];
-    for j in 0..M {
-        eta_dot[j] = dot::<M>(|r| mass_inv(j, r), |r| general[r]);
+    for (j, e) in eta_dot.iter_mut().enumerate().take(M) {
+        *e = dot::<M>(|r| mass_inv(j, r), |r| general[r]);
     }
     eta_dot
 }

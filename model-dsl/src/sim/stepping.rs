@@ -124,7 +124,7 @@ impl Shape {
     /// Whether the arrays of sizes `K`, `NA`, `NC`, `NB` are this robot's
     /// exactly (any `NC` without a controller).
     fn exact(&self, k: usize, n: usize, nc: usize, nb: usize) -> bool {
-        (self.k, self.n, self.angles) == (k, n, nb) && self.channels.map_or(true, |c| c == nc)
+        (self.k, self.n, self.angles) == (k, n, nb) && self.channels.is_none_or(|c| c == nc)
     }
 
     /// The most entries any of the robot's arrays needs.
