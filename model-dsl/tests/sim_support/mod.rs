@@ -63,6 +63,8 @@ fn hand_written(
         coordination_start: Vec::new(),
         steered: false,
         forward_speed: None,
+        straight_ahead: Vec::new(),
+        controller: None,
     };
     EvaluatedPlant::new(&dynamics, &values, &vec![sym("r"); wheels])
         .expect("the hand-written dynamics evaluate")
