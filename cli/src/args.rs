@@ -66,6 +66,8 @@ pub enum Command {
         #[arg(long, value_enum, default_value = "dopri", hide_possible_values = true)]
         integrator: IntegratorName,
     },
+    /// Write a model file from a URDF and, optionally, its ros2_control parameters.
+    Import(ImportArgs),
     /// Check derived models against the hand-written references; non-zero exit on any failure.
     Verify {
         /// Model files (default: every `models/*.chassis`).
@@ -188,6 +190,25 @@ pub struct DatasetArgs {
     /// No progress on stderr.
     #[arg(long)]
     pub quiet: bool,
+}
+
+/// The options of `chassis import`.
+#[derive(Clone, Debug, clap::Args)]
+pub struct ImportArgs {
+    /// The URDF (expanded: run `xacro` on a xacro file first).
+    pub urdf: PathBuf,
+    /// The ros2_control parameters file (YAML) whose controllers name the wheels.
+    #[arg(long, value_name = "FILE.yaml")]
+    pub controllers: Option<PathBuf>,
+    /// The base link, the model's reference point (default `base_link`, else `base_footprint`).
+    #[arg(long, value_name = "LINK")]
+    pub base: Option<String>,
+    /// The model file to write (default: stdout).
+    #[arg(long, value_name = "FILE.chassis")]
+    pub out: Option<PathBuf>,
+    /// Make a wheel (its joint's name) Swedish with rollers at GAMMA rad (`-pi/4`).
+    #[arg(long, value_name = "WHEEL=GAMMA,...", allow_hyphen_values = true)]
+    pub swedish: Vec<String>,
 }
 
 /// The floating-point type `--float` names.

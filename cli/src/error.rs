@@ -64,3 +64,17 @@ pub fn message(e: &Error) -> String {
         }
     }
 }
+
+/// The importer's error in the command line's words: the flag that gave
+/// the name at fault, where a flag did.
+pub fn import_message(e: &chassis_import::Error) -> String {
+    use chassis_import::ErrorKind;
+    match &*e.kind {
+        ErrorKind::UnknownSwedish { wheel, .. } => format!("error: `--swedish {wheel}=..`: {e}"),
+        ErrorKind::NoBase {
+            asked: Some(base), ..
+        } => format!("error: `--base {base}`: {e}"),
+        ErrorKind::NoBase { asked: None, .. } => format!("error: {e}; give it with `--base LINK`"),
+        _ => format!("error: {e}"),
+    }
+}

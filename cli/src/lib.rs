@@ -4,7 +4,7 @@
 //! Each command is one module that imports shared helpers and never another
 //! command (ripgrep's shape): [`args`] holds only the clap types, the
 //! commands are `derive`, `simulate`, `dataset`, `codegen`, `paper`,
-//! `experiment` and `verify`; what they share is the runtime's errors in the
+//! `experiment`, `import` and `verify`; what they share is the runtime's errors in the
 //! command line's words (`error`), `--at` and number parsing (`at`), model
 //! files (`load`), the output (`output`: CSV, tables, plots, check tables)
 //! and the experiments (`experiments`).
@@ -25,6 +25,7 @@ mod derive;
 mod error;
 mod experiment;
 mod experiments;
+mod import;
 mod jacobians;
 mod load;
 mod output;
@@ -60,6 +61,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
             out,
             integrator,
         } => experiment::run(name, out.as_deref(), integrator)?,
+        Command::Import(args) => import::run(&args)?,
         Command::Verify { files, json } => return verify::run(&files, json, out),
     };
     out.write_all(report.as_bytes())
