@@ -108,11 +108,11 @@ fn provenance(w: &Wheel, base: &str) -> Vec<String> {
     let mut lines = vec![position];
     match &w.kind {
         Kind::Fixed { .. } => lines.push(format!(
-            "yaw: {joint} <axis xyz=\"{}\">, so theta_{} turns as the joint",
+            "yaw: its <axis xyz=\"{}\"> turned into the base frame, so theta_{} turns as the joint does",
             w.axis_text, w.name
         )),
         Kind::Swedish { gamma_from, .. } => lines.push(format!(
-            "yaw: {joint} <axis xyz=\"{}\">; gamma: {gamma_from}'s role",
+            "yaw: its <axis xyz=\"{}\"> turned into the base frame; gamma: {gamma_from}",
             w.axis_text
         )),
         Kind::Steered { steering } => lines.push(format!(

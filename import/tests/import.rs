@@ -371,6 +371,41 @@ fn a_wheel_turns_as_its_joint_does() {
     assert!((ik[(right, 0)] + 20.0).abs() < 1e-12 && (ik[(left, 0)] - 20.0).abs() < 1e-12);
 }
 
+/// A swivel castor: a vertical `continuous` joint at (-0.2, 0) whose wheel
+/// hangs 0.03 m behind its axis (behind for the wheel's rolling direction
+/// at the joints' zero, +x): `castor { x = -0.2, y = 0, d = 0.03 }`, passive.
+#[test]
+fn a_wheel_hung_off_a_vertical_axis_is_a_castor_with_its_trailing_offset() {
+    let caster = "<link name=\"fork\"/>\n  <link name=\"castor_wheel\"><collision><geometry>\
+                  <cylinder radius=\"0.02\" length=\"0.01\"/></geometry></collision></link>\n  \
+                  <joint name=\"swivel\" type=\"continuous\"><parent link=\"base_link\"/>\
+                  <child link=\"fork\"/><origin xyz=\"-0.2 0 0\"/><axis xyz=\"0 0 1\"/></joint>\n  \
+                  <joint name=\"castor_wheel_joint\" type=\"continuous\"><parent link=\"fork\"/>\
+                  <child link=\"castor_wheel\"/><origin xyz=\"-0.03 0 -0.03\"/><axis xyz=\"0 1 0\"/></joint>\n";
+    let urdf = read("models/urdf/diff_drive.urdf")
+        .replace("  <ros2_control", &format!("  {caster}  <ros2_control"));
+    let imported = import(
+        Source {
+            text: &urdf,
+            file: "castor.urdf",
+        },
+        &Options::default(),
+    )
+    .unwrap();
+    assert!(
+        imported
+            .model
+            .contains("castor_wheel_joint: castor { x = -0.2, y = 0, d = 0.03, radius = 0.02 },"),
+        "{}",
+        imported.model
+    );
+    let d = derive(&imported.model);
+    assert_eq!(d.mobility.class, (2, 0));
+    assert!(d
+        .coordinates
+        .contains(&"beta_castor_wheel_joint".to_string()));
+}
+
 fn diff_drive_with_yaml(yaml: &str) -> Import {
     let urdf = read("models/urdf/diff_drive.urdf");
     let options = Options {
