@@ -158,7 +158,8 @@ pub fn find(urdf: &Urdf, tree: &Tree, file: &str) -> Result<(Vec<Wheel>, Vec<Str
         }
     };
     for j in &urdf.joints {
-        let Some(chain) = tree.chain_to_base(urdf, &j.child) else {
+        // the joint that holds the base link up is not below it
+        let Some(chain) = tree.chain_to_base(urdf, &j.child).filter(|c| !c.is_empty()) else {
             continue;
         };
         let frame = tree.frame(&j.child);

@@ -406,6 +406,48 @@ fn a_wheel_hung_off_a_vertical_axis_is_a_castor_with_its_trailing_offset() {
         .contains(&"beta_castor_wheel_joint".to_string()));
 }
 
+/// `--base` below the root: only what hangs below it counts as wheels
+/// (the wheel asked for as the base is none of its own), and positions are
+/// measured from it.
+#[test]
+fn a_base_link_asked_for_places_the_wheels_from_it() {
+    let urdf = read("models/urdf/car.urdf");
+    let options = Options {
+        base: Some("front_left_hub"),
+        ..Options::default()
+    };
+    let imported = import(
+        Source {
+            text: &urdf,
+            file: "car.urdf",
+        },
+        &options,
+    )
+    .unwrap();
+    let wheels: Vec<(&str, f64, f64)> = imported
+        .robot
+        .wheels
+        .iter()
+        .map(|w| (w.joint.as_str(), w.x, w.y))
+        .collect();
+    assert_eq!(wheels, [("front_left_wheel_joint", 0.0, 0.0)]);
+    let e = import(
+        Source {
+            text: &urdf,
+            file: "car.urdf",
+        },
+        &Options {
+            base: Some("front_left_wheel"),
+            ..Options::default()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(&*e.kind, ErrorKind::NoWheel { base } if base == "front_left_wheel"),
+        "{e}"
+    );
+}
+
 fn diff_drive_with_yaml(yaml: &str) -> Import {
     let urdf = read("models/urdf/diff_drive.urdf");
     let options = Options {
