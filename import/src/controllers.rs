@@ -384,7 +384,10 @@ impl Apply<'_> {
                     w.kind = Kind::Swedish {
                         yaw,
                         gamma,
-                        gamma_from: format!("{}.{key}", c.name),
+                        gamma_from: format!(
+                            "the role {}.{key} has in the controller's inverse kinematics",
+                            c.name
+                        ),
                     };
                 }
                 all.push(i);
