@@ -63,6 +63,10 @@ fn a_hand_edit_on_disk_fails_the_check_with_the_refresh_command() {
         std::fs::create_dir_all(copy.join(dir)).unwrap();
         for entry in std::fs::read_dir(src.join(dir)).unwrap() {
             let path = entry.unwrap().path();
+            // models/urdf/ (the importer's URDFs) is no model file
+            if path.is_dir() {
+                continue;
+            }
             std::fs::copy(&path, copy.join(dir).join(path.file_name().unwrap())).unwrap();
         }
     }

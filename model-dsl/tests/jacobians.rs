@@ -92,14 +92,9 @@ fn every_shipped_model_linearises() {
     let dir = format!("{}/../models", env!("CARGO_MANIFEST_DIR"));
     let mut stems: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
-        .map(|e| {
-            e.unwrap()
-                .path()
-                .file_stem()
-                .unwrap()
-                .to_string_lossy()
-                .into_owned()
-        })
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "chassis"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
         .collect();
     stems.sort();
     assert_eq!(stems.len(), 10);
