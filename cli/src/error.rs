@@ -108,3 +108,17 @@ pub fn identify_message(e: &chassis_identify::Error) -> String {
         _ => format!("error: {e}"),
     }
 }
+
+/// The importer's error in the command line's words: the flag that gave
+/// the name at fault, where a flag did.
+pub fn import_message(e: &chassis_import::Error) -> String {
+    use chassis_import::ErrorKind;
+    match &*e.kind {
+        ErrorKind::UnknownSwedish { wheel, .. } => format!("error: `--swedish {wheel}=..`: {e}"),
+        ErrorKind::NoBase {
+            asked: Some(base), ..
+        } => format!("error: `--base {base}`: {e}"),
+        ErrorKind::NoBase { asked: None, .. } => format!("error: {e}; give it with `--base LINK`"),
+        _ => format!("error: {e}"),
+    }
+}

@@ -4,7 +4,7 @@
 //! Each command is one module that imports shared helpers and never another
 //! command (ripgrep's shape): [`args`] holds only the clap types, the
 //! commands are `derive`, `simulate`, `dataset`, `codegen`, `paper`,
-//! `experiment`, `identify` and `verify`; what they share is the runtime's errors in the
+//! `experiment`, `identify`, `import` and `verify`; what they share is the runtime's errors in the
 //! command line's words (`error`), `--at` and number parsing (`at`), model
 //! files (`load`), the output (`output`: CSV, tables, plots, check tables)
 //! and the experiments (`experiments`).
@@ -26,6 +26,7 @@ mod error;
 mod experiment;
 mod experiments;
 mod identify;
+mod import;
 mod jacobians;
 mod load;
 mod output;
@@ -63,6 +64,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), String> {
             integrator,
         } => experiment::run(name, out.as_deref(), integrator)?,
         Command::Identify(args) => return identify::run(&args, out),
+        Command::Import(args) => import::run(&args)?,
         Command::Verify { files, json } => return verify::run(&files, json, out),
     };
     out.write_all(report.as_bytes())
