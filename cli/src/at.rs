@@ -1,6 +1,6 @@
 //! `--at NAME=VALUE,...`: the point at which derived matrices are evaluated.
 
-use model_dsl::{Expr, Model};
+use model_dsl::Expr;
 use std::collections::BTreeMap;
 
 /// Parses every `--at` argument into one map; values may be expressions of
@@ -52,46 +52,4 @@ pub fn parse_number(text: &str) -> Result<f64, String> {
     } else {
         Err(format!("`{text}` is not finite"))
     }
-}
-
-/// Every value a derived matrix needs: the parameters (with overrides), the
-/// pose and the steering angles (0 unless overridden). Unknown names are
-/// errors; `also_known` are names the caller takes itself (the inputs of
-/// `--jacobians`), listed in that error.
-pub fn evaluation_point(
-    model: &Model,
-    overrides: &BTreeMap<String, f64>,
-    also_known: &[String],
-) -> Result<BTreeMap<String, f64>, String> {
-    let mut known: Vec<String> = model.params.iter().map(|p| p.name.clone()).collect();
-    let states: Vec<String> = ["x", "y", "phi"]
-        .iter()
-        .map(|s| s.to_string())
-        .chain(
-            model
-                .wheels
-                .iter()
-                .filter(|w| w.kind.has_beta_state())
-                .map(|w| w.beta_state()),
-        )
-        .collect();
-    known.extend(states.iter().cloned());
-    known.extend(also_known.iter().cloned());
-    for name in overrides.keys() {
-        if !known.contains(name) {
-            let inputs = if also_known.is_empty() { "" } else { ", input" };
-            return Err(format!(
-                "error: `--at {name}=..`: `{name}` is not a parameter, pose coordinate{inputs} or steering angle of `{}`; known names: {}",
-                model.name,
-                known.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ")
-            ));
-        }
-    }
-    let mut values = model
-        .values(overrides)
-        .map_err(|e| format!("error: cannot evaluate the parameters: {e}"))?;
-    for s in states {
-        values.entry(s).or_insert(0.0);
-    }
-    Ok(values)
 }

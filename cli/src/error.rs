@@ -59,7 +59,12 @@ pub fn message(e: &Error) -> String {
         Error::SpeedUndetermined { .. } => format!("error: `--at v=..`: {e}"),
         Error::InitialForms { speed: true } => "error: `--initial`: give the velocity as the forward speed `v`, a mobility velocity or rim speeds, one of them".into(),
         Error::InitialForms { speed: false } => "error: `--initial`: give the velocities either as mobility velocities or as rim speeds, not both".into(),
-        Error::Io { .. } | Error::Unreachable { .. } | Error::Simulation(_) => {
+        Error::UnknownPoint { name, .. } => format!("error: `--at {name}=..`: {e}"),
+        Error::SpeedOrEta { .. } => format!("error: `--at`: {e}"),
+        Error::Io { .. }
+        | Error::Unreachable { .. }
+        | Error::Simulation(_)
+        | Error::Evaluate { .. } => {
             format!("error: {e}")
         }
     }

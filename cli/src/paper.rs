@@ -4,9 +4,13 @@
 //! runs the verification, and ends with where every file went.
 
 use crate::args::{Experiment, IntegratorName};
+use crate::error::message;
 use crate::experiments::{self, PAPER_MODEL};
 use crate::output::checks::table;
 use crate::output::csv::write_atomically;
+use crate::output::derivation;
+use chassis_runtime::report::Report;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 const ORIGIN: &str = "models/paper_diff_drive.chassis";
@@ -17,12 +21,16 @@ pub fn run(dir: &Path) -> Result<String, String> {
         "chassis paper: the seed paper's differential-drive robot, derived, simulated, \
          generated and verified\n\n",
     );
-    out.push_str(&crate::derive::report(
-        PAPER_MODEL,
-        ORIGIN,
-        &[],
-        Default::default(),
-    )?);
+    let model = model_dsl::parse_str(PAPER_MODEL).map_err(|e| e.render(ORIGIN))?;
+    let derived = Report::new(&model, ORIGIN, &BTreeMap::new()).map_err(|e| message(&e))?;
+    for warning in &derived.warnings {
+        eprintln!("warning: {warning}");
+    }
+    out.push_str(&derivation::text(
+        &derived.derivation,
+        &derived.point.values,
+        &derived.numeric,
+    ));
 
     let mut files: Vec<PathBuf> = Vec::new();
     for e in [Experiment::OpenLoop, Experiment::ClosedLoop] {

@@ -15,8 +15,11 @@ the runtime's, and wraps the results.
 
 from __future__ import annotations
 
+import json
 import os
-from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Tuple, Union, cast
+import re
+import warnings
+from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -29,6 +32,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "Batch",
+    "DerivedMatrix",
+    "Derivation",
     "InputError",
     "Model",
     "ModelError",
@@ -121,28 +126,130 @@ def _steer(steer: Optional[Mapping[str, Any]], delta: Optional[Mapping[str, Any]
     return steer if steer is not None else delta
 
 
+class DerivedMatrix:
+    """One derived matrix of ``chassis derive --json``: the names of its rows
+    and columns, its entries as text, and its values at the point."""
+
+    def __init__(self, report: Mapping[str, Any]) -> None:
+        #: The row names (``outputs`` of a kinematic matrix).
+        self.rows: List[str] = list(report.get("rows", report.get("outputs", [])))
+        #: The column names (``inputs`` of a kinematic matrix).
+        self.columns: List[str] = list(report.get("columns", report.get("inputs", [])))
+        #: Each entry as ``chassis derive`` prints it, row by row.
+        self.symbolic: List[List[str]] = [list(row) for row in report["symbolic"]]
+        #: The entries at the point, ``[rows, columns]``.
+        self.numeric: npt.NDArray[np.float64] = np.array(report["numeric"], dtype=np.float64).reshape(
+            len(self.symbolic), len(self.columns)
+        )
+
+    @property
+    def inputs(self) -> List[str]:
+        """The velocities the matrix maps (its columns)."""
+        return self.columns
+
+    @property
+    def outputs(self) -> List[str]:
+        """What the matrix gives (its rows)."""
+        return self.rows
+
+    def __repr__(self) -> str:
+        return f"<chassis.DerivedMatrix {len(self.rows)}x{len(self.columns)}>"
+
+
+#: The functions of the model language as SymPy reads them.
+_SYMPY_FUNCTIONS = ("sin", "cos", "tan", "sqrt", "exp", "abs", "atan", "asin", "acos", "atan2", "hypot")
+
+
+class Derivation:
+    """A model's derivation at a point: the object ``chassis derive --json``
+    prints, with each matrix a :class:`DerivedMatrix`."""
+
+    def __init__(self, report: Dict[str, Any]) -> None:
+        #: The whole report as ``chassis derive --json`` prints it.
+        self.json = report
+        self.robot: str = report["robot"]
+        #: The generalised coordinates ``q`` in order.
+        self.coordinates: List[str] = list(report["coordinates"])
+        #: Every value the numeric matrices were evaluated at.
+        self.at: Dict[str, float] = dict(report["at"])
+        #: Degrees of mobility, steerability, maneuverability, the class.
+        self.mobility: Dict[str, Any] = dict(report["mobility"])
+        #: Campion's class ``"(delta_m,delta_s)"``.
+        self.mobility_class: str = report["mobility"]["class"]
+        #: ``A(q) q_dot = 0`` (paper eq. 13).
+        self.constraint_matrix = DerivedMatrix(report["constraint_matrix"])
+        #: ``q_dot = S(q) u`` (paper eq. 19).
+        self.kinematic_model = DerivedMatrix(report["kinematic_model"])
+        self.forward_kinematics = (
+            DerivedMatrix(report["forward_kinematics"]) if "forward_kinematics" in report else None
+        )
+        self.inverse_kinematics = DerivedMatrix(report["inverse_kinematics"])
+        #: Conditions ``c = 0`` the steering angles keep.
+        self.steering_coordination: List[str] = list(report.get("steering_coordination", []))
+        self.notes: List[str] = list(report["notes"])
+
+    def __repr__(self) -> str:
+        return f"<chassis.Derivation {self.robot} {self.mobility_class}>"
+
+    def to_sympy(self, name: str) -> Any:
+        """The symbolic matrix ``name`` (``"constraint_matrix"``,
+        ``"kinematic_model"``, ``"forward_kinematics"``,
+        ``"inverse_kinematics"``) as a ``sympy.Matrix`` (needs SymPy); every
+        name in it is a real ``sympy.Symbol``."""
+        import sympy  # type: ignore[import-untyped, unused-ignore]
+        from sympy.parsing.sympy_parser import (  # type: ignore[import-untyped, unused-ignore]
+            convert_xor,
+            parse_expr,
+            standard_transformations,
+        )
+
+        matrix = getattr(self, name, None) if not name.startswith("_") else None
+        if not isinstance(matrix, DerivedMatrix):
+            names = ["constraint_matrix", "kinematic_model", "inverse_kinematics"]
+            if self.forward_kinematics is not None:
+                names.insert(2, "forward_kinematics")
+            raise _input_error("name", f"`{name}` is not a matrix of this derivation; its matrices are {names}")
+        functions: Dict[str, Any] = {
+            "hypot": lambda a, b: sympy.sqrt(a**2 + b**2),
+            "abs": sympy.Abs,
+            "pi": sympy.pi,
+        }
+        for f in _SYMPY_FUNCTIONS:
+            if f not in functions:
+                functions[f] = getattr(sympy, f)
+        transformations = standard_transformations + (convert_xor,)
+
+        def entry(text: str) -> Any:
+            names = {
+                word: functions.get(word, sympy.Symbol(word, real=True))
+                for word in re.findall(r"[A-Za-z_][A-Za-z_0-9]*", text)
+            }
+            return parse_expr(text, local_dict=names, transformations=transformations)
+
+        return sympy.Matrix([[entry(e) for e in row] for row in matrix.symbolic])
+
+
 class Run:
     """One run: its columns as ``chassis simulate``'s CSV has them."""
 
-    def __init__(self, columns: List[str], units: List[str], data: npt.NDArray[np.float64]) -> None:
-        self._index = {name: i for i, name in enumerate(columns)}
+    def __init__(self, columns: List[str], units: List[str], data: List[npt.NDArray[np.float64]]) -> None:
         #: The CSV's column names, in its order.
         self.columns = columns
         #: Each column's SI unit, empty for a flag.
         self.units = dict(zip(columns, units))
-        self._data = data
+        self._data = dict(zip(columns, data))
 
     def __getitem__(self, name: str) -> npt.NDArray[np.float64]:
         """The column ``name``: a float64 array, one entry per sample
         (flags ``stuck_*`` as 1.0 and 0.0)."""
         try:
-            return cast("npt.NDArray[np.float64]", self._data[self._index[name]])
+            return self._data[name]
         except KeyError:
             raise KeyError(f"`{name}` is not a column of this run; its columns are {self.columns}") from None
 
     def __len__(self) -> int:
         """The number of samples."""
-        return int(self._data.shape[1])
+        return len(self._data[self.columns[0]])
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The run as a pandas DataFrame (needs pandas)."""
@@ -210,6 +317,17 @@ class Model:
         with the model's value, in the model's order."""
         values = self._native.parameters
         return {name: values[name] for name in self._native.parameter_names}
+
+    def derive(self, at: Optional[Mapping[str, Number]] = None) -> Derivation:
+        """The derivation as ``chassis derive --json --at ...`` reports it
+        (cli.md): ``at`` gives parameters, pose coordinates, steering angles
+        and, for a robot with one mobility velocity, its forward speed
+        ``v``; the rest are the model's values and 0. A point that breaks a
+        steering coordination condition warns (``UserWarning``)."""
+        text, broken = self._native.derive_json(_named("at", at))
+        for warning in broken:
+            warnings.warn(warning, stacklevel=2)
+        return Derivation(json.loads(text))
 
     def simulate(
         self,

@@ -6,7 +6,7 @@ from typing import Dict, List, Optional, Tuple, Union, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["InputError", "Model", "ModelError", "SimulationError", "load", "parse", "rollout"]
+__all__ = ["Envs", "InputError", "Model", "ModelError", "SimulationError", "load", "parse", "rollout"]
 
 _Knots = List[Tuple[float, float]]
 _ArrayKnots = List[Tuple[str, npt.NDArray[np.float64], npt.NDArray[np.float64]]]
@@ -35,6 +35,7 @@ class Model:
     def parameters(self) -> Dict[str, float]: ...
     @property
     def parameter_names(self) -> List[str]: ...
+    def derive_json(self, at: Dict[str, float]) -> Tuple[str, List[str]]: ...
     def simulate(
         self,
         *,
@@ -52,7 +53,7 @@ class Model:
         setpoint: Optional[Dict[str, float]],
         schedule: Optional[List[Tuple[float, Dict[str, float]]]],
         steer: List[Tuple[str, _Knots]],
-    ) -> Tuple[List[str], List[str], npt.NDArray[np.float64]]: ...
+    ) -> Tuple[List[str], List[str], List[npt.NDArray[np.float64]]]: ...
 
 def load(path: Union[str, PathLike[str]]) -> Model: ...
 def parse(text: str, origin: str = "<string>") -> Model: ...
@@ -75,3 +76,37 @@ def rollout(
     setpoint: Optional[Dict[str, npt.NDArray[np.float64]]],
     steer: _ArrayKnots,
 ) -> Tuple[List[str], List[str], List[npt.NDArray[np.float64]], List[str]]: ...
+
+@final
+class Envs:
+    def __init__(
+        self,
+        model: Model,
+        *,
+        num_envs: int,
+        control: str,
+        task: Optional[str],
+        dt: float,
+        step: float,
+        friction: bool,
+        values: Dict[str, float],
+    ) -> None: ...
+    @property
+    def inputs(self) -> List[str]: ...
+    @property
+    def observations(self) -> List[str]: ...
+    @property
+    def force_limit(self) -> Optional[float]: ...
+    def reset(self, indices: List[int], targets: npt.NDArray[np.float64]) -> None: ...
+    def observe(self) -> npt.NDArray[np.float32]: ...
+    def step(
+        self, actions: npt.NDArray[np.float64], skip: npt.NDArray[np.bool_]
+    ) -> Tuple[
+        npt.NDArray[np.float32],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+    ]: ...
+    @staticmethod
+    def task_reward(task: str, obs: List[float]) -> Tuple[float, bool]: ...

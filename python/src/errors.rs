@@ -58,6 +58,7 @@ pub fn argument(error: &Error) -> Option<&'static str> {
         | Error::SpeedUndetermined { .. }
         | Error::Unreachable { .. } => keyword(Field::Setpoint),
         Error::InitialForms { .. } => keyword(Field::Initial),
+        Error::UnknownPoint { .. } | Error::SpeedOrEta { .. } | Error::Evaluate { .. } => "at",
         Error::Model { .. } | Error::Io { .. } | Error::Simulation(_) => return None,
     })
 }

@@ -6,12 +6,13 @@
 //! the pure-Python package beside this crate.
 
 mod errors;
+pub mod gym;
 mod rollout;
 mod run;
 
+use chassis_runtime::report::Report;
 use chassis_runtime::{Error, Knots, Prepared};
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray2};
+use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -130,8 +131,8 @@ fn parse(py: Python<'_>, text: String, origin: String) -> PyResult<Model> {
     Model::new(text, origin).map_err(|e| errors::to_py(py, &e))
 }
 
-/// Columns of one run: names, units, and the values as `[columns, samples]`.
-type Table<'py> = (Vec<String>, Vec<String>, Bound<'py, PyArray2<f64>>);
+/// Columns of one run: names, units, and each column's values.
+type Table<'py> = (Vec<String>, Vec<String>, Vec<Bound<'py, PyArray1<f64>>>);
 
 #[pymethods]
 impl Model {
@@ -145,6 +146,25 @@ impl Model {
     #[getter]
     fn parameter_names(&self) -> Vec<String> {
         self.values.iter().map(|(n, _)| n.clone()).collect()
+    }
+
+    /// `chassis derive --json`'s object at the point `at` (its `--at`
+    /// names) as JSON text, and the point's coordination warnings.
+    fn derive_json(
+        &self,
+        py: Python<'_>,
+        at: BTreeMap<String, f64>,
+    ) -> PyResult<(String, Vec<String>)> {
+        let derived = chassis_runtime::parse(&self.source, &self.origin)
+            .and_then(|model| Report::new(&model, &self.origin, &at));
+        match derived {
+            Ok(report) => Ok((report.json().to_string(), report.warnings)),
+            // The forward speed is `at`'s here, not a setpoint's.
+            Err(e @ Error::SpeedUndetermined { .. }) => {
+                Err(errors::input_error(py, "at", &e.to_string()))
+            }
+            Err(e) => Err(errors::to_py(py, &e)),
+        }
     }
 
     /// One run, as `chassis simulate` makes it from the same flags.
@@ -181,22 +201,15 @@ impl Model {
             let prepared = self.prepared()?;
             let runtime = chassis_runtime::at(&prepared, &self.origin, &values)?;
             let columns = run.columns(&runtime);
-            let mut rows = Vec::new();
-            run.stream(&runtime, &mut |sample, body| {
-                rows.extend(columns.iter().map(|c| c.quantity.number(sample, body)))
-            })?;
-            Ok((columns, rows))
+            // The stream fills one buffer per column, which becomes its array.
+            let (data, result) = rollout::simulate(&run, &runtime);
+            result.map(|()| (columns, data))
         });
-        let (columns, rows) = outcome.map_err(|e| errors::to_py(py, &e))?;
-        let samples = rows.len() / columns.len();
-        let by_sample = Array2::from_shape_vec((samples, columns.len()), rows)
-            .expect("every sample has a value per column");
-        // One contiguous row per column: `run["x"]` is a view of it.
-        let by_column = by_sample.t().as_standard_layout().into_owned();
+        let (columns, data) = outcome.map_err(|e| errors::to_py(py, &e))?;
         Ok((
             columns.iter().map(|c| c.name.clone()).collect(),
             columns.iter().map(|c| c.unit.to_string()).collect(),
-            by_column.into_pyarray(py),
+            data.into_iter().map(|c| c.into_pyarray(py)).collect(),
         ))
     }
 }
@@ -205,6 +218,7 @@ impl Model {
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<Model>()?;
+    m.add_class::<gym::Envs>()?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
     m.add_function(wrap_pyfunction!(parse, m)?)?;
     m.add_function(wrap_pyfunction!(rollout::rollout, m)?)?;

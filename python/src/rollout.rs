@@ -16,6 +16,7 @@ use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::rc::Rc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
 use std::time::Duration;
 
 /// How often the waiting interpreter thread looks for a signal: a
@@ -173,9 +174,10 @@ impl Outcome {
     }
 }
 
-/// Runs `run` of `runtime`, each column into its own buffer, so the batch
-/// gathers a run's column with one copy.
-fn simulate(run: &Run, runtime: &Runtime) -> Outcome {
+/// Runs `run` of `runtime`, each column into its own buffer: a column of
+/// `simulate` is its buffer, a batch gathers it with one copy. On an error
+/// the columns hold the samples before it.
+pub fn simulate(run: &Run, runtime: &Runtime) -> (Vec<Vec<f64>>, Result<(), Error>) {
     let quantities: Vec<_> = run.columns(runtime).iter().map(|c| c.quantity).collect();
     let mut columns = vec![Vec::with_capacity(expected_samples(run)); quantities.len()];
     let streamed = run.stream(runtime, &mut |sample, body| {
@@ -183,13 +185,7 @@ fn simulate(run: &Run, runtime: &Runtime) -> Outcome {
             column.push(q.number(sample, body));
         }
     });
-    Outcome {
-        columns,
-        status: match streamed {
-            Ok(_) => "ok".to_string(),
-            Err(e) => e.to_string(),
-        },
-    }
+    (columns, streamed.map(|_| ()))
 }
 
 /// About how many samples `run` makes, to size its buffer once.
@@ -243,8 +239,6 @@ pub fn rollout<'py>(
             .transpose()?,
         steer: wheel_knots(py, "steer", steer, n)?,
     };
-    let columns = check_first(py, model, &batch, &args, friction, kinematic)?;
-    let width = columns.len();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -252,9 +246,12 @@ pub fn rollout<'py>(
 
     let next = AtomicUsize::new(0);
     let cancel = AtomicBool::new(false);
+    let checked = Mutex::new(None);
     let uniform = batch.uniform_values();
     // Each thread of the pool derives the model once and takes runs until
-    // none is left or a signal stops the batch.
+    // none is left, the first run's check fails, or a signal stops the
+    // batch. The thread that takes run 0 checks it first, with its own
+    // derivation: the calling thread derives nothing.
     let work = || {
         let prepared = model.prepared();
         let shared = match (&prepared, uniform) {
@@ -270,6 +267,15 @@ pub fn rollout<'py>(
             let i = next.fetch_add(1, Ordering::Relaxed);
             if i >= batch.n {
                 break;
+            }
+            if i == 0 {
+                let check = check_first(model, &prepared, &batch, &args, friction, kinematic);
+                let failed = check.is_err();
+                *checked.lock().expect("no thread panics holding the check") = Some(check);
+                if failed {
+                    cancel.store(true, Ordering::Relaxed);
+                    break;
+                }
             }
             let outcome = one(
                 model,
@@ -305,6 +311,17 @@ pub fn rollout<'py>(
     let per_thread = finished.map_err(|_| {
         errors::SimulationError::new_err("a thread of the rollout stopped unexpectedly")
     })?;
+    let columns = match checked.into_inner() {
+        Ok(Some(Ok(columns))) => columns,
+        Ok(Some(Err(Refused::Argument(bad)))) => return Err(bad.to_py(py)),
+        Ok(Some(Err(Refused::Runtime(e)))) => return Err(errors::to_py(py, &e)),
+        _ => {
+            return Err(errors::SimulationError::new_err(
+                "the rollout's first run was never checked",
+            ))
+        }
+    };
+    let width = columns.len();
     let mut outcomes: Vec<Option<Outcome>> = (0..n).map(|_| None).collect();
     for (i, outcome) in per_thread.into_iter().flatten() {
         outcomes[i] = Some(outcome);
@@ -348,33 +365,39 @@ pub fn rollout<'py>(
     ))
 }
 
-/// Plans the first run on the calling thread: a name, a setting or a knot
-/// that no run can take raises its exception before any run starts (every
-/// run has the same names and settings). Errors that depend on a run's
-/// values become that run's status. Returns the batch's columns.
+/// Why the first run's check refuses the batch.
+enum Refused {
+    Argument(crate::run::Bad),
+    Runtime(Error),
+}
+
+/// Plans the first run with this thread's derivation `prepared`: a name, a
+/// setting or a knot that no run can take refuses the batch (every run has
+/// the same names and settings). Errors that depend on a run's values
+/// become that run's status. Returns the batch's columns.
 fn check_first(
-    py: Python<'_>,
     model: &Model,
+    prepared: &Result<Rc<Prepared>, Error>,
     batch: &Batch,
     args: &Args,
     friction: bool,
     kinematic: bool,
-) -> PyResult<Vec<chassis_runtime::Column>> {
+) -> Result<Vec<chassis_runtime::Column>, Refused> {
     let (run, values) = batch
         .run(args, friction, kinematic, 0)
-        .map_err(|b| b.to_py(py))?;
-    let prepared = model.prepared().map_err(|e| errors::to_py(py, &e))?;
+        .map_err(Refused::Argument)?;
+    let prepared = prepared.as_ref().map_err(|e| Refused::Runtime(e.clone()))?;
     let raise = |e: Error| match per_run_error(&e) {
         true => Ok(()),
-        false => Err(errors::to_py(py, &e)),
+        false => Err(Refused::Runtime(e)),
     };
-    let runtime = match chassis_runtime::at(&prepared, &model.origin, &values) {
+    let runtime = match chassis_runtime::at(prepared, &model.origin, &values) {
         Ok(r) => r,
         Err(e) => {
             raise(e)?;
             // Run 0's values break the model: the columns are the model's.
-            chassis_runtime::at(&prepared, &model.origin, &BTreeMap::new())
-                .map_err(|e| errors::to_py(py, &e))?
+            chassis_runtime::at(prepared, &model.origin, &BTreeMap::new())
+                .map_err(Refused::Runtime)?
         }
     };
     if let Err(e) = run.plan(&runtime) {
@@ -415,15 +438,22 @@ fn one(
         Ok(r) => r,
         Err(bad) => return failed(format!("{}: {}", bad.argument, bad.message)),
     };
+    let simulated = |runtime: &Runtime| {
+        let (columns, result) = simulate(&run, runtime);
+        Outcome {
+            columns,
+            status: result.map_or_else(|e| e.to_string(), |()| "ok".to_string()),
+        }
+    };
     let prepared = match prepared {
         Ok(p) => p,
         Err(e) => return failed(e.to_string()),
     };
     match shared {
-        Some(Ok(runtime)) => simulate(&run, runtime),
+        Some(Ok(runtime)) => simulated(runtime),
         Some(Err(e)) => failed(e.to_string()),
         None => match chassis_runtime::at(prepared, &model.origin, &values) {
-            Ok(runtime) => simulate(&run, &runtime),
+            Ok(runtime) => simulated(&runtime),
             Err(e) => failed(e.to_string()),
         },
     }

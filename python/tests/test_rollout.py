@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
+import os
+import signal
+import threading
+import time
+
 import numpy as np
+import pytest
 
 import chassis
 
@@ -94,3 +100,23 @@ def test_a_run_that_fails_keeps_its_status_and_the_others_run() -> None:
     assert batch.status[0] == "ok" and batch.status[2] == "ok"
     assert "cannot be held" in batch.status[1]
     assert np.isnan(batch["x"][1]).all() and not np.isnan(batch["x"][0]).any()
+
+
+def test_keyboard_interrupt_stops_a_long_rollout_within_a_second() -> None:
+    model = chassis.load(MODELS / "paper_diff_drive.chassis")
+    sent = []
+
+    def interrupt() -> None:
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(0.5, interrupt)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            # About a minute and a half of runs on one thread.
+            model.rollout(n=50_000, duration=10.0, dt=0.01, setpoint={"v": 0.5, "omega": 0.5}, threads=1)
+        stopped = time.perf_counter()
+    finally:
+        timer.cancel()
+    assert sent and stopped - sent[0] < 1.0, stopped - sent[0]

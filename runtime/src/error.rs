@@ -94,6 +94,21 @@ pub enum Error {
     },
     /// The simulation could not finish.
     Simulation(model_dsl::sim::SimError),
+    /// A name of a derivation's point (`report::point`) that is not a
+    /// parameter, pose coordinate, steering angle or, where `inputs`, one
+    /// of the caller's inputs.
+    UnknownPoint {
+        name: String,
+        robot: String,
+        known: Vec<String>,
+        inputs: bool,
+    },
+    /// A derivation's point giving both the forward speed `v` and the
+    /// mobility velocity `eta` it sets.
+    SpeedOrEta { eta: String },
+    /// Values (`what`: the parameters, the derived matrices) that cannot
+    /// be evaluated at a point.
+    Evaluate { what: &'static str, reason: String },
 }
 
 impl Error {
@@ -223,6 +238,22 @@ impl fmt::Display for Error {
                 "the setpoint cannot be held: in steady state wheel `{wheel}` needs {needed:.4} N against friction, above `force_limit = {limit}`"
             ),
             Error::Simulation(e) => f.write_str(&e.message),
+            Error::UnknownPoint {
+                name,
+                robot,
+                known,
+                inputs,
+            } => write!(
+                f,
+                "`{name}` is not a parameter, pose coordinate{} or steering angle of `{robot}`; known names: {}",
+                if *inputs { ", input" } else { "" },
+                quoted(known)
+            ),
+            Error::SpeedOrEta { eta } => write!(
+                f,
+                "give the robot's velocity as its forward speed `v` or as `{eta}`, one of them"
+            ),
+            Error::Evaluate { what, reason } => write!(f, "cannot evaluate {what}: {reason}"),
         }
     }
 }

@@ -36,10 +36,12 @@
 
 pub mod columns;
 pub mod csv;
+pub mod driven;
 mod error;
 pub mod file;
 mod load;
 pub mod names;
+pub mod report;
 pub mod run;
 
 pub use columns::{Column, Quantity};

@@ -3,5 +3,6 @@
 
 pub mod checks;
 pub mod csv;
+pub mod derivation;
 pub mod plot;
 pub mod table;

@@ -119,6 +119,20 @@ impl<'a> Stepper<'a> {
         each!(&self.0, run => &run.events)
     }
 
+    /// Holds `input` from now on, for a caller that chooses the input as it
+    /// steps (a reinforcement-learning environment): a closed loop's new
+    /// setpoint (one value per channel, as [`Drive::ClosedLoop`]'s, or the
+    /// one forward speed of [`Drive::Speed`]), an open loop's traction
+    /// force per actuated wheel in N. A setpoint schedule or force knots
+    /// given at the start are dropped. Errors for a kinematic run, for more
+    /// values than the drive takes, and for a value that is not finite.
+    ///
+    /// [`Drive::ClosedLoop`]: super::Drive::ClosedLoop
+    /// [`Drive::Speed`]: super::Drive::Speed
+    pub fn hold(&mut self, input: &[f64]) -> Result<(), SimError> {
+        each!(&mut self.0, run => run.hold(input))
+    }
+
     /// Steps to exactly `stop > t` (see `step`).
     pub(crate) fn advance_to(&mut self, stop: f64) -> Result<(), SimError> {
         each!(&mut self.0, run => run.advance_to(stop))
@@ -211,6 +225,40 @@ impl<'a, const C: usize> Run<'a, C> {
         refill(&mut out.angles, &o.angles[..nb]);
         let commands = if self.closed_loop { n } else { 0 };
         refill(&mut out.command, &o.command[..commands]);
+    }
+
+    /// [`Stepper::hold`].
+    fn hold(&mut self, input: &[f64]) -> Result<(), SimError> {
+        if let Some(bad) = input.iter().find(|v| !v.is_finite()) {
+            return Err(SimError::new(format!("an input of {bad} is not finite")));
+        }
+        let takes = match self.inner.drive().control {
+            Control::Setpoint(_) | Control::Open => C,
+            Control::Speed(_) => 1,
+            Control::Kinematic(_) => 0,
+        };
+        if input.len() > takes {
+            return Err(SimError::new(format!(
+                "the run takes at most {takes} input values, not {}",
+                input.len()
+            )));
+        }
+        let mut values = [0.0; C];
+        values[..input.len()].copy_from_slice(input);
+        self.setpoints.clear();
+        match self.inner.drive().control {
+            Control::Open => {
+                let t = self.inner.time();
+                let n = chassis_sim::Plant::wheels(self.inner.plant());
+                let forces = (0..n)
+                    .map(|i| PiecewiseLinear::new(vec![(t, values[i])], i))
+                    .collect::<Result<_, _>>()?;
+                self.inner.drive_mut().inputs.forces = forces;
+            }
+            Control::Speed(_) => self.inner.set_control(Control::Speed(values[0])),
+            _ => self.inner.set_control(Control::Setpoint(values)),
+        }
+        Ok(())
     }
 
     /// Steps to exactly `stop > t` (see `step`), ending a step at every
