@@ -54,7 +54,7 @@ class NumpyDrive:
         stuck = np.clip(force, -self.f_s, self.f_s)
         return np.where(rim == 0.0, stuck, moving)
 
-    def step(self, setpoint: Array) -> Tuple[Array, Array]:
+    def step(self, setpoint: Array) -> Tuple[npt.NDArray[np.float32], Array]:
         for _ in range(round(self.dt / self.h)):
             error = setpoint - self.eta
             command = self.kp * error + self.ki * self.integral
@@ -78,7 +78,7 @@ class NumpyDrive:
             self.t += self.h
         return self.observe()
 
-    def observe(self) -> Tuple[Array, Array]:
+    def observe(self) -> Tuple[npt.NDArray[np.float32], Array]:
         x0, y0, phi0, v, omega = self.target.T
         turned = phi0 + omega * self.t
         ref = np.stack([x0 + v / omega * (np.sin(turned) - np.sin(phi0)), y0 - v / omega * (np.cos(turned) - np.cos(phi0))], axis=1)

@@ -79,8 +79,8 @@ def rollout(
 
 @final
 class Envs:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         model: Model,
         *,
         num_envs: int,
@@ -90,7 +90,7 @@ class Envs:
         step: float,
         friction: bool,
         values: Dict[str, float],
-    ) -> None: ...
+    ) -> "Envs": ...
     @property
     def inputs(self) -> List[str]: ...
     @property

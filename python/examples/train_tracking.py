@@ -16,6 +16,7 @@ from typing import List, Tuple
 
 import numpy as np
 import numpy.typing as npt
+from gymnasium import spaces
 
 import chassis
 from chassis.gym import DriveVectorEnv
@@ -28,7 +29,9 @@ def episode(env: DriveVectorEnv, weights: Array, seed: int) -> Tuple[Array, Arra
     """Each environment runs one episode with its own policy ``weights[i]``
     (``[actions, observations + 1]``): the returns, and environment 0's path."""
     obs, _ = env.reset(seed=seed)
-    low, high = env.single_action_space.low, env.single_action_space.high
+    space = env.single_action_space
+    assert isinstance(space, spaces.Box)
+    low, high = space.low, space.high
     returns = np.zeros(env.num_envs)
     path: List[Array] = []
     while True:
@@ -50,7 +53,7 @@ def main() -> None:
     model = chassis.load(ROOT / "models" / "paper_diff_drive.chassis")
     # 8 s episodes: the reference point goes most of the way round the circle.
     env = DriveVectorEnv(model, args.population, task="track_circle", control="setpoint", max_episode_steps=800)
-    shape = (env.single_action_space.shape[0], env.single_observation_space.shape[0] + 1)
+    shape = (len(env.action_names), len(env.observation_names) + 1)
     rng = np.random.default_rng(0)
     start = time.perf_counter()
     untrained, _ = episode(env, np.zeros((args.population, *shape)), seed=1)
