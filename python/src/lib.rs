@@ -10,7 +10,7 @@ pub mod gym;
 mod rollout;
 mod run;
 
-use chassis_runtime::report::Report;
+use chassis_runtime::report::{self, Report};
 use chassis_runtime::{Error, Knots, Prepared};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
@@ -52,11 +52,17 @@ thread_local! {
 
 impl Model {
     /// Parses and derives `source`, checking that the model runs at its
-    /// own values; errors name `origin`.
+    /// own values; errors name `origin`. A model without a `body` block
+    /// has no dynamics: it loads for `derive`, and a run of it raises the
+    /// error that says so.
     fn new(source: String, origin: String) -> Result<Model, Error> {
         let model = chassis_runtime::parse(&source, &origin)?;
         let id = MODELS.fetch_add(1, Ordering::Relaxed);
-        let prepared = derive(id, &source, &origin)?;
+        let prepared = match derive(id, &source, &origin) {
+            Ok(prepared) => prepared,
+            Err(_) if model.body.is_none() => return Model::kinematic(&model, id, source, origin),
+            Err(e) => return Err(e),
+        };
         let nominal = chassis_runtime::at(&prepared, &origin, &BTreeMap::new())?;
         let values = prepared
             .value_names()
@@ -69,6 +75,41 @@ impl Model {
             wheels: model.wheels.iter().map(|w| w.name.clone()).collect(),
             actuated_wheels: nominal.wheels().to_vec(),
             values,
+            source,
+            origin,
+        })
+    }
+
+    /// A model without dynamics ([`Model::new`]): its kinematics derived
+    /// (errors there are the model's), its values its parameters.
+    fn kinematic(
+        model: &model_dsl::Model,
+        id: u64,
+        source: String,
+        origin: String,
+    ) -> Result<Model, Error> {
+        report::derivation(model, &origin)?;
+        let values = model
+            .values(&BTreeMap::new())
+            .map_err(|e| Error::Evaluate {
+                what: "the parameters",
+                reason: e.to_string(),
+            })?;
+        Ok(Model {
+            id,
+            name: model.name.clone(),
+            wheels: model.wheels.iter().map(|w| w.name.clone()).collect(),
+            actuated_wheels: model
+                .wheels
+                .iter()
+                .filter(|w| w.actuated)
+                .map(|w| w.name.clone())
+                .collect(),
+            values: model
+                .params
+                .iter()
+                .filter_map(|p| values.get(&p.name).map(|v| (p.name.clone(), *v)))
+                .collect(),
             source,
             origin,
         })

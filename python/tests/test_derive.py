@@ -51,13 +51,7 @@ def test_numeric_matrices_are_the_symbolic_ones_evaluated(path) -> None:
     pytest.importorskip("sympy")
     import sympy
 
-    try:
-        model = chassis.load(path)
-    except chassis.ModelError as e:
-        # A model without dynamics does not load (`Model` runs what it loads).
-        assert "no `body` block" in e.message
-        pytest.skip(e.message)
-    d = model.derive(at={"phi": 0.7, "x": 1.0})
+    d = chassis.load(path).derive(at={"phi": 0.7, "x": 1.0})
     names = ["constraint_matrix", "kinematic_model", "inverse_kinematics"]
     if d.forward_kinematics is not None:
         names.append("forward_kinematics")
@@ -96,6 +90,15 @@ def test_to_sympy_is_eq_19() -> None:
         ]
     )
     assert sympy.simplify(s - expected) == sympy.zeros(5, 2)
+
+
+def test_a_model_without_dynamics_derives_and_refuses_to_run() -> None:
+    unicycle = chassis.load(MODELS / "unicycle.chassis")
+    d = unicycle.derive(at={"phi": 0.5})
+    assert d.robot == unicycle.name and set(unicycle.parameters) <= set(d.at)
+    with pytest.raises(chassis.ModelError, match="has no `body` block") as caught:
+        unicycle.simulate(duration=1.0, setpoint={"v": 0.5})
+    assert caught.value.line >= 1
 
 
 def test_bad_points_name_the_argument() -> None:
