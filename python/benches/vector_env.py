@@ -93,13 +93,16 @@ class NumpyDrive:
         return obs, -np.hypot(d[:, 0], d[:, 1])
 
 
-def median_time(step: Callable[[], object], repeats: int) -> float:
-    times = []
+def median_time(step: Callable[[], object], repeats: int) -> Tuple[float, float]:
+    """The median wall time of ``step`` and the median CPU time of this
+    thread, which a machine shared with other work inflates less."""
+    wall, cpu = [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.thread_time()
         step()
-        times.append(time.perf_counter() - start)
-    return float(np.median(times))
+        wall.append(time.perf_counter() - start)
+        cpu.append(time.thread_time() - start_cpu)
+    return float(np.median(wall)), float(np.median(cpu))
 
 
 def main() -> None:
@@ -111,23 +114,23 @@ def main() -> None:
     vector.reset(seed=0)
     for _ in range(20):
         vector.step(setpoint)
-    rust = median_time(lambda: vector.step(setpoint), 50)
-    print(f"DriveVectorEnv.step, {n} envs: {rust * 1e3:.2f} ms, {n / rust:,.0f} env steps/s on one core")
+    rust, rust_cpu = median_time(lambda: vector.step(setpoint), 50)
+    print(f"DriveVectorEnv.step, {n} envs: {rust * 1e3:.2f} ms wall, {rust_cpu * 1e3:.2f} ms CPU: {n / rust_cpu:,.0f} env steps per CPU second")
 
     numpy_env = NumpyDrive(model, n)
     for _ in range(5):
         numpy_env.step(setpoint.astype(np.float64))
-    numpy_time = median_time(lambda: numpy_env.step(setpoint.astype(np.float64)), 20)
-    print(f"NumPy step, {n} envs, Euler at 1 ms: {numpy_time * 1e3:.2f} ms, {n / numpy_time:,.0f} env steps/s")
-    print(f"DriveVectorEnv / NumPy speed: {numpy_time / rust:.1f}x")
+    numpy_time, numpy_cpu = median_time(lambda: numpy_env.step(setpoint.astype(np.float64)), 20)
+    print(f"NumPy step, {n} envs, Euler at 1 ms: {numpy_time * 1e3:.2f} ms wall, {numpy_cpu * 1e3:.2f} ms CPU")
+    print(f"DriveVectorEnv / NumPy speed: {numpy_time / rust:.2f}x wall, {numpy_cpu / rust_cpu:.2f}x CPU")
 
     single = DriveEnv(model, max_episode_steps=10_000_000)
     single.reset(seed=0)
     action = setpoint[0]
     for _ in range(200):
         single.step(action)
-    one = median_time(lambda: single.step(action), 5000)
-    print(f"DriveEnv.step: {one * 1e6:.2f} us")
+    one, one_cpu = median_time(lambda: single.step(action), 5000)
+    print(f"DriveEnv.step: {one * 1e6:.2f} us wall, {one_cpu * 1e6:.2f} us CPU")
 
 
 if __name__ == "__main__":
