@@ -232,21 +232,27 @@ impl<'a, const C: usize> Run<'a, C> {
         if let Some(bad) = input.iter().find(|v| !v.is_finite()) {
             return Err(SimError::new(format!("an input of {bad} is not finite")));
         }
-        let takes = match self.inner.drive().control {
-            Control::Setpoint(_) | Control::Open => C,
-            Control::Speed(_) => 1,
-            Control::Kinematic(_) => 0,
-        };
-        if input.len() > takes {
-            return Err(SimError::new(format!(
+        let at_most = |takes: usize| match input.len() <= takes {
+            true => Ok(()),
+            false => Err(SimError::new(format!(
                 "the run takes at most {takes} input values, not {}",
                 input.len()
-            )));
-        }
+            ))),
+        };
         let mut values = [0.0; C];
+        at_most(C)?;
         values[..input.len()].copy_from_slice(input);
-        self.setpoints.clear();
         match self.inner.drive().control {
+            Control::Kinematic(_) => {
+                return Err(SimError::new(
+                    "the ideal kinematic model takes no input as it steps",
+                ))
+            }
+            Control::Speed(_) => {
+                at_most(1)?;
+                self.inner.set_control(Control::Speed(values[0]));
+            }
+            Control::Setpoint(_) => self.inner.set_control(Control::Setpoint(values)),
             Control::Open => {
                 let t = self.inner.time();
                 let n = chassis_sim::Plant::wheels(self.inner.plant());
@@ -255,9 +261,8 @@ impl<'a, const C: usize> Run<'a, C> {
                     .collect::<Result<_, _>>()?;
                 self.inner.drive_mut().inputs.forces = forces;
             }
-            Control::Speed(_) => self.inner.set_control(Control::Speed(values[0])),
-            _ => self.inner.set_control(Control::Setpoint(values)),
         }
+        self.setpoints.clear();
         Ok(())
     }
 
