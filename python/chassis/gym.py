@@ -215,6 +215,7 @@ class DriveEnv(gymnasium.Env[Obs, Obs]):
         self._target = np.zeros(5)
         self._steps = 0
         self._never = np.zeros(1, dtype=np.bool_)
+        self._always = np.ones(1, dtype=np.bool_)
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None) -> Tuple[Obs, Dict[str, Any]]:
         super().reset(seed=seed)
@@ -226,7 +227,8 @@ class DriveEnv(gymnasium.Env[Obs, Obs]):
     def step(self, action: Obs) -> Tuple[Obs, float, bool, bool, Dict[str, Any]]:
         actions = np.asarray(action, dtype=np.float64).reshape(1, -1)
         obs, reward, terminated, t, pose = self._setup.native.step(actions, self._never)
-        self._setup.rewards(obs, self._target[None, :], reward, terminated, ~self._never)
+        if not self._setup.builtin:
+            self._setup.rewards(obs, self._target[None, :], reward, terminated, self._always)
         self._steps += 1
         truncated = self._steps >= self._setup.max_episode_steps
         info = {"t": float(t[0]), "pose": pose[0], "target": self._target.copy()}
