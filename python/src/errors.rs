@@ -37,6 +37,7 @@ pub fn keyword(field: Field) -> &'static str {
         Field::Initial => "initial",
         Field::Force => "forces",
         Field::Steer => "steer",
+        Field::Delta => "delta",
     }
 }
 
@@ -49,15 +50,17 @@ pub fn argument(error: &Error) -> Option<&'static str> {
         | Error::Twice { field, .. }
         | Error::KnotOrder { field, .. } => keyword(*field),
         Error::UnknownValue { .. } => keyword(Field::Values),
-        Error::NotSteered { .. } | Error::Coordinated { .. } | Error::Castor { .. } => {
-            keyword(Field::Steer)
-        }
+        Error::NotSteered { field, .. }
+        | Error::Coordinated { field, .. }
+        | Error::Castor { field, .. }
+        | Error::BothForms { field, .. } => keyword(*field),
         Error::NoController { .. }
         | Error::SpeedWithOthers { .. }
         | Error::SpeedNeedsBodyLoop { .. }
         | Error::SpeedUndetermined { .. }
         | Error::Unreachable { .. } => keyword(Field::Setpoint),
         Error::InitialForms { .. } => keyword(Field::Initial),
+        Error::UnknownPoint { .. } | Error::SpeedOrEta { .. } | Error::Evaluate { .. } => "at",
         Error::Model { .. } | Error::Io { .. } | Error::Simulation(_) => return None,
     })
 }

@@ -6,19 +6,20 @@
 //! the pure-Python package beside this crate.
 
 mod errors;
+pub mod gym;
 mod rollout;
 mod run;
 
+use chassis_runtime::report::{self, Report};
 use chassis_runtime::{Error, Knots, Prepared};
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray2};
+use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::rc::Rc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use run::{Args, Drive};
+use run::{Args, Drive, Steering};
 
 /// A model: its text (a derived model holds reference-counted expressions
 /// and stays on its thread, so each thread derives its own from the text)
@@ -51,11 +52,17 @@ thread_local! {
 
 impl Model {
     /// Parses and derives `source`, checking that the model runs at its
-    /// own values; errors name `origin`.
+    /// own values; errors name `origin`. A model without a `body` block
+    /// has no dynamics: it loads for `derive`, and a run of it raises the
+    /// error that says so.
     fn new(source: String, origin: String) -> Result<Model, Error> {
         let model = chassis_runtime::parse(&source, &origin)?;
         let id = MODELS.fetch_add(1, Ordering::Relaxed);
-        let prepared = derive(id, &source, &origin)?;
+        let prepared = match derive(id, &source, &origin) {
+            Ok(prepared) => prepared,
+            Err(_) if model.body.is_none() => return Model::kinematic(&model, id, source, origin),
+            Err(e) => return Err(e),
+        };
         let nominal = chassis_runtime::at(&prepared, &origin, &BTreeMap::new())?;
         let values = prepared
             .value_names()
@@ -68,6 +75,41 @@ impl Model {
             wheels: model.wheels.iter().map(|w| w.name.clone()).collect(),
             actuated_wheels: nominal.wheels().to_vec(),
             values,
+            source,
+            origin,
+        })
+    }
+
+    /// A model without dynamics ([`Model::new`]): its kinematics derived
+    /// (errors there are the model's), its values its parameters.
+    fn kinematic(
+        model: &model_dsl::Model,
+        id: u64,
+        source: String,
+        origin: String,
+    ) -> Result<Model, Error> {
+        report::derivation(model, &origin)?;
+        let values = model
+            .values(&BTreeMap::new())
+            .map_err(|e| Error::Evaluate {
+                what: "the parameters",
+                reason: e.to_string(),
+            })?;
+        Ok(Model {
+            id,
+            name: model.name.clone(),
+            wheels: model.wheels.iter().map(|w| w.name.clone()).collect(),
+            actuated_wheels: model
+                .wheels
+                .iter()
+                .filter(|w| w.actuated)
+                .map(|w| w.name.clone())
+                .collect(),
+            values: model
+                .params
+                .iter()
+                .filter_map(|p| values.get(&p.name).map(|v| (p.name.clone(), *v)))
+                .collect(),
             source,
             origin,
         })
@@ -130,8 +172,8 @@ fn parse(py: Python<'_>, text: String, origin: String) -> PyResult<Model> {
     Model::new(text, origin).map_err(|e| errors::to_py(py, &e))
 }
 
-/// Columns of one run: names, units, and the values as `[columns, samples]`.
-type Table<'py> = (Vec<String>, Vec<String>, Bound<'py, PyArray2<f64>>);
+/// Columns of one run: names, units, and each column's values.
+type Table<'py> = (Vec<String>, Vec<String>, Vec<Bound<'py, PyArray1<f64>>>);
 
 #[pymethods]
 impl Model {
@@ -147,9 +189,28 @@ impl Model {
         self.values.iter().map(|(n, _)| n.clone()).collect()
     }
 
+    /// `chassis derive --json`'s object at the point `at` (its `--at`
+    /// names) as JSON text, and the point's coordination warnings.
+    fn derive_json(
+        &self,
+        py: Python<'_>,
+        at: BTreeMap<String, f64>,
+    ) -> PyResult<(String, Vec<String>)> {
+        let derived = chassis_runtime::parse(&self.source, &self.origin)
+            .and_then(|model| Report::new(&model, &self.origin, &at));
+        match derived {
+            Ok(report) => Ok((report.json().to_string(), report.warnings)),
+            // The forward speed is `at`'s here, not a setpoint's.
+            Err(e @ Error::SpeedUndetermined { .. }) => {
+                Err(errors::input_error(py, "at", &e.to_string()))
+            }
+            Err(e) => Err(errors::to_py(py, &e)),
+        }
+    }
+
     /// One run, as `chassis simulate` makes it from the same flags.
     #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (*, duration, dt, integrator, step, rtol, atol, friction, kinematic, values, initial, forces, setpoint, schedule, steer))]
+    #[pyo3(signature = (*, duration, dt, integrator, step, rtol, atol, friction, kinematic, values, initial, forces, setpoint, schedule, steer, delta))]
     fn simulate<'py>(
         &self,
         py: Python<'py>,
@@ -167,6 +228,7 @@ impl Model {
         setpoint: Option<BTreeMap<String, f64>>,
         schedule: Option<Vec<(f64, BTreeMap<String, f64>)>>,
         steer: Vec<(String, Knots)>,
+        delta: Vec<(String, Knots)>,
     ) -> PyResult<Table<'py>> {
         let args = Args::new(py, duration, dt, &integrator, step, rtol, atol)?;
         let drive = Drive {
@@ -175,28 +237,27 @@ impl Model {
             schedule,
         };
         let run = args
-            .run(drive, initial, friction, kinematic, steer)
+            .run(
+                drive,
+                initial,
+                friction,
+                kinematic,
+                Steering { steer, delta },
+            )
             .map_err(|b| b.to_py(py))?;
         let outcome = py.detach(|| -> Result<_, Error> {
             let prepared = self.prepared()?;
             let runtime = chassis_runtime::at(&prepared, &self.origin, &values)?;
             let columns = run.columns(&runtime);
-            let mut rows = Vec::new();
-            run.stream(&runtime, &mut |sample, body| {
-                rows.extend(columns.iter().map(|c| c.quantity.number(sample, body)))
-            })?;
-            Ok((columns, rows))
+            // The stream fills one buffer per column, which becomes its array.
+            let (data, result) = rollout::simulate(&run, &runtime);
+            result.map(|()| (columns, data))
         });
-        let (columns, rows) = outcome.map_err(|e| errors::to_py(py, &e))?;
-        let samples = rows.len() / columns.len();
-        let by_sample = Array2::from_shape_vec((samples, columns.len()), rows)
-            .expect("every sample has a value per column");
-        // One contiguous row per column: `run["x"]` is a view of it.
-        let by_column = by_sample.t().as_standard_layout().into_owned();
+        let (columns, data) = outcome.map_err(|e| errors::to_py(py, &e))?;
         Ok((
             columns.iter().map(|c| c.name.clone()).collect(),
             columns.iter().map(|c| c.unit.to_string()).collect(),
-            by_column.into_pyarray(py),
+            data.into_iter().map(|c| c.into_pyarray(py)).collect(),
         ))
     }
 }
@@ -205,6 +266,7 @@ impl Model {
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<Model>()?;
+    m.add_class::<gym::Envs>()?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
     m.add_function(wrap_pyfunction!(parse, m)?)?;
     m.add_function(wrap_pyfunction!(rollout::rollout, m)?)?;

@@ -83,7 +83,7 @@ impl Args {
         initial: Named,
         friction: bool,
         kinematic: bool,
-        steer: Vec<(String, Knots)>,
+        steering: Steering,
     ) -> Result<Run, Bad> {
         let closed = drive.setpoint.is_some() || drive.schedule.is_some();
         if drive.forces.is_some() && closed {
@@ -143,7 +143,15 @@ impl Args {
             input,
             initial,
             friction: friction && !kinematic,
-            steer,
+            steer: steering.steer,
+            delta: steering.delta,
         })
     }
+}
+
+/// Steered wheels' knots: `steer` in Campion's `beta`, `delta` from
+/// straight ahead (cli.md's `--steer` and `--delta`).
+pub struct Steering {
+    pub steer: Vec<(String, Knots)>,
+    pub delta: Vec<(String, Knots)>,
 }

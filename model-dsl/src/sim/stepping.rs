@@ -207,6 +207,20 @@ impl<'a> Stepper<'a> {
         each!(&self.0, run => &run.events)
     }
 
+    /// Holds `input` from now on, for a caller that chooses the input as it
+    /// steps (a reinforcement-learning environment): a closed loop's new
+    /// setpoint (one value per channel, as [`Drive::ClosedLoop`]'s, or the
+    /// one forward speed of [`Drive::Speed`]), an open loop's traction
+    /// force per actuated wheel in N. A setpoint schedule or force knots
+    /// given at the start are dropped. Errors for a kinematic run, for more
+    /// values than the drive takes, and for a value that is not finite.
+    ///
+    /// [`Drive::ClosedLoop`]: super::Drive::ClosedLoop
+    /// [`Drive::Speed`]: super::Drive::Speed
+    pub fn hold(&mut self, input: &[f64]) -> Result<(), SimError> {
+        each!(&mut self.0, run => run.hold(input))
+    }
+
     /// Steps to exactly `stop > t` (see `step`).
     pub(crate) fn advance_to(&mut self, stop: f64) -> Result<(), SimError> {
         each!(&mut self.0, run => run.advance_to(stop))
@@ -312,6 +326,48 @@ impl<'a, const K: usize, const NA: usize, const NC: usize, const NB: usize, cons
         refill(&mut out.angles, &o.angles[..nb]);
         let commands = if self.closed_loop { n } else { 0 };
         refill(&mut out.command, &o.command[..commands]);
+    }
+
+    /// [`Stepper::hold`].
+    fn hold(&mut self, input: &[f64]) -> Result<(), SimError> {
+        if let Some(bad) = input.iter().find(|v| !v.is_finite()) {
+            return Err(SimError::new(format!("an input of {bad} is not finite")));
+        }
+        let at_most = |takes: usize| match input.len() <= takes {
+            true => Ok(()),
+            false => Err(SimError::new(format!(
+                "the run takes at most {takes} input values, not {}",
+                input.len()
+            ))),
+        };
+        let value = |i: usize| input.get(i).copied().unwrap_or(0.0);
+        match self.inner.drive().control {
+            Control::Kinematic(_) => {
+                return Err(SimError::new(
+                    "the ideal kinematic model takes no input as it steps",
+                ))
+            }
+            Control::Speed(_) => {
+                at_most(1)?;
+                self.inner.set_control(Control::Speed(value(0)));
+            }
+            Control::Setpoint(_) => {
+                at_most(NC)?;
+                self.inner
+                    .set_control(Control::Setpoint(core::array::from_fn(value)));
+            }
+            Control::Open => {
+                let t = self.inner.time();
+                let n = chassis_sim::Plant::<f64, K, NA, NB>::wheels(self.inner.plant());
+                at_most(n)?;
+                let forces = (0..n)
+                    .map(|i| PiecewiseLinear::new(vec![(t, value(i))], i))
+                    .collect::<Result<_, _>>()?;
+                self.inner.drive_mut().inputs.forces = forces;
+            }
+        }
+        self.setpoints.clear();
+        Ok(())
     }
 
     /// Steps to exactly `stop > t` (see `step`), ending a step at every
