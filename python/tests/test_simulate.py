@@ -57,6 +57,28 @@ def test_car_with_steering_equals_the_cli(cli_csv) -> None:
     assert run["beta_front_right"][-1] == pytest.approx(2.3, abs=1e-12)
 
 
+def test_car_steered_from_straight_ahead_equals_the_cli(cli_csv) -> None:
+    # `delta` counts from straight ahead: the same manoeuvre as `steer` above.
+    model = chassis.load(MODELS / "car.chassis")
+    run = model.simulate(
+        duration=3.0,
+        dt=0.01,
+        setpoint={"v": 0.5},
+        delta={"front_right": ([0.0, 1.0], [0.0, 0.2])},
+        integrator="rk4",
+        step=1e-3,
+    )
+    cli = cli_csv(
+        "car.chassis",
+        "--duration", "3", "--dt", "0.01", "--setpoint", "v=0.5",
+        "--delta", "front_right=0:0,1:0.2",
+        "--integrator", "rk4", "--step", "1e-3",
+    )
+    assert_same_run(run, cli)
+    assert run["delta_front_right"][-1] == pytest.approx(0.2, abs=1e-12)
+    assert run["beta_front_right"][-1] == pytest.approx(CAR_STRAIGHT + 0.2, abs=1e-12)
+
+
 def test_open_loop_forces_equal_the_cli(cli_csv) -> None:
     model = chassis.load(MODELS / "paper_diff_drive.chassis")
     run = model.simulate(
